@@ -1,0 +1,55 @@
+//! # microshade
+//!
+//! A `no_std`, allocation-free, fixed-point 3D triangle renderer with real lighting, for
+//! microcontrollers without an FPU driving small displays.
+//!
+//! ## Design rationale
+//!
+//! Microcontrollers such as the Cortex-M0+ have a fast 32 × 32 → 32 multiply but no 64-bit
+//! multiply, no divider worth the name and no floating point. microshade therefore splits every
+//! computation into two phases:
+//!
+//! - **Preparation** (once per frame, per light change or per triangle) may use 64-bit integer
+//!   arithmetic and divisions: it builds power tables, normalizes light directions and folds
+//!   light × material colour products, in the manner of Mesa's fixed-function lighting.
+//! - **Per point** (per vertex, and per pixel for Phong shading) uses only 32-bit integer
+//!   multiplies, additions, shifts and small table look-ups. It never calls a 64-bit multiply
+//!   or any division routine; the CI checks the Cortex-M0 machine code for that.
+//!
+//! The pipeline flows one way through the modules: [`math`] → [`light`] → (transform → clip →
+//! raster → target, in later modules).
+//!
+//! ## Guarantees
+//!
+//! - No heap: every buffer is a fixed-size array inside the value or borrowed from the caller.
+//! - No `unsafe`.
+//! - No panic on any input: out-of-range values are clamped, with the clamping documented at
+//!   each type, and conversions from `f32` return an `Err` for NaN or out-of-range values.
+//! - Accuracy against the f64 reference of `docs/lighting-model.md`: within one 8-bit level per
+//!   channel (measured over the randomized suite in `tests/`, see the README for figures).
+//!
+//! ## Numeric formats
+//!
+//! | quantity | public type | range | resolution |
+//! |---|---|---|---|
+//! | positions, directions, normals | [`math::Scalar`] (`I16F16`) | ±32768 (lighting clamps to ±16384) | 2⁻¹⁶ |
+//! | colours, intensities | [`math::Unit`] (`U1F15`) | [0, 1] (larger values are clamped) | 2⁻¹⁵ |
+//! | attenuation coefficients | [`math::Coeff`] (`U16F16`) | [0, 65536) | 2⁻¹⁶ |
+//! | shininess, spot exponent | `u8` | 0..=128 (larger values are clamped) | 1 |
+//! | spot cutoff | cosine as [`math::Unit`] | [0, 1] (cutoff 90° … 0°) | 2⁻¹⁵ |
+//!
+//! Internally, unit vectors, cosines, powers and colour terms are Q15 integers (1.0 = 2¹⁵) held
+//! in 32 bits, so that every product of two of them fits a 32-bit register. Lengths and
+//! attenuation factors, whose range is wide, use a small mantissa-and-exponent form
+//! (16-bit mantissa) so that no distance or coefficient overflows.
+#![no_std]
+#![deny(missing_docs)]
+#![forbid(unsafe_code)]
+
+pub mod light;
+pub mod math;
+
+/// The README's examples, compiled and run as doctests so that they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

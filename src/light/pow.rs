@@ -1,0 +1,278 @@
+//! `x^n` for the specular and spot exponents, by table.
+//!
+//! A power is only worth a table over the part of its domain where it is not negligible: the
+//! table for exponent `n` spans the arguments where the result is at least 2⁻¹⁷ and is zero
+//! beyond. Two parameterizations keep the error small for every integer exponent 0..=128:
+//!
+//! - for `n` in 2..=16 the table is indexed by `δ = 1 − cos`, the cosine coming from a dot
+//!   product: its Q15 error is amplified at most `n` times;
+//! - for `n` above 16, where that amplification would cost accuracy, the table is indexed by
+//!   `t = sin²`, which [`V3::cross_sq`](crate::math::V3) computes with high relative precision near the
+//!   peak, and holds `(1 − t)^(n/2)`.
+//!
+//! Entries are built with 64-bit integer arithmetic (no float) when the material or light is
+//! prepared, each lowered by half the local chord error so that linear interpolation errs on
+//! both sides (max error about `8.7/(K−1)²`: 5.4·10⁻⁴ for the default 128 entries); per point it is one multiply for the index and one for the interpolation.
+
+use crate::math::ONE;
+
+/// Values below this (2⁻¹⁷ in Q30) are not worth tabulating.
+const NEGLIGIBLE_Q30: u64 = 1 << 13;
+
+/// Largest exponent evaluated with the dot-product parameterization.
+const DOT_MAX_EXPONENT: u32 = 16;
+
+/// How a [`PowTable`] is evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum PowKind {
+    /// `x^0 = 1`, including `0^0`.
+    One,
+    /// `x^1`: the cosine itself.
+    Linear,
+    /// Table over `δ = 1 − cos` (Q15).
+    Dot,
+    /// Table over `t = sin²` (Q30), with the sign of the cosine checked separately.
+    Cross,
+}
+
+/// A tabulated power function with `K` entries (`K − 1` interpolation intervals).
+#[derive(Clone, Debug)]
+pub(crate) struct PowTable<const K: usize> {
+    kind: PowKind,
+    /// First argument (in the kind's units) at which the result is taken as zero.
+    end: u32,
+    pre: u32,
+    mult: u32,
+    post: u32,
+    entries: [u16; K],
+}
+
+fn mul_q30(a: u64, b: u64) -> u64 {
+    (a * b + (1 << 29)) >> 30
+}
+
+fn pow_q30(mut x: u64, mut n: u32) -> u64 {
+    let mut r = 1u64 << 30;
+    while n > 0 {
+        if n & 1 == 1 {
+            r = mul_q30(r, x);
+        }
+        x = mul_q30(x, x);
+        n >>= 1;
+    }
+    r
+}
+
+/// The tabulated function at argument `a` (Q30), in Q30.
+fn f_q30(kind: PowKind, n: u32, a: u64) -> u64 {
+    let one = 1u64 << 30;
+    let a = a.min(one);
+    match kind {
+        // (1 − δ)^n
+        PowKind::Dot => pow_q30(one - a, n),
+        // (1 − t)^(n/2) = √(1 − t)^n
+        _ => pow_q30(((one - a) << 30).isqrt(), n),
+    }
+}
+
+impl<const K: usize> PowTable<K> {
+    /// The table for integer exponent `n` (values above 128 are treated as 128).
+    ///
+    /// `K` must be at least 2; smaller tables fall back to exact zero beyond the peak, which
+    /// [`crate::light::Lighting`] rejects before getting here.
+    pub(crate) fn new(n: u8) -> Self {
+        let n = u32::from(n.min(128));
+        let kind = match n {
+            0 => PowKind::One,
+            1 => PowKind::Linear,
+            2..=DOT_MAX_EXPONENT => PowKind::Dot,
+            _ => PowKind::Cross,
+        };
+        let mut t = PowTable {
+            kind,
+            end: 0,
+            pre: 0,
+            mult: 0,
+            post: 0,
+            entries: [0; K],
+        };
+        if !matches!(kind, PowKind::Dot | PowKind::Cross) || K < 2 {
+            return t;
+        }
+        // Smallest argument (Q30) where the function drops below the negligible level.
+        let (mut lo, mut hi) = (0u64, 1u64 << 30);
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            if f_q30(kind, n, mid) < NEGLIGIBLE_Q30 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        // The argument's own units: Q15 for Dot, Q30 for Cross.
+        let end = match kind {
+            PowKind::Dot => hi.div_ceil(1 << 15),
+            _ => hi,
+        } as u32;
+        let end_q30 = match kind {
+            PowKind::Dot => u64::from(end) << 15,
+            _ => u64::from(end),
+        };
+        let steps = (K - 1) as u64;
+        let at = |i: u64| f_q30(kind, n, end_q30 * i / steps) as i64;
+        for (i, e) in t.entries.iter_mut().enumerate() {
+            let i = i as u64;
+            // Both functions are convex, so a chord lies above the curve by up to h²f''/8.
+            // Lowering each node by h²f''/16 (from the second difference) centres the
+            // interpolation error and halves its maximum.
+            // The peak stays exact, so that a mirror direction gives exactly 1.
+            let d2 = if steps >= 2 && i > 0 {
+                let c = i.min(steps - 1);
+                at(c - 1) - 2 * at(c) + at(c + 1)
+            } else {
+                0
+            };
+            let v = (at(i) - d2 / 16).clamp(0, 1 << 30);
+            *e = ((v + (1 << 14)) >> 15) as u16;
+        }
+        // pos (Q15 index) = ((a >> pre) · mult) >> post, with (a >> pre) < 2^16 and
+        // mult < 2^15 so that the product fits in 32 bits.
+        let pre = (32 - end.leading_zeros()).saturating_sub(16);
+        let ap = u64::from((end >> pre).max(1));
+        let mut post = 0u32;
+        while post < 40 && ((steps << (16 + post)) / ap) < (1 << 15) {
+            post += 1;
+        }
+        t.end = end;
+        t.pre = pre;
+        t.post = post;
+        t.mult = ((steps << (15 + post)) / ap) as u32;
+        t
+    }
+
+    #[cfg(test)]
+    pub(crate) fn kind(&self) -> PowKind {
+        self.kind
+    }
+
+    /// Table look-up at argument `a` in the kind's units, Q15 result.
+    #[inline(always)]
+    fn lookup(&self, a: u32) -> u32 {
+        if a >= self.end {
+            return 0;
+        }
+        let pos = ((a >> self.pre) * self.mult) >> self.post;
+        let idx = (pos >> 15) as usize;
+        let fr = pos & 0x7FFF;
+        match (self.entries.get(idx), self.entries.get(idx + 1)) {
+            (Some(&e0), Some(&e1)) => {
+                let (e0, e1) = (u32::from(e0), u32::from(e1));
+                // The tabulated functions decrease: e0 ≥ e1.
+                e0 - (((e0 - e1) * fr + (1 << 14)) >> 15)
+            }
+            (Some(&e0), None) => u32::from(e0),
+            _ => 0,
+        }
+    }
+
+    /// `max(c, 0)^n` in Q15 for a cosine `c` in Q15; `sin2` yields `sin²` in Q30 and is only
+    /// called for [`PowKind::Cross`] tables with `c > 0`.
+    #[inline(always)]
+    pub(crate) fn eval(&self, c: i32, sin2: impl FnOnce() -> u32) -> u32 {
+        let c = c.clamp(0, ONE) as u32;
+        match self.kind {
+            PowKind::One => ONE as u32,
+            PowKind::Linear => c,
+            PowKind::Dot => self.lookup(ONE as u32 - c),
+            PowKind::Cross => {
+                if c == 0 {
+                    0
+                } else {
+                    self.lookup(sin2())
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Worst error of the table (in units of 1.0) over a dense sweep of angles, with the
+    /// arguments computed exactly, so that only tabulation is measured.
+    fn worst_table_error<const K: usize>(n: u8) -> f64 {
+        let t = PowTable::<K>::new(n);
+        let mut worst = 0f64;
+        for i in 0..=200_000u32 {
+            let theta = core::f64::consts::FRAC_PI_2 * f64::from(i) / 200_000.0;
+            let (s, c) = (theta.sin(), theta.cos());
+            let cq = (c * 32768.0).round() as i32;
+            let tq = (s * s * 2f64.powi(30)).round() as u32;
+            let got = f64::from(t.eval(cq, || tq)) / 32768.0;
+            // The exact power of the quantized argument the table was given.
+            let arg = match t.kind() {
+                PowKind::Cross => (1.0 - f64::from(tq) / 2f64.powi(30)).sqrt(),
+                _ => f64::from(cq) / 32768.0,
+            };
+            let want = arg.powi(i32::from(n));
+            worst = worst.max((got - want).abs());
+        }
+        worst
+    }
+
+    #[test]
+    fn kinds_by_exponent() {
+        assert_eq!(PowTable::<128>::new(0).kind(), PowKind::One);
+        assert_eq!(PowTable::<128>::new(1).kind(), PowKind::Linear);
+        assert_eq!(PowTable::<128>::new(16).kind(), PowKind::Dot);
+        assert_eq!(PowTable::<128>::new(17).kind(), PowKind::Cross);
+        assert_eq!(PowTable::<128>::new(255).kind(), PowKind::Cross);
+    }
+
+    #[test]
+    fn zero_and_one() {
+        let t = PowTable::<128>::new(0);
+        assert_eq!(t.eval(-5, || 0), 32768);
+        assert_eq!(t.eval(0, || 0), 32768);
+        let t = PowTable::<128>::new(1);
+        assert_eq!(t.eval(-5, || 0), 0);
+        assert_eq!(t.eval(12345, || 0), 12345);
+        assert_eq!(t.eval(40000, || 0), 32768);
+    }
+
+    #[test]
+    fn peak_and_tail() {
+        for n in 2..=128u8 {
+            let t = PowTable::<128>::new(n);
+            assert_eq!(t.eval(ONE, || 0), 32768, "n = {n}");
+            assert_eq!(t.eval(0, || 1 << 30), 0, "n = {n}");
+            assert_eq!(t.eval(-1, || 1 << 30), 0, "n = {n}");
+        }
+    }
+
+    #[test]
+    fn tabulation_error_within_a_quarter_level_for_every_exponent() {
+        let mut worst = (0f64, 0u8);
+        for n in 2..=128u8 {
+            let e = worst_table_error::<128>(n);
+            if e > worst.0 {
+                worst = (e, n);
+            }
+        }
+        // 1/1020 = a quarter of one 8-bit level.
+        assert!(
+            worst.0 < 1.0 / 1020.0,
+            "worst {} at n = {}",
+            worst.0,
+            worst.1
+        );
+    }
+
+    #[test]
+    fn smaller_tables_are_coarser() {
+        let big = worst_table_error::<128>(64);
+        let small = worst_table_error::<32>(64);
+        assert!(small > 4.0 * big, "{small} vs {big}");
+    }
+}

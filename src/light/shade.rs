@@ -1,0 +1,321 @@
+//! The prepared lighting state and the per-point evaluation.
+//!
+//! Preparation folds every product that does not vary per point (light × material colours,
+//! `ke + ga·ka`), normalizes light and spot directions, builds the power tables and, for
+//! directional lights seen by an infinite viewer, the half vector. The per-point code that
+//! remains uses 32-bit multiplies only.
+
+use super::pow::PowTable;
+use super::{Facing, Light, LightError, LightModel, LightPosition, Material, Specular, Viewer};
+use crate::math::{normalize, normalize_with_length, Fx, Rgb, Unit, Vec3, ONE, V3};
+use heapless::Vec;
+
+/// Positions are clamped to ±2¹⁴ (in 16.16 bits: ±2³⁰ − 1) so that differences fit 32 bits.
+const POS_LIMIT: i32 = (1 << 30) - 1;
+
+/// A weight `m · 2^s / 2¹⁵`: an attenuation-and-spot factor, which may exceed 1 when
+/// attenuation is not clamped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Weight {
+    m: u32,
+    s: u32,
+}
+
+impl Weight {
+    const ONE: Weight = Weight {
+        m: ONE as u32,
+        s: 0,
+    };
+
+    #[inline(always)]
+    fn scale(self, q15: u32) -> Weight {
+        Weight {
+            m: (self.m * q15 + (1 << 14)) >> 15,
+            s: self.s,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Att {
+    /// Constant: no distance terms.
+    Const(Weight),
+    /// `1/max(kc + kl·d + kq·d², 1/64)`, optionally clamped to 1.
+    Var { kc: Fx, kl: Fx, kq: Fx, clamp: bool },
+}
+
+/// 1/64, the floor of the attenuation denominator: it bounds the factor (OpenGL has none)
+/// where fixed-point errors, amplified by it, would exceed one 8-bit level.
+const DEN_FLOOR: Fx = Fx::new(1, -6);
+
+fn att_weight(den: Fx, clamp: bool) -> Weight {
+    let den = if den.ge(DEN_FLOOR) { den } else { DEN_FLOOR };
+    let a = den.recip();
+    if clamp && a.ge(Fx::new(1, 0)) {
+        return Weight::ONE;
+    }
+    let (m, s) = a.to_scaled_q15();
+    Weight { m, s }
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Source {
+    Directional {
+        /// Unit vector towards the light.
+        l: V3,
+        /// The half vector, when the viewer is infinite.
+        h: Option<V3>,
+    },
+    Positional {
+        /// Position in 16.16 bits, clamped.
+        q: V3,
+        att: Att,
+    },
+}
+
+/// The cone test `cs ≥ cos(cutoff)`, in whichever form is precise for the cutoff.
+#[derive(Clone, Copy, Debug)]
+enum Cone {
+    /// Wide cones (cutoff above 60°): compare the cosine directly.
+    Cos(i32),
+    /// Narrow cones: `cs > 0` and `sin² ≤ sin²(cutoff)` (Q30), which resolves angles near
+    /// the axis that a Q15 cosine cannot (cos 0.2° rounds to 1).
+    Sin2(u32),
+}
+
+#[derive(Clone, Debug)]
+struct PreparedSpot<const K: usize> {
+    /// Unit vector along the cone axis, reversed: `cs = L · axis`.
+    axis: V3,
+    cone: Cone,
+    pow: PowTable<K>,
+}
+
+#[derive(Clone, Debug)]
+struct PreparedLight<const K: usize> {
+    source: Source,
+    /// `la·ka`, `ld·kd`, `ls·ks` in Q15.
+    amb: [u32; 3],
+    dif: [u32; 3],
+    spe: [u32; 3],
+    spot: Option<PreparedSpot<K>>,
+}
+
+/// Lights, material and light model prepared for per-point evaluation.
+///
+/// `L` is the light capacity (default 8, OpenGL's minimum); `K` the number of entries in each
+/// power table (default 128: tabulation error below a quarter of an 8-bit level). Memory is
+/// about `(2K + 80)·L + 2K` bytes: about 2.9 KiB for the defaults.
+#[derive(Clone, Debug)]
+pub struct Lighting<const L: usize = 8, const K: usize = 128> {
+    /// `ke + ga·ka` in Q15.
+    base: [u32; 3],
+    lights: Vec<PreparedLight<K>, L>,
+    shine: PowTable<K>,
+    local_viewer: bool,
+    two_sided: bool,
+    half_vector: bool,
+}
+
+fn mul_rgb(a: Rgb, b: Rgb) -> [u32; 3] {
+    let (a, b) = (a.q15(), b.q15());
+    [0, 1, 2].map(|i| (a[i] * b[i] + (1 << 14)) >> 15)
+}
+
+fn clamp_pos(v: V3) -> V3 {
+    let c = |x: i32| x.clamp(-POS_LIMIT, POS_LIMIT);
+    V3::new(c(v.x), c(v.y), c(v.z))
+}
+
+fn coeff(c: crate::math::Coeff) -> Fx {
+    Fx::new(c.to_bits(), -16)
+}
+
+impl Lighting {
+    /// Prepares up to 8 lights with 128-entry power tables. See [`Lighting::prepare`].
+    pub fn new(
+        model: &LightModel,
+        lights: &[Light],
+        material: &Material,
+    ) -> Result<Self, LightError> {
+        Self::prepare(model, lights, material)
+    }
+}
+
+impl<const L: usize, const K: usize> Lighting<L, K> {
+    /// Prepares `lights` (at most `L`) with `material` under `model`.
+    ///
+    /// Light positions and spot directions are taken as given in eye space. Uses 64-bit
+    /// arithmetic and divisions, once.
+    pub fn prepare(
+        model: &LightModel,
+        lights: &[Light],
+        material: &Material,
+    ) -> Result<Self, LightError> {
+        if K < 2 {
+            return Err(LightError::TableTooSmall);
+        }
+        if lights.len() > L {
+            return Err(LightError::TooManyLights {
+                given: lights.len(),
+                max: L,
+            });
+        }
+        let ga_ka = mul_rgb(model.global_ambient, material.ambient);
+        let ke = material.emission.q15();
+        let local_viewer = model.viewer == Viewer::Local;
+        let half_vector = model.specular == Specular::HalfVector;
+        let mut out = Vec::new();
+        for light in lights {
+            let (source, directional) = match light.position {
+                LightPosition::Directional(d) => {
+                    let l = normalize(d.bits());
+                    let h = (!local_viewer).then(|| normalize(l.add(V3::new(0, 0, ONE))));
+                    (Source::Directional { l, h }, true)
+                }
+                LightPosition::Positional(q) => {
+                    let a = light.attenuation;
+                    let clamp = model.clamp_attenuation;
+                    let (kc, kl, kq) = (coeff(a.constant), coeff(a.linear), coeff(a.quadratic));
+                    let att = if kl.is_zero() && kq.is_zero() {
+                        Att::Const(att_weight(kc, clamp))
+                    } else {
+                        Att::Var { kc, kl, kq, clamp }
+                    };
+                    let q = clamp_pos(q.bits());
+                    (Source::Positional { q, att }, false)
+                }
+            };
+            let spot = match light.spot {
+                Some(s) if !directional || model.spot_on_directional => {
+                    let cc = Rgb::grey(s.cos_cutoff).q15()[0];
+                    let cone = if cc >= ONE as u32 / 2 {
+                        Cone::Sin2((1 << 30) - cc * cc)
+                    } else {
+                        Cone::Cos(cc as i32)
+                    };
+                    Some(PreparedSpot {
+                        axis: normalize(s.direction.bits()).neg(),
+                        cone,
+                        pow: PowTable::new(s.exponent),
+                    })
+                }
+                _ => None,
+            };
+            let prepared = PreparedLight {
+                source,
+                amb: mul_rgb(light.ambient, material.ambient),
+                dif: mul_rgb(light.diffuse, material.diffuse),
+                spe: mul_rgb(light.specular, material.specular),
+                spot,
+            };
+            // Capacity was checked above.
+            let _ = out.push(prepared);
+        }
+        Ok(Lighting {
+            base: [0, 1, 2].map(|i| ke[i] + ga_ka[i]),
+            lights: out,
+            shine: PowTable::new(material.shininess),
+            local_viewer,
+            two_sided: model.two_sided,
+            half_vector,
+        })
+    }
+
+    /// The lit colour at eye-space point `p` with normal `n` (any length; zero gives only the
+    /// ambient and emitted terms), seen from side `facing`. Each channel is clamped to [0, 1].
+    ///
+    /// Coordinates beyond ±16384 are clamped to that range.
+    pub fn shade(&self, p: Vec3, n: Vec3, facing: Facing) -> Rgb {
+        let mut n = normalize(n.bits());
+        if self.two_sided && facing == Facing::Back {
+            n = n.neg();
+        }
+        let c = self.shade_unit(clamp_pos(p.bits()), n);
+        Rgb::new(
+            Unit::from_bits(c[0] as u16),
+            Unit::from_bits(c[1] as u16),
+            Unit::from_bits(c[2] as u16),
+        )
+    }
+
+    /// The core evaluation: `p` in clamped 16.16 bits, `n` a unit (or zero) Q15 normal already
+    /// oriented. Returns Q15 channels in [0, 2¹⁵].
+    #[inline]
+    pub(crate) fn shade_unit(&self, p: V3, n: V3) -> [u32; 3] {
+        let v = if self.local_viewer {
+            normalize(p.neg())
+        } else {
+            V3::new(0, 0, ONE)
+        };
+        let mut sum = self.base;
+        for light in &self.lights {
+            let (l, mut w, h) = match light.source {
+                Source::Directional { l, h } => (l, Weight::ONE, h),
+                Source::Positional { q, att } => {
+                    let (l, len, len2) = normalize_with_length(q.sub(p));
+                    let w = match att {
+                        Att::Const(w) => w,
+                        Att::Var { kc, kl, kq, clamp } => {
+                            // 16.16 units: d = len · 2^-16, d² = len2 · 2^-32.
+                            let den = kc.add(kl.mul(len.shl(-16))).add(kq.mul(len2.shl(-32)));
+                            att_weight(den, clamp)
+                        }
+                    };
+                    (l, w, None)
+                }
+            };
+            if let Some(spot) = &light.spot {
+                let cs = l.dot(spot.axis);
+                let sp = match spot.cone {
+                    Cone::Cos(cc) => {
+                        if cs < cc {
+                            continue;
+                        }
+                        spot.pow.eval(cs, || l.cross_sq(spot.axis))
+                    }
+                    Cone::Sin2(s2) => {
+                        let t = l.cross_sq(spot.axis);
+                        if cs <= 0 || t > s2 {
+                            continue;
+                        }
+                        spot.pow.eval(cs, || t)
+                    }
+                };
+                w = w.scale(sp);
+            }
+            if w.m == 0 {
+                continue;
+            }
+            let ndl = n.dot(l);
+            let (dif, spec) = if ndl > 0 {
+                let spec = if self.half_vector {
+                    let h = match h {
+                        Some(h) => h,
+                        None => normalize(l.add(v)),
+                    };
+                    self.shine.eval(n.dot(h), || n.cross_sq(h))
+                } else {
+                    // R = 2N(N·L) − L.
+                    let r = V3::new(
+                        ((n.x * ndl + (1 << 13)) >> 14) - l.x,
+                        ((n.y * ndl + (1 << 13)) >> 14) - l.y,
+                        ((n.z * ndl + (1 << 13)) >> 14) - l.z,
+                    );
+                    self.shine.eval(r.dot(v), || r.cross_sq(v))
+                };
+                (ndl.min(ONE) as u32, spec)
+            } else {
+                (0, 0)
+            };
+            for (i, acc) in sum.iter_mut().enumerate() {
+                // Each product ≤ 2^30: the sum fits u32, and so does its product with the
+                // weight after the shift back to Q15 (≤ 3·2^30); the weight's shift is ≤ 7.
+                let inner = (light.amb[i] << 15) + light.dif[i] * dif + light.spe[i] * spec;
+                let t = ((((inner + (1 << 14)) >> 15) * w.m + (1 << 14)) >> 15) << w.s;
+                *acc = acc.saturating_add(t);
+            }
+        }
+        sum.map(|c| c.min(ONE as u32))
+    }
+}

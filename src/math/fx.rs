@@ -1,0 +1,232 @@
+//! A tiny unsigned float with a 16-bit mantissa, for quantities whose range is too wide for
+//! one fixed-point format: distances, squared distances and attenuation factors.
+//!
+//! Every operation is a handful of 32-bit integer instructions; the reciprocal uses a table
+//! (built at compile time) with linear interpolation, relative error below 7·10⁻⁵.
+
+/// `m · 2^e` with `m` in [2¹⁵, 2¹⁶), or zero (`m = 0`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Fx {
+    m: u32,
+    e: i32,
+}
+
+/// Bits of the mantissa.
+const MB: u32 = 16;
+
+/// Intervals of the reciprocal table over [1, 2].
+const RECIP_STEPS: usize = 64;
+
+/// `1/μ` in Q24 at μ = 1 + i/64, rounded to nearest.
+static RECIP: [u32; RECIP_STEPS + 1] = recip_table();
+
+const fn recip_table() -> [u32; RECIP_STEPS + 1] {
+    let mut t = [0u32; RECIP_STEPS + 1];
+    let mut i = 0;
+    while i <= RECIP_STEPS {
+        // 1/(1 + i/64) = 64/(64 + i); in Q24, rounded.
+        let den = (RECIP_STEPS + i) as u64;
+        t[i] = (((RECIP_STEPS as u64) << 25) / den).div_ceil(2) as u32;
+        i += 1;
+    }
+    t
+}
+
+pub(crate) const fn bit_length(x: u32) -> u32 {
+    32 - x.leading_zeros()
+}
+
+impl Fx {
+    pub(crate) const ZERO: Fx = Fx { m: 0, e: 0 };
+
+    /// `v · 2^e`, normalized (rounding to nearest when bits are dropped).
+    pub(crate) const fn new(v: u32, e: i32) -> Fx {
+        if v == 0 {
+            return Fx::ZERO;
+        }
+        let b = bit_length(v);
+        if b > MB {
+            let s = b - MB;
+            let mut m = (v >> s) + ((v >> (s - 1)) & 1);
+            let mut e = e + s as i32;
+            if m >> MB != 0 {
+                m >>= 1;
+                e += 1;
+            }
+            Fx { m, e }
+        } else {
+            let s = MB - b;
+            Fx {
+                m: v << s,
+                e: e - s as i32,
+            }
+        }
+    }
+
+    /// `x · 2^k`.
+    pub(crate) const fn shl(self, k: i32) -> Fx {
+        if self.m == 0 {
+            return self;
+        }
+        Fx {
+            m: self.m,
+            e: self.e + k,
+        }
+    }
+
+    pub(crate) const fn is_zero(self) -> bool {
+        self.m == 0
+    }
+
+    pub(crate) const fn mul(self, o: Fx) -> Fx {
+        if self.m == 0 || o.m == 0 {
+            return Fx::ZERO;
+        }
+        // [2^30, 2^32): fits u32.
+        Fx::new(self.m * o.m, self.e + o.e)
+    }
+
+    pub(crate) const fn add(self, o: Fx) -> Fx {
+        let (big, small) = if self.m == 0 {
+            return o;
+        } else if o.m == 0 {
+            return self;
+        } else if self.e >= o.e {
+            (self, o)
+        } else {
+            (o, self)
+        };
+        let d = (big.e - small.e) as u32;
+        if d > MB + 1 {
+            return big;
+        }
+        // Two guard bits keep the rounding of the smaller addend.
+        let s = (big.m << 2) + ((small.m << 2) >> d);
+        Fx::new(s, big.e - 2)
+    }
+
+    /// `1/x`; zero maps to the largest value (callers floor the argument first).
+    pub(crate) fn recip(self) -> Fx {
+        if self.m == 0 {
+            return Fx {
+                m: (1 << MB) - 1,
+                e: 64,
+            };
+        }
+        // μ = m / 2^15 in [1, 2): index by the 6 bits below the leading one.
+        let idx = ((self.m >> 9) - 64) as usize;
+        let frac = self.m & 0x1FF;
+        let (a, b) = match (RECIP.get(idx), RECIP.get(idx + 1)) {
+            (Some(&a), Some(&b)) => (a, b),
+            _ => return Fx::ZERO,
+        };
+        // a - b < 2^18, frac < 2^9: the product fits.
+        let g = a - (((a - b) * frac + 256) >> 9);
+        // x = μ · 2^(15+e), 1/x = (g / 2^24) · 2^(-15-e).
+        Fx::new(g, -24 - 15 - self.e)
+    }
+
+    /// Compares with `v · 2^e` for a normalized constant.
+    pub(crate) const fn ge(self, o: Fx) -> bool {
+        if o.m == 0 {
+            return true;
+        }
+        if self.m == 0 {
+            return false;
+        }
+        self.e > o.e || (self.e == o.e && self.m >= o.m)
+    }
+
+    /// The value in fixed point with `frac` fractional bits, saturating at `u32::MAX`.
+    pub(crate) const fn to_fixed(self, frac: i32) -> u32 {
+        if self.m == 0 {
+            return 0;
+        }
+        let sh = self.e + frac;
+        if sh >= 0 {
+            if sh >= 16 {
+                u32::MAX
+            } else {
+                self.m << sh
+            }
+        } else if sh <= -32 {
+            0
+        } else {
+            let s = (-sh) as u32;
+            (self.m >> s) + ((self.m >> (s - 1)) & 1)
+        }
+    }
+
+    /// As `(w, s)` with value · 2¹⁵ = w · 2^s and w ≤ 2¹⁵: a Q15 factor and a left shift, so
+    /// that factors above 1 can scale a Q15 term without overflowing.
+    pub(crate) const fn to_scaled_q15(self) -> (u32, u32) {
+        // value · 2^15 = m · 2^(e+15) = (m/2) · 2^(e+16), and m/2 < 2^15.
+        let sh = self.e + 16;
+        if sh > 0 {
+            ((self.m + 1) >> 1, sh as u32)
+        } else {
+            (self.to_fixed(15), 0)
+        }
+    }
+
+    #[cfg(test)]
+    pub(crate) fn to_f64(self) -> f64 {
+        self.m as f64 * 2f64.powi(self.e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: f64, b: f64, rel: f64) -> bool {
+        (a - b).abs() <= rel * b.abs().max(1e-300)
+    }
+
+    #[test]
+    fn new_normalizes_and_rounds() {
+        assert_eq!(Fx::new(1, 0).to_f64(), 1.0);
+        assert_eq!(Fx::new(3, -1).to_f64(), 1.5);
+        // 0x1_FFFF_FFFF does not fit: 2^32 - 1 rounds up to 2^32.
+        assert_eq!(Fx::new(u32::MAX, 0).to_f64(), 4294967296.0);
+        assert!(Fx::new(0, 5).is_zero());
+    }
+
+    #[test]
+    fn arithmetic_matches_f64() {
+        let vals = [1u32, 7, 255, 1000, 65535, 65536, 123_456_789, u32::MAX];
+        for &a in &vals {
+            for &b in &vals {
+                for ea in [-20, 0, 9] {
+                    let x = Fx::new(a, ea);
+                    let y = Fx::new(b, -3);
+                    assert!(close(x.mul(y).to_f64(), x.to_f64() * y.to_f64(), 4e-5));
+                    assert!(close(x.add(y).to_f64(), x.to_f64() + y.to_f64(), 4e-5));
+                    assert!(close(x.recip().to_f64(), 1.0 / x.to_f64(), 8e-5));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn recip_error_bound_over_all_mantissas() {
+        let mut worst = 0f64;
+        for m in (1u32 << 15)..(1u32 << 16) {
+            let x = Fx::new(m, -15);
+            let r = x.recip().to_f64() * x.to_f64();
+            worst = worst.max((r - 1.0).abs());
+        }
+        assert!(worst < 7e-5, "worst relative error {worst}");
+    }
+
+    #[test]
+    fn fixed_conversions() {
+        assert_eq!(Fx::new(3, 0).to_fixed(15), 3 << 15);
+        assert_eq!(Fx::new(1, -20).to_fixed(15), 0);
+        assert_eq!(Fx::new(1, 40).to_fixed(15), u32::MAX);
+        let (m, s) = Fx::new(5, 0).to_scaled_q15();
+        assert_eq!(m << s, 5 << 15);
+        let (m, s) = Fx::new(1, -2).to_scaled_q15();
+        assert_eq!((m, s), (1 << 13, 0));
+    }
+}

@@ -1,0 +1,160 @@
+//! Number formats and the integer arithmetic every later stage is built on.
+//!
+//! The public types here are what a scene is described with; the crate-internal helpers
+//! (vector normalization, a 16-bit mantissa float for lengths and attenuation) are what the
+//! per-point code uses. Everything per point stays within 32-bit multiplies.
+
+mod fx;
+mod vector;
+
+pub(crate) use fx::Fx;
+pub(crate) use vector::{normalize, normalize_with_length, V3};
+
+pub use fixed::types::{I16F16, U16F16, U1F15};
+
+/// Coordinates, directions and normals: signed 16.16 fixed point.
+pub type Scalar = I16F16;
+/// Colour channels and intensities in [0, 1]: unsigned 1.15 fixed point.
+pub type Unit = U1F15;
+/// Attenuation coefficients: unsigned 16.16 fixed point.
+pub type Coeff = U16F16;
+
+/// Q15 one: the internal representation of 1.0 for unit vectors, cosines and colours.
+pub(crate) const ONE: i32 = 1 << 15;
+
+/// An error converting a floating-point value at the API boundary.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NumError {
+    /// The value was NaN or infinite.
+    NotFinite,
+    /// The value lies outside the range of the fixed-point type.
+    OutOfRange,
+}
+
+pub(crate) fn scalar_from_f32(v: f32) -> Result<Scalar, NumError> {
+    if !v.is_finite() {
+        return Err(NumError::NotFinite);
+    }
+    Scalar::checked_from_num(v).ok_or(NumError::OutOfRange)
+}
+
+/// A vector (or point) of three [`Scalar`]s.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Vec3 {
+    /// x component.
+    pub x: Scalar,
+    /// y component.
+    pub y: Scalar,
+    /// z component.
+    pub z: Scalar,
+}
+
+impl Vec3 {
+    /// The zero vector.
+    pub const ZERO: Vec3 = Vec3::new(Scalar::ZERO, Scalar::ZERO, Scalar::ZERO);
+
+    /// A vector from its components.
+    pub const fn new(x: Scalar, y: Scalar, z: Scalar) -> Self {
+        Vec3 { x, y, z }
+    }
+
+    /// A vector from raw 16.16 bit patterns (1.0 = 65536), for `const` scene data.
+    pub const fn from_bits(x: i32, y: i32, z: i32) -> Self {
+        Vec3::new(
+            Scalar::from_bits(x),
+            Scalar::from_bits(y),
+            Scalar::from_bits(z),
+        )
+    }
+
+    /// A vector from `f32` components; `Err` for NaN, infinities and values beyond ±32768.
+    pub fn from_f32(x: f32, y: f32, z: f32) -> Result<Self, NumError> {
+        Ok(Vec3::new(
+            scalar_from_f32(x)?,
+            scalar_from_f32(y)?,
+            scalar_from_f32(z)?,
+        ))
+    }
+
+    /// The components as `f32` (for host tools and tests).
+    pub fn to_f32(self) -> [f32; 3] {
+        [self.x.to_num(), self.y.to_num(), self.z.to_num()]
+    }
+
+    pub(crate) const fn bits(self) -> V3 {
+        V3::new(self.x.to_bits(), self.y.to_bits(), self.z.to_bits())
+    }
+}
+
+/// An RGB colour or intensity, each channel in [0, 1].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Rgb {
+    /// Red.
+    pub r: Unit,
+    /// Green.
+    pub g: Unit,
+    /// Blue.
+    pub b: Unit,
+}
+
+impl Rgb {
+    /// Black.
+    pub const BLACK: Rgb = Rgb::grey(Unit::ZERO);
+    /// White (1, 1, 1).
+    pub const WHITE: Rgb = Rgb::grey(Unit::ONE);
+
+    /// A colour from its channels. Channels above 1 are treated as 1 by the lighting.
+    pub const fn new(r: Unit, g: Unit, b: Unit) -> Self {
+        Rgb { r, g, b }
+    }
+
+    /// The same value in all three channels.
+    pub const fn grey(v: Unit) -> Self {
+        Rgb::new(v, v, v)
+    }
+
+    /// A colour from raw 1.15 bit patterns (1.0 = 32768), for `const` scene data.
+    pub const fn from_bits(r: u16, g: u16, b: u16) -> Self {
+        Rgb::new(Unit::from_bits(r), Unit::from_bits(g), Unit::from_bits(b))
+    }
+
+    /// A colour from `f32` channels, each clamped to [0, 1]; `Err` for NaN.
+    pub fn from_f32(r: f32, g: f32, b: f32) -> Result<Self, NumError> {
+        fn ch(v: f32) -> Result<Unit, NumError> {
+            if v.is_nan() {
+                return Err(NumError::NotFinite);
+            }
+            Ok(Unit::saturating_from_num(v.clamp(0.0, 1.0)))
+        }
+        Ok(Rgb::new(ch(r)?, ch(g)?, ch(b)?))
+    }
+
+    /// The channels as `f32`, as the lighting sees them (clamped to [0, 1]).
+    pub fn to_f32(self) -> [f32; 3] {
+        let q = self.q15();
+        [q[0], q[1], q[2]].map(|c| c as f32 / ONE as f32)
+    }
+
+    /// The channels in 8 bits, `floor(c·255 + 0.5)` (OpenGL's conversion), after clamping to
+    /// [0, 1].
+    pub const fn to_rgb888(self) -> [u8; 3] {
+        let q = self.q15();
+        const fn c(v: u32) -> u8 {
+            ((v * 255 + (1 << 14)) >> 15) as u8
+        }
+        [c(q[0]), c(q[1]), c(q[2])]
+    }
+
+    /// The channels as Q15 integers, clamped to [0, 1].
+    pub(crate) const fn q15(self) -> [u32; 3] {
+        const fn c(u: Unit) -> u32 {
+            let b = u.to_bits() as u32;
+            if b > ONE as u32 {
+                ONE as u32
+            } else {
+                b
+            }
+        }
+        [c(self.r), c(self.g), c(self.b)]
+    }
+}

@@ -1,0 +1,278 @@
+//! Integer vectors and their normalization without division or 64-bit products.
+//!
+//! A vector of any magnitude is first brought, by a power-of-two shift, to a largest component
+//! in [2¹⁴, 2¹⁵]: its squared length then fits 32 bits. The inverse square root of that comes
+//! from a 193-entry table (built at compile time) with linear interpolation, relative error
+//! below 4·10⁻⁵ (table and rounding); the unit vector comes out in Q15.
+
+use super::fx::{bit_length, Fx};
+
+/// Three `i32` components: Q15 for unit vectors, 16.16 for positions.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct V3 {
+    pub x: i32,
+    pub y: i32,
+    pub z: i32,
+}
+
+impl V3 {
+    pub const ZERO: V3 = V3::new(0, 0, 0);
+
+    pub const fn new(x: i32, y: i32, z: i32) -> Self {
+        V3 { x, y, z }
+    }
+
+    pub const fn neg(self) -> V3 {
+        V3::new(-self.x, -self.y, -self.z)
+    }
+
+    /// Componentwise difference. The callers' ranges keep it within `i32`.
+    pub const fn sub(self, o: V3) -> V3 {
+        V3::new(self.x - o.x, self.y - o.y, self.z - o.z)
+    }
+
+    pub const fn add(self, o: V3) -> V3 {
+        V3::new(self.x + o.x, self.y + o.y, self.z + o.z)
+    }
+
+    /// Dot product of two vectors of length ≤ 1 in Q15, in Q30.
+    ///
+    /// Each product is at most 2³⁰ and, by Cauchy–Schwarz, so is every partial sum.
+    #[inline(always)]
+    pub fn dot_q30(self, o: V3) -> i32 {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+
+    /// Dot product of two unit vectors in Q15, rounded.
+    #[inline(always)]
+    pub fn dot(self, o: V3) -> i32 {
+        (self.dot_q30(o) + (1 << 14)) >> 15
+    }
+
+    /// Squared sine of the angle between two unit vectors, `|a × b|²`, in Q30.
+    ///
+    /// Near parallel vectors this is far more precise than `1 − (a·b)²`: the cross product is
+    /// exact in Q30 and small, so the Q15 rounding of the inputs enters only at second order.
+    /// Each cross component is bounded by `|a||b| ≤ 2³⁰`.
+    #[inline(always)]
+    pub fn cross_sq(self, o: V3) -> u32 {
+        let cx = (self.y * o.z - self.z * o.y + (1 << 14)) >> 15;
+        let cy = (self.z * o.x - self.x * o.z + (1 << 14)) >> 15;
+        let cz = (self.x * o.y - self.y * o.x + (1 << 14)) >> 15;
+        (cx * cx) as u32 + (cy * cy) as u32 + (cz * cz) as u32
+    }
+}
+
+/// Intervals of the inverse square root table over μ in [1, 4].
+const ISQRT_STEPS: usize = 192;
+
+/// `1/√μ` in Q24 at μ = 1 + i/64.
+static ISQRT: [u32; ISQRT_STEPS + 1] = isqrt_table();
+
+const fn isqrt_table() -> [u32; ISQRT_STEPS + 1] {
+    let mut t = [0u32; ISQRT_STEPS + 1];
+    let mut i = 0;
+    while i <= ISQRT_STEPS {
+        // 1/√(1 + i/64) = 8/√(64 + i); in Q24 that is √(2^54 / (64 + i)).
+        // Computed at twice the precision, then rounded.
+        let x = (1u64 << 56) / (64 + i as u64);
+        t[i] = x.isqrt().div_ceil(2) as u32;
+        i += 1;
+    }
+    t
+}
+
+/// Rounding arithmetic right shift by `s` in 1..=31, without overflow.
+#[inline(always)]
+const fn shr_round(x: i32, s: u32) -> i32 {
+    (x >> s) + ((x >> (s - 1)) & 1)
+}
+
+/// A vector scaled by `2^-s` so that its largest component lies in [2¹⁴, 2¹⁵].
+struct Scaled {
+    v: V3,
+    /// The applied right shift (negative: left shift).
+    s: i32,
+    /// `|v|²`, in [2²⁸, 3·2³⁰].
+    sq: u32,
+}
+
+#[inline(always)]
+fn scaled(v: V3) -> Option<Scaled> {
+    let m =
+        v.x.unsigned_abs()
+            .max(v.y.unsigned_abs())
+            .max(v.z.unsigned_abs());
+    if m == 0 {
+        return None;
+    }
+    let s = bit_length(m) as i32 - 15;
+    let v = if s > 0 {
+        let s = s as u32;
+        V3::new(shr_round(v.x, s), shr_round(v.y, s), shr_round(v.z, s))
+    } else {
+        let s = (-s) as u32;
+        V3::new(v.x << s, v.y << s, v.z << s)
+    };
+    let sq = (v.x * v.x) as u32 + (v.y * v.y) as u32 + (v.z * v.z) as u32;
+    Some(Scaled { v, s, sq })
+}
+
+/// `2³⁰/√sq` for `sq` in [2²⁸, 3·2³⁰], in (2¹⁴·1.15, 2¹⁶].
+#[inline(always)]
+fn inv_len(sq: u32) -> u32 {
+    // sq = μ · 2^28 · 4^j with μ in [1, 4).
+    let j = (sq >> 30 != 0) as u32;
+    let mm = sq >> (2 * j);
+    let idx = ((mm >> 22) - 64) as usize;
+    let frac = (mm >> 8) & 0x3FFF;
+    let (a, b) = match (ISQRT.get(idx), ISQRT.get(idx + 1)) {
+        (Some(&a), Some(&b)) => (a, b),
+        _ => return 0,
+    };
+    // a − b < 2^17 and frac < 2^14: the product fits in u32.
+    let g = a - (((a - b) * frac + (1 << 13)) >> 14);
+    // 2^30/√sq = 2^(16−j)/√μ = g · 2^(16−j−24).
+    (g + (1 << (7 + j))) >> (8 + j)
+}
+
+#[inline(always)]
+fn unit(sc: &Scaled, r: u32) -> V3 {
+    // |v_i| ≤ |v| and r ≈ 2^30/|v|: every product is at most 2^30.
+    let r = r as i32;
+    V3::new(
+        (sc.v.x * r + (1 << 14)) >> 15,
+        (sc.v.y * r + (1 << 14)) >> 15,
+        (sc.v.z * r + (1 << 14)) >> 15,
+    )
+}
+
+/// The unit vector along `v` in Q15 (any input scale); the zero vector stays zero.
+#[inline]
+pub(crate) fn normalize(v: V3) -> V3 {
+    match scaled(v) {
+        None => V3::ZERO,
+        Some(sc) => unit(&sc, inv_len(sc.sq)),
+    }
+}
+
+/// The unit vector along `v`, its length and its squared length, in the units of `v`.
+#[inline]
+pub(crate) fn normalize_with_length(v: V3) -> (V3, Fx, Fx) {
+    match scaled(v) {
+        None => (V3::ZERO, Fx::ZERO, Fx::ZERO),
+        Some(sc) => {
+            let r = inv_len(sc.sq);
+            // |v| = sq · r · 2^(s − 30), |v|² = sq · 4^s.
+            let len = Fx::new(sc.sq, 0).mul(Fx::new(r, sc.s - 30));
+            (unit(&sc, r), len, Fx::new(sc.sq, 2 * sc.s))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::ONE;
+
+    fn len_f64(v: V3) -> f64 {
+        ((v.x as f64).powi(2) + (v.y as f64).powi(2) + (v.z as f64).powi(2)).sqrt()
+    }
+
+    /// A small deterministic generator (SplitMix-like).
+    fn next(state: &mut u64) -> u64 {
+        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    #[test]
+    fn inverse_square_root_table_error() {
+        let mut worst = 0f64;
+        for sq in ((1u32 << 28)..=(3u32 << 30)).step_by(4099) {
+            let r = inv_len(sq) as f64;
+            let exact = 2f64.powi(30) / (sq as f64).sqrt();
+            worst = worst.max((r / exact - 1.0).abs());
+        }
+        assert!(worst < 4e-5, "worst relative error {worst}");
+    }
+
+    #[test]
+    fn normalizes_every_scale_and_direction() {
+        let mut st = 7u64;
+        let mut worst_len = 0f64;
+        let mut worst_dir = 0f64;
+        for i in 0..200_000 {
+            let sh = (i % 31) as u32;
+            let c = |st: &mut u64| (next(st) as i64 as i32) >> sh;
+            let v = V3::new(c(&mut st), c(&mut st), c(&mut st));
+            if v == V3::ZERO {
+                continue;
+            }
+            let u = normalize(v);
+            let l = len_f64(u) / ONE as f64;
+            worst_len = worst_len.max((l - 1.0).abs());
+            // Direction: angle error via |u × v̂|.
+            let lv = len_f64(v);
+            let (vx, vy, vz) = (v.x as f64 / lv, v.y as f64 / lv, v.z as f64 / lv);
+            let (ux, uy, uz) = (
+                u.x as f64 / ONE as f64,
+                u.y as f64 / ONE as f64,
+                u.z as f64 / ONE as f64,
+            );
+            let cx = uy * vz - uz * vy;
+            let cy = uz * vx - ux * vz;
+            let cz = ux * vy - uy * vx;
+            worst_dir = worst_dir.max((cx * cx + cy * cy + cz * cz).sqrt());
+        }
+        assert!(worst_len < 8e-5, "length error {worst_len}");
+        assert!(worst_dir < 8e-5, "direction error {worst_dir}");
+    }
+
+    #[test]
+    fn extremes_do_not_overflow() {
+        for v in [
+            V3::new(i32::MIN, i32::MIN, i32::MIN),
+            V3::new(i32::MAX, i32::MIN, 0),
+            V3::new(1, 0, 0),
+            V3::new(0, -1, 0),
+            V3::new(1, 1, 1),
+            V3::new(i32::MAX, 1, -1),
+        ] {
+            let u = normalize(v);
+            let l = len_f64(u) / ONE as f64;
+            assert!((l - 1.0).abs() < 1e-4, "{v:?} -> {u:?}");
+        }
+        assert_eq!(normalize(V3::ZERO), V3::ZERO);
+    }
+
+    #[test]
+    fn length_and_square() {
+        let (u, l, l2) = normalize_with_length(V3::new(3 << 16, 4 << 16, 0));
+        // 0.6 and 0.8 in Q15 are 19660.8 and 26214.4.
+        assert!(
+            (u.x - 19661).abs() <= 1 && (u.y - 26214).abs() <= 1 && u.z == 0,
+            "{u:?}"
+        );
+        assert!((l.to_f64() / 65536.0 - 5.0).abs() < 5.0 * 4e-5);
+        assert!((l2.to_f64() / 65536f64.powi(2) - 25.0).abs() < 25.0 * 4e-5);
+        let (_, l, _) = normalize_with_length(V3::ZERO);
+        assert!(l.is_zero());
+    }
+
+    #[test]
+    fn cross_square_is_sine_squared() {
+        let a = normalize(V3::new(1000, 0, 0));
+        let b = normalize(V3::new(1000, 1, 0));
+        // sin² = 1e-6 (1074 in Q30): the dot product rounds to exactly 1 in Q15, the cross
+        // product still resolves the angle.
+        assert_eq!(a.dot(b), ONE);
+        let t = a.cross_sq(b) as f64;
+        assert!((t - 1073.7).abs() < 1073.7 * 0.1, "{t}");
+        let c = normalize(V3::new(866, 500, 0)); // 30°
+        let t = a.cross_sq(c) as f64 / 2f64.powi(30);
+        assert!((t - 0.25).abs() < 1e-4, "{t}");
+    }
+}
