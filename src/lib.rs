@@ -16,8 +16,8 @@
 //!   multiplies, additions, shifts and small table look-ups. It never calls a 64-bit multiply
 //!   or any division routine; the CI checks the Cortex-M0 machine code for that.
 //!
-//! The pipeline flows one way through the modules: [`math`] → [`light`] → (transform → clip →
-//! raster → target, in later modules).
+//! The pipeline flows one way through the modules: [`math`] → [`light`] → [`geometry`] and
+//! [`transform`] → [`clip`] → [`raster`] → [`target`], tied together by [`pipeline`].
 //!
 //! ## Guarantees
 //!
@@ -46,8 +46,14 @@
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 
+pub mod clip;
+pub mod geometry;
 pub mod light;
 pub mod math;
+pub mod pipeline;
+pub mod raster;
+pub mod target;
+pub mod transform;
 
 /// The README's examples, compiled and run as doctests so that they stay true.
 #[cfg(doctest)]

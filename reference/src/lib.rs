@@ -13,7 +13,16 @@
 //! evaluate the reference with a small positive and a small negative bias and accept a result
 //! from a finite-precision implementation that matches either side of a boundary.
 
+//!
+//! Besides the lighting model, the crate holds the reference for the rest of the pipeline:
+//! [`raster`] (the renderer of `docs/raster-model.md`), [`transform`] (OpenGL-style f64
+//! matrices and the window transform) and [`mesh`] (test-scene meshes and an OBJ reader).
+
 #![deny(missing_docs)]
+
+pub mod mesh;
+pub mod raster;
+pub mod transform;
 
 /// A 3-component vector (eye space).
 pub type Vec3 = [f64; 3];

@@ -222,6 +222,21 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
         })
     }
 
+    /// Whether back faces are lit with the reversed normal.
+    pub fn two_sided(&self) -> bool {
+        self.two_sided
+    }
+
+    /// Whether the lighting depends on the position of the point (a positional light or a
+    /// local viewer); if not, per-pixel shading need not interpolate positions.
+    pub fn needs_position(&self) -> bool {
+        self.local_viewer
+            || self
+                .lights
+                .iter()
+                .any(|l| matches!(l.source, Source::Positional { .. }))
+    }
+
     /// The lit colour at eye-space point `p` with normal `n` (any length; zero gives only the
     /// ambient and emitted terms), seen from side `facing`. Each channel is clamped to [0, 1].
     ///
@@ -231,7 +246,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
         if self.two_sided && facing == Facing::Back {
             n = n.neg();
         }
-        let c = self.shade_unit(clamp_pos(p.bits()), n);
+        let c = self.shade_unit(p.bits(), n);
         Rgb::new(
             Unit::from_bits(c[0] as u16),
             Unit::from_bits(c[1] as u16),
@@ -243,6 +258,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     /// oriented. Returns Q15 channels in [0, 2¹⁵].
     #[inline]
     pub(crate) fn shade_unit(&self, p: V3, n: V3) -> [u32; 3] {
+        let p = clamp_pos(p);
         let v = if self.local_viewer {
             normalize(p.neg())
         } else {

@@ -1,0 +1,29 @@
+//! Renders the demo scenes in flat, Gouraud and Phong shading to PNG files (no display needed).
+//!
+//! `cargo run --release --example render [OUT_DIR]` (default `out/`).
+
+use microshade::pipeline::Shading;
+use microshade_scenes::{render_fixed, save_png, scene, SCENE_NAMES};
+
+fn main() -> std::io::Result<()> {
+    let dir = std::env::args().nth(1).unwrap_or_else(|| "out".into());
+    let dir = std::path::PathBuf::from(dir);
+    std::fs::create_dir_all(&dir)?;
+    for name in SCENE_NAMES {
+        let Some(s) = scene(name) else {
+            eprintln!("{name}: mesh not found, skipped");
+            continue;
+        };
+        for (mode, tag) in [
+            (Shading::Flat, "flat"),
+            (Shading::Gouraud, "gouraud"),
+            (Shading::Phong, "phong"),
+        ] {
+            let img = render_fixed(&s, mode, 240, 240, [16, 16, 24]);
+            let path = dir.join(format!("{name}-{tag}.png"));
+            save_png(&path, &img)?;
+            println!("{}", path.display());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,235 @@
+//! Clipping and projection: from clip space to subpixel screen vertices.
+//!
+//! Triangles wholly inside the guard band and the depth range pass untouched. Others are clipped
+//! (Sutherland–Hodgman) against the near and far planes and a guard band around the screen,
+//! with their attributes interpolated at each crossing; the guard band bounds every screen
+//! coordinate so that the rasterizer's integer setup cannot overflow, however large or far
+//! off-screen the input. Triangles wholly outside one plane, or wholly beside the screen, are
+//! rejected.
+
+/// Outcode bits, one per plane.
+pub(crate) const NEAR: u8 = 1;
+pub(crate) const FAR: u8 = 2;
+pub(crate) const GUARD_LEFT: u8 = 4;
+pub(crate) const GUARD_RIGHT: u8 = 8;
+pub(crate) const GUARD_BOTTOM: u8 = 16;
+pub(crate) const GUARD_TOP: u8 = 32;
+/// Beside the screen (not clipped against, only used to reject).
+pub(crate) const OFF_LEFT: u8 = 64;
+pub(crate) const OFF_RIGHT: u8 = 128;
+
+/// Planes that are clipped against.
+pub(crate) const CLIP_PLANES: u8 = NEAR | FAR | GUARD_LEFT | GUARD_RIGHT | GUARD_BOTTOM | GUARD_TOP;
+
+/// A vertex in clip space (16 fractional bits) with `N` attributes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct ClipVertex<const N: usize> {
+    pub clip: [i64; 4],
+    pub attrs: [i32; N],
+}
+
+/// A vertex on the screen: subpixel coordinates, depth (16.6 fixed point in [0, 65535]), the
+/// clip-space `w` and the attributes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ScreenVertex<const N: usize> {
+    /// Subpixel x.
+    pub x: i32,
+    /// Subpixel y (down).
+    pub y: i32,
+    /// Window depth · 65535, with 6 fractional bits.
+    pub z: i32,
+    /// Clip-space w, 16.16 (saturated).
+    pub w: i32,
+    /// Attributes.
+    pub attrs: [i32; N],
+}
+
+impl<const N: usize> Default for ScreenVertex<N> {
+    fn default() -> Self {
+        ScreenVertex {
+            x: 0,
+            y: 0,
+            z: 0,
+            w: 0,
+            attrs: [0; N],
+        }
+    }
+}
+
+/// Fractional bits of the depth attribute.
+pub(crate) const Z_FRAC: u32 = 6;
+/// Largest depth value (the far plane).
+pub(crate) const Z_MAX: i32 = 65535 << Z_FRAC;
+
+/// The viewport and the guard band derived from it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Viewport {
+    pub width: u16,
+    pub height: u16,
+    pub sub_bits: u32,
+    /// Guard band half-width in NDC units (an integer ≥ 1).
+    pub guard: i64,
+}
+
+impl Viewport {
+    /// A viewport; `width·2^sub_bits` and `height·2^sub_bits` must be at most 2¹⁵ (checked
+    /// by the caller).
+    pub fn new(width: u16, height: u16, sub_bits: u32) -> Viewport {
+        // The guard band keeps |x_ndc| ≤ guard so that subpixel coordinates stay within
+        // ±(guard + 1)·W/2·S ≤ 2^16: edge-function products then fit 64 bits with room.
+        let half = (i64::from(width.max(height)) << sub_bits) / 2;
+        let guard = ((1i64 << 15) / half.max(1)).max(1);
+        Viewport {
+            width,
+            height,
+            sub_bits,
+            guard,
+        }
+    }
+
+    /// The outcode of a clip-space point.
+    #[inline]
+    pub fn outcode(&self, c: &[i64; 4]) -> u8 {
+        let [x, y, z, w] = *c;
+        let g = self.guard * w;
+        let mut o = 0;
+        if z < -w {
+            o |= NEAR;
+        }
+        if z > w {
+            o |= FAR;
+        }
+        if x < -g {
+            o |= GUARD_LEFT;
+        }
+        if x > g {
+            o |= GUARD_RIGHT;
+        }
+        if y < -g {
+            o |= GUARD_BOTTOM;
+        }
+        if y > g {
+            o |= GUARD_TOP;
+        }
+        if x < -w {
+            o |= OFF_LEFT;
+        }
+        if x > w {
+            o |= OFF_RIGHT;
+        }
+        o
+    }
+
+    /// Signed distance to plane `bit` (inside ≥ 0).
+    fn distance(&self, c: &[i64; 4], bit: u8) -> i64 {
+        let [x, y, z, w] = *c;
+        let g = self.guard * w;
+        match bit {
+            NEAR => z + w,
+            FAR => w - z,
+            GUARD_LEFT => x + g,
+            GUARD_RIGHT => g - x,
+            GUARD_BOTTOM => y + g,
+            _ => g - y,
+        }
+    }
+
+    /// Projects a clip-space point inside the guard band and depth range to the screen.
+    /// `None` if `w ≤ 0` (possible only for degenerate projections).
+    pub fn project<const N: usize>(&self, v: &ClipVertex<N>) -> Option<ScreenVertex<N>> {
+        let [mut x, mut y, mut z, mut w] = v.clip;
+        if w <= 0 {
+            return None;
+        }
+        // A common shift brings w below 2^31; the ratios do not change.
+        let bits = 64 - w.leading_zeros() as i32;
+        if bits > 31 {
+            let s = bits - 31;
+            x >>= s;
+            y >>= s;
+            z >>= s;
+            w >>= s;
+            if w <= 0 {
+                return None;
+            }
+        }
+        let hw = i64::from(self.width) << self.sub_bits; // W·S
+        let hh = i64::from(self.height) << self.sub_bits;
+        // Round to nearest: floor((2n + d) / 2d) for n = (x + w)·W·S/2, d = w.
+        let sx = (((x + w) * hw) + w).div_euclid(2 * w);
+        let sy = (((w - y) * hh) + w).div_euclid(2 * w);
+        let zz = ((((z + w) * i64::from(Z_MAX)) + w).div_euclid(2 * w)).clamp(0, i64::from(Z_MAX));
+        Some(ScreenVertex {
+            x: sx as i32,
+            y: sy as i32,
+            z: zz as i32,
+            w: v.clip[3].clamp(1, i64::from(i32::MAX)) as i32,
+            attrs: v.attrs,
+        })
+    }
+}
+
+/// The most vertices a clipped triangle can have: 3 plus one per clipping plane.
+pub(crate) const MAX_POLY: usize = 9;
+
+fn lerp<const N: usize>(a: &ClipVertex<N>, b: &ClipVertex<N>, da: i64, db: i64) -> ClipVertex<N> {
+    // t = da / (da − db) in (0, 1]; computed from the inside vertex `a` so that an edge shared
+    // by two triangles is cut at the same point in both.
+    let den = da - db;
+    let t = |va: i64, vb: i64| -> i64 {
+        // va + (vb − va)·da/den, exact rounding of the quotient; the product fits i64 because
+        // clip coordinates are at most 2^47 and da/den ≤ 1 is applied by division.
+        let d = vb - va;
+        let (q, r) = (d / den, d % den);
+        va + q * da + (r as i128 * da as i128 / den as i128) as i64
+    };
+    let mut out = ClipVertex {
+        clip: [0; 4],
+        attrs: [0; N],
+    };
+    for i in 0..4 {
+        out.clip[i] = t(a.clip[i], b.clip[i]);
+    }
+    for i in 0..N {
+        out.attrs[i] = t(i64::from(a.attrs[i]), i64::from(b.attrs[i])) as i32;
+    }
+    out
+}
+
+/// Clips the triangle against the planes in `planes` (outcode bits); returns the polygon.
+pub(crate) fn clip_polygon<const N: usize>(
+    vp: &Viewport,
+    tri: [ClipVertex<N>; 3],
+    planes: u8,
+    out: &mut heapless::Vec<ClipVertex<N>, MAX_POLY>,
+) {
+    let mut a: heapless::Vec<ClipVertex<N>, MAX_POLY> = heapless::Vec::new();
+    for v in tri {
+        let _ = a.push(v);
+    }
+    for bit in [NEAR, FAR, GUARD_LEFT, GUARD_RIGHT, GUARD_BOTTOM, GUARD_TOP] {
+        if planes & bit == 0 {
+            continue;
+        }
+        let mut b: heapless::Vec<ClipVertex<N>, MAX_POLY> = heapless::Vec::new();
+        let n = a.len();
+        for i in 0..n {
+            let (p, q) = (&a[i], &a[(i + 1) % n]);
+            let (dp, dq) = (vp.distance(&p.clip, bit), vp.distance(&q.clip, bit));
+            if dp >= 0 {
+                let _ = b.push(*p);
+                if dq < 0 {
+                    let _ = b.push(lerp(p, q, dp, dq));
+                }
+            } else if dq >= 0 {
+                let _ = b.push(lerp(q, p, dq, dp));
+            }
+        }
+        a = b;
+        if a.len() < 3 {
+            a.clear();
+            break;
+        }
+    }
+    *out = a;
+}

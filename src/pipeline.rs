@@ -1,0 +1,668 @@
+//! The pipeline: vertex stage → clipping and culling → setup → spans, for meshes and for single
+//! triangles.
+//!
+//! [`Renderer`] holds the state (matrices, viewport, shading mode, culling, depth test) and
+//! borrows a prepared [`Lighting`]. Meshes go through a caller-provided vertex cache: each
+//! vertex is transformed and lit once ([`Renderer::process`]), then the triangles are drawn
+//! from the cache ([`Renderer::draw_processed`]) as often as there are bands.
+
+use crate::clip::{clip_polygon, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES, MAX_POLY};
+use crate::geometry::Mesh;
+use crate::light::Lighting;
+use crate::math::{normalize, Vec3, V3};
+use crate::raster::{self, Flat, Gouraud, Raster, Shade, F, LEVEL_FRAC};
+use crate::target::{pixel_from_q15, DepthBuffer, Pixel, Target};
+use crate::transform::{round16, Mat4, NormalMatrix};
+
+/// How triangles are shaded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shading {
+    /// One lighting evaluation per triangle.
+    Flat,
+    /// Lighting per vertex, colours interpolated.
+    Gouraud,
+    /// Normals interpolated, lighting per pixel.
+    Phong,
+}
+
+/// Which faces are discarded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cull {
+    /// None.
+    None,
+    /// Back faces.
+    Back,
+    /// Front faces.
+    Front,
+}
+
+/// The winding of front faces in window coordinates (y up, as in OpenGL).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FrontFace {
+    /// Counter-clockwise (OpenGL's default).
+    Ccw,
+    /// Clockwise.
+    Cw,
+}
+
+/// The normal of a flat-shaded triangle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FlatNormal {
+    /// The geometric normal of the triangle (facets show).
+    Face,
+    /// The provoking (last) vertex's normal, as OpenGL does.
+    Provoking,
+}
+
+/// Why drawing could not start.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RenderError {
+    /// `width · 2^subpixel_bits` or `height · 2^subpixel_bits` exceeds 2¹⁵, or a size is 0,
+    /// or the subpixel bits are outside 1..=8.
+    Viewport,
+    /// The vertex cache is shorter than the mesh's vertex count.
+    CacheTooSmall {
+        /// Entries needed.
+        needed: usize,
+        /// Entries given.
+        given: usize,
+    },
+}
+
+/// What a draw call did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct DrawStats {
+    /// Triangles submitted.
+    pub triangles: u32,
+    /// Rejected wholly outside the view volume or beside the screen.
+    pub rejected: u32,
+    /// Discarded by face culling (or degenerate on screen).
+    pub culled: u32,
+    /// Needed clipping.
+    pub clipped: u32,
+    /// Sent to the rasterizer (after clipping, counting each piece).
+    pub rasterized: u32,
+}
+
+/// One vertex after the vertex stage, as kept in the caller's cache.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CachedVertex {
+    screen: ScreenVertex<0>,
+    code: u8,
+    /// Gouraud: front and back colours (Q15). Flat and Phong: eye position (16.16) and unit
+    /// normal (Q15).
+    attrs: [i32; 6],
+}
+
+/// A triangle after clipping and projection, as the rasterizer sees it (for tests and tools).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CapturedTriangle {
+    /// The mesh triangle it comes from.
+    pub source: usize,
+    /// Screen corners.
+    pub corners: [CapturedCorner; 3],
+    /// Whether the triangle is back-facing.
+    pub back_facing: bool,
+}
+
+/// A corner of a [`CapturedTriangle`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CapturedCorner {
+    /// Subpixel x.
+    pub x: i32,
+    /// Subpixel y (down).
+    pub y: i32,
+    /// Window depth · 65535, 6 fractional bits.
+    pub z: i32,
+    /// Clip-space w, 16.16.
+    pub w: i32,
+    /// Barycentric weights (Q16, summing to about 65536) of the source triangle's three
+    /// vertices: not `[65536, 0, 0]`-like only where clipping cut the triangle.
+    pub weights: [i32; 3],
+}
+
+/// The pipeline state.
+pub struct Renderer<'l, const L: usize = 8, const K: usize = 128> {
+    lighting: &'l Lighting<L, K>,
+    modelview: Mat4,
+    normals: NormalMatrix,
+    /// The projection matrix.
+    pub projection: Mat4,
+    viewport: Viewport,
+    /// The shading mode.
+    pub shading: Shading,
+    /// Face culling.
+    pub cull: Cull,
+    /// Front-face winding.
+    pub front_face: FrontFace,
+    /// Depth test (less) and depth writes.
+    pub depth_test: bool,
+    /// The normal used by flat shading.
+    pub flat_normal: FlatNormal,
+}
+
+fn clip_of(proj: &Mat4, eye: V3) -> [i64; 4] {
+    let e = [i64::from(eye.x), i64::from(eye.y), i64::from(eye.z)];
+    proj.m.map(|r| {
+        (i64::from(r[0]) * e[0]
+            + i64::from(r[1]) * e[1]
+            + i64::from(r[2]) * e[2]
+            + (i64::from(r[3]) << 16)
+            + (1 << 15))
+            >> 16
+    })
+}
+
+/// Twice the signed area of three screen points (y down).
+fn area2(a: (i32, i32), b: (i32, i32), c: (i32, i32)) -> i64 {
+    let (ax, ay) = (i64::from(a.0), i64::from(a.1));
+    (i64::from(b.0) - ax) * (i64::from(c.1) - ay) - (i64::from(c.0) - ax) * (i64::from(b.1) - ay)
+}
+
+/// Phong shading of a unit normal (no position needed).
+struct PhongDir<'a, const L: usize, const K: usize>(&'a Lighting<L, K>);
+
+impl<P: Pixel, const L: usize, const K: usize> Shade<3, P> for PhongDir<'_, L, K> {
+    #[inline(always)]
+    fn pixel(&self, a: &[i32; 3], x: u16, y: u16) -> P {
+        let n = normalize(V3::new(a[0], a[1], a[2]));
+        pixel_from_q15(self.0.shade_unit(V3::ZERO, n), x, y)
+    }
+}
+
+/// Phong shading with the eye position interpolated relative to a triangle's first vertex.
+struct PhongPos<'a, const L: usize, const K: usize> {
+    lighting: &'a Lighting<L, K>,
+    base: V3,
+    /// Position deltas are stored `>> shift` (and carry `F` more fractional bits).
+    shift: u32,
+}
+
+impl<P: Pixel, const L: usize, const K: usize> Shade<6, P> for PhongPos<'_, L, K> {
+    #[inline(always)]
+    fn pixel(&self, a: &[i32; 6], x: u16, y: u16) -> P {
+        let n = normalize(V3::new(a[0], a[1], a[2]));
+        let d = |v: i32| -> i32 {
+            if self.shift >= F {
+                v << (self.shift - F)
+            } else {
+                v >> (F - self.shift)
+            }
+        };
+        let p = V3::new(
+            self.base.x.saturating_add(d(a[3])),
+            self.base.y.saturating_add(d(a[4])),
+            self.base.z.saturating_add(d(a[5])),
+        );
+        pixel_from_q15(self.lighting.shade_unit(p, n), x, y)
+    }
+}
+
+impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
+    /// A renderer for a `width × height` image with 4 subpixel bits, identity matrices,
+    /// Gouraud shading, back-face culling, depth test on, face normals for flat shading.
+    pub fn new(lighting: &'l Lighting<L, K>, width: u16, height: u16) -> Result<Self, RenderError> {
+        let mut r = Renderer {
+            lighting,
+            modelview: Mat4::IDENTITY,
+            normals: Mat4::IDENTITY.normal_matrix(),
+            projection: Mat4::IDENTITY,
+            viewport: Viewport::new(1, 1, 4),
+            shading: Shading::Gouraud,
+            cull: Cull::Back,
+            front_face: FrontFace::Ccw,
+            depth_test: true,
+            flat_normal: FlatNormal::Face,
+        };
+        r.set_viewport(width, height, 4)?;
+        Ok(r)
+    }
+
+    /// Sets the image size and the subpixel precision (1..=8 bits; `size · 2^bits ≤ 2¹⁵`).
+    pub fn set_viewport(
+        &mut self,
+        width: u16,
+        height: u16,
+        subpixel_bits: u32,
+    ) -> Result<(), RenderError> {
+        let ok = (1..=8).contains(&subpixel_bits)
+            && width > 0
+            && height > 0
+            && (u32::from(width.max(height)) << subpixel_bits) <= 1 << 15;
+        if !ok {
+            return Err(RenderError::Viewport);
+        }
+        self.viewport = Viewport::new(width, height, subpixel_bits);
+        Ok(())
+    }
+
+    /// Sets the model-view matrix (and derives the normal matrix from it).
+    pub fn set_modelview(&mut self, m: Mat4) {
+        self.modelview = m;
+        self.normals = m.normal_matrix();
+    }
+
+    /// The model-view matrix.
+    pub fn modelview(&self) -> &Mat4 {
+        &self.modelview
+    }
+
+    /// The lighting in use.
+    pub fn lighting(&self) -> &'l Lighting<L, K> {
+        self.lighting
+    }
+
+    fn raster_cfg(&self) -> Raster {
+        Raster {
+            sub_bits: self.viewport.sub_bits,
+            depth_test: self.depth_test,
+        }
+    }
+
+    /// Eye position (16.16) and clip coordinates of a model-space point.
+    fn eye_clip(&self, p: Vec3) -> (V3, [i64; 4]) {
+        let e = self.modelview.point_q32(p.bits());
+        let eye = V3::new(round16(e[0]), round16(e[1]), round16(e[2]));
+        (eye, clip_of(&self.projection, eye))
+    }
+
+    /// The vertex stage for one vertex.
+    fn vertex(&self, p: Vec3, n: Vec3) -> CachedVertex {
+        let (eye, clip) = self.eye_clip(p);
+        let code = self.viewport.outcode(&clip);
+        let screen = if code & CLIP_PLANES == 0 {
+            self.viewport
+                .project(&ClipVertex { clip, attrs: [] })
+                .unwrap_or_default()
+        } else {
+            ScreenVertex::default()
+        };
+        let n = self.normals.apply(n.bits());
+        let attrs = match self.shading {
+            Shading::Gouraud => {
+                let f = self.lighting.shade_unit(eye, n);
+                let b = if self.lighting.two_sided() {
+                    self.lighting.shade_unit(eye, n.neg())
+                } else {
+                    f
+                };
+                [f[0], f[1], f[2], b[0], b[1], b[2]].map(|c| c as i32)
+            }
+            _ => [eye.x, eye.y, eye.z, n.x, n.y, n.z],
+        };
+        CachedVertex {
+            screen,
+            code,
+            attrs,
+        }
+    }
+
+    /// Runs the vertex stage over `mesh` into `cache` (transform, normals, per-vertex lighting
+    /// for Gouraud shading).
+    pub fn process(&self, mesh: &Mesh, cache: &mut [CachedVertex]) -> Result<(), RenderError> {
+        let n = mesh.positions().len();
+        let Some(cache) = cache.get_mut(..n) else {
+            return Err(RenderError::CacheTooSmall {
+                needed: n,
+                given: cache.len(),
+            });
+        };
+        for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
+            *c = self.vertex(p, nr);
+        }
+        Ok(())
+    }
+
+    /// Transforms, lights and draws `mesh` (see [`Renderer::process`] and
+    /// [`Renderer::draw_processed`]).
+    pub fn draw_mesh<T: Target>(
+        &self,
+        mesh: &Mesh,
+        cache: &mut [CachedVertex],
+        target: &mut T,
+        depth: &mut DepthBuffer,
+    ) -> Result<DrawStats, RenderError> {
+        self.process(mesh, cache)?;
+        self.draw_processed(mesh, cache, target, depth)
+    }
+
+    /// Draws `mesh` from a cache filled by [`Renderer::process`] with the same state.
+    pub fn draw_processed<T: Target>(
+        &self,
+        mesh: &Mesh,
+        cache: &[CachedVertex],
+        target: &mut T,
+        depth: &mut DepthBuffer,
+    ) -> Result<DrawStats, RenderError> {
+        let n = mesh.positions().len();
+        let Some(cache) = cache.get(..n) else {
+            return Err(RenderError::CacheTooSmall {
+                needed: n,
+                given: cache.len(),
+            });
+        };
+        let mut stats = DrawStats::default();
+        for (t, tri) in mesh.triangles().iter().enumerate() {
+            stats.triangles += 1;
+            let idx = tri.map(usize::from);
+            let (Some(a), Some(b), Some(c)) =
+                (cache.get(idx[0]), cache.get(idx[1]), cache.get(idx[2]))
+            else {
+                continue;
+            };
+            let v = [a, b, c];
+            if a.code & b.code & c.code != 0 {
+                stats.rejected += 1;
+                continue;
+            }
+            if (a.code | b.code | c.code) & CLIP_PLANES == 0 {
+                let s = v.map(|c| c.screen);
+                let ar = area2((s[0].x, s[0].y), (s[1].x, s[1].y), (s[2].x, s[2].y));
+                let Some(back) = self.facing(ar) else {
+                    stats.culled += 1;
+                    continue;
+                };
+                stats.rasterized += 1;
+                let at = v.map(|c| c.attrs);
+                self.draw_one(&s, &at, &at, back, target, depth);
+            } else {
+                stats.clipped += 1;
+                let pts = idx.map(|i| mesh.positions()[i]);
+                let clips = pts.map(|p| self.eye_clip(p).1);
+                let attrs = v.map(|c| c.attrs);
+                let (drawn, culled) = self.draw_clipped(
+                    clips,
+                    attrs,
+                    a.code | b.code | c.code,
+                    target,
+                    depth,
+                    |_| {},
+                );
+                stats.rasterized += drawn;
+                stats.culled += culled;
+                let _ = t;
+            }
+        }
+        Ok(stats)
+    }
+
+    /// Back-facing flag for a screen area, or `None` if culled or degenerate.
+    fn facing(&self, area: i64) -> Option<bool> {
+        if area == 0 {
+            return None;
+        }
+        // y-down screen: A < 0 is counter-clockwise with y up.
+        let ccw = area < 0;
+        let front = ccw == (self.front_face == FrontFace::Ccw);
+        match self.cull {
+            Cull::Back if !front => None,
+            Cull::Front if front => None,
+            _ => Some(!front),
+        }
+    }
+
+    /// Clips a triangle (clip coordinates and cached attributes) and draws the pieces. The
+    /// attributes are extended with barycentric weights (Q16) so that `capture` can report them.
+    #[allow(clippy::too_many_arguments)]
+    fn draw_clipped<T: Target>(
+        &self,
+        clips: [[i64; 4]; 3],
+        attrs: [[i32; 6]; 3],
+        codes: u8,
+        target: &mut T,
+        depth: &mut DepthBuffer,
+        mut capture: impl FnMut(&[ScreenVertex<9>; 3]),
+    ) -> (u32, u32) {
+        let mut tri = [ClipVertex {
+            clip: [0; 4],
+            attrs: [0i32; 9],
+        }; 3];
+        for k in 0..3 {
+            tri[k].clip = clips[k];
+            tri[k].attrs[..6].copy_from_slice(&attrs[k]);
+            tri[k].attrs[6 + k] = 1 << 16;
+        }
+        let mut poly = heapless::Vec::<ClipVertex<9>, MAX_POLY>::new();
+        clip_polygon(&self.viewport, tri, codes & CLIP_PLANES, &mut poly);
+        let mut s = heapless::Vec::<ScreenVertex<9>, MAX_POLY>::new();
+        for v in &poly {
+            match self.viewport.project(v) {
+                Some(p) => {
+                    let _ = s.push(p);
+                }
+                None => return (0, 0),
+            }
+        }
+        if s.len() < 3 {
+            return (0, 0);
+        }
+        // Facing from the clipped polygon on screen (as OpenGL does): its signed area.
+        let mut area = 0i64;
+        for i in 1..s.len() - 1 {
+            area += area2((s[0].x, s[0].y), (s[i].x, s[i].y), (s[i + 1].x, s[i + 1].y));
+        }
+        let Some(back) = self.facing(area) else {
+            return (0, 1);
+        };
+        let mut drawn = 0;
+        for i in 1..s.len() - 1 {
+            let t = [s[0], s[i], s[i + 1]];
+            capture(&t);
+            let sv = t.map(|v| ScreenVertex::<0> {
+                x: v.x,
+                y: v.y,
+                z: v.z,
+                w: v.w,
+                attrs: [],
+            });
+            let at = t.map(|v| {
+                let mut a = [0i32; 6];
+                a.copy_from_slice(&v.attrs[..6]);
+                a
+            });
+            self.draw_one(&sv, &at, &attrs, back, target, depth);
+            drawn += 1;
+        }
+        (drawn, 0)
+    }
+
+    /// Shades and rasterizes one screen triangle with corner attributes `attrs`; `source` are
+    /// the attributes of the unclipped triangle, from which a flat colour is computed.
+    fn draw_one<T: Target>(
+        &self,
+        s: &[ScreenVertex<0>; 3],
+        attrs: &[[i32; 6]; 3],
+        source: &[[i32; 6]; 3],
+        back: bool,
+        target: &mut T,
+        depth: &mut DepthBuffer,
+    ) {
+        let cfg = self.raster_cfg();
+        let flip = back && self.lighting.two_sided();
+        match self.shading {
+            Shading::Flat => {
+                // Lighting at the provoking (last) vertex with the chosen normal.
+                let a = &source[2];
+                let eye = V3::new(a[0], a[1], a[2]);
+                let mut n = match self.flat_normal {
+                    FlatNormal::Provoking => V3::new(a[3], a[4], a[5]),
+                    FlatNormal::Face => self.face_normal(source),
+                };
+                if flip {
+                    n = n.neg();
+                }
+                let c = self.lighting.shade_unit(eye, n);
+                let l = |i: usize| (c[i] * T::Pixel::SCALE[i] + (1 << 14)) >> 15;
+                let sh = Flat([l(0), l(1), l(2)]);
+                raster::triangle(&cfg, [&s[0], &s[1], &s[2]], target, depth, &sh);
+            }
+            Shading::Gouraud => {
+                let off = if flip { 3 } else { 0 };
+                let v = core::array::from_fn::<ScreenVertex<3>, 3, _>(|k| {
+                    let lv = |i: usize| {
+                        // Q15 colour × scale = levels in Q15; to LEVEL_FRAC bits.
+                        ((attrs[k][off + i] as u32 * T::Pixel::SCALE[i]) >> (15 - LEVEL_FRAC))
+                            as i32
+                    };
+                    ScreenVertex {
+                        x: s[k].x,
+                        y: s[k].y,
+                        z: s[k].z,
+                        w: s[k].w,
+                        attrs: [lv(0), lv(1), lv(2)],
+                    }
+                });
+                raster::triangle(&cfg, [&v[0], &v[1], &v[2]], target, depth, &Gouraud);
+            }
+            Shading::Phong => {
+                let sign = if flip { -1 } else { 1 };
+                if self.lighting.needs_position() {
+                    let base = V3::new(attrs[0][0], attrs[0][1], attrs[0][2]);
+                    // Deltas to the first corner, shifted to fit 22 bits.
+                    let mut maxd = 0u32;
+                    for a in attrs.iter() {
+                        for i in 0..3 {
+                            let d = (i64::from(a[i]) - i64::from(attrs[0][i])).unsigned_abs();
+                            maxd = maxd.max(d.min(u64::from(u32::MAX)) as u32);
+                        }
+                    }
+                    let shift = (32 - maxd.leading_zeros()).saturating_sub(22);
+                    let v = core::array::from_fn::<ScreenVertex<6>, 3, _>(|k| {
+                        let a = &attrs[k];
+                        let d =
+                            |i: usize| ((i64::from(a[i]) - i64::from(attrs[0][i])) >> shift) as i32;
+                        ScreenVertex {
+                            x: s[k].x,
+                            y: s[k].y,
+                            z: s[k].z,
+                            w: s[k].w,
+                            attrs: [sign * a[3], sign * a[4], sign * a[5], d(0), d(1), d(2)],
+                        }
+                    });
+                    let sh = PhongPos {
+                        lighting: self.lighting,
+                        base,
+                        shift,
+                    };
+                    raster::triangle(&cfg, [&v[0], &v[1], &v[2]], target, depth, &sh);
+                } else {
+                    let v = core::array::from_fn::<ScreenVertex<3>, 3, _>(|k| {
+                        let a = &attrs[k];
+                        ScreenVertex {
+                            x: s[k].x,
+                            y: s[k].y,
+                            z: s[k].z,
+                            w: s[k].w,
+                            attrs: [sign * a[3], sign * a[4], sign * a[5]],
+                        }
+                    });
+                    raster::triangle(
+                        &cfg,
+                        [&v[0], &v[1], &v[2]],
+                        target,
+                        depth,
+                        &PhongDir(self.lighting),
+                    );
+                }
+            }
+        }
+    }
+
+    /// The unit face normal from the corners' eye positions, oriented to the front side.
+    fn face_normal(&self, attrs: &[[i32; 6]; 3]) -> V3 {
+        let e = |k: usize, i: usize| i64::from(attrs[k][i]);
+        let d1 = [e(1, 0) - e(0, 0), e(1, 1) - e(0, 1), e(1, 2) - e(0, 2)];
+        let d2 = [e(2, 0) - e(0, 0), e(2, 1) - e(0, 1), e(2, 2) - e(0, 2)];
+        // Bring the deltas to 30 bits so the cross product fits i64.
+        let m = d1
+            .iter()
+            .chain(d2.iter())
+            .map(|v| v.unsigned_abs())
+            .max()
+            .unwrap_or(0);
+        let s = (64 - m.leading_zeros() as i32 - 30).max(0);
+        let d1 = d1.map(|v| v >> s);
+        let d2 = d2.map(|v| v >> s);
+        let c = [
+            d1[1] * d2[2] - d1[2] * d2[1],
+            d1[2] * d2[0] - d1[0] * d2[2],
+            d1[0] * d2[1] - d1[1] * d2[0],
+        ];
+        let m = c.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
+        let s = (64 - m.leading_zeros() as i32 - 31).max(0);
+        let n = normalize(V3::new(
+            (c[0] >> s) as i32,
+            (c[1] >> s) as i32,
+            (c[2] >> s) as i32,
+        ));
+        if self.front_face == FrontFace::Ccw {
+            n
+        } else {
+            n.neg()
+        }
+    }
+
+    /// Reports every triangle of `mesh` as the rasterizer would receive it, after culling,
+    /// clipping and projection (the colour work is skipped). For tests and host tools.
+    pub fn capture(&self, mesh: &Mesh, mut f: impl FnMut(&CapturedTriangle)) {
+        let corner = |v: &ScreenVertex<9>| CapturedCorner {
+            x: v.x,
+            y: v.y,
+            z: v.z,
+            w: v.w,
+            weights: [v.attrs[6], v.attrs[7], v.attrs[8]],
+        };
+        for (t, tri) in mesh.triangles().iter().enumerate() {
+            let idx = tri.map(usize::from);
+            let pts = idx.map(|i| mesh.positions()[i]);
+            let clips = pts.map(|p| self.eye_clip(p).1);
+            let codes = clips.map(|c| self.viewport.outcode(&c));
+            if codes[0] & codes[1] & codes[2] != 0 {
+                continue;
+            }
+            let mut tri9 = [ClipVertex {
+                clip: [0; 4],
+                attrs: [0i32; 9],
+            }; 3];
+            for k in 0..3 {
+                tri9[k].clip = clips[k];
+                tri9[k].attrs[6 + k] = 1 << 16;
+            }
+            let or = codes[0] | codes[1] | codes[2];
+            if or & CLIP_PLANES == 0 {
+                let s = tri9.map(|v| self.viewport.project(&v).unwrap_or_default());
+                let ar = area2((s[0].x, s[0].y), (s[1].x, s[1].y), (s[2].x, s[2].y));
+                if let Some(back) = self.facing(ar) {
+                    f(&CapturedTriangle {
+                        source: t,
+                        corners: s.map(|v| corner(&v)),
+                        back_facing: back,
+                    });
+                }
+                continue;
+            }
+            let mut poly = heapless::Vec::<ClipVertex<9>, MAX_POLY>::new();
+            clip_polygon(&self.viewport, tri9, or & CLIP_PLANES, &mut poly);
+            let s: heapless::Vec<ScreenVertex<9>, MAX_POLY> = poly
+                .iter()
+                .filter_map(|v| self.viewport.project(v))
+                .collect();
+            if s.len() < 3 || s.len() != poly.len() {
+                continue;
+            }
+            let mut area = 0i64;
+            for i in 1..s.len() - 1 {
+                area += area2((s[0].x, s[0].y), (s[i].x, s[i].y), (s[i + 1].x, s[i + 1].y));
+            }
+            if let Some(back) = self.facing(area) {
+                for i in 1..s.len() - 1 {
+                    f(&CapturedTriangle {
+                        source: t,
+                        corners: [corner(&s[0]), corner(&s[i]), corner(&s[i + 1])],
+                        back_facing: back,
+                    });
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,333 @@
+//! Triangle setup and spans: exact integer coverage with the top-left rule, plane-equation
+//! gradients, and span loops stepped by additions.
+//!
+//! Coverage follows `docs/raster-model.md` exactly. Each edge is walked from scanline to
+//! scanline by an integer DDA (quotient and remainder), so the first and last pixel of every
+//! span are the exact ceiling divisions of the edge equations: triangles that share an edge
+//! cover each pixel on it once. Attributes are plane equations `V = C + Gx·px + Gy·py`, set up
+//! once per triangle, evaluated once per span and stepped by `Gx` per pixel.
+//!
+//! The span loop is generic over the shading ([`Shade`]) and the pixel format, so each
+//! combination is its own loop with no per-pixel branch on the mode.
+
+use crate::clip::{ScreenVertex, Z_FRAC};
+use crate::target::{DepthBuffer, Pixel, Target};
+
+/// Extra fractional bits of interpolated attributes and depth.
+pub(crate) const F: u32 = 8;
+
+/// What a shading mode computes per pixel from its `N` interpolated attributes.
+pub(crate) trait Shade<const N: usize, P: Pixel> {
+    /// The pixel at `(x, y)` with the interpolated attributes (each with `F` extra bits).
+    fn pixel(&self, attrs: &[i32; N], x: u16, y: u16) -> P;
+    /// The pixel, if it is the same everywhere (flat shading into an undithered format): spans
+    /// to targets without memory then go out as one-colour runs.
+    fn constant(&self) -> Option<P> {
+        None
+    }
+}
+
+/// One edge walked scanline by scanline: `q` is the first pixel at or right of the edge
+/// (left edges: first covered; right edges: first uncovered).
+#[derive(Clone, Copy, Debug)]
+struct Edge {
+    q: i32,
+    r: i32,
+    den: i32,
+    step_q: i32,
+    step_r: i32,
+    left: bool,
+}
+
+/// `ceil(n / d)` and the remainder `ceil·d − n` in `[0, d)`, for `d > 0`.
+fn ceil_div(n: i64, d: i64) -> (i64, i64) {
+    let q = n.div_euclid(d) + i64::from(n.rem_euclid(d) != 0);
+    (q, q * d - n)
+}
+
+impl Edge {
+    /// The edge `a → b` (non-horizontal) at the scanline centre `yc`.
+    fn new(a: (i32, i32), b: (i32, i32), yc: i64, sub: i64) -> Edge {
+        let (ax, ay) = (i64::from(a.0), i64::from(a.1));
+        let (dx, dy) = (i64::from(b.0) - ax, i64::from(b.1) - ay);
+        let sigma = if dy > 0 { 1 } else { -1 };
+        let d = dy.abs();
+        let den = sub * d;
+        // num = σ·dx·(yc − ay) + D·(ax − S/2); bound = ceil(num / (S·D)).
+        let num = sigma * dx * (yc - ay) + d * (ax - sub / 2);
+        let (q, r) = ceil_div(num, den);
+        // Per scanline num grows by σ·dx·S = a·den + b with b in [0, den).
+        let inc = sigma * dx * sub;
+        let a = inc.div_euclid(den);
+        let b = inc - a * den;
+        Edge {
+            q: q.clamp(-(1 << 30), 1 << 30) as i32,
+            r: r as i32,
+            den: den as i32,
+            step_q: a as i32,
+            step_r: b as i32,
+            left: dy < 0,
+        }
+    }
+
+    #[inline(always)]
+    fn step(&mut self) {
+        self.q = self.q.wrapping_add(self.step_q);
+        self.r -= self.step_r;
+        if self.r < 0 {
+            self.r += self.den;
+            self.q = self.q.wrapping_add(1);
+        }
+    }
+}
+
+/// A plane equation `V(px, py) = C + Gx·px + Gy·py` over pixel indices, values with `F` extra
+/// fractional bits.
+#[derive(Clone, Copy, Debug, Default)]
+struct Plane {
+    c: i64,
+    gx: i32,
+    gy: i64,
+}
+
+impl Plane {
+    /// From the vertex values (in coverage order) over the subpixel triangle.
+    fn new(p: [(i64, i64); 3], a: [i64; 3], area: i64, sub_bits: u32) -> Plane {
+        let (x0, y0) = p[0];
+        let (dx1, dy1) = (p[1].0 - x0, p[1].1 - y0);
+        let (dx2, dy2) = (p[2].0 - x0, p[2].1 - y0);
+        let (da1, da2) = (a[1] - a[0], a[2] - a[0]);
+        // Per subpixel: ∂a/∂x = (da1·dy2 − da2·dy1)/A, ∂a/∂y = (da2·dx1 − da1·dx2)/A; per
+        // pixel times S, with F extra bits. Rounded to nearest.
+        let scale = 1i64 << (F + sub_bits);
+        let div = |n: i64| -> i64 { (2 * n * scale + area).div_euclid(2 * area) };
+        let gx = div(da1 * dy2 - da2 * dy1);
+        let gy = div(da2 * dx1 - da1 * dx2);
+        let half = 1i64 << (sub_bits - 1);
+        // V at the centre of pixel (0, 0): a0 + (gx·(S/2 − x0) + gy·(S/2 − y0))/S.
+        let c = (a[0] << F) + ((gx * (half - x0) + gy * (half - y0)) >> sub_bits);
+        Plane {
+            c,
+            gx: gx.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32,
+            gy,
+        }
+    }
+
+    #[inline(always)]
+    fn at(&self, px: i32, py: i32) -> i32 {
+        let v = self.c + i64::from(self.gx) * i64::from(px) + self.gy * i64::from(py);
+        v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
+    }
+}
+
+/// Rasterization settings for one triangle.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Raster {
+    pub sub_bits: u32,
+    pub depth_test: bool,
+}
+
+/// Draws one triangle of screen vertices (any winding; degenerate ones draw nothing).
+pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
+    cfg: &Raster,
+    v: [&ScreenVertex<N>; 3],
+    target: &mut T,
+    depth: &mut DepthBuffer,
+    shade: &S,
+) {
+    let pt = |v: &ScreenVertex<N>| (i64::from(v.x), i64::from(v.y));
+    let (mut p, mut order) = ([pt(v[0]), pt(v[1]), pt(v[2])], [0usize, 1, 2]);
+    let mut area = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[2].0 - p[0].0) * (p[1].1 - p[0].1);
+    if area == 0 {
+        return;
+    }
+    if area < 0 {
+        p.swap(1, 2);
+        order.swap(1, 2);
+        area = -area;
+    }
+    let sub = 1i64 << cfg.sub_bits;
+    let half = sub / 2;
+    // Rows whose centre lies in [ymin, ymax), clipped to the target's band.
+    let ymin = p.iter().map(|q| q.1).min().unwrap_or(0);
+    let ymax = p.iter().map(|q| q.1).max().unwrap_or(0);
+    let rows = target.rows();
+    let band = depth.rows();
+    let row_lo = ceil_div(ymin - half, sub)
+        .0
+        .max(i64::from(rows.start.max(band.start)));
+    let row_hi = ceil_div(ymax - half, sub)
+        .0
+        .min(i64::from(rows.end.min(band.end)));
+    if row_lo >= row_hi {
+        return;
+    }
+    let width = i32::from(target.width().min(depth.width()));
+    let yc0 = row_lo * sub + half;
+
+    let mut edges: [Option<Edge>; 3] = [None; 3];
+    for (i, e) in edges.iter_mut().enumerate() {
+        let (a, b) = (p[i], p[(i + 1) % 3]);
+        if a.1 != b.1 {
+            *e = Some(Edge::new(
+                (a.0 as i32, a.1 as i32),
+                (b.0 as i32, b.1 as i32),
+                yc0,
+                sub,
+            ));
+        }
+    }
+
+    let zs = order.map(|i| i64::from(v[i].z));
+    let zplane = Plane::new(p, zs, area, cfg.sub_bits);
+    let mut planes = [Plane::default(); N];
+    for (k, pl) in planes.iter_mut().enumerate() {
+        let a = order.map(|i| i64::from(v[i].attrs[k]));
+        *pl = Plane::new(p, a, area, cfg.sub_bits);
+    }
+
+    for py in row_lo..row_hi {
+        let (mut lo, mut hi) = (0i32, width);
+        for e in edges.iter().flatten() {
+            if e.left {
+                lo = lo.max(e.q);
+            } else {
+                hi = hi.min(e.q);
+            }
+        }
+        if lo < hi {
+            let y = py as i32;
+            let z = zplane.at(lo, y);
+            let mut a = [0i32; N];
+            for (k, pl) in planes.iter().enumerate() {
+                a[k] = pl.at(lo, y);
+            }
+            span(
+                cfg, py as u16, lo as u16, hi as u16, z, zplane.gx, a, &planes, target, depth,
+                shade,
+            );
+        }
+        for e in edges.iter_mut().flatten() {
+            e.step();
+        }
+    }
+}
+
+/// Largest run buffered for targets without memory.
+const RUN: usize = 64;
+
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn span<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
+    cfg: &Raster,
+    y: u16,
+    x0: u16,
+    x1: u16,
+    mut z: i32,
+    dz: i32,
+    mut a: [i32; N],
+    planes: &[Plane; N],
+    target: &mut T,
+    depth: &mut DepthBuffer,
+    shade: &S,
+) {
+    let Some(zrow) = depth.row(y) else { return };
+    let Some(zrow) = zrow.get_mut(usize::from(x0)..usize::from(x1)) else {
+        return;
+    };
+    let zshift = Z_FRAC + F;
+    let step = |a: &mut [i32; N], z: &mut i32| {
+        *z = z.wrapping_add(dz);
+        for k in 0..N {
+            a[k] = a[k].wrapping_add(planes[k].gx);
+        }
+    };
+    if let Some(row) = target.row(y) {
+        let Some(row) = row.get_mut(usize::from(x0)..usize::from(x1)) else {
+            return;
+        };
+        for (x, (px, zd)) in (x0..).zip(row.iter_mut().zip(zrow.iter_mut())) {
+            let zz = (z.max(0) >> zshift) as u16;
+            if !cfg.depth_test || zz < *zd {
+                *zd = zz;
+                *px = shade.pixel(&a, x, y);
+            }
+            step(&mut a, &mut z);
+        }
+        return;
+    }
+    // No memory: runs of visible pixels, each sent once.
+    let constant = shade.constant();
+    let mut buf = [T::Pixel::from_levels(0, 0, 0, 0, 0); RUN];
+    let mut n = 0usize;
+    let mut start = x0;
+    for (x, zd) in (x0..).zip(zrow.iter_mut()) {
+        let zz = (z.max(0) >> zshift) as u16;
+        if !cfg.depth_test || zz < *zd {
+            *zd = zz;
+            if n == 0 {
+                start = x;
+            }
+            if constant.is_none() {
+                if n == RUN {
+                    target.write_run(y, start, &buf);
+                    start += RUN as u16;
+                    n = 0;
+                }
+                buf[n] = shade.pixel(&a, x, y);
+            }
+            n += 1;
+        } else if n > 0 {
+            emit(target, y, start, n, constant, &buf);
+            n = 0;
+        }
+        step(&mut a, &mut z);
+    }
+    if n > 0 {
+        emit(target, y, start, n, constant, &buf);
+    }
+}
+
+fn emit<T: Target>(
+    target: &mut T,
+    y: u16,
+    x: u16,
+    n: usize,
+    c: Option<T::Pixel>,
+    buf: &[T::Pixel],
+) {
+    match c {
+        Some(p) => target.fill_run(y, x, n as u16, p),
+        None => target.write_run(y, x, &buf[..n.min(buf.len())]),
+    }
+}
+
+/// One colour for the whole triangle (flat shading), as levels: formats that dither still
+/// vary per pixel.
+pub(crate) struct Flat(pub [u32; 3]);
+
+impl<P: Pixel> Shade<0, P> for Flat {
+    #[inline(always)]
+    fn pixel(&self, _: &[i32; 0], x: u16, y: u16) -> P {
+        P::from_levels(self.0[0], self.0[1], self.0[2], x, y)
+    }
+    fn constant(&self) -> Option<P> {
+        (!P::DITHERED).then(|| P::from_levels(self.0[0], self.0[1], self.0[2], 0, 0))
+    }
+}
+
+/// Gouraud shading: the three channels' levels interpolated (with `LEVEL_FRAC` fractional
+/// bits at the vertices, `F` more in the span).
+pub(crate) struct Gouraud;
+
+/// Fractional bits of the per-vertex levels for Gouraud shading.
+pub(crate) const LEVEL_FRAC: u32 = 12;
+
+impl<P: Pixel> Shade<3, P> for Gouraud {
+    #[inline(always)]
+    fn pixel(&self, a: &[i32; 3], x: u16, y: u16) -> P {
+        const S: u32 = LEVEL_FRAC + F;
+        let l = |v: i32| (v.max(0) as u32 + (1 << (S - 1))) >> S;
+        P::from_levels(l(a[0]), l(a[1]), l(a[2]), x, y)
+    }
+}

@@ -1,0 +1,299 @@
+//! Where pixels go: pixel formats, the span-oriented [`Target`] trait, a slice-backed
+//! framebuffer, the caller-owned depth buffer, and the embedded-graphics adapter.
+//!
+//! A target may hold only a horizontal band of the image (rows `y0..y1`): the rasterizer clips
+//! to it, so a frame can be drawn band by band with a small buffer and a small depth buffer.
+
+mod eg;
+
+pub use eg::{DrawTargetSpans, FlushStats};
+
+use core::ops::Range;
+use embedded_graphics_core::pixelcolor::{BinaryColor, Gray8, Rgb565, Rgb888};
+use embedded_graphics_core::prelude::{GrayColor, RgbColor};
+
+/// A pixel format the rasterizer can produce.
+///
+/// Colours reach it as integer levels per channel in `0..=SCALE[i]`: Gouraud shading
+/// interpolates the levels directly, so that a pixel costs no multiply.
+pub trait Pixel: Copy {
+    /// The number of levels minus one, per channel (R, G, B).
+    const SCALE: [u32; 3];
+    /// Whether the pixel depends on its position for one colour (ordered dithering).
+    const DITHERED: bool = false;
+    /// The pixel from levels (each within `SCALE`), at screen position `(x, y)` (for
+    /// formats that dither).
+    fn from_levels(r: u32, g: u32, b: u32, x: u16, y: u16) -> Self;
+}
+
+impl Pixel for Rgb565 {
+    const SCALE: [u32; 3] = [31, 63, 31];
+    #[inline(always)]
+    fn from_levels(r: u32, g: u32, b: u32, _: u16, _: u16) -> Self {
+        Rgb565::new(r as u8, g as u8, b as u8)
+    }
+}
+
+impl Pixel for Rgb888 {
+    const SCALE: [u32; 3] = [255, 255, 255];
+    #[inline(always)]
+    fn from_levels(r: u32, g: u32, b: u32, _: u16, _: u16) -> Self {
+        Rgb888::new(r as u8, g as u8, b as u8)
+    }
+}
+
+/// Luma (Rec. 601 weights, 8 bits) of 8-bit levels.
+#[inline(always)]
+fn luma(r: u32, g: u32, b: u32) -> u32 {
+    (77 * r + 150 * g + 29 * b + 128) >> 8
+}
+
+impl Pixel for Gray8 {
+    const SCALE: [u32; 3] = [255, 255, 255];
+    #[inline(always)]
+    fn from_levels(r: u32, g: u32, b: u32, _: u16, _: u16) -> Self {
+        Gray8::new(luma(r, g, b) as u8)
+    }
+}
+
+/// 8 × 8 Bayer matrix: thresholds for ordered dithering to one bit.
+const BAYER8: [[u8; 8]; 8] = [
+    [0, 32, 8, 40, 2, 34, 10, 42],
+    [48, 16, 56, 24, 50, 18, 58, 26],
+    [12, 44, 4, 36, 14, 46, 6, 38],
+    [60, 28, 52, 20, 62, 30, 54, 22],
+    [3, 35, 11, 43, 1, 33, 9, 41],
+    [51, 19, 59, 27, 49, 17, 57, 25],
+    [15, 47, 7, 39, 13, 45, 5, 37],
+    [63, 31, 55, 23, 61, 29, 53, 21],
+];
+
+impl Pixel for BinaryColor {
+    const SCALE: [u32; 3] = [255, 255, 255];
+    const DITHERED: bool = true;
+    /// Ordered dithering of the luma: the share of lit pixels in any 8 × 8 block follows the
+    /// intensity, so shading still reads on a 1-bit display.
+    #[inline(always)]
+    fn from_levels(r: u32, g: u32, b: u32, x: u16, y: u16) -> Self {
+        let t = u32::from(BAYER8[usize::from(y & 7)][usize::from(x & 7)]);
+        // Levels 0..=255 against thresholds (t + 0.5)·4: 0 is all off, 255 all on.
+        if luma(r, g, b) * 64 > t * 255 + 127 {
+            BinaryColor::On
+        } else {
+            BinaryColor::Off
+        }
+    }
+}
+
+/// A destination for spans of pixels.
+///
+/// The rasterizer calls [`Target::row`] once per span; a target with memory returns the row and
+/// receives its pixels directly. A target without (a display behind a bus) returns `None` and
+/// receives runs through [`Target::fill_run`] and [`Target::write_run`].
+pub trait Target {
+    /// The pixel format.
+    type Pixel: Pixel;
+    /// Width in pixels.
+    fn width(&self) -> u16;
+    /// The rows of the image this target holds.
+    fn rows(&self) -> Range<u16>;
+    /// The pixels of row `y` (in `rows()`), if the target has them in memory.
+    fn row(&mut self, y: u16) -> Option<&mut [Self::Pixel]> {
+        let _ = y;
+        None
+    }
+    /// `len` pixels of one colour from `(x, y)`.
+    fn fill_run(&mut self, y: u16, x: u16, len: u16, pixel: Self::Pixel);
+    /// Pixels from `(x, y)` rightwards.
+    fn write_run(&mut self, y: u16, x: u16, pixels: &[Self::Pixel]);
+}
+
+/// Why a buffer was rejected.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BufferError {
+    /// The slice is shorter than `width × rows`.
+    TooSmall {
+        /// Elements needed.
+        needed: usize,
+        /// Elements given.
+        given: usize,
+    },
+    /// The row range is empty or reversed.
+    BadRows,
+}
+
+fn check(len: usize, width: u16, rows: &Range<u16>) -> Result<(), BufferError> {
+    if rows.start >= rows.end {
+        return Err(BufferError::BadRows);
+    }
+    let needed = usize::from(width) * usize::from(rows.end - rows.start);
+    if len < needed {
+        return Err(BufferError::TooSmall { needed, given: len });
+    }
+    Ok(())
+}
+
+/// A framebuffer over a caller-owned slice, row-major, holding rows `rows` of an image
+/// `width` pixels wide.
+#[derive(Debug)]
+pub struct Framebuffer<'a, P> {
+    data: &'a mut [P],
+    width: u16,
+    rows: Range<u16>,
+}
+
+impl<'a, P: Pixel> Framebuffer<'a, P> {
+    /// The whole image: `height` rows from row 0.
+    pub fn new(data: &'a mut [P], width: u16, height: u16) -> Result<Self, BufferError> {
+        Self::band(data, width, 0..height)
+    }
+
+    /// A band of the image: rows `rows` only.
+    pub fn band(data: &'a mut [P], width: u16, rows: Range<u16>) -> Result<Self, BufferError> {
+        check(data.len(), width, &rows)?;
+        Ok(Framebuffer { data, width, rows })
+    }
+
+    /// Fills the held rows with one colour.
+    pub fn clear(&mut self, p: P) {
+        let n = usize::from(self.width) * usize::from(self.rows.end - self.rows.start);
+        for px in self.data.iter_mut().take(n) {
+            *px = p;
+        }
+    }
+
+    /// The pixel at `(x, y)`, if held.
+    pub fn get(&self, x: u16, y: u16) -> Option<P> {
+        if x >= self.width || !self.rows.contains(&y) {
+            return None;
+        }
+        let i = usize::from(y - self.rows.start) * usize::from(self.width) + usize::from(x);
+        self.data.get(i).copied()
+    }
+
+    /// Moves the band to other rows of the image (the same size), for banded rendering.
+    pub fn set_rows(&mut self, start: u16) {
+        let h = self.rows.end - self.rows.start;
+        self.rows = start..start.saturating_add(h);
+    }
+
+    /// The held pixels, row-major.
+    pub fn data(&self) -> &[P] {
+        self.data
+    }
+}
+
+impl<P: Pixel> Target for Framebuffer<'_, P> {
+    type Pixel = P;
+    fn width(&self) -> u16 {
+        self.width
+    }
+    fn rows(&self) -> Range<u16> {
+        self.rows.clone()
+    }
+    #[inline]
+    fn row(&mut self, y: u16) -> Option<&mut [P]> {
+        if !self.rows.contains(&y) {
+            return None;
+        }
+        let w = usize::from(self.width);
+        let i = usize::from(y - self.rows.start) * w;
+        self.data.get_mut(i..i + w)
+    }
+    fn fill_run(&mut self, y: u16, x: u16, len: u16, pixel: P) {
+        if let Some(r) = self.row(y) {
+            let x = usize::from(x);
+            if let Some(s) = r.get_mut(x..(x + usize::from(len)).min(r.len())) {
+                s.fill(pixel);
+            }
+        }
+    }
+    fn write_run(&mut self, y: u16, x: u16, pixels: &[P]) {
+        if let Some(r) = self.row(y) {
+            let x = usize::from(x);
+            let n = pixels.len().min(r.len().saturating_sub(x));
+            if let (Some(d), Some(s)) = (r.get_mut(x..x + n), pixels.get(..n)) {
+                d.copy_from_slice(s);
+            }
+        }
+    }
+}
+
+/// A 16-bit depth buffer over a caller-owned slice, matching a target's width and rows.
+#[derive(Debug)]
+pub struct DepthBuffer<'a> {
+    data: &'a mut [u16],
+    width: u16,
+    rows: Range<u16>,
+}
+
+impl<'a> DepthBuffer<'a> {
+    /// The far value every clear writes.
+    pub const FAR: u16 = u16::MAX;
+
+    /// A depth buffer for rows `rows` of an image `width` pixels wide.
+    pub fn new(data: &'a mut [u16], width: u16, rows: Range<u16>) -> Result<Self, BufferError> {
+        check(data.len(), width, &rows)?;
+        Ok(DepthBuffer { data, width, rows })
+    }
+
+    /// Clears to the far value.
+    pub fn clear(&mut self) {
+        let n = usize::from(self.width) * usize::from(self.rows.end - self.rows.start);
+        for d in self.data.iter_mut().take(n) {
+            *d = Self::FAR;
+        }
+    }
+
+    /// Moves the band to other rows (the same size).
+    pub fn set_rows(&mut self, start: u16) {
+        let h = self.rows.end - self.rows.start;
+        self.rows = start..start.saturating_add(h);
+    }
+
+    /// The rows held.
+    pub fn rows(&self) -> Range<u16> {
+        self.rows.clone()
+    }
+
+    /// Width in pixels.
+    pub fn width(&self) -> u16 {
+        self.width
+    }
+
+    /// The stored depth at `(x, y)`.
+    pub fn get(&self, x: u16, y: u16) -> Option<u16> {
+        if x >= self.width || !self.rows.contains(&y) {
+            return None;
+        }
+        let i = usize::from(y - self.rows.start) * usize::from(self.width) + usize::from(x);
+        self.data.get(i).copied()
+    }
+
+    #[inline]
+    pub(crate) fn row(&mut self, y: u16) -> Option<&mut [u16]> {
+        if !self.rows.contains(&y) {
+            return None;
+        }
+        let w = usize::from(self.width);
+        let i = usize::from(y - self.rows.start) * w;
+        self.data.get_mut(i..i + w)
+    }
+}
+
+/// Converts a Q15 colour to a pixel with rounding to the nearest level.
+#[inline(always)]
+pub(crate) fn pixel_from_q15<P: Pixel>(c: [u32; 3], x: u16, y: u16) -> P {
+    let l = |i: usize| (c[i] * P::SCALE[i] + (1 << 14)) >> 15;
+    P::from_levels(l(0), l(1), l(2), x, y)
+}
+
+/// The 8-bit RGB levels of a pixel, for tests and host tools.
+pub fn rgb888_of(p: Rgb888) -> [u8; 3] {
+    [p.r(), p.g(), p.b()]
+}
+
+/// The luma of a gray pixel.
+pub fn luma_of(p: Gray8) -> u8 {
+    p.luma()
+}

@@ -1,0 +1,356 @@
+//! The vertex stage: 4 × 4 fixed-point matrices (OpenGL conventions: column vectors, the eye
+//! looking down −z), eye-space positions and normals, clip coordinates.
+//!
+//! Matrix entries are 16.16. Products are accumulated exactly in 64 bits per vertex (cheap on
+//! the M4, a library call on the M0, and done once per vertex, not per pixel) and rounded once.
+
+// `!(x > 0.0)` is meant: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use crate::math::{normalize, Scalar, Vec3, V3};
+
+/// A 4 × 4 matrix of 16.16 entries, `m[row][col]`, acting on column vectors.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Mat4 {
+    /// Rows of 16.16 bit patterns (1.0 = 65536).
+    pub m: [[i32; 4]; 4],
+}
+
+const ONE16: i32 = 1 << 16;
+
+fn to_bits(v: f32) -> i32 {
+    // Saturating: callers' documented range is ±32767.
+    let v = (v * 65536.0).clamp(-2_147_483_520.0, 2_147_483_520.0);
+    if v.is_nan() {
+        0
+    } else if v >= 0.0 {
+        (v + 0.5) as i32
+    } else {
+        (v - 0.5) as i32
+    }
+}
+
+/// `sin` and `cos` of `x` radians in `f32`, to about 1e-7: a Taylor polynomial after reduction to
+/// [−π/4, π/4] (micromath's 2·10⁻³ would misplace vertices by a pixel on a 240-pixel screen).
+pub fn sin_cos(x: f32) -> (f32, f32) {
+    use core::f32::consts::FRAC_PI_2;
+    if !x.is_finite() {
+        return (0.0, 1.0);
+    }
+    let q = (x / FRAC_PI_2 + if x >= 0.0 { 0.5 } else { -0.5 }) as i64;
+    // Reduce in two parts for precision.
+    let r = (x - q as f32 * 1.570_796_4) + q as f32 * 4.371_139e-8;
+    let r2 = r * r;
+    let s = r * (1.0 - r2 / 6.0 * (1.0 - r2 / 20.0 * (1.0 - r2 / 42.0 * (1.0 - r2 / 72.0))));
+    let c = 1.0 - r2 / 2.0 * (1.0 - r2 / 12.0 * (1.0 - r2 / 30.0 * (1.0 - r2 / 56.0)));
+    match q.rem_euclid(4) {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
+impl Mat4 {
+    /// The identity.
+    pub const IDENTITY: Mat4 = Mat4 {
+        m: [
+            [ONE16, 0, 0, 0],
+            [0, ONE16, 0, 0],
+            [0, 0, ONE16, 0],
+            [0, 0, 0, ONE16],
+        ],
+    };
+
+    /// From `f32` rows (saturating at ±32767; NaN becomes 0).
+    pub fn from_f32(rows: [[f32; 4]; 4]) -> Mat4 {
+        Mat4 {
+            m: rows.map(|r| r.map(to_bits)),
+        }
+    }
+
+    /// The entries as `f32` rows.
+    pub fn to_f32(&self) -> [[f32; 4]; 4] {
+        self.m.map(|r| r.map(|v| v as f32 / 65536.0))
+    }
+
+    /// `self · o`, rounded to 16.16 and saturated.
+    pub fn mul(&self, o: &Mat4) -> Mat4 {
+        let mut m = [[0i32; 4]; 4];
+        for (i, row) in m.iter_mut().enumerate() {
+            for (j, e) in row.iter_mut().enumerate() {
+                let s: i64 = (0..4)
+                    .map(|k| i64::from(self.m[i][k]) * i64::from(o.m[k][j]))
+                    .sum();
+                *e = round16(s);
+            }
+        }
+        Mat4 { m }
+    }
+
+    /// Translation (`glTranslate`).
+    pub fn translate(v: Vec3) -> Mat4 {
+        let mut t = Mat4::IDENTITY;
+        t.m[0][3] = v.x.to_bits();
+        t.m[1][3] = v.y.to_bits();
+        t.m[2][3] = v.z.to_bits();
+        t
+    }
+
+    /// Scaling (`glScale`).
+    pub fn scale(v: Vec3) -> Mat4 {
+        let mut t = Mat4::IDENTITY;
+        t.m[0][0] = v.x.to_bits();
+        t.m[1][1] = v.y.to_bits();
+        t.m[2][2] = v.z.to_bits();
+        t
+    }
+
+    /// Rotation by `degrees` about `axis` (`glRotate`; the axis need not be unit, a zero axis
+    /// gives the identity).
+    pub fn rotate(degrees: f32, axis: [f32; 3]) -> Mat4 {
+        let l = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt_approx();
+        if !(l > 0.0) || !degrees.is_finite() {
+            return Mat4::IDENTITY;
+        }
+        let (x, y, z) = (axis[0] / l, axis[1] / l, axis[2] / l);
+        let (s, c) = sin_cos(degrees * (core::f32::consts::PI / 180.0));
+        let t = 1.0 - c;
+        Mat4::from_f32([
+            [x * x * t + c, x * y * t - z * s, x * z * t + y * s, 0.0],
+            [y * x * t + z * s, y * y * t + c, y * z * t - x * s, 0.0],
+            [z * x * t - y * s, z * y * t + x * s, z * z * t + c, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+        ])
+    }
+
+    /// Perspective projection (`gluPerspective`): vertical field of view in degrees, aspect
+    /// width/height, near and far distances (positive). Degenerate inputs give the identity.
+    pub fn perspective(fovy: f32, aspect: f32, near: f32, far: f32) -> Mat4 {
+        let (s, c) = sin_cos(fovy * (core::f32::consts::PI / 360.0));
+        if !(s > 0.0) || !(aspect > 0.0) || !(near > 0.0) || !(far > near) {
+            return Mat4::IDENTITY;
+        }
+        let f = c / s;
+        let d = near - far;
+        Mat4::from_f32([
+            [f / aspect, 0.0, 0.0, 0.0],
+            [0.0, f, 0.0, 0.0],
+            [0.0, 0.0, (far + near) / d, 2.0 * far * near / d],
+            [0.0, 0.0, -1.0, 0.0],
+        ])
+    }
+
+    /// Perspective frustum (`glFrustum`).
+    pub fn frustum(l: f32, r: f32, b: f32, t: f32, n: f32, f: f32) -> Mat4 {
+        if r == l || t == b || !(n > 0.0) || !(f > n) {
+            return Mat4::IDENTITY;
+        }
+        Mat4::from_f32([
+            [2.0 * n / (r - l), 0.0, (r + l) / (r - l), 0.0],
+            [0.0, 2.0 * n / (t - b), (t + b) / (t - b), 0.0],
+            [0.0, 0.0, -(f + n) / (f - n), -2.0 * f * n / (f - n)],
+            [0.0, 0.0, -1.0, 0.0],
+        ])
+    }
+
+    /// Orthographic projection (`glOrtho`).
+    pub fn ortho(l: f32, r: f32, b: f32, t: f32, n: f32, f: f32) -> Mat4 {
+        if r == l || t == b || f == n {
+            return Mat4::IDENTITY;
+        }
+        Mat4::from_f32([
+            [2.0 / (r - l), 0.0, 0.0, -(r + l) / (r - l)],
+            [0.0, 2.0 / (t - b), 0.0, -(t + b) / (t - b)],
+            [0.0, 0.0, -2.0 / (f - n), -(f + n) / (f - n)],
+            [0.0, 0.0, 0.0, 1.0],
+        ])
+    }
+
+    /// Viewing transform (`gluLookAt`).
+    pub fn look_at(eye: [f32; 3], center: [f32; 3], up: [f32; 3]) -> Mat4 {
+        let sub = |a: [f32; 3], b: [f32; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+        let cross = |a: [f32; 3], b: [f32; 3]| {
+            [
+                a[1] * b[2] - a[2] * b[1],
+                a[2] * b[0] - a[0] * b[2],
+                a[0] * b[1] - a[1] * b[0],
+            ]
+        };
+        let norm = |a: [f32; 3]| {
+            let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt_approx();
+            if l > 0.0 {
+                [a[0] / l, a[1] / l, a[2] / l]
+            } else {
+                [0.0; 3]
+            }
+        };
+        let dot = |a: [f32; 3], b: [f32; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let f = norm(sub(center, eye));
+        let s = norm(cross(f, up));
+        let u = cross(s, f);
+        Mat4::from_f32([
+            [s[0], s[1], s[2], -dot(s, eye)],
+            [u[0], u[1], u[2], -dot(u, eye)],
+            [-f[0], -f[1], -f[2], dot(f, eye)],
+            [0.0, 0.0, 0.0, 1.0],
+        ])
+    }
+
+    /// `M · (v, 1)`: the transformed point, rounded to 16.16 and saturated.
+    pub fn transform_point(&self, v: Vec3) -> Vec3 {
+        let r = self.point_q32(v.bits());
+        Vec3::from_bits(round16(r[0]), round16(r[1]), round16(r[2]))
+    }
+
+    /// The homogeneous product of `(v, 1)`, exact, with 32 fractional bits.
+    pub(crate) fn point_q32(&self, v: V3) -> [i64; 4] {
+        let (x, y, z) = (i64::from(v.x), i64::from(v.y), i64::from(v.z));
+        self.m.map(|r| {
+            i64::from(r[0]) * x
+                + i64::from(r[1]) * y
+                + i64::from(r[2]) * z
+                + (i64::from(r[3]) << 16)
+        })
+    }
+
+    /// The matrix that maps normals: the cofactor matrix of the upper 3 × 3 (the inverse
+    /// transpose times the determinant; normals are renormalized, so the factor does not
+    /// matter, and no division is needed). Rows scaled so the largest entry fits 16.16.
+    pub fn normal_matrix(&self) -> NormalMatrix {
+        let a = |i: usize, j: usize| i64::from(self.m[i][j]);
+        let mut c = [[0i64; 3]; 3];
+        for (i, row) in c.iter_mut().enumerate() {
+            for (j, e) in row.iter_mut().enumerate() {
+                let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+                let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+                *e = a(i1, j1) * a(i2, j2) - a(i1, j2) * a(i2, j1);
+            }
+        }
+        let max = c
+            .iter()
+            .flatten()
+            .map(|v| v.unsigned_abs())
+            .max()
+            .unwrap_or(0);
+        // Scale so the largest entry lies in [2^29, 2^30): products with Q15 normals fit i64
+        // comfortably and the result keeps 30 bits.
+        let mut shift = 0i32;
+        if max > 0 {
+            let bits = 64 - max.leading_zeros() as i32;
+            shift = bits - 30;
+        }
+        let m = c.map(|r| {
+            r.map(|v| {
+                if shift >= 0 {
+                    (v >> shift) as i32
+                } else {
+                    (v << -shift) as i32
+                }
+            })
+        });
+        NormalMatrix { m }
+    }
+}
+
+/// Maps model-space normals to eye space (see [`Mat4::normal_matrix`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NormalMatrix {
+    m: [[i32; 3]; 3],
+}
+
+impl NormalMatrix {
+    /// The eye-space unit normal (Q15 internally) of a model-space normal of any length.
+    pub(crate) fn apply(&self, n: V3) -> V3 {
+        let (x, y, z) = (i64::from(n.x), i64::from(n.y), i64::from(n.z));
+        let r = self
+            .m
+            .map(|r| i64::from(r[0]) * x + i64::from(r[1]) * y + i64::from(r[2]) * z);
+        // Bring the 64-bit result to 31 bits before normalizing; direction is all that matters.
+        let max = r.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
+        let bits = 64 - max.leading_zeros() as i32;
+        let s = (bits - 31).max(0);
+        normalize(V3::new(
+            (r[0] >> s) as i32,
+            (r[1] >> s) as i32,
+            (r[2] >> s) as i32,
+        ))
+    }
+
+    /// The eye-space unit normal as a [`Vec3`] (for tests and host tools).
+    pub fn transform(&self, n: Vec3) -> Vec3 {
+        let u = self.apply(n.bits());
+        Vec3::new(
+            Scalar::from_bits(u.x << 1),
+            Scalar::from_bits(u.y << 1),
+            Scalar::from_bits(u.z << 1),
+        )
+    }
+}
+
+/// Rounds a 32-fraction-bit value to 16.16, saturating.
+pub(crate) fn round16(v: i64) -> i32 {
+    ((v + (1 << 15)) >> 16).clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
+}
+
+/// `sqrt` for the few setup computations done in `f32` (a Newton-refined bit trick, relative
+/// error about 1e-7; `core` has no `f32::sqrt` in `no_std`).
+trait SqrtApprox {
+    fn sqrt_approx(self) -> f32;
+}
+
+impl SqrtApprox for f32 {
+    fn sqrt_approx(self) -> f32 {
+        if !(self > 0.0) || !self.is_finite() {
+            return if self == f32::INFINITY { self } else { 0.0 };
+        }
+        let mut y = f32::from_bits(0x1fbd_1df5 + (self.to_bits() >> 1));
+        for _ in 0..3 {
+            y = 0.5 * (y + self / y);
+        }
+        y
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sin_cos_accuracy() {
+        let mut worst = 0f64;
+        for i in -4000..4000 {
+            let x = i as f32 * 0.0025;
+            let (s, c) = sin_cos(x);
+            worst = worst
+                .max((s as f64 - (x as f64).sin()).abs())
+                .max((c as f64 - (x as f64).cos()).abs());
+        }
+        assert!(worst < 5e-7, "{worst}");
+    }
+
+    #[test]
+    fn sqrt_accuracy() {
+        for v in [1e-6f32, 0.5, 2.0, 9.0, 12345.0, 1e9] {
+            let r = v.sqrt_approx() as f64;
+            assert!((r / (v as f64).sqrt() - 1.0).abs() < 1e-6, "{v}");
+        }
+        assert_eq!(0f32.sqrt_approx(), 0.0);
+        assert_eq!((-1f32).sqrt_approx(), 0.0);
+    }
+
+    #[test]
+    fn normal_matrix_of_nonuniform_scale() {
+        // Scale (2, 1, 1) maps the plane x + y = c to x/2 + y = c, whose normal is
+        // (0.5, 1, 0) normalized.
+        let m = Mat4::scale(Vec3::from_f32(2.0, 1.0, 1.0).unwrap());
+        let n = m
+            .normal_matrix()
+            .apply(Vec3::from_f32(1.0, 1.0, 0.0).unwrap().bits());
+        let want = [0.5f64 / 1.25f64.sqrt(), 1.0 / 1.25f64.sqrt(), 0.0];
+        let got = [n.x, n.y, n.z].map(|c| c as f64 / 32768.0);
+        for i in 0..3 {
+            assert!((got[i] - want[i]).abs() < 1e-4, "{got:?}");
+        }
+    }
+}

@@ -1,0 +1,55 @@
+//! Whole images against the f64 reference renderer: every demo scene in every shading mode.
+//!
+//! Requirements (8 bits per channel): coverage identical; flat and Gouraud within 1 level at
+//! every covered pixel; Phong within 2 levels everywhere with a mean error under 0.25 level.
+
+use microshade::pipeline::Shading;
+use microshade_scenes::{compare, render_fixed, render_reference, scene, SCENE_NAMES};
+
+const SIZE: u16 = 160;
+
+fn check(mode: Shading, max: u8, mean: f64) {
+    let mut rows = Vec::new();
+    for name in SCENE_NAMES {
+        let s = scene(name).expect("scene");
+        let img = render_fixed(&s, mode, SIZE, SIZE, [0, 0, 0]);
+        let reference = render_reference(&s, mode, SIZE, SIZE);
+        let c = compare(&img, &reference);
+        rows.push(format!(
+            "{mode:?} {name}: covered {} mismatched {} max {} mean {:.4} exact {:.2}% ties {}",
+            c.covered,
+            c.coverage_mismatch,
+            c.max,
+            c.mean,
+            100.0 * c.exact,
+            c.depth_ties
+        ));
+        assert!(c.covered > 1000, "{name}: the scene must cover the image");
+        assert_eq!(c.coverage_mismatch, 0, "{name} {mode:?}: coverage differs");
+        assert!(
+            c.max <= max,
+            "{name} {mode:?}: max {} at {:?}",
+            c.max,
+            c.worst_at
+        );
+        assert!(c.mean < mean, "{name} {mode:?}: mean {}", c.mean);
+    }
+    for r in rows {
+        println!("{r}");
+    }
+}
+
+#[test]
+fn flat_within_one_level() {
+    check(Shading::Flat, 1, 0.25);
+}
+
+#[test]
+fn gouraud_within_one_level() {
+    check(Shading::Gouraud, 1, 0.25);
+}
+
+#[test]
+fn phong_within_two_levels_mean_under_a_quarter() {
+    check(Shading::Phong, 2, 0.25);
+}
