@@ -2,8 +2,8 @@
 //!
 //! `cargo run --release --example render [OUT_DIR]` (default `out/`).
 
-use microshade::pipeline::Shading;
-use microshade_scenes::{render_fixed, save_png, scene, SCENE_NAMES};
+use microshade::pipeline::{Interpolation, Shading};
+use microshade_scenes::{render_fixed, render_fixed_with, save_png, scene, SCENE_NAMES};
 
 fn main() -> std::io::Result<()> {
     let dir = std::env::args().nth(1).unwrap_or_else(|| "out".into());
@@ -21,6 +21,18 @@ fn main() -> std::io::Result<()> {
         ] {
             let img = render_fixed(&s, mode, 240, 240, [16, 16, 24]);
             let path = dir.join(format!("{name}-{tag}.png"));
+            save_png(&path, &img)?;
+            println!("{}", path.display());
+        }
+    }
+    // Perspective: a floor at a grazing angle, screen-linear and perspective-correct.
+    if let Some(s) = scene("floor") {
+        for (interp, tag) in [
+            (Interpolation::Linear, "linear"),
+            (Interpolation::Perspective { log2_step: 3 }, "perspective"),
+        ] {
+            let img = render_fixed_with(&s, Shading::Gouraud, interp, 240, 240, [16, 16, 24]);
+            let path = dir.join(format!("floor-gouraud-{tag}.png"));
             save_png(&path, &img)?;
             println!("{}", path.display());
         }

@@ -45,6 +45,19 @@ pub enum FrontFace {
     Cw,
 }
 
+/// How attributes are interpolated across a triangle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interpolation {
+    /// Screen-space linear (the classical scanline method): additions only.
+    Linear,
+    /// Perspective-correct (OpenGL's behaviour), exact every `2^log2_step` pixels (0..=8) and
+    /// linear between; each exact point costs two divisions.
+    Perspective {
+        /// Log2 of the correction interval in pixels.
+        log2_step: u8,
+    },
+}
+
 /// The normal of a flat-shaded triangle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FlatNormal {
@@ -139,6 +152,8 @@ pub struct Renderer<'l, const L: usize = 8, const K: usize = 128> {
     pub depth_test: bool,
     /// The normal used by flat shading.
     pub flat_normal: FlatNormal,
+    /// Attribute interpolation.
+    pub interpolation: Interpolation,
 }
 
 fn clip_of(proj: &Mat4, eye: V3) -> [i64; 4] {
@@ -213,6 +228,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
             front_face: FrontFace::Ccw,
             depth_test: true,
             flat_normal: FlatNormal::Face,
+            interpolation: Interpolation::Linear,
         };
         r.set_viewport(width, height, 4)?;
         Ok(r)
@@ -256,6 +272,10 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
         Raster {
             sub_bits: self.viewport.sub_bits,
             depth_test: self.depth_test,
+            perspective: match self.interpolation {
+                Interpolation::Linear => None,
+                Interpolation::Perspective { log2_step } => Some(u32::from(log2_step.min(8))),
+            },
         }
     }
 

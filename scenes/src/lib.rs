@@ -9,7 +9,7 @@
 use microshade::geometry::Mesh;
 use microshade::light::{Attenuation, Light, LightModel, Lighting, Material, Spot};
 use microshade::math::{Rgb, Vec3};
-use microshade::pipeline::{CachedVertex, Cull, FlatNormal, Renderer, Shading};
+use microshade::pipeline::{CachedVertex, Cull, FlatNormal, Interpolation, Renderer, Shading};
 use microshade::target::{DepthBuffer, Framebuffer};
 use microshade::transform::Mat4;
 use microshade_ref as reference;
@@ -129,6 +129,31 @@ pub fn spot_light(at: [f32; 3], towards: [f32; 3], cutoff_deg: f32, exponent: u8
 /// Names of the demo scenes, in order.
 pub const SCENE_NAMES: [&str; 5] = ["sphere", "torus", "cube", "teapot", "bunny"];
 
+/// A square grid of `n × n` quads in the plane y = 0 over [−1, 1]², normal +y,
+/// counter-clockwise seen from above: a floor for perspective tests.
+pub fn floor_grid(n: usize) -> RefMesh {
+    let mut m = RefMesh::default();
+    for j in 0..=n {
+        for i in 0..=n {
+            let (x, z) = (
+                -1.0 + 2.0 * i as f64 / n as f64,
+                -1.0 + 2.0 * j as f64 / n as f64,
+            );
+            m.positions.push([x, 0.0, z]);
+            m.normals.push([0.0, 1.0, 0.0]);
+        }
+    }
+    let at = |i: usize, j: usize| j * (n + 1) + i;
+    for j in 0..n {
+        for i in 0..n {
+            // Seen from +y, (i, j+1) → (i+1, j+1) → (i+1, j) runs counter-clockwise.
+            m.triangles.push([at(i, j), at(i, j + 1), at(i + 1, j + 1)]);
+            m.triangles.push([at(i, j), at(i + 1, j + 1), at(i + 1, j)]);
+        }
+    }
+    m
+}
+
 fn assets() -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets")
 }
@@ -211,6 +236,19 @@ pub fn scene(name: &str) -> Option<Scene> {
                 cull: Cull::None,
             }
         }
+        "floor" => Scene {
+            name: "floor",
+            // A 6 × 6 floor seen at a grazing angle: strong perspective foreshortening.
+            mesh: OwnedMesh::from_ref(floor_grid(4)),
+            modelview: Mat4::translate(v3(0.0, -0.6, -4.0))
+                .mul(&Mat4::rotate(10.0, [1.0, 0.0, 0.0]))
+                .mul(&Mat4::scale(v3(3.0, 1.0, 3.0))),
+            projection: Mat4::perspective(60.0, 1.0, 0.5, 20.0),
+            lights: vec![point_light([0.0, 0.2, -2.0], [1.0, 0.9, 0.7])],
+            material: plastic(0.7, 0.7, 0.7, 8),
+            model: LightModel::opengl(),
+            cull: Cull::Back,
+        },
         _ => return None,
     };
     Some(s)
@@ -247,8 +285,21 @@ pub fn renderer<'l>(
 
 /// Renders `scene` with the library into an RGB888 framebuffer.
 pub fn render_fixed(scene: &Scene, shading: Shading, w: u16, h: u16, background: [u8; 3]) -> Image {
+    render_fixed_with(scene, shading, Interpolation::Linear, w, h, background)
+}
+
+/// [`render_fixed`] with a choice of interpolation.
+pub fn render_fixed_with(
+    scene: &Scene,
+    shading: Shading,
+    interpolation: Interpolation,
+    w: u16,
+    h: u16,
+    background: [u8; 3],
+) -> Image {
     let lighting = Lighting::new(&scene.model, &scene.lights, &scene.material).expect("lighting");
-    let r = renderer(scene, &lighting, shading, w, h);
+    let mut r = renderer(scene, &lighting, shading, w, h);
+    r.interpolation = interpolation;
     let n = usize::from(w) * usize::from(h);
     let mut px = vec![Rgb888::BLACK; n];
     let mut zb = vec![0u16; n];
@@ -331,6 +382,17 @@ pub fn ref_lighting(
 
 /// Renders `scene` with the f64 reference, from the triangles the library rasterizes.
 pub fn render_reference(scene: &Scene, shading: Shading, w: u16, h: u16) -> rr::Image {
+    render_reference_with(scene, shading, false, w, h)
+}
+
+/// [`render_reference`], screen-linear or perspective-correct.
+pub fn render_reference_with(
+    scene: &Scene,
+    shading: Shading,
+    perspective: bool,
+    w: u16,
+    h: u16,
+) -> rr::Image {
     let lighting = Lighting::new(&scene.model, &scene.lights, &scene.material).expect("lighting");
     let r = renderer(scene, &lighting, shading, w, h);
     let mv = mat_f64(&scene.modelview);
@@ -406,7 +468,7 @@ pub fn render_reference(scene: &Scene, shading: Shading, w: u16, h: u16) -> rr::
             Shading::Gouraud => rr::Mode::Gouraud,
             Shading::Phong => rr::Mode::Phong,
         },
-        perspective: false,
+        perspective,
     };
     rr::render(&params, &model, &lights, &material, &tris)
 }

@@ -125,6 +125,106 @@ impl Plane {
 pub(crate) struct Raster {
     pub sub_bits: u32,
     pub depth_test: bool,
+    /// Perspective-correct attributes, exact every `2^log2` pixels and linear between;
+    /// `None` for screen-space linear interpolation.
+    pub perspective: Option<u32>,
+}
+
+/// Attribute values along a span.
+trait Stepper<const N: usize> {
+    fn start(&mut self, x: i32, y: i32);
+    fn current(&self) -> &[i32; N];
+    fn step(&mut self);
+}
+
+/// Screen-space linear: plane equations stepped by their x gradient.
+struct Linear<'a, const N: usize> {
+    planes: &'a [Plane; N],
+    a: [i32; N],
+}
+
+impl<const N: usize> Stepper<N> for Linear<'_, N> {
+    #[inline(always)]
+    fn start(&mut self, x: i32, y: i32) {
+        for (k, pl) in self.planes.iter().enumerate() {
+            self.a[k] = pl.at(x, y);
+        }
+    }
+    #[inline(always)]
+    fn current(&self) -> &[i32; N] {
+        &self.a
+    }
+    #[inline(always)]
+    fn step(&mut self) {
+        for k in 0..N {
+            self.a[k] = self.a[k].wrapping_add(self.planes[k].gx);
+        }
+    }
+}
+
+/// Perspective-correct: the barycentric weights `λi·qi / Σ λj·qj` (`qi ∝ 1/wi`) are exact at
+/// the ends of `2^log2`-pixel segments (one division each, per segment, not per pixel) and the
+/// attributes linear between them.
+struct Perspective<const N: usize> {
+    /// Planes of `λi·qi`.
+    lq: [Plane; 3],
+    a0: [i64; N],
+    d1: [i64; N],
+    d2: [i64; N],
+    log2: u32,
+    x: i32,
+    y: i32,
+    left: u32,
+    cur: [i32; N],
+    next: [i32; N],
+    inc: [i32; N],
+}
+
+impl<const N: usize> Perspective<N> {
+    fn at(&self, x: i32) -> [i32; N] {
+        let p = self.lq.map(|pl| i64::from(pl.at(x, self.y)).max(0));
+        let s = (p[0] + p[1] + p[2]).max(1);
+        let b1 = (p[1] << 16) / s;
+        let b2 = (p[2] << 16) / s;
+        core::array::from_fn(|k| {
+            let v = (self.a0[k] << F) + (((b1 * self.d1[k] + b2 * self.d2[k]) << F) >> 16);
+            v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
+        })
+    }
+
+    fn segment(&mut self) {
+        self.next = self.at(self.x + (1 << self.log2));
+        for k in 0..N {
+            self.inc[k] = ((i64::from(self.next[k]) - i64::from(self.cur[k])) >> self.log2) as i32;
+        }
+        self.left = 1 << self.log2;
+    }
+}
+
+impl<const N: usize> Stepper<N> for Perspective<N> {
+    fn start(&mut self, x: i32, y: i32) {
+        self.x = x;
+        self.y = y;
+        self.cur = self.at(x);
+        self.segment();
+    }
+    #[inline(always)]
+    fn current(&self) -> &[i32; N] {
+        &self.cur
+    }
+    #[inline(always)]
+    fn step(&mut self) {
+        self.left -= 1;
+        if self.left == 0 {
+            self.x += 1 << self.log2;
+            self.cur = self.next;
+            self.segment();
+        } else {
+            for k in 0..N {
+                self.cur[k] = self.cur[k].wrapping_add(self.inc[k]);
+            }
+        }
+    }
 }
 
 /// Draws one triangle of screen vertices (any winding; degenerate ones draw nothing).
@@ -186,6 +286,64 @@ pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
         *pl = Plane::new(p, a, area, cfg.sub_bits);
     }
 
+    match cfg.perspective {
+        Some(log2) if N > 0 => {
+            // q_i = w_min / w_i in Q16: only ratios matter.
+            let wmin = order
+                .iter()
+                .map(|&i| i64::from(v[i].w.max(1)))
+                .min()
+                .unwrap_or(1);
+            let q = order.map(|i| (wmin << 16) / i64::from(v[i].w.max(1)));
+            let lq = [0, 1, 2].map(|j| {
+                let mut vals = [0i64; 3];
+                vals[j] = q[j];
+                Plane::new(p, vals, area, cfg.sub_bits)
+            });
+            let raw = order.map(|i| v[i].attrs.map(i64::from));
+            let mut st = Perspective {
+                lq,
+                a0: raw[0],
+                d1: core::array::from_fn(|k| raw[1][k] - raw[0][k]),
+                d2: core::array::from_fn(|k| raw[2][k] - raw[0][k]),
+                log2: log2.min(8),
+                x: 0,
+                y: 0,
+                left: 1,
+                cur: [0; N],
+                next: [0; N],
+                inc: [0; N],
+            };
+            rows_loop(
+                cfg, row_lo, row_hi, width, &mut edges, &zplane, &mut st, target, depth, shade,
+            );
+        }
+        _ => {
+            let mut st = Linear {
+                planes: &planes,
+                a: [0; N],
+            };
+            rows_loop(
+                cfg, row_lo, row_hi, width, &mut edges, &zplane, &mut st, target, depth, shade,
+            );
+        }
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn rows_loop<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<N>>(
+    cfg: &Raster,
+    row_lo: i64,
+    row_hi: i64,
+    width: i32,
+    edges: &mut [Option<Edge>; 3],
+    zplane: &Plane,
+    st: &mut A,
+    target: &mut T,
+    depth: &mut DepthBuffer,
+    shade: &S,
+) {
     for py in row_lo..row_hi {
         let (mut lo, mut hi) = (0i32, width);
         for e in edges.iter().flatten() {
@@ -198,13 +356,9 @@ pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
         if lo < hi {
             let y = py as i32;
             let z = zplane.at(lo, y);
-            let mut a = [0i32; N];
-            for (k, pl) in planes.iter().enumerate() {
-                a[k] = pl.at(lo, y);
-            }
+            st.start(lo, y);
             span(
-                cfg, py as u16, lo as u16, hi as u16, z, zplane.gx, a, &planes, target, depth,
-                shade,
+                cfg, py as u16, lo as u16, hi as u16, z, zplane.gx, st, target, depth, shade,
             );
         }
         for e in edges.iter_mut().flatten() {
@@ -218,15 +372,14 @@ const RUN: usize = 64;
 
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn span<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
+fn span<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<N>>(
     cfg: &Raster,
     y: u16,
     x0: u16,
     x1: u16,
     mut z: i32,
     dz: i32,
-    mut a: [i32; N],
-    planes: &[Plane; N],
+    a: &mut A,
     target: &mut T,
     depth: &mut DepthBuffer,
     shade: &S,
@@ -236,11 +389,9 @@ fn span<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
         return;
     };
     let zshift = Z_FRAC + F;
-    let step = |a: &mut [i32; N], z: &mut i32| {
+    let step = |a: &mut A, z: &mut i32| {
         *z = z.wrapping_add(dz);
-        for k in 0..N {
-            a[k] = a[k].wrapping_add(planes[k].gx);
-        }
+        a.step();
     };
     if let Some(row) = target.row(y) {
         let Some(row) = row.get_mut(usize::from(x0)..usize::from(x1)) else {
@@ -250,9 +401,9 @@ fn span<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
             let zz = (z.max(0) >> zshift) as u16;
             if !cfg.depth_test || zz < *zd {
                 *zd = zz;
-                *px = shade.pixel(&a, x, y);
+                *px = shade.pixel(a.current(), x, y);
             }
-            step(&mut a, &mut z);
+            step(a, &mut z);
         }
         return;
     }
@@ -274,14 +425,14 @@ fn span<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
                     start += RUN as u16;
                     n = 0;
                 }
-                buf[n] = shade.pixel(&a, x, y);
+                buf[n] = shade.pixel(a.current(), x, y);
             }
             n += 1;
         } else if n > 0 {
             emit(target, y, start, n, constant, &buf);
             n = 0;
         }
-        step(&mut a, &mut z);
+        step(a, &mut z);
     }
     if n > 0 {
         emit(target, y, start, n, constant, &buf);
