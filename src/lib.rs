@@ -48,6 +48,7 @@
 
 pub mod clip;
 pub mod geometry;
+pub mod gl;
 pub mod light;
 pub mod math;
 pub mod pipeline;

@@ -100,11 +100,11 @@ pub struct DrawStats {
 /// One vertex after the vertex stage, as kept in the caller's cache.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct CachedVertex {
-    screen: ScreenVertex<0>,
-    code: u8,
+    pub(crate) screen: ScreenVertex<0>,
+    pub(crate) code: u8,
     /// Gouraud: front and back colours (Q15). Flat and Phong: eye position (16.16) and unit
-    /// normal (Q15).
-    attrs: [i32; 6],
+    /// normal (Q15). Unlit: the colour, twice.
+    pub(crate) attrs: [i32; 6],
 }
 
 /// A triangle after clipping and projection, as the rasterizer sees it (for tests and tools).
@@ -154,6 +154,8 @@ pub struct Renderer<'l, const L: usize = 8, const K: usize = 128> {
     pub flat_normal: FlatNormal,
     /// Attribute interpolation.
     pub interpolation: Interpolation,
+    /// Lighting off: vertices carry their own colours (immediate mode's `color`).
+    pub(crate) unlit: bool,
 }
 
 fn clip_of(proj: &Mat4, eye: V3) -> [i64; 4] {
@@ -229,6 +231,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
             depth_test: true,
             flat_normal: FlatNormal::Face,
             interpolation: Interpolation::Linear,
+            unlit: false,
         };
         r.set_viewport(width, height, 4)?;
         Ok(r)
@@ -286,8 +289,19 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
         (eye, clip_of(&self.projection, eye))
     }
 
+    /// The vertex stage for one vertex with a given colour (used when lighting is off).
+    pub(crate) fn vertex_colored(&self, p: Vec3, n: Vec3, color: crate::math::Rgb) -> CachedVertex {
+        if !self.unlit {
+            return self.vertex(p, n);
+        }
+        let mut v = self.vertex(p, Vec3::ZERO);
+        let c = color.q15().map(|c| c as i32);
+        v.attrs = [c[0], c[1], c[2], c[0], c[1], c[2]];
+        v
+    }
+
     /// The vertex stage for one vertex.
-    fn vertex(&self, p: Vec3, n: Vec3) -> CachedVertex {
+    pub(crate) fn vertex(&self, p: Vec3, n: Vec3) -> CachedVertex {
         let (eye, clip) = self.eye_clip(p);
         let code = self.viewport.outcode(&clip);
         let screen = if code & CLIP_PLANES == 0 {
@@ -299,6 +313,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
         };
         let n = self.normals.apply(n.bits());
         let attrs = match self.shading {
+            _ if self.unlit => [0; 6],
             Shading::Gouraud => {
                 let f = self.lighting.shade_unit(eye, n);
                 let b = if self.lighting.two_sided() {
@@ -362,48 +377,63 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
             });
         };
         let mut stats = DrawStats::default();
-        for (t, tri) in mesh.triangles().iter().enumerate() {
-            stats.triangles += 1;
+        for tri in mesh.triangles() {
             let idx = tri.map(usize::from);
             let (Some(a), Some(b), Some(c)) =
                 (cache.get(idx[0]), cache.get(idx[1]), cache.get(idx[2]))
             else {
                 continue;
             };
-            let v = [a, b, c];
-            if a.code & b.code & c.code != 0 {
-                stats.rejected += 1;
-                continue;
-            }
-            if (a.code | b.code | c.code) & CLIP_PLANES == 0 {
-                let s = v.map(|c| c.screen);
-                let ar = area2((s[0].x, s[0].y), (s[1].x, s[1].y), (s[2].x, s[2].y));
-                let Some(back) = self.facing(ar) else {
-                    stats.culled += 1;
-                    continue;
-                };
-                stats.rasterized += 1;
-                let at = v.map(|c| c.attrs);
-                self.draw_one(&s, &at, &at, back, target, depth);
-            } else {
-                stats.clipped += 1;
-                let pts = idx.map(|i| mesh.positions()[i]);
-                let clips = pts.map(|p| self.eye_clip(p).1);
-                let attrs = v.map(|c| c.attrs);
-                let (drawn, culled) = self.draw_clipped(
-                    clips,
-                    attrs,
-                    a.code | b.code | c.code,
-                    target,
-                    depth,
-                    |_| {},
-                );
-                stats.rasterized += drawn;
-                stats.culled += culled;
-                let _ = t;
-            }
+            let pos = idx.map(|i| mesh.positions()[i]);
+            let src = [a.attrs, b.attrs, c.attrs];
+            self.draw_cached([a, b, c], pos, &src, target, depth, &mut stats);
         }
         Ok(stats)
+    }
+
+    /// Draws one triangle whose vertices went through the vertex stage. `pos` are the
+    /// model-space positions (needed only if it must be clipped); `source` the attributes a flat
+    /// colour is computed from (its last entry is the provoking vertex).
+    pub(crate) fn draw_cached<T: Target>(
+        &self,
+        v: [&CachedVertex; 3],
+        pos: [Vec3; 3],
+        source: &[[i32; 6]; 3],
+        target: &mut T,
+        depth: &mut DepthBuffer,
+        stats: &mut DrawStats,
+    ) {
+        stats.triangles += 1;
+        let [a, b, c] = v;
+        if a.code & b.code & c.code != 0 {
+            stats.rejected += 1;
+            return;
+        }
+        let attrs = v.map(|c| c.attrs);
+        if (a.code | b.code | c.code) & CLIP_PLANES == 0 {
+            let s = v.map(|c| c.screen);
+            let ar = area2((s[0].x, s[0].y), (s[1].x, s[1].y), (s[2].x, s[2].y));
+            let Some(back) = self.facing(ar) else {
+                stats.culled += 1;
+                return;
+            };
+            stats.rasterized += 1;
+            self.draw_one(&s, &attrs, source, back, target, depth);
+        } else {
+            stats.clipped += 1;
+            let clips = pos.map(|p| self.eye_clip(p).1);
+            let (drawn, culled) = self.draw_clipped(
+                clips,
+                attrs,
+                source,
+                a.code | b.code | c.code,
+                target,
+                depth,
+                |_| {},
+            );
+            stats.rasterized += drawn;
+            stats.culled += culled;
+        }
     }
 
     /// Back-facing flag for a screen area, or `None` if culled or degenerate.
@@ -428,6 +458,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
         &self,
         clips: [[i64; 4]; 3],
         attrs: [[i32; 6]; 3],
+        source: &[[i32; 6]; 3],
         codes: u8,
         target: &mut T,
         depth: &mut DepthBuffer,
@@ -480,7 +511,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
                 a.copy_from_slice(&v.attrs[..6]);
                 a
             });
-            self.draw_one(&sv, &at, &attrs, back, target, depth);
+            self.draw_one(&sv, &at, source, back, target, depth);
             drawn += 1;
         }
         (drawn, 0)
@@ -499,7 +530,19 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
     ) {
         let cfg = self.raster_cfg();
         let flip = back && self.lighting.two_sided();
-        match self.shading {
+        let shading = match self.shading {
+            Shading::Flat if self.unlit => {
+                let c = &source[2];
+                let l = |i: usize| (c[i] as u32 * T::Pixel::SCALE[i] + (1 << 14)) >> 15;
+                let sh = Flat([l(0), l(1), l(2)]);
+                raster::triangle(&cfg, [&s[0], &s[1], &s[2]], target, depth, &sh);
+                return;
+            }
+            _ if self.unlit => Shading::Gouraud,
+            m => m,
+        };
+        let flip = flip && !self.unlit;
+        match shading {
             Shading::Flat => {
                 // Lighting at the provoking (last) vertex with the chosen normal.
                 let a = &source[2];

@@ -203,6 +203,19 @@ impl Mat4 {
         Vec3::from_bits(round16(r[0]), round16(r[1]), round16(r[2]))
     }
 
+    /// `M · (v, 0)`: the transformed direction (upper 3 × 3 only), rounded and saturated.
+    pub fn transform_direction(&self, v: Vec3) -> Vec3 {
+        let (x, y, z) = (
+            i64::from(v.x.to_bits()),
+            i64::from(v.y.to_bits()),
+            i64::from(v.z.to_bits()),
+        );
+        let r = self
+            .m
+            .map(|r| i64::from(r[0]) * x + i64::from(r[1]) * y + i64::from(r[2]) * z);
+        Vec3::from_bits(round16(r[0]), round16(r[1]), round16(r[2]))
+    }
+
     /// The homogeneous product of `(v, 1)`, exact, with 32 fractional bits.
     pub(crate) fn point_q32(&self, v: V3) -> [i64; 4] {
         let (x, y, z) = (i64::from(v.x), i64::from(v.y), i64::from(v.z));
