@@ -1,4 +1,8 @@
-//! Geometry the pipeline draws: meshes that borrow their data (so they can live in flash).
+//! Geometry the pipeline draws: meshes that borrow their data (so they can live in flash),
+//! vertex normals with a crease angle, and procedural shapes, all into caller-provided buffers.
+
+pub mod normals;
+pub mod shapes;
 
 use crate::math::Vec3;
 
@@ -32,10 +36,34 @@ pub enum MeshError {
         /// The bad index.
         index: u16,
     },
+    /// A triangle uses the same vertex twice (it could never cover a pixel). Triangles with
+    /// three distinct vertices that happen to be collinear are accepted and draw nothing.
+    DegenerateFace {
+        /// The triangle.
+        triangle: usize,
+    },
+    /// A position or normal component lies outside ±16384 (the range in which every
+    /// transform and lighting intermediate is guaranteed not to overflow).
+    CoordinateOutOfRange {
+        /// The vertex.
+        vertex: usize,
+    },
+}
+
+/// Largest coordinate magnitude accepted in meshes, in 16.16 bits.
+pub const COORDINATE_LIMIT: i32 = 16384 << 16;
+
+const fn ok(c: i32) -> bool {
+    c >= -COORDINATE_LIMIT && c <= COORDINATE_LIMIT
+}
+
+const fn in_range(v: Vec3) -> bool {
+    ok(v.x.to_bits()) && ok(v.y.to_bits()) && ok(v.z.to_bits())
 }
 
 impl<'a> Mesh<'a> {
-    /// A validated mesh: one normal per position, every index in range.
+    /// A validated mesh: one normal per position, every index in range, no triangle using a
+    /// vertex twice, every coordinate within ±16384.
     pub const fn new(
         positions: &'a [Vec3],
         normals: &'a [Vec3],
@@ -50,6 +78,13 @@ impl<'a> Mesh<'a> {
         if positions.len() > 65536 {
             return Err(MeshError::TooManyVertices(positions.len()));
         }
+        let mut v = 0;
+        while v < positions.len() {
+            if !in_range(positions[v]) || !in_range(normals[v]) {
+                return Err(MeshError::CoordinateOutOfRange { vertex: v });
+            }
+            v += 1;
+        }
         let mut t = 0;
         while t < triangles.len() {
             let mut k = 0;
@@ -62,6 +97,10 @@ impl<'a> Mesh<'a> {
                     });
                 }
                 k += 1;
+            }
+            let [a, b, c] = triangles[t];
+            if a == b || b == c || a == c {
+                return Err(MeshError::DegenerateFace { triangle: t });
             }
             t += 1;
         }

@@ -308,7 +308,7 @@ pub(crate) fn round16(v: i64) -> i32 {
 
 /// `sqrt` for the few setup computations done in `f32` (a Newton-refined bit trick, relative
 /// error about 1e-7; `core` has no `f32::sqrt` in `no_std`).
-trait SqrtApprox {
+pub(crate) trait SqrtApprox {
     fn sqrt_approx(self) -> f32;
 }
 

@@ -1,0 +1,1 @@
+//! Procedural meshes written into caller-provided buffers.
