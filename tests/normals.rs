@@ -61,8 +61,8 @@ fn reference(
                             Weighting::Area => faces[tj].1,
                             Weighting::Angle => angle(g, kj),
                         };
-                        for i in 0..3 {
-                            s[i] += wt * faces[tj].0[i];
+                        for (si, fi) in s.iter_mut().zip(faces[tj].0) {
+                            *si += wt * fi;
                         }
                     }
                 }
