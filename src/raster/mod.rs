@@ -86,6 +86,11 @@ impl Edge {
 #[derive(Clone, Copy, Debug, Default)]
 struct Plane {
     c: i64,
+    /// The exact x gradient, for evaluating at a span's start.
+    gx_exact: i64,
+    /// The x gradient for stepping. Two adjacent covered pixels both lie within the
+    /// attribute's range, so wherever a span has a second pixel the gradient fits 32 bits;
+    /// only slivers one pixel wide have larger ones, and for them only `at` is used.
     gx: i32,
     gy: i64,
 }
@@ -101,13 +106,17 @@ impl Plane {
         // pixel times S, with F extra bits. Rounded to nearest.
         let scale = 1i64 << (F + sub_bits);
         let div = |n: i64| -> i64 { (2 * n * scale + area).div_euclid(2 * area) };
-        let gx = div(da1 * dy2 - da2 * dy1);
-        let gy = div(da2 * dx1 - da1 * dx2);
+        // Slivers of tiny area can have huge gradients; bounded, every product below stays
+        // within i64 (distances are below 2^18 subpixels), and a sliver covers a pixel or two.
+        const G: i64 = 1 << 44;
+        let gx = div(da1 * dy2 - da2 * dy1).clamp(-G, G);
+        let gy = div(da2 * dx1 - da1 * dx2).clamp(-G, G);
         let half = 1i64 << (sub_bits - 1);
         // V at the centre of pixel (0, 0): a0 + (gx·(S/2 − x0) + gy·(S/2 − y0))/S.
         let c = (a[0] << F) + ((gx * (half - x0) + gy * (half - y0)) >> sub_bits);
         Plane {
             c,
+            gx_exact: gx,
             gx: gx.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32,
             gy,
         }
@@ -115,7 +124,7 @@ impl Plane {
 
     #[inline(always)]
     fn at(&self, px: i32, py: i32) -> i32 {
-        let v = self.c + i64::from(self.gx) * i64::from(px) + self.gy * i64::from(py);
+        let v = self.c + self.gx_exact * i64::from(px) + self.gy * i64::from(py);
         v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
     }
 }
