@@ -1,4 +1,6 @@
-//! Renders the demo scenes in flat, Gouraud and Phong shading to PNG files (no display needed).
+//! Renders the demo scenes to PNG files (no display needed): the built-in scenes in flat,
+//! Gouraud and Phong shading, the perspective floor, and every scene file in `demo/`
+//! (through the same code as the `microshade render` command).
 //!
 //! `cargo run --release --example render [OUT_DIR]` (default `out/`).
 
@@ -35,6 +37,27 @@ fn main() -> std::io::Result<()> {
             let path = dir.join(format!("floor-gouraud-{tag}.png"));
             save_png(&path, &img)?;
             println!("{}", path.display());
+        }
+    }
+    // The scene files (OpenGL-style state, meshes from OBJ files and procedural shapes).
+    let demo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("demo");
+    let mut files: Vec<_> = std::fs::read_dir(&demo)?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    for f in files {
+        let stem = f.file_stem().and_then(|s| s.to_str()).unwrap_or("scene");
+        let out = dir.join(format!("demo-{stem}.png"));
+        let result = microshade_cli::load_scene(&f)
+            .and_then(|(scene, mesh)| microshade_cli::render::render(&scene, &mesh))
+            .and_then(|(img, _)| img.save_png(&out));
+        match result {
+            Ok(()) => println!("{}", out.display()),
+            Err(e) => {
+                eprintln!("{}: {e}", f.display());
+                std::process::exit(1);
+            }
         }
     }
     Ok(())

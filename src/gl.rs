@@ -105,7 +105,7 @@ pub struct Context<'a, 'd, T: Target, const L: usize = 8> {
 impl<'a, 'd, T: Target, const L: usize> Context<'a, 'd, T, L> {
     /// A context for a `width × height` image, with OpenGL's initial state: identity
     /// matrices, lighting off, colour white, normal (0, 0, 1), smooth shading, no culling, depth
-    /// test off, the classical light model, the default material and no lights. The target and
+    /// test off, the OpenGL light model (`LightModel::opengl()`), the default material and no lights. The target and
     /// depth buffer may hold a band of the image.
     pub fn new(target: &'a mut T, depth: &'a mut DepthBuffer<'d>, width: u16, height: u16) -> Self {
         let mut modelview = Vec::new();

@@ -1,0 +1,123 @@
+//! `microshade bake`: the committed `baked/teapot.rs` is exactly what the tool writes, and the
+//! `const` mesh it defines renders exactly like the OBJ loaded by the CLI with crease 60.
+
+mod common;
+
+use common::{differing, render_with_renderer, root, run, temp_dir};
+use microshade::geometry::Mesh;
+use microshade_cli::scene::Scene;
+
+mod baked {
+    include!("baked/teapot.rs");
+}
+use baked::{TEAPOT_NORMALS, TEAPOT_POSITIONS, TEAPOT_TRIANGLES};
+
+/// Built at compile time: `Mesh::new` is a `const fn` and validates the data there.
+const TEAPOT: Mesh<'static> = match Mesh::new(&TEAPOT_POSITIONS, &TEAPOT_NORMALS, &TEAPOT_TRIANGLES)
+{
+    Ok(m) => m,
+    Err(_) => panic!("the baked teapot is not a valid mesh"),
+};
+
+const COMMITTED: &str = include_str!("baked/teapot.rs");
+
+#[test]
+fn bake_reproduces_the_committed_file() {
+    let obj = root().join("assets/teapot.obj");
+    let obj = obj.to_str().unwrap();
+    // To standard output…
+    let o = run(&["bake", obj, "--crease", "60", "--name", "TEAPOT"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.stdout == COMMITTED.as_bytes(),
+        "`microshade bake assets/teapot.obj --crease 60 --name TEAPOT` no longer writes \
+         cli/tests/baked/teapot.rs: regenerate it with `-o cli/tests/baked/teapot.rs`"
+    );
+    // …and to a file, with the default name and weighting spelled out: the same bytes.
+    let tmp = temp_dir("bake");
+    let out = tmp.join("teapot.rs");
+    let o = run(&[
+        "bake",
+        obj,
+        "--crease=60",
+        "--weighting",
+        "angle",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), COMMITTED);
+}
+
+#[test]
+fn baked_teapot_renders_like_the_obj() {
+    // The runtime build agrees with the const one.
+    let runtime = Mesh::new(&TEAPOT_POSITIONS, &TEAPOT_NORMALS, &TEAPOT_TRIANGLES).unwrap();
+    assert_eq!(runtime.positions().len(), TEAPOT.positions().len());
+    assert_eq!(TEAPOT.triangles().len(), 992);
+
+    let text = r#"
+shade_model = "phong"
+[image]
+width = 96
+height = 96
+clear = [0.1, 0.1, 0.1]
+[camera]
+perspective = { fovy = 40, near = 1, far = 20 }
+look_at = { eye = [0, 2.2, 5.0], center = [0, 0.1, 0] }
+[light_model]
+two_side = true
+[[light]]
+position = [-1, 1.2, 1, 0]
+specular = [1, 1, 1]
+[[light]]
+position = [3, 2.5, 1, 1]
+diffuse = [0.5, 0.7, 1]
+spot_direction = [-2.6, -2.6, -1]
+spot_cutoff = 12
+[material]
+specular = [0.7, 0.7, 0.7]
+shininess = 48
+[[transform]]
+rotate = [-25, 0, 1, 0]
+[[transform]]
+scale = [0.1, 0.1, 0.1]
+[mesh]
+obj = "teapot.obj"
+crease = 60
+"#;
+    let scene = Scene::parse(text, &root().join("assets")).unwrap();
+    let data = microshade_cli::meshdata::build(&scene.mesh, &scene.base_dir).unwrap();
+    // The same data…
+    assert_eq!(data.positions, TEAPOT_POSITIONS);
+    assert_eq!(data.normals, TEAPOT_NORMALS);
+    assert_eq!(data.triangles, TEAPOT_TRIANGLES);
+    // …and the same pixels: the CLI's immediate-mode render of the OBJ against the baked
+    // const mesh drawn with `Renderer::draw_mesh`.
+    let (cli, stats) = microshade_cli::render::render(&scene, &data).unwrap();
+    assert_eq!(stats.triangles, 992);
+    let baked = render_with_renderer(&scene, &TEAPOT);
+    let clear = cli.pixels[0];
+    let covered = baked.pixels.iter().filter(|&&p| p != clear).count();
+    assert!(covered > 1500, "the teapot covers only {covered} pixels");
+    assert_eq!(differing(&cli, &baked), 0);
+}
+
+#[test]
+fn bake_errors() {
+    let tmp = temp_dir("bake-errors");
+    let missing = tmp.join("missing.obj");
+    let o = run(&["bake", missing.to_str().unwrap(), "--crease", "30"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("missing.obj") && err.contains("cannot read OBJ file"),
+        "{err}"
+    );
+    let bad = tmp.join("bad.obj");
+    std::fs::write(&bad, "v 0 0 0\nv 1 0 0\nf 1 2\n").unwrap();
+    let o = run(&["bake", bad.to_str().unwrap(), "--crease", "30"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("bad.obj:line 3"), "{err}");
+}
