@@ -86,12 +86,8 @@ impl Edge {
 #[derive(Clone, Copy, Debug, Default)]
 struct Plane {
     c: i64,
-    /// The exact x gradient, for evaluating at a span's start.
+    /// The x gradient (stepping uses it modulo 2³², see [`Track`]).
     gx_exact: i64,
-    /// The x gradient for stepping. Two adjacent covered pixels both lie within the
-    /// attribute's range, so wherever a span has a second pixel the gradient fits 32 bits;
-    /// only slivers one pixel wide have larger ones, and for them only `at` is used.
-    gx: i32,
     gy: i64,
 }
 
@@ -117,9 +113,17 @@ impl Plane {
         Plane {
             c,
             gx_exact: gx,
-            gx: gx.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32,
             gy,
         }
+    }
+
+    /// The value at a pixel modulo 2³² (see [`Track`]).
+    fn at_wrapping(&self, px: i32, py: i32) -> i32 {
+        let v = self
+            .c
+            .wrapping_add(self.gx_exact.wrapping_mul(i64::from(px)))
+            .wrapping_add(self.gy.wrapping_mul(i64::from(py)));
+        v as i32
     }
 
     #[inline(always)]
@@ -139,24 +143,68 @@ pub(crate) struct Raster {
     pub perspective: Option<u32>,
 }
 
-/// Attribute values along a span.
+/// Attribute values along the rows and spans of a triangle.
 trait Stepper<const N: usize> {
-    fn start(&mut self, x: i32, y: i32);
+    /// Moves to the start of row `y` at `x`, `dx` pixels right of the previous row's start
+    /// (`first` for the triangle's first row).
+    fn row(&mut self, x: i32, y: i32, dx: i32, first: bool);
+    /// Starts a span at the current row start.
+    fn begin_span(&mut self);
     fn current(&self) -> &[i32; N];
     fn step(&mut self);
 }
 
-/// Screen-space linear: plane equations stepped by their x gradient.
+/// A plane's value followed from row to row by additions.
+///
+/// The plane `C + Gx·px + Gy·py` has integer coefficients, so stepping it in 32-bit wrapping
+/// arithmetic is exact modulo 2³²: wherever the true value fits 32 bits (at every covered
+/// pixel), the stepped value equals it, with no drift over any number of rows.
+#[derive(Clone, Copy, Debug, Default)]
+struct Track {
+    row: i32,
+    gx: i32,
+    gy: i32,
+}
+
+impl Track {
+    fn new(p: &Plane) -> Track {
+        Track {
+            row: 0,
+            gx: p.gx_exact as i32,
+            gy: p.gy as i32,
+        }
+    }
+
+    #[inline(always)]
+    fn row(&mut self, p: &Plane, x: i32, y: i32, dx: i32, first: bool) {
+        self.row = if first {
+            p.at_wrapping(x, y)
+        } else {
+            self.row
+                .wrapping_add(self.gy)
+                .wrapping_add(self.gx.wrapping_mul(dx))
+        };
+    }
+}
+
+/// Screen-space linear: plane equations stepped by their gradients.
 struct Linear<'a, const N: usize> {
     planes: &'a [Plane; N],
+    t: [Track; N],
     a: [i32; N],
 }
 
 impl<const N: usize> Stepper<N> for Linear<'_, N> {
     #[inline(always)]
-    fn start(&mut self, x: i32, y: i32) {
-        for (k, pl) in self.planes.iter().enumerate() {
-            self.a[k] = pl.at(x, y);
+    fn row(&mut self, x: i32, y: i32, dx: i32, first: bool) {
+        for k in 0..N {
+            self.t[k].row(&self.planes[k], x, y, dx, first);
+        }
+    }
+    #[inline(always)]
+    fn begin_span(&mut self) {
+        for k in 0..N {
+            self.a[k] = self.t[k].row;
         }
     }
     #[inline(always)]
@@ -166,7 +214,7 @@ impl<const N: usize> Stepper<N> for Linear<'_, N> {
     #[inline(always)]
     fn step(&mut self) {
         for k in 0..N {
-            self.a[k] = self.a[k].wrapping_add(self.planes[k].gx);
+            self.a[k] = self.a[k].wrapping_add(self.t[k].gx);
         }
     }
 }
@@ -211,10 +259,12 @@ impl<const N: usize> Perspective<N> {
 }
 
 impl<const N: usize> Stepper<N> for Perspective<N> {
-    fn start(&mut self, x: i32, y: i32) {
+    fn row(&mut self, x: i32, y: i32, _dx: i32, _first: bool) {
         self.x = x;
         self.y = y;
-        self.cur = self.at(x);
+    }
+    fn begin_span(&mut self) {
+        self.cur = self.at(self.x);
         self.segment();
     }
     #[inline(always)]
@@ -330,6 +380,7 @@ pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
         _ => {
             let mut st = Linear {
                 planes: &planes,
+                t: planes.map(|p| Track::new(&p)),
                 a: [0; N],
             };
             rows_loop(
@@ -353,6 +404,8 @@ fn rows_loop<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<N>>(
     depth: &mut DepthBuffer,
     shade: &S,
 ) {
+    let mut zt = Track::new(zplane);
+    let mut prev = 0i32;
     for py in row_lo..row_hi {
         let (mut lo, mut hi) = (0i32, width);
         for e in edges.iter().flatten() {
@@ -362,12 +415,16 @@ fn rows_loop<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<N>>(
                 hi = hi.min(e.q);
             }
         }
+        let y = py as i32;
+        let first = py == row_lo;
+        let dx = lo.wrapping_sub(prev);
+        zt.row(zplane, lo, y, dx, first);
+        st.row(lo, y, dx, first);
+        prev = lo;
         if lo < hi {
-            let y = py as i32;
-            let z = zplane.at(lo, y);
-            st.start(lo, y);
+            st.begin_span();
             span(
-                cfg, py as u16, lo as u16, hi as u16, z, zplane.gx, st, target, depth, shade,
+                cfg, py as u16, lo as u16, hi as u16, zt.row, zt.gx, st, target, depth, shade,
             );
         }
         for e in edges.iter_mut().flatten() {
