@@ -1,0 +1,153 @@
+#!/usr/bin/env python3
+"""Tables for run.sh: results per scene and target against the host, sizes, budgets.
+
+Usage: report.py [--check] HOST_OUT FW_OUT...
+
+HOST_OUT is the host renderer's output; each FW_OUT a firmware's semihosting output, preceded
+by a line "elf TARGET PATH" (run.sh writes it) naming the target and its ELF for the sizes.
+
+Exit status 1 with --check if any target is missing a scene, reports an error, disagrees with
+the host on a pixel count or checksum, or fails its counter calibration.
+"""
+import re
+import subprocess
+import sys
+
+# Instruction budgets for one S1 frame (the benchmark's targets).
+BUDGETS = {"thumbv6m": 1_000_000, "thumbv7em": 750_000}
+MACHINES = {"thumbv6m": "Cortex-M0 code on mps2-an385", "thumbv7em": "Cortex-M4F, mps2-an386",
+            "riscv32imc": "RV32IMC, virt"}
+LINE = re.compile(r"^(\S+) (\S+) (frame=.*)$")
+
+
+def parse(path):
+    res, detail, calib, errors, elf, target = {}, {}, None, [], None, path
+    for line in open(path, errors="replace"):
+        line = line.rstrip("\n")
+        if line.startswith("elf "):
+            _, target, elf = line.split(" ", 2)
+        elif line.startswith("calib "):
+            calib = dict(kv.split("=") for kv in line.split()[2:])
+        elif line.startswith("# "):
+            f = line[2:].split()
+            detail[f[0]] = dict(kv.split("=") for kv in f[2:])
+        elif " error=" in line or line.startswith(("panic", "hardfault", "trap")):
+            errors.append(line)
+        else:
+            m = LINE.match(line)
+            if m:
+                res[m.group(1)] = dict(kv.split("=") for kv in m.group(3).split())
+    return res, detail, calib, errors, elf, target
+
+
+def sizes(elf):
+    """Section sizes and .text split by origin (symbol sizes from llvm-nm)."""
+    sec = {}
+    out = subprocess.run(["llvm-size", "-A", elf], capture_output=True, text=True).stdout
+    for line in out.splitlines():
+        f = line.split()
+        if len(f) >= 2 and f[0].startswith("."):
+            sec[f[0]] = int(f[1])
+    groups = {"microshade": 0, "runtime": 0, "core": 0, "fixed": 0, "bench": 0, "other": 0}
+    rodata_ms = 0
+    out = subprocess.run(["llvm-nm", "-S", "--size-sort", "--demangle", elf],
+                         capture_output=True, text=True).stdout
+    for line in out.splitlines():
+        f = line.split(None, 3)
+        if len(f) < 4:
+            continue
+        size, kind, name = int(f[1], 16), f[2], f[3]
+        if kind in "rR" and "microshade::" in name:
+            rodata_ms += size
+        if kind not in "tTW":
+            continue
+        if re.search(r"(^|[<$ ])microshade::|_\$LT\$microshade\.\.", name):
+            g = "microshade"
+        elif name.startswith(("compiler_builtins", "__aeabi", "__", "memcpy", "memset", "memmove",
+                              "memcmp", "<compiler_builtins")) or "compiler_builtins" in name:
+            g = "runtime"
+        elif name.startswith(("fixed::", "<fixed::", "_$LT$fixed")) or "az::" in name:
+            g = "fixed"
+        elif "core::" in name or name.startswith(("<&", "<u", "<i", "<str", "_$LT$")):
+            g = "core"
+        elif "microshade_bench" in name or "bench_fw" in name:
+            g = "bench"
+        else:
+            g = "other"
+        groups[g] += size
+    return sec, groups, rodata_ms
+
+
+def main():
+    args = sys.argv[1:]
+    check = "--check" in args
+    args = [a for a in args if a != "--check"]
+    host, _, _, herr, _, _ = parse(args[0])
+    failures = list(herr)
+    rows, size_rows, budget_rows = [], [], []
+    for path in args[1:]:
+        res, detail, calib, errors, elf, target = parse(path)
+        failures += [f"{target}: {e}" for e in errors]
+        if calib is None:
+            failures.append(f"{target}: no calibration line (did the firmware run?)")
+        else:
+            loop, meas = int(calib["loop"]), int(calib["measured"])
+            if abs(meas - loop) > 16:
+                failures.append(f"{target}: counter calibration {meas} for a {loop}-instruction loop")
+        for scene, h in host.items():
+            r = res.get(scene)
+            if r is None:
+                failures.append(f"{target}: {scene} missing")
+                continue
+            same = r["checksum"] == h["checksum"] and r["pixels"] == h["pixels"]
+            if not same:
+                failures.append(f"{target}: {scene} checksum {r['checksum']} pixels {r['pixels']}"
+                                f" != host {h['checksum']} {h['pixels']}")
+            d = detail.get(scene, {})
+            rows.append([scene, target, r["frame"], r["clear"], r["vertex"], r["raster"],
+                         r["prepare"], d.get("setup", "?"), r["pixels"], r["per_pixel"],
+                         d.get("stack_peak", "?"), r["checksum"], "ok" if same else "DIFF"])
+        if elf:
+            sec, groups, rodata_ms = sizes(elf)
+            text = sec.get(".text", 0) + sec.get(".vector_table", 0)
+            ram = sec.get(".data", 0) + sec.get(".bss", 0)
+            peak = max((int(d.get("stack_peak", 0)) for d in detail.values()), default=0)
+            size_rows.append([target, text, groups["microshade"], groups["runtime"], groups["core"],
+                              groups["fixed"], groups["bench"] + groups["other"],
+                              sec.get(".rodata", 0), rodata_ms, ram, peak])
+        if target in BUDGETS and "S1" in res:
+            f = int(res["S1"]["frame"])
+            budget_rows.append([target, MACHINES[target], f, BUDGETS[target],
+                                "within" if f <= BUDGETS[target] else f"over x{f / BUDGETS[target]:.1f}"])
+
+    def table(head, body):
+        w = [max(len(str(x)) for x in col) for col in zip(head, *body)]
+        for r in [head] + body:
+            print("  ".join(str(x).rjust(n) if i > 1 else str(x).ljust(n)
+                            for i, (x, n) in enumerate(zip(r, w))))
+
+    print("== instructions (QEMU -icount shift=6; per_pixel = raster / covered pixels)")
+    table(["scene", "target", "frame", "clear", "vertex", "raster", "prepare", "setup", "pixels",
+           "per_px", "stack", "checksum", "host"], rows)
+    print()
+    print("== code and memory (bytes; .text split by symbol names, inlined code counts where it lands)")
+    table(["target", ".text", "microshade", "runtime", "core", "fixed", "bench+rt", ".rodata",
+           "ms.rodata", "static RAM", "peak stack"], size_rows)
+    if budget_rows:
+        print()
+        print("== S1 frame budgets")
+        table(["target", "machine", "S1 frame", "budget", "status"], budget_rows)
+    if failures:
+        print()
+        print("== check failures" if check else "== differences")
+        for f in failures:
+            print("  " + f)
+    if check:
+        print()
+        print("check: " + ("FAILED" if failures else
+                           f"ok: {len(args) - 1} targets agree with the host on every scene"))
+        sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,347 @@
+//! The benchmark's scenes and its measured frame, shared by the firmware (`src/main.rs`, run
+//! under QEMU) and the host renderer (`host/`), so that both execute exactly the same code and
+//! their checksums can be compared.
+//!
+//! Scene S1 (normative): a UV sphere (radius 1, poles on y, 32 segments × 16 rings: 482
+//! vertices, 960 triangles, counter-clockwise from outside, normal = position) translated to
+//! z = −3, identity view, `Mat4::perspective(45, 1, 1, 10)`, a 240 × 240 viewport; one white
+//! directional light towards (1, 1, 1) in eye space (no ambient, no attenuation), global
+//! ambient 0.2, material ambient = diffuse = (0.8, 0.3, 0.2), specular 0.5, shininess 32,
+//! OpenGL light model (infinite viewer, Blinn half vector); Gouraud, screen-linear, back-face
+//! culling, 16-bit depth test, RGB565 output.
+//!
+//! S2 is S1 with Phong shading, S3 with flat shading, and [`Scene::S1Bands`] is S1 drawn in four
+//! bands of 60 rows (a 240 × 60 framebuffer and depth buffer; vertices processed once,
+//! `draw_processed` per band).
+//!
+//! A frame is: clear colour + clear depth (`clear`), `Renderer::process` (`vertex`),
+//! `Renderer::draw_processed` (`raster`). `Lighting` preparation is timed separately
+//! (`prepare`): it is per frame only when the lights or the material change. Pixel counts and
+//! checksums are computed outside the timed regions.
+#![no_std]
+
+use embedded_graphics_core::pixelcolor::{IntoStorage, Rgb565, RgbColor};
+use microshade::geometry::Mesh;
+use microshade::light::{Light, LightModel, Lighting, Material};
+use microshade::math::{Rgb, Vec3};
+use microshade::pipeline::{CachedVertex, DrawStats, Renderer, Shading};
+use microshade::target::{DepthBuffer, Framebuffer};
+use microshade::transform::{sin_cos, Mat4};
+
+/// Sphere segments (around y).
+pub const SEGMENTS: usize = 32;
+/// Sphere rings (pole to pole).
+pub const RINGS: usize = 16;
+/// Vertices: the two poles and `RINGS − 1` rings of `SEGMENTS`.
+pub const VERTICES: usize = 2 + (RINGS - 1) * SEGMENTS;
+/// Triangles: two caps of `SEGMENTS` and `RINGS − 2` bands of `2·SEGMENTS`.
+pub const TRIANGLES: usize = 2 * SEGMENTS * (RINGS - 1);
+
+/// Image width.
+pub const WIDTH: u16 = 240;
+/// Image height.
+pub const HEIGHT: u16 = 240;
+/// Pixels in the image.
+pub const PIXELS: usize = WIDTH as usize * HEIGHT as usize;
+/// Rows per band in [`Scene::S1Bands`].
+pub const BAND_ROWS: u16 = 60;
+/// Pixels in one band.
+pub const BAND_PIXELS: usize = WIDTH as usize * BAND_ROWS as usize;
+
+/// The clear colour. Every lit pixel of the scenes differs from it (the ambient term alone
+/// gives red 5, green 4, blue 1 in RGB565), so covered pixels are the non-background ones.
+pub const BACKGROUND: Rgb565 = Rgb565::BLACK;
+
+/// The light capacity of the prepared lighting: the scenes have one light. (The library's
+/// default `Lighting` holds 8, about 2.3 KiB more.)
+pub const LIGHTS: usize = 1;
+
+/// The benchmark's scenes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scene {
+    /// Gouraud, whole frame.
+    S1,
+    /// Phong, whole frame.
+    S2,
+    /// Flat (face normals), whole frame.
+    S3,
+    /// S1 in four bands of 60 rows.
+    S1Bands,
+}
+
+impl Scene {
+    /// Every scene, in the order they are run.
+    pub const ALL: [Scene; 4] = [Scene::S1, Scene::S2, Scene::S3, Scene::S1Bands];
+
+    /// The name printed in the results.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Scene::S1 => "S1",
+            Scene::S2 => "S2",
+            Scene::S3 => "S3",
+            Scene::S1Bands => "S1-bands",
+        }
+    }
+
+    /// The shading mode.
+    pub const fn shading(self) -> Shading {
+        match self {
+            Scene::S1 | Scene::S1Bands => Shading::Gouraud,
+            Scene::S2 => Shading::Phong,
+            Scene::S3 => Shading::Flat,
+        }
+    }
+}
+
+/// Fills `positions` (which are also the normals) and `triangles` with the S1 sphere.
+///
+/// Generated in `f32` with the library's `sin_cos`: IEEE single-precision arithmetic rounds
+/// the same in hardware and in the soft-float routines, so every target gets the same bits
+/// (the checksums compare them).
+pub fn generate_sphere(positions: &mut [Vec3; VERTICES], triangles: &mut [[u16; 3]; TRIANGLES]) {
+    use core::f32::consts::PI;
+    positions[0] = Vec3::from_bits(0, 1 << 16, 0);
+    for i in 1..RINGS {
+        let theta = PI * i as f32 / RINGS as f32;
+        let (r, y) = sin_cos(theta);
+        for j in 0..SEGMENTS {
+            let phi = 2.0 * PI * j as f32 / SEGMENTS as f32;
+            let (s, c) = sin_cos(phi);
+            positions[1 + (i - 1) * SEGMENTS + j] =
+                Vec3::from_f32(r * c, y, r * s).unwrap_or(Vec3::ZERO);
+        }
+    }
+    positions[VERTICES - 1] = Vec3::from_bits(0, -(1 << 16), 0);
+
+    let ring = |i: usize, j: usize| (1 + (i - 1) * SEGMENTS + j % SEGMENTS) as u16;
+    let south = (VERTICES - 1) as u16;
+    let mut t = 0;
+    let mut push = |tri: [u16; 3]| {
+        triangles[t] = tri;
+        t += 1;
+    };
+    for j in 0..SEGMENTS {
+        push([0, ring(1, j + 1), ring(1, j)]);
+    }
+    for i in 1..RINGS - 1 {
+        for j in 0..SEGMENTS {
+            let (a, b) = (ring(i, j), ring(i, j + 1));
+            let (c, d) = (ring(i + 1, j), ring(i + 1, j + 1));
+            push([a, b, d]);
+            push([a, d, c]);
+        }
+    }
+    for j in 0..SEGMENTS {
+        push([south, ring(RINGS - 1, j), ring(RINGS - 1, j + 1)]);
+    }
+}
+
+/// The light model: OpenGL's (half vector, infinite viewer, global ambient 0.2).
+pub fn light_model() -> LightModel {
+    LightModel::opengl()
+}
+
+/// The light: white, directional, towards (1, 1, 1) in eye space (normalized by the library).
+pub fn light() -> Light {
+    Light::directional(Vec3::from_bits(1 << 16, 1 << 16, 1 << 16))
+}
+
+/// The material: ambient = diffuse = (0.8, 0.3, 0.2), specular 0.5 grey, shininess 32.
+pub fn material() -> Material {
+    let kd = Rgb::from_f32(0.8, 0.3, 0.2).unwrap_or(Rgb::BLACK);
+    Material {
+        emission: Rgb::BLACK,
+        ambient: kd,
+        diffuse: kd,
+        specular: Rgb::from_f32(0.5, 0.5, 0.5).unwrap_or(Rgb::BLACK),
+        shininess: 32,
+    }
+}
+
+/// A monotonic counter read at the edges of the timed regions (instructions on the firmware,
+/// nanoseconds on the host).
+pub trait Clock {
+    /// The current count.
+    fn now(&mut self) -> u64;
+}
+
+/// The measurements of one scene.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Measure {
+    /// The whole frame (clear + vertex + raster).
+    pub frame: u64,
+    /// Colour and depth clears (all bands for the banded scene).
+    pub clear: u64,
+    /// `Renderer::process`.
+    pub vertex: u64,
+    /// `Renderer::draw_processed` (all bands for the banded scene).
+    pub raster: u64,
+    /// `Lighting::prepare`.
+    pub prepare: u64,
+    /// `Renderer::new`, `set_modelview` (normal matrix) and the projection matrix: per frame
+    /// only when the camera or the object moves.
+    pub setup: u64,
+    /// Non-background pixels.
+    pub pixels: u32,
+    /// FNV-1a 32 of the image's RGB565 values (each u16 as two bytes, low byte first), rows
+    /// top to bottom.
+    pub checksum: u32,
+    /// What `draw_processed` did (summed over the bands).
+    pub stats: DrawStats,
+}
+
+impl Measure {
+    /// Raster instructions per covered pixel, times 100 (0 if no pixel is covered).
+    pub fn per_pixel_x100(&self) -> u64 {
+        if self.pixels == 0 {
+            0
+        } else {
+            (self.raster * 100 + u64::from(self.pixels) / 2) / u64::from(self.pixels)
+        }
+    }
+}
+
+/// FNV-1a 32 offset basis.
+pub const FNV_OFFSET: u32 = 0x811c_9dc5;
+const FNV_PRIME: u32 = 0x0100_0193;
+
+/// Continues an FNV-1a 32 hash over pixels (each RGB565 value as two bytes, low first), and
+/// counts the non-background ones.
+pub fn hash_pixels(mut h: u32, pixels: &[Rgb565], covered: &mut u32) -> u32 {
+    for p in pixels {
+        let v: u16 = p.into_storage();
+        if *p != BACKGROUND {
+            *covered += 1;
+        }
+        for b in v.to_le_bytes() {
+            h ^= u32::from(b);
+            h = h.wrapping_mul(FNV_PRIME);
+        }
+    }
+    h
+}
+
+/// Why a scene could not run (a library call returned an error).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BenchError {
+    /// `Lighting::prepare` failed.
+    Lighting,
+    /// `Renderer::new` failed.
+    Renderer,
+    /// A buffer was rejected.
+    Buffer,
+    /// The mesh was rejected.
+    Mesh,
+    /// `process` or `draw_processed` failed.
+    Draw,
+}
+
+/// Memory for one run: the full-size colour and depth buffers (the banded scene uses their
+/// first `BAND_PIXELS` elements) and the vertex cache.
+pub struct Buffers<'a> {
+    /// `PIXELS` colour pixels.
+    pub color: &'a mut [Rgb565],
+    /// `PIXELS` depth values.
+    pub depth: &'a mut [u16],
+    /// `VERTICES` cache entries.
+    pub cache: &'a mut [CachedVertex],
+}
+
+/// Renders `scene` once from `positions` / `triangles` (the sphere) and measures it.
+///
+/// Nothing is cached from an earlier call: the lighting is prepared, the renderer set up, the
+/// buffers cleared and the vertices processed anew.
+#[inline(never)]
+pub fn run<C: Clock>(
+    scene: Scene,
+    positions: &[Vec3],
+    triangles: &[[u16; 3]],
+    buf: &mut Buffers<'_>,
+    clock: &mut C,
+) -> Result<Measure, BenchError> {
+    // The cost of reading the clock, subtracted from every region.
+    let overhead = {
+        let a = clock.now();
+        let b = clock.now();
+        b - a
+    };
+    let mut m = Measure::default();
+    let mesh = Mesh::new(positions, positions, triangles).map_err(|_| BenchError::Mesh)?;
+
+    let (model, lights, material) = (light_model(), [light()], material());
+    let t0 = clock.now();
+    let lighting = Lighting::<LIGHTS>::prepare(&model, &lights, &material);
+    let t1 = clock.now();
+    m.prepare = (t1 - t0).saturating_sub(overhead);
+    let lighting = lighting.map_err(|_| BenchError::Lighting)?;
+
+    let t0 = clock.now();
+    let r = Renderer::new(&lighting, WIDTH, HEIGHT).map(|mut r| {
+        r.set_modelview(Mat4::translate(Vec3::from_bits(0, 0, -3 << 16)));
+        r.projection = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
+        r.shading = scene.shading();
+        r
+    });
+    let t1 = clock.now();
+    m.setup = (t1 - t0).saturating_sub(overhead);
+    let r = r.map_err(|_| BenchError::Renderer)?;
+
+    let mut covered = 0u32;
+    let mut hash = FNV_OFFSET;
+    if scene == Scene::S1Bands {
+        let color = buf.color.get_mut(..BAND_PIXELS).ok_or(BenchError::Buffer)?;
+        let depth = buf.depth.get_mut(..BAND_PIXELS).ok_or(BenchError::Buffer)?;
+        let mut fb =
+            Framebuffer::band(color, WIDTH, 0..BAND_ROWS).map_err(|_| BenchError::Buffer)?;
+        let mut zb =
+            DepthBuffer::new(depth, WIDTH, 0..BAND_ROWS).map_err(|_| BenchError::Buffer)?;
+        let t0 = clock.now();
+        let done = r.process(&mesh, buf.cache);
+        let t1 = clock.now();
+        done.map_err(|_| BenchError::Draw)?;
+        m.vertex = (t1 - t0).saturating_sub(overhead);
+        for band in 0..HEIGHT / BAND_ROWS {
+            fb.set_rows(band * BAND_ROWS);
+            zb.set_rows(band * BAND_ROWS);
+            let t0 = clock.now();
+            fb.clear(BACKGROUND);
+            zb.clear();
+            let t1 = clock.now();
+            let stats = r.draw_processed(&mesh, buf.cache, &mut fb, &mut zb);
+            let t2 = clock.now();
+            let stats = stats.map_err(|_| BenchError::Draw)?;
+            m.clear += (t1 - t0).saturating_sub(overhead);
+            m.raster += (t2 - t1).saturating_sub(overhead);
+            m.stats.triangles += stats.triangles;
+            m.stats.rejected += stats.rejected;
+            m.stats.culled += stats.culled;
+            m.stats.clipped += stats.clipped;
+            m.stats.rasterized += stats.rasterized;
+            hash = hash_pixels(hash, fb.data(), &mut covered);
+        }
+        m.frame = m.clear + m.vertex + m.raster;
+    } else {
+        let mut fb =
+            Framebuffer::new(&mut *buf.color, WIDTH, HEIGHT).map_err(|_| BenchError::Buffer)?;
+        let mut zb =
+            DepthBuffer::new(&mut *buf.depth, WIDTH, 0..HEIGHT).map_err(|_| BenchError::Buffer)?;
+        let t0 = clock.now();
+        fb.clear(BACKGROUND);
+        zb.clear();
+        let t1 = clock.now();
+        let done = r.process(&mesh, buf.cache);
+        let t2 = clock.now();
+        let stats = r.draw_processed(&mesh, buf.cache, &mut fb, &mut zb);
+        let t3 = clock.now();
+        done.map_err(|_| BenchError::Draw)?;
+        m.stats = stats.map_err(|_| BenchError::Draw)?;
+        m.clear = (t1 - t0).saturating_sub(overhead);
+        m.vertex = (t2 - t1).saturating_sub(overhead);
+        m.raster = (t3 - t2).saturating_sub(overhead);
+        m.frame = (t3 - t0).saturating_sub(overhead);
+        hash = hash_pixels(hash, fb.data(), &mut covered);
+    }
+    m.pixels = covered;
+    m.checksum = hash;
+    Ok(m)
+}
