@@ -36,7 +36,6 @@ struct Edge {
     den: i32,
     step_q: i32,
     step_r: i32,
-    left: bool,
 }
 
 /// `ceil(n / d)` and the remainder `ceil·d − n` in `[0, d)`, for `d > 0`.
@@ -48,25 +47,45 @@ fn ceil_div(n: i64, d: i64) -> (i64, i64) {
 impl Edge {
     /// The edge `a → b` (non-horizontal) at the scanline centre `yc`.
     fn new(a: (i32, i32), b: (i32, i32), yc: i64, sub: i64) -> Edge {
-        let (ax, ay) = (i64::from(a.0), i64::from(a.1));
-        let (dx, dy) = (i64::from(b.0) - ax, i64::from(b.1) - ay);
+        let (dx, dy) = (
+            i64::from(b.0) - i64::from(a.0),
+            i64::from(b.1) - i64::from(a.1),
+        );
+        // Translating by whole pixels leaves coverage unchanged: measure from the pixel corner
+        // at or left of `a`, so that edges up to 1024 pixels long fit 32-bit arithmetic (one
+        // hardware division on the M4, a short library call rather than a 64-bit one on the M0).
+        let ox = i64::from(a.0).div_euclid(sub) * sub;
+        let (ax, ay) = (i64::from(a.0) - ox, i64::from(a.1));
         let sigma = if dy > 0 { 1 } else { -1 };
         let d = dy.abs();
         let den = sub * d;
         // num = σ·dx·(yc − ay) + D·(ax − S/2); bound = ceil(num / (S·D)).
         let num = sigma * dx * (yc - ay) + d * (ax - sub / 2);
-        let (q, r) = ceil_div(num, den);
         // Per scanline num grows by σ·dx·S = a·den + b with b in [0, den).
         let inc = sigma * dx * sub;
-        let a = inc.div_euclid(den);
-        let b = inc - a * den;
+        let small = |v: i64| v.unsigned_abs() < 1 << 30;
+        let (q, r, a, b) = if small(num) && small(den) && small(inc) {
+            let (num, den, inc) = (num as i32, den as i32, inc as i32);
+            let fl = num.div_euclid(den);
+            let q = fl + i32::from(fl * den != num);
+            let a = inc.div_euclid(den);
+            (
+                i64::from(q),
+                i64::from(q * den - num),
+                i64::from(a),
+                i64::from(inc - a * den),
+            )
+        } else {
+            let (q, r) = ceil_div(num, den);
+            let a = inc.div_euclid(den);
+            (q, r, a, inc - a * den)
+        };
         Edge {
-            q: q.clamp(-(1 << 30), 1 << 30) as i32,
+            q: (q + ox / sub).clamp(-(1 << 30), 1 << 30) as i32,
             r: r as i32,
             den: den as i32,
             step_q: a as i32,
             step_r: b as i32,
-            left: dy < 0,
         }
     }
 
@@ -77,6 +96,54 @@ impl Edge {
         if self.r < 0 {
             self.r += self.den;
             self.q = self.q.wrapping_add(1);
+        }
+    }
+}
+
+/// `1/A` for a triangle's doubled area `A > 0` as `m · 2^-e` with `m` below 2³¹: the one
+/// division of the triangle setup; every gradient is then a multiplication.
+#[derive(Clone, Copy, Debug)]
+struct Recip {
+    m: i64,
+    e: i32,
+}
+
+/// Gradients are bounded: slivers of tiny area have huge ones, and bounded, every product
+/// with a distance (below 2¹⁸ subpixels) stays within i64; a sliver covers a pixel or two.
+const G: i64 = 1 << 44;
+
+impl Recip {
+    fn new(area: i64) -> Recip {
+        let inv = (1u64 << 62) / area.unsigned_abs().max(1);
+        let s = (64 - inv.leading_zeros()).saturating_sub(31);
+        Recip {
+            m: (inv >> s) as i64,
+            e: 62 - s as i32,
+        }
+    }
+
+    /// `round(n · 2^k / A)`, clamped to ±`G`. Both factors are cut to 31 significant bits:
+    /// a relative error below 2⁻²⁹.
+    fn scaled(&self, n: i64, k: u32) -> i64 {
+        if n == 0 {
+            return 0;
+        }
+        let an = n.unsigned_abs();
+        let sn = (64 - an.leading_zeros()).saturating_sub(31);
+        let prod = (an >> sn) as i64 * self.m;
+        let sh = self.e - sn as i32 - k as i32;
+        let v = if sh > 0 {
+            (prod + (1 << (sh - 1))) >> sh
+        } else if sh > -18 && prod < (G >> -sh) {
+            prod << -sh
+        } else {
+            G
+        };
+        let v = v.min(G);
+        if n < 0 {
+            -v
+        } else {
+            v
         }
     }
 }
@@ -93,20 +160,15 @@ struct Plane {
 
 impl Plane {
     /// From the vertex values (in coverage order) over the subpixel triangle.
-    fn new(p: [(i64, i64); 3], a: [i64; 3], area: i64, sub_bits: u32) -> Plane {
+    fn new(p: [(i64, i64); 3], a: [i64; 3], recip: &Recip, sub_bits: u32) -> Plane {
         let (x0, y0) = p[0];
         let (dx1, dy1) = (p[1].0 - x0, p[1].1 - y0);
         let (dx2, dy2) = (p[2].0 - x0, p[2].1 - y0);
         let (da1, da2) = (a[1] - a[0], a[2] - a[0]);
         // Per subpixel: ∂a/∂x = (da1·dy2 − da2·dy1)/A, ∂a/∂y = (da2·dx1 − da1·dx2)/A; per
         // pixel times S, with F extra bits. Rounded to nearest.
-        let scale = 1i64 << (F + sub_bits);
-        let div = |n: i64| -> i64 { (2 * n * scale + area).div_euclid(2 * area) };
-        // Slivers of tiny area can have huge gradients; bounded, every product below stays
-        // within i64 (distances are below 2^18 subpixels), and a sliver covers a pixel or two.
-        const G: i64 = 1 << 44;
-        let gx = div(da1 * dy2 - da2 * dy1).clamp(-G, G);
-        let gy = div(da2 * dx1 - da1 * dx2).clamp(-G, G);
+        let gx = recip.scaled(da1 * dy2 - da2 * dy1, F + sub_bits);
+        let gy = recip.scaled(da2 * dx1 - da1 * dx2, F + sub_bits);
         let half = 1i64 << (sub_bits - 1);
         // V at the centre of pixel (0, 0): a0 + (gx·(S/2 − x0) + gy·(S/2 − y0))/S.
         let c = (a[0] << F) + ((gx * (half - x0) + gy * (half - y0)) >> sub_bits);
@@ -322,27 +384,58 @@ pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
         return;
     }
     let width = i32::from(target.width().min(depth.width()));
-    let yc0 = row_lo * sub + half;
 
-    let mut edges: [Option<Edge>; 3] = [None; 3];
-    for (i, e) in edges.iter_mut().enumerate() {
+    // Split at the middle vertex: above it and below it each side is one edge, so a row
+    // costs two edge steps. (For a convex triangle, the edge spanning a row is the one that
+    // bounds it: the other edge of that side lies outside there.)
+    let mut ys = [p[0].1, p[1].1, p[2].1];
+    ys.sort_unstable();
+    let (y_top, y_mid, y_bot) = (ys[0], ys[1], ys[2]);
+    let row_mid = ceil_div(y_mid - half, sub).0.clamp(row_lo, row_hi);
+    // Non-horizontal edges: (a, b, left?, ymin, ymax).
+    let mut sides: [Option<((i32, i32), (i32, i32), bool, i64, i64)>; 3] = [None; 3];
+    for (i, e) in sides.iter_mut().enumerate() {
         let (a, b) = (p[i], p[(i + 1) % 3]);
         if a.1 != b.1 {
-            *e = Some(Edge::new(
+            *e = Some((
                 (a.0 as i32, a.1 as i32),
                 (b.0 as i32, b.1 as i32),
-                yc0,
-                sub,
+                b.1 < a.1,
+                a.1.min(b.1),
+                a.1.max(b.1),
             ));
         }
     }
-
+    let pick = |left: bool, upper: bool, row: i64| -> Option<Edge> {
+        let mut found = None;
+        for &(a, b, l, lo, hi) in sides.iter().flatten() {
+            if l == left && (if upper { lo == y_top } else { hi == y_bot }) {
+                found = Some(Edge::new(a, b, row * sub + half, sub));
+            }
+        }
+        found
+    };
+    let halves = [
+        (
+            row_lo,
+            row_mid,
+            pick(true, true, row_lo),
+            pick(false, true, row_lo),
+        ),
+        (
+            row_mid,
+            row_hi,
+            pick(true, false, row_mid),
+            pick(false, false, row_mid),
+        ),
+    ];
+    let recip = Recip::new(area);
     let zs = order.map(|i| i64::from(v[i].z));
-    let zplane = Plane::new(p, zs, area, cfg.sub_bits);
+    let zplane = Plane::new(p, zs, &recip, cfg.sub_bits);
     let mut planes = [Plane::default(); N];
     for (k, pl) in planes.iter_mut().enumerate() {
         let a = order.map(|i| i64::from(v[i].attrs[k]));
-        *pl = Plane::new(p, a, area, cfg.sub_bits);
+        *pl = Plane::new(p, a, &recip, cfg.sub_bits);
     }
 
     match cfg.perspective {
@@ -357,7 +450,7 @@ pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
             let lq = [0, 1, 2].map(|j| {
                 let mut vals = [0i64; 3];
                 vals[j] = q[j];
-                Plane::new(p, vals, area, cfg.sub_bits)
+                Plane::new(p, vals, &recip, cfg.sub_bits)
             });
             let raw = order.map(|i| v[i].attrs.map(i64::from));
             let mut st = Perspective {
@@ -374,7 +467,7 @@ pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
                 inc: [0; N],
             };
             rows_loop(
-                cfg, row_lo, row_hi, width, &mut edges, &zplane, &mut st, target, depth, shade,
+                cfg, row_lo, width, &halves, &zplane, &mut st, target, depth, shade,
             );
         }
         _ => {
@@ -384,7 +477,7 @@ pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
                 a: [0; N],
             };
             rows_loop(
-                cfg, row_lo, row_hi, width, &mut edges, &zplane, &mut st, target, depth, shade,
+                cfg, row_lo, width, &halves, &zplane, &mut st, target, depth, shade,
             );
         }
     }
@@ -395,9 +488,8 @@ pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
 fn rows_loop<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<N>>(
     cfg: &Raster,
     row_lo: i64,
-    row_hi: i64,
     width: i32,
-    edges: &mut [Option<Edge>; 3],
+    halves: &[(i64, i64, Option<Edge>, Option<Edge>); 2],
     zplane: &Plane,
     st: &mut A,
     target: &mut T,
@@ -406,29 +498,26 @@ fn rows_loop<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<N>>(
 ) {
     let mut zt = Track::new(zplane);
     let mut prev = 0i32;
-    for py in row_lo..row_hi {
-        let (mut lo, mut hi) = (0i32, width);
-        for e in edges.iter().flatten() {
-            if e.left {
-                lo = lo.max(e.q);
-            } else {
-                hi = hi.min(e.q);
+    for &(from, to, left, right) in halves {
+        let (Some(mut l), Some(mut r)) = (left, right) else {
+            continue;
+        };
+        for py in from..to {
+            let (lo, hi) = (l.q.max(0), r.q.min(width));
+            let y = py as i32;
+            let first = py == row_lo;
+            let dx = lo.wrapping_sub(prev);
+            zt.row(zplane, lo, y, dx, first);
+            st.row(lo, y, dx, first);
+            prev = lo;
+            if lo < hi {
+                st.begin_span();
+                span(
+                    cfg, py as u16, lo as u16, hi as u16, zt.row, zt.gx, st, target, depth, shade,
+                );
             }
-        }
-        let y = py as i32;
-        let first = py == row_lo;
-        let dx = lo.wrapping_sub(prev);
-        zt.row(zplane, lo, y, dx, first);
-        st.row(lo, y, dx, first);
-        prev = lo;
-        if lo < hi {
-            st.begin_span();
-            span(
-                cfg, py as u16, lo as u16, hi as u16, zt.row, zt.gx, st, target, depth, shade,
-            );
-        }
-        for e in edges.iter_mut().flatten() {
-            e.step();
+            l.step();
+            r.step();
         }
     }
 }
@@ -463,13 +552,21 @@ fn span<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<N>>(
         let Some(row) = row.get_mut(usize::from(x0)..usize::from(x1)) else {
             return;
         };
-        for (x, (px, zd)) in (x0..).zip(row.iter_mut().zip(zrow.iter_mut())) {
-            let zz = (z.max(0) >> zshift) as u16;
-            if !cfg.depth_test || zz < *zd {
-                *zd = zz;
-                *px = shade.pixel(a.current(), x, y);
+        if cfg.depth_test {
+            for (x, (px, zd)) in (x0..).zip(row.iter_mut().zip(zrow.iter_mut())) {
+                let zz = (z.max(0) >> zshift) as u16;
+                if zz < *zd {
+                    *zd = zz;
+                    *px = shade.pixel(a.current(), x, y);
+                }
+                step(a, &mut z);
             }
-            step(a, &mut z);
+        } else {
+            // Without the depth test OpenGL neither reads nor writes depth.
+            for (x, px) in (x0..).zip(row.iter_mut()) {
+                *px = shade.pixel(a.current(), x, y);
+                a.step();
+            }
         }
         return;
     }
@@ -481,7 +578,9 @@ fn span<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<N>>(
     for (x, zd) in (x0..).zip(zrow.iter_mut()) {
         let zz = (z.max(0) >> zshift) as u16;
         if !cfg.depth_test || zz < *zd {
-            *zd = zz;
+            if cfg.depth_test {
+                *zd = zz;
+            }
             if n == 0 {
                 start = x;
             }
@@ -544,7 +643,10 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
     #[inline(always)]
     fn pixel(&self, a: &[i32; 3], x: u16, y: u16) -> P {
         const S: u32 = LEVEL_FRAC + F;
-        let l = |v: i32| (v.max(0) as u32 + (1 << (S - 1))) >> S;
+        // At covered pixels the value is a convex combination of non-negative vertex levels
+        // up to a few units of gradient rounding, far less than the rounding half added: no
+        // clamp is needed.
+        let l = |v: i32| (v.wrapping_add(1 << (S - 1)) as u32) >> S;
         P::from_levels(l(a[0]), l(a[1]), l(a[2]), x, y)
     }
 }
