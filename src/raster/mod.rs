@@ -348,6 +348,10 @@ impl<const N: usize> Stepper<N> for Perspective<N> {
     }
 }
 
+/// A non-horizontal edge before setup: its ends, whether it bounds rows on the left, and its
+/// y range.
+type Side = ((i32, i32), (i32, i32), bool, i64, i64);
+
 /// Draws one triangle of screen vertices (any winding; degenerate ones draw nothing).
 pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
     cfg: &Raster,
@@ -392,8 +396,7 @@ pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
     ys.sort_unstable();
     let (y_top, y_mid, y_bot) = (ys[0], ys[1], ys[2]);
     let row_mid = ceil_div(y_mid - half, sub).0.clamp(row_lo, row_hi);
-    // Non-horizontal edges: (a, b, left?, ymin, ymax).
-    let mut sides: [Option<((i32, i32), (i32, i32), bool, i64, i64)>; 3] = [None; 3];
+    let mut sides: [Option<Side>; 3] = [None; 3];
     for (i, e) in sides.iter_mut().enumerate() {
         let (a, b) = (p[i], p[(i + 1) % 3]);
         if a.1 != b.1 {
