@@ -38,6 +38,11 @@ struct Edge {
     step_r: i32,
 }
 
+/// `ceil(n / 2^k)`.
+fn ceil_shr(n: i64, k: u32) -> i64 {
+    -((-n) >> k)
+}
+
 /// `ceil(n / d)` and the remainder `ceil·d − n` in `[0, d)`, for `d > 0`.
 fn ceil_div(n: i64, d: i64) -> (i64, i64) {
     let q = n.div_euclid(d) + i64::from(n.rem_euclid(d) != 0);
@@ -54,7 +59,8 @@ impl Edge {
         // Translating by whole pixels leaves coverage unchanged: measure from the pixel corner
         // at or left of `a`, so that edges up to 1024 pixels long fit 32-bit arithmetic (one
         // hardware division on the M4, a short library call rather than a 64-bit one on the M0).
-        let ox = i64::from(a.0).div_euclid(sub) * sub;
+        // `sub` is a power of two: a mask floors to the pixel corner.
+        let ox = i64::from(a.0) & !(sub - 1);
         let (ax, ay) = (i64::from(a.0) - ox, i64::from(a.1));
         let sigma = if dy > 0 { 1 } else { -1 };
         let d = dy.abs();
@@ -378,12 +384,8 @@ pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
     let ymax = p.iter().map(|q| q.1).max().unwrap_or(0);
     let rows = target.rows();
     let band = depth.rows();
-    let row_lo = ceil_div(ymin - half, sub)
-        .0
-        .max(i64::from(rows.start.max(band.start)));
-    let row_hi = ceil_div(ymax - half, sub)
-        .0
-        .min(i64::from(rows.end.min(band.end)));
+    let row_lo = ceil_shr(ymin - half, cfg.sub_bits).max(i64::from(rows.start.max(band.start)));
+    let row_hi = ceil_shr(ymax - half, cfg.sub_bits).min(i64::from(rows.end.min(band.end)));
     if row_lo >= row_hi {
         return;
     }
@@ -395,7 +397,7 @@ pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
     let mut ys = [p[0].1, p[1].1, p[2].1];
     ys.sort_unstable();
     let (y_top, y_mid, y_bot) = (ys[0], ys[1], ys[2]);
-    let row_mid = ceil_div(y_mid - half, sub).0.clamp(row_lo, row_hi);
+    let row_mid = ceil_shr(y_mid - half, cfg.sub_bits).clamp(row_lo, row_hi);
     let mut sides: [Option<Side>; 3] = [None; 3];
     for (i, e) in sides.iter_mut().enumerate() {
         let (a, b) = (p[i], p[(i + 1) % 3]);
@@ -409,10 +411,17 @@ pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
             ));
         }
     }
+    // An edge spanning the whole height serves both halves: it is set up once (below the
+    // middle vertex, `None` means "keep stepping the upper half's edge").
     let pick = |left: bool, upper: bool, row: i64| -> Option<Edge> {
         let mut found = None;
         for &(a, b, l, lo, hi) in sides.iter().flatten() {
-            if l == left && (if upper { lo == y_top } else { hi == y_bot }) {
+            let wanted = if upper {
+                lo == y_top
+            } else {
+                hi == y_bot && lo != y_top
+            };
+            if l == left && wanted {
                 found = Some(Edge::new(a, b, row * sub + half, sub));
             }
         }
@@ -501,8 +510,11 @@ fn rows_loop<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<N>>(
 ) {
     let mut zt = Track::new(zplane);
     let mut prev = 0i32;
+    let (mut cur_l, mut cur_r) = (None, None);
     for &(from, to, left, right) in halves {
-        let (Some(mut l), Some(mut r)) = (left, right) else {
+        cur_l = left.or(cur_l);
+        cur_r = right.or(cur_r);
+        let (Some(l), Some(r)) = (cur_l.as_mut(), cur_r.as_mut()) else {
             continue;
         };
         for py in from..to {
