@@ -324,7 +324,8 @@ fn mat_f64(m: &Mat4) -> reference::transform::Mat4 {
     m.to_f32().map(|r| r.map(f64::from))
 }
 
-fn ref_model(m: &LightModel) -> reference::Model {
+/// The f64 reference's view of a light model.
+pub fn ref_model(m: &LightModel) -> reference::Model {
     use microshade::light::{Specular, Viewer};
     reference::Model {
         global_ambient: rgb_f64(m.global_ambient),
@@ -343,41 +344,49 @@ fn rgb_f64(c: Rgb) -> [f64; 3] {
     c.to_f32().map(f64::from)
 }
 
-/// The f64 reference's view of `scene`'s lighting.
-pub fn ref_lighting(
-    scene: &Scene,
-) -> (reference::Model, Vec<reference::Light>, reference::Material) {
+/// The f64 reference's view of a light.
+pub fn ref_light(l: &Light) -> reference::Light {
     use microshade::light::LightPosition;
-    let lights = scene
-        .lights
-        .iter()
-        .map(|l| reference::Light {
-            position: match l.position {
-                LightPosition::Directional(d) => reference::LightPosition::Directional(f(d)),
-                LightPosition::Positional(q) => reference::LightPosition::Positional(f(q)),
-            },
-            ambient: rgb_f64(l.ambient),
-            diffuse: rgb_f64(l.diffuse),
-            specular: rgb_f64(l.specular),
-            constant: l.attenuation.constant.to_num(),
-            linear: l.attenuation.linear.to_num(),
-            quadratic: l.attenuation.quadratic.to_num(),
-            spot: l.spot.map(|s| reference::Spot {
-                direction: f(s.direction),
-                exponent: f64::from(s.exponent.min(128)),
-                cos_cutoff: s.cos_cutoff.to_num::<f64>().min(1.0),
-            }),
-        })
-        .collect();
-    let m = &scene.material;
-    let material = reference::Material {
+    reference::Light {
+        position: match l.position {
+            LightPosition::Directional(d) => reference::LightPosition::Directional(f(d)),
+            LightPosition::Positional(q) => reference::LightPosition::Positional(f(q)),
+        },
+        ambient: rgb_f64(l.ambient),
+        diffuse: rgb_f64(l.diffuse),
+        specular: rgb_f64(l.specular),
+        constant: l.attenuation.constant.to_num(),
+        linear: l.attenuation.linear.to_num(),
+        quadratic: l.attenuation.quadratic.to_num(),
+        spot: l.spot.map(|s| reference::Spot {
+            direction: f(s.direction),
+            exponent: f64::from(s.exponent.min(128)),
+            cos_cutoff: s.cos_cutoff.to_num::<f64>().min(1.0),
+        }),
+    }
+}
+
+/// The f64 reference's view of a material.
+pub fn ref_material(m: &Material) -> reference::Material {
+    reference::Material {
         emission: rgb_f64(m.emission),
         ambient: rgb_f64(m.ambient),
         diffuse: rgb_f64(m.diffuse),
         specular: rgb_f64(m.specular),
         shininess: f64::from(m.shininess.min(128)),
-    };
-    (ref_model(&scene.model), lights, material)
+    }
+}
+
+/// The f64 reference's view of `scene`'s lighting.
+pub fn ref_lighting(
+    scene: &Scene,
+) -> (reference::Model, Vec<reference::Light>, reference::Material) {
+    let lights = scene.lights.iter().map(ref_light).collect();
+    (
+        ref_model(&scene.model),
+        lights,
+        ref_material(&scene.material),
+    )
 }
 
 /// Renders `scene` with the f64 reference, from the triangles the library rasterizes.

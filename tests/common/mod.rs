@@ -2,9 +2,7 @@
 //! microshade's fixed-point scene types to the f64 reference's plain ones.
 #![allow(dead_code)]
 
-use microshade::light::{
-    Facing, Light, LightModel, LightPosition, Lighting, Material, Specular, Viewer,
-};
+use microshade::light::{Facing, Light, LightModel, Lighting, Material};
 use microshade::math::{Rgb, Vec3};
 use microshade_ref as reference;
 
@@ -65,49 +63,7 @@ pub fn fc(c: Rgb) -> [f64; 3] {
     [c[0] as f64, c[1] as f64, c[2] as f64]
 }
 
-pub fn ref_model(m: &LightModel) -> reference::Model {
-    reference::Model {
-        global_ambient: fc(m.global_ambient),
-        local_viewer: m.viewer == Viewer::Local,
-        two_sided: m.two_sided,
-        specular: match m.specular {
-            Specular::Reflection => reference::Specular::Reflection,
-            Specular::HalfVector => reference::Specular::HalfVector,
-        },
-        clamp_attenuation: m.clamp_attenuation,
-        spot_on_directional: m.spot_on_directional,
-    }
-}
-
-pub fn ref_light(l: &Light) -> reference::Light {
-    reference::Light {
-        position: match l.position {
-            LightPosition::Directional(d) => reference::LightPosition::Directional(f(d)),
-            LightPosition::Positional(q) => reference::LightPosition::Positional(f(q)),
-        },
-        ambient: fc(l.ambient),
-        diffuse: fc(l.diffuse),
-        specular: fc(l.specular),
-        constant: l.attenuation.constant.to_num(),
-        linear: l.attenuation.linear.to_num(),
-        quadratic: l.attenuation.quadratic.to_num(),
-        spot: l.spot.map(|s| reference::Spot {
-            direction: f(s.direction),
-            exponent: f64::from(s.exponent.min(128)),
-            cos_cutoff: s.cos_cutoff.to_num::<f64>().min(1.0),
-        }),
-    }
-}
-
-pub fn ref_material(m: &Material) -> reference::Material {
-    reference::Material {
-        emission: fc(m.emission),
-        ambient: fc(m.ambient),
-        diffuse: fc(m.diffuse),
-        specular: fc(m.specular),
-        shininess: f64::from(m.shininess.min(128)),
-    }
-}
+pub use microshade_scenes::{ref_light, ref_material, ref_model};
 
 /// The margin by which the reference's two discontinuous tests are biased when the result
 /// lies on the other side of a boundary within the fixed-point precision.
