@@ -9,7 +9,7 @@
 use crate::clip::{clip_polygon, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES, MAX_POLY};
 use crate::geometry::Mesh;
 use crate::light::Lighting;
-use crate::math::{normalize, Vec3, V3};
+use crate::math::{normalize, normalize_near_unit, Vec3, V3};
 use crate::raster::{self, Flat, Gouraud, Raster, Shade, F, LEVEL_FRAC};
 use crate::target::{pixel_from_q15, DepthBuffer, Pixel, Target};
 use crate::transform::{round16, Mat4, NormalMatrix};
@@ -182,7 +182,7 @@ struct PhongDir<'a, const L: usize, const K: usize>(&'a Lighting<L, K>);
 impl<P: Pixel, const L: usize, const K: usize> Shade<3, P> for PhongDir<'_, L, K> {
     #[inline(always)]
     fn pixel(&self, a: &[i32; 3], x: u16, y: u16) -> P {
-        let n = normalize(V3::new(a[0], a[1], a[2]));
+        let n = normalize_near_unit(V3::new(a[0], a[1], a[2]), F);
         pixel_from_q15(self.0.shade_unit(V3::ZERO, n), x, y)
     }
 }
@@ -198,7 +198,7 @@ struct PhongPos<'a, const L: usize, const K: usize> {
 impl<P: Pixel, const L: usize, const K: usize> Shade<6, P> for PhongPos<'_, L, K> {
     #[inline(always)]
     fn pixel(&self, a: &[i32; 6], x: u16, y: u16) -> P {
-        let n = normalize(V3::new(a[0], a[1], a[2]));
+        let n = normalize_near_unit(V3::new(a[0], a[1], a[2]), F);
         let d = |v: i32| -> i32 {
             if self.shift >= F {
                 v << (self.shift - F)

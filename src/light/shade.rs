@@ -115,6 +115,7 @@ pub struct Lighting<const L: usize = 8, const K: usize = 128> {
     local_viewer: bool,
     two_sided: bool,
     half_vector: bool,
+    uses_position: bool,
 }
 
 fn mul_rgb(a: Rgb, b: Rgb) -> [u32; 3] {
@@ -219,6 +220,10 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             local_viewer,
             two_sided: model.two_sided,
             half_vector,
+            uses_position: local_viewer
+                || lights
+                    .iter()
+                    .any(|l| matches!(l.position, LightPosition::Positional(_))),
         })
     }
 
@@ -230,11 +235,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     /// Whether the lighting depends on the position of the point (a positional light or a
     /// local viewer); if not, per-pixel shading need not interpolate positions.
     pub fn needs_position(&self) -> bool {
-        self.local_viewer
-            || self
-                .lights
-                .iter()
-                .any(|l| matches!(l.source, Source::Positional { .. }))
+        self.uses_position
     }
 
     /// The lit colour at eye-space point `p` with normal `n` (any length; zero gives only the
@@ -258,7 +259,8 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     /// oriented. Returns Q15 channels in [0, 2¹⁵].
     #[inline]
     pub(crate) fn shade_unit(&self, p: V3, n: V3) -> [u32; 3] {
-        let p = clamp_pos(p);
+        // Only positional lights and a local viewer read the position.
+        let p = if self.uses_position { clamp_pos(p) } else { p };
         let v = if self.local_viewer {
             normalize(p.neg())
         } else {

@@ -8,7 +8,7 @@ mod fx;
 mod vector;
 
 pub(crate) use fx::Fx;
-pub(crate) use vector::{normalize, normalize_with_length, V3};
+pub(crate) use vector::{normalize, normalize_near_unit, normalize_with_length, V3};
 
 pub use fixed::types::{I16F16, U16F16, U1F15};
 

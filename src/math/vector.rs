@@ -156,6 +156,25 @@ pub(crate) fn normalize(v: V3) -> V3 {
     }
 }
 
+/// The unit vector along `v`, which has `frac` fractional bits beyond Q15 and a length near 1
+/// (an interpolated normal: components within ±1, length at least 1/2). Skips the general
+/// range reduction; anything else takes the general path.
+#[inline(always)]
+pub(crate) fn normalize_near_unit(v: V3, frac: u32) -> V3 {
+    let s = V3::new(v.x >> frac, v.y >> frac, v.z >> frac);
+    let big = |c: i32| c.unsigned_abs() > 1 << 15;
+    if big(s.x) || big(s.y) || big(s.z) {
+        return normalize(v);
+    }
+    // Each square is at most 2^30: the sum fits u32 and lies in inv_len's domain if ≥ 2^28.
+    let sq = (s.x * s.x) as u32 + (s.y * s.y) as u32 + (s.z * s.z) as u32;
+    if !((1 << 28)..=(3 << 30)).contains(&sq) {
+        return normalize(v);
+    }
+    let sc = Scaled { v: s, s: 0, sq };
+    unit(&sc, inv_len(sq))
+}
+
 /// The unit vector along `v`, its length and its squared length, in the units of `v`.
 #[inline]
 pub(crate) fn normalize_with_length(v: V3) -> (V3, Fx, Fx) {
