@@ -1,10 +1,16 @@
 #!/usr/bin/env python3
 """Tables for run.sh: results per scene and target against the host, sizes, budgets.
 
-Usage: report.py [--check] HOST_OUT FW_OUT...
+Usage: report.py [--check] [--results FILE] HOST_OUT FW_OUT...
 
 HOST_OUT is the host renderer's output; each FW_OUT a firmware's semihosting output, preceded
-by a line "elf TARGET PATH" (run.sh writes it) naming the target and its ELF for the sizes.
+by a line "elf TARGET PATH" (run.sh writes it) naming the target and its ELF for the sizes,
+then optionally a line "variants-elf TARGET PATH" and the variants firmware's output (the
+configuration variants of lib.rs, printed in a table of their own).
+
+--results FILE writes every result line (host and targets) as tab-separated values: scene,
+target, frame, clear, vertex, raster, prepare, setup, pixels, checksum, and whether the target
+agrees with the host (ok, DIFF; "-" on the host's lines).
 
 Exit status 1 with --check if any target is missing a scene, reports an error, disagrees with
 the host on a pixel count or checksum, or fails its counter calibration.
@@ -21,13 +27,17 @@ LINE = re.compile(r"^(\S+) (\S+) (frame=.*)$")
 
 
 def parse(path):
-    res, detail, calib, errors, elf, target = {}, {}, None, [], None, path
+    res, detail, calib, errors, elf, target = {}, {}, [], [], None, path
+    velf, variants, in_variants = None, set(), False
     for line in open(path, errors="replace"):
         line = line.rstrip("\n")
         if line.startswith("elf "):
             _, target, elf = line.split(" ", 2)
+        elif line.startswith("variants-elf "):
+            _, _, velf = line.split(" ", 2)
+            in_variants = True
         elif line.startswith("calib "):
-            calib = dict(kv.split("=") for kv in line.split()[2:])
+            calib.append(dict(kv.split("=") for kv in line.split()[2:]))
         elif line.startswith("# "):
             f = line[2:].split()
             detail[f[0]] = dict(kv.split("=") for kv in f[2:])
@@ -37,7 +47,9 @@ def parse(path):
             m = LINE.match(line)
             if m:
                 res[m.group(1)] = dict(kv.split("=") for kv in m.group(3).split())
-    return res, detail, calib, errors, elf, target
+                if in_variants:
+                    variants.add(m.group(1))
+    return res, detail, calib, errors, elf, target, velf, variants
 
 
 def sizes(elf):
@@ -82,16 +94,27 @@ def main():
     args = sys.argv[1:]
     check = "--check" in args
     args = [a for a in args if a != "--check"]
-    host, _, _, herr, _, _ = parse(args[0])
+    results_path = None
+    if "--results" in args:
+        i = args.index("--results")
+        results_path = args[i + 1]
+        del args[i:i + 2]
+    host, hdetail, _, herr, _, _, _, _ = parse(args[0])
     failures = list(herr)
     rows, size_rows, budget_rows = [], [], []
+    tsv = [[s, "host-ns", h["frame"], h["clear"], h["vertex"], h["raster"], h["prepare"],
+            hdetail.get(s, {}).get("setup", ""), h["pixels"], h["checksum"], "-"]
+           for s, h in host.items()]
+    all_variants, by_target = set(), {}
     for path in args[1:]:
-        res, detail, calib, errors, elf, target = parse(path)
+        res, detail, calib, errors, elf, target, velf, variants = parse(path)
+        all_variants |= variants
+        by_target[target] = res
         failures += [f"{target}: {e}" for e in errors]
-        if calib is None:
+        if not calib:
             failures.append(f"{target}: no calibration line (did the firmware run?)")
-        else:
-            loop, meas = int(calib["loop"]), int(calib["measured"])
+        for c in calib:
+            loop, meas = int(c["loop"]), int(c["measured"])
             if abs(meas - loop) > 16:
                 failures.append(f"{target}: counter calibration {meas} for a {loop}-instruction loop")
         for scene, h in host.items():
@@ -104,15 +127,24 @@ def main():
                 failures.append(f"{target}: {scene} checksum {r['checksum']} pixels {r['pixels']}"
                                 f" != host {h['checksum']} {h['pixels']}")
             d = detail.get(scene, {})
+            tsv.append([scene, target, r["frame"], r["clear"], r["vertex"], r["raster"],
+                        r["prepare"], d.get("setup", ""), r["pixels"], r["checksum"],
+                        "ok" if same else "DIFF"])
+            if scene in variants:
+                continue
             rows.append([scene, target, r["frame"], r["clear"], r["vertex"], r["raster"],
                          r["prepare"], d.get("setup", "?"), r["pixels"], r["per_pixel"],
                          d.get("stack_peak", "?"), r["checksum"], "ok" if same else "DIFF"])
-        if elf:
-            sec, groups, rodata_ms = sizes(elf)
+        for name, path_, scenes in [(target, elf, lambda s: s not in variants),
+                                    (f"{target} (variants)", velf, lambda s: s in variants)]:
+            if not path_:
+                continue
+            sec, groups, rodata_ms = sizes(path_)
             text = sec.get(".text", 0) + sec.get(".vector_table", 0)
             ram = sec.get(".data", 0) + sec.get(".bss", 0)
-            peak = max((int(d.get("stack_peak", 0)) for d in detail.values()), default=0)
-            size_rows.append([target, text, groups["microshade"], groups["runtime"], groups["core"],
+            peak = max((int(d.get("stack_peak", 0)) for s, d in detail.items() if scenes(s)),
+                       default=0)
+            size_rows.append([name, text, groups["microshade"], groups["runtime"], groups["core"],
                               groups["fixed"], groups["bench"] + groups["other"],
                               sec.get(".rodata", 0), rodata_ms, ram, peak])
         if target in BUDGETS and "S1" in res:
@@ -130,6 +162,37 @@ def main():
     table(["scene", "target", "frame", "clear", "vertex", "raster", "prepare", "setup", "pixels",
            "per_px", "stack", "checksum", "host"], rows)
     print()
+    if all_variants:
+        targets = list(by_target)
+        vrows = []
+        for scene, h in host.items():
+            if scene not in all_variants:
+                continue
+            # Against the control in the same binary (the defaults, "-K128"): the variants
+            # binary inlines differently, so its counts are compared among themselves; the
+            # controls against the normative binary's scene.
+            base = scene.split("-")[0] + "-K128"
+            if scene == base or base not in all_variants:
+                base = scene.split("-")[0]
+            row = [scene, base]
+            agree = True
+            for t in targets:
+                r, b = by_target[t].get(scene), by_target[t].get(base)
+                if r is None:
+                    row += ["-", "-"]
+                    agree = False
+                    continue
+                f = int(r["frame"])
+                row += [f, f"{100.0 * (f / int(b['frame']) - 1):+.1f}%" if b else "?"]
+                agree &= r["checksum"] == h["checksum"] and r["pixels"] == h["pixels"]
+            vrows.append(row + [h["pixels"], h["checksum"], "ok" if agree else "DIFF"])
+        print("== configuration variants (bench-fw-variants; frame instructions against the base:"
+              " the binary's own default control, the control against the normative scene)")
+        head = ["variant", "base"]
+        for t in targets:
+            head += [t, "vs base"]
+        table(head + ["pixels", "checksum", "host"], vrows)
+        print()
     print("== code and memory (bytes; .text split by symbol names, inlined code counts where it lands)")
     table(["target", ".text", "microshade", "runtime", "core", "fixed", "bench+rt", ".rodata",
            "ms.rodata", "static RAM", "peak stack"], size_rows)
@@ -142,6 +205,12 @@ def main():
         print("== check failures" if check else "== differences")
         for f in failures:
             print("  " + f)
+    if results_path:
+        with open(results_path, "w") as out:
+            out.write("\t".join(["scene", "target", "frame", "clear", "vertex", "raster", "prepare",
+                                 "setup", "pixels", "checksum", "agrees"]) + "\n")
+            for r in tsv:
+                out.write("\t".join(str(x) for x in r) + "\n")
     if check:
         print()
         print("check: " + ("FAILED" if failures else

@@ -2,15 +2,20 @@
 # The emulated-microcontroller benchmark of microshade.
 #
 #   run.sh            build the firmware for the three targets and the host renderer, run every
-#                     scene under QEMU (-icount shift=6), print the tables
+#                     scene and configuration variant under QEMU (-icount shift=6), print the
+#                     tables
 #   run.sh --check    the same, and exit non-zero if any target's pixel count or checksum
 #                     differs from the host's (or a run fails)
 #   run.sh --profile [S1|S2|S3]
 #                     instruction profile of one scene per target from a QEMU execution trace
 #                     (firmware built with --features profile; see profile.py)
 #
+# Every run also writes the results as tab-separated values (one line per scene and target,
+# host included) to target/results.tsv, or to BENCH_RESULTS.
+#
 # Environment: BENCH_TIMEOUT (seconds per QEMU run, default 120), BENCH_TARGETS (a subset of
-# the targets, space-separated).
+# the targets, space-separated), BENCH_VARIANTS=0 (skip the configuration variants: only the
+# normative scenes S1-S3 and S1-bands), BENCH_RESULTS (where to write the results).
 set -euo pipefail
 cd "$(dirname "$0")"
 here=$(pwd)
@@ -25,12 +30,14 @@ case "${1:-}" in
   "") ;;
   --check) mode=check ;;
   --profile) mode=profile; scene=${2:-S1} ;;
-  -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+  -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
   *) echo "usage: $0 [--check | --profile [S1|S2|S3]]" >&2; exit 2 ;;
 esac
 case "$scene" in S1|S2|S3) ;; *) echo "profile: whole-frame scenes only (S1, S2, S3)" >&2; exit 2 ;; esac
 
 timeout_s=${BENCH_TIMEOUT:-120}
+variants=${BENCH_VARIANTS:-1}
+results=${BENCH_RESULTS:-$here/target/results.tsv}
 read -r -a targets <<< "${BENCH_TARGETS:-thumbv6m-none-eabi thumbv7em-none-eabihf riscv32imc-unknown-none-elf}"
 
 apt_install() {
@@ -118,8 +125,8 @@ for t in "${targets[@]}"; do target_flags+=(--target "$t"); done
 
 if [ "$mode" = profile ]; then
   echo "== build (profile feature)"
-  cargo build --release -p microshade-bench-fw --features profile --target-dir target/profile \
-    "${target_flags[@]}"
+  cargo build --release -p microshade-bench-fw --bin bench-fw --features profile \
+    --target-dir target/profile "${target_flags[@]}"
   sel=$scene
   for t in "${targets[@]}"; do
     elf=target/profile/$t/release/bench-fw
@@ -135,7 +142,14 @@ if [ "$mode" = profile ]; then
 fi
 
 echo "== build"
-cargo build --release -p microshade-bench-fw "${target_flags[@]}"
+# Both binaries: bench-fw (the normative scenes) and bench-fw-variants (lib.rs VARIANTS).
+bins=(--bin bench-fw)
+host_args=(--no-variants)
+if [ "$variants" != 0 ]; then
+  bins+=(--bin bench-fw-variants)
+  host_args=()
+fi
+cargo build --release -p microshade-bench-fw "${bins[@]}" "${target_flags[@]}"
 cargo build --release -p microshade-bench-host
 built=$(date +%s)
 
@@ -143,15 +157,21 @@ out=$(mktemp -d /tmp/bench-fw.XXXXXX)
 trap 'rm -rf "$out"' EXIT
 sel=
 echo "== run"
-./target/release/microshade-bench-host > "$out/host.out"
+./target/release/microshade-bench-host "${host_args[@]}" > "$out/host.out"
 outs=()
 for t in "${targets[@]}"; do
   elf=target/$t/release/bench-fw
   check_elf "$elf"
+  velf=target/$t/release/bench-fw-variants
+  if [ "$variants" != 0 ]; then check_elf "$velf"; fi
   short=${t%%-*}
   {
     echo "elf $short $here/$elf"
     run_qemu "$t" "$elf" -icount shift=6 || echo "$short error=qemu exit status $?"
+    if [ "$variants" != 0 ]; then
+      echo "variants-elf $short $here/$velf"
+      run_qemu "$t" "$velf" -icount shift=6 || echo "$short error=qemu exit status $? (variants)"
+    fi
   } > "$out/$short.out" &
   outs+=("$out/$short.out")
 done
@@ -164,9 +184,9 @@ echo "library: microshade ${commit}${dirty:+ (src/ modified)}; $(qemu-system-arm
 echo
 rc=0
 if [ "$mode" = check ]; then
-  python3 report.py --check "$out/host.out" "${outs[@]}" || rc=$?
+  python3 report.py --check --results "$results" "$out/host.out" "${outs[@]}" || rc=$?
 else
-  python3 report.py "$out/host.out" "${outs[@]}" || rc=$?
+  python3 report.py --results "$results" "$out/host.out" "${outs[@]}" || rc=$?
 fi
 echo
 echo "time: build $((built - start)) s, runs $((done_at - built)) s"

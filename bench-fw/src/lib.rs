@@ -14,6 +14,13 @@
 //! bands of 60 rows (a 240 × 60 framebuffer and depth buffer; vertices processed once,
 //! `draw_processed` per band).
 //!
+//! [`VARIANTS`] are S1, S2 and S3 with one numeric setting changed from the library's default
+//! ([`Config::DEFAULT`]: 128-entry power tables, 4 subpixel bits, screen-linear
+//! interpolation): the power-table size, the subpixel bits or perspective-correct
+//! interpolation. They are not normative; they price the accuracy settings (see
+//! `docs/tradeoff.md` in the library). The firmware runs them as a second binary,
+//! `bench-fw-variants`, so that the normative binary's code and counts do not change.
+//!
 //! A frame is: clear colour + clear depth (`clear`), `Renderer::process` (`vertex`),
 //! `Renderer::draw_processed` (`raster`). `Lighting` preparation is timed separately
 //! (`prepare`): it is per frame only when the lights or the material change. Pixel counts and
@@ -24,7 +31,7 @@ use embedded_graphics_core::pixelcolor::{IntoStorage, Rgb565, RgbColor};
 use microshade::geometry::Mesh;
 use microshade::light::{Light, LightModel, Lighting, Material};
 use microshade::math::{Rgb, Vec3};
-use microshade::pipeline::{CachedVertex, DrawStats, Renderer, Shading};
+use microshade::pipeline::{CachedVertex, DrawStats, Interpolation, Renderer, Shading};
 use microshade::target::{DepthBuffer, Framebuffer};
 use microshade::transform::{sin_cos, Mat4};
 
@@ -92,6 +99,107 @@ impl Scene {
         }
     }
 }
+
+/// A numeric configuration of the pipeline: the settings the variants change.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Config {
+    /// Entries per power table (`K` of `Lighting<L, K>`): one of [`POW_TABLE_SIZES`].
+    pub pow_entries: usize,
+    /// Subpixel bits of the viewport (`Renderer::set_viewport`).
+    pub subpixel_bits: u8,
+    /// Attribute interpolation.
+    pub interpolation: Interpolation,
+}
+
+impl Config {
+    /// The library's defaults, which S1, S2, S3 and S1-bands use.
+    pub const DEFAULT: Config = Config {
+        pow_entries: 128,
+        subpixel_bits: 4,
+        interpolation: Interpolation::Linear,
+    };
+
+    const fn k(pow_entries: usize) -> Config {
+        Config {
+            pow_entries,
+            ..Config::DEFAULT
+        }
+    }
+
+    const fn sub(subpixel_bits: u8) -> Config {
+        Config {
+            subpixel_bits,
+            ..Config::DEFAULT
+        }
+    }
+
+    const fn persp(log2_step: u8) -> Config {
+        Config {
+            interpolation: Interpolation::Perspective { log2_step },
+            ..Config::DEFAULT
+        }
+    }
+}
+
+/// The power-table sizes the firmware is built for ([`run_variant`] accepts these).
+pub const POW_TABLE_SIZES: [usize; 5] = [16, 32, 64, 128, 256];
+
+/// A whole-frame scene (S1, S2 or S3) with a non-default [`Config`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Variant {
+    /// The name printed in the results: the scene, a dash, the changed setting
+    /// (`K` power-table entries, `sub` subpixel bits, `persp` perspective-correct every
+    /// 2^n pixels).
+    pub name: &'static str,
+    /// The scene it varies.
+    pub scene: Scene,
+    /// Its configuration.
+    pub config: Config,
+}
+
+const fn variant(name: &'static str, scene: Scene, config: Config) -> Variant {
+    Variant {
+        name,
+        scene,
+        config,
+    }
+}
+
+/// The configuration variants, in the order they are run. `S1-K128`, `S2-K128` and `S3-K128`
+/// are S1, S2 and S3 (the defaults: their checksums must be equal), run by the variants binary
+/// as the controls its other variants compare with: the variants binary holds five
+/// instantiations of the library, so the compiler inlines differently there and its counts
+/// for the same frame differ slightly from the normative binary's.
+pub const VARIANTS: [Variant; 28] = [
+    variant("S1-K16", Scene::S1, Config::k(16)),
+    variant("S1-K32", Scene::S1, Config::k(32)),
+    variant("S1-K64", Scene::S1, Config::k(64)),
+    variant("S1-K128", Scene::S1, Config::k(128)),
+    variant("S1-K256", Scene::S1, Config::k(256)),
+    variant("S1-sub2", Scene::S1, Config::sub(2)),
+    variant("S1-sub3", Scene::S1, Config::sub(3)),
+    variant("S1-sub6", Scene::S1, Config::sub(6)),
+    variant("S1-persp0", Scene::S1, Config::persp(0)),
+    variant("S1-persp2", Scene::S1, Config::persp(2)),
+    variant("S1-persp3", Scene::S1, Config::persp(3)),
+    variant("S1-persp4", Scene::S1, Config::persp(4)),
+    variant("S2-K16", Scene::S2, Config::k(16)),
+    variant("S2-K32", Scene::S2, Config::k(32)),
+    variant("S2-K64", Scene::S2, Config::k(64)),
+    variant("S2-K128", Scene::S2, Config::k(128)),
+    variant("S2-K256", Scene::S2, Config::k(256)),
+    variant("S2-sub2", Scene::S2, Config::sub(2)),
+    variant("S2-sub3", Scene::S2, Config::sub(3)),
+    variant("S2-sub6", Scene::S2, Config::sub(6)),
+    variant("S2-persp0", Scene::S2, Config::persp(0)),
+    variant("S2-persp2", Scene::S2, Config::persp(2)),
+    variant("S2-persp3", Scene::S2, Config::persp(3)),
+    variant("S2-persp4", Scene::S2, Config::persp(4)),
+    variant("S3-K128", Scene::S3, Config::k(128)),
+    variant("S3-sub2", Scene::S3, Config::sub(2)),
+    variant("S3-sub3", Scene::S3, Config::sub(3)),
+    variant("S3-sub6", Scene::S3, Config::sub(6)),
+];
 
 /// Fills `positions` (which are also the normals) and `triangles` with the S1 sphere.
 ///
@@ -343,5 +451,96 @@ pub fn run<C: Clock>(
     }
     m.pixels = covered;
     m.checksum = hash;
+    Ok(m)
+}
+
+/// [`run`] for a configuration variant: the same measured frame (whole frame only), with the
+/// variant's power-table size, subpixel bits and interpolation. A power-table size outside
+/// [`POW_TABLE_SIZES`] is a [`BenchError::Lighting`].
+///
+/// [`run`] itself is left as it was, so that the normative scenes' machine code does not
+/// change; `S1-K128` and `S2-K128` (the defaults) must give S1's and S2's pixels.
+#[inline(never)]
+pub fn run_variant<C: Clock>(
+    variant: &Variant,
+    positions: &[Vec3],
+    triangles: &[[u16; 3]],
+    buf: &mut Buffers<'_>,
+    clock: &mut C,
+) -> Result<Measure, BenchError> {
+    let (s, c) = (variant.scene, variant.config);
+    match c.pow_entries {
+        16 => frame::<C, 16>(s, c, positions, triangles, buf, clock),
+        32 => frame::<C, 32>(s, c, positions, triangles, buf, clock),
+        64 => frame::<C, 64>(s, c, positions, triangles, buf, clock),
+        128 => frame::<C, 128>(s, c, positions, triangles, buf, clock),
+        256 => frame::<C, 256>(s, c, positions, triangles, buf, clock),
+        _ => Err(BenchError::Lighting),
+    }
+}
+
+/// The whole-frame path of [`run`] with `K`-entry power tables and `config`'s subpixel bits
+/// and interpolation (`config.pow_entries` is not read: `K` is).
+#[inline(always)]
+fn frame<C: Clock, const K: usize>(
+    scene: Scene,
+    config: Config,
+    positions: &[Vec3],
+    triangles: &[[u16; 3]],
+    buf: &mut Buffers<'_>,
+    clock: &mut C,
+) -> Result<Measure, BenchError> {
+    if scene == Scene::S1Bands {
+        return Err(BenchError::Buffer);
+    }
+    let overhead = {
+        let a = clock.now();
+        let b = clock.now();
+        b - a
+    };
+    let mut m = Measure::default();
+    let mesh = Mesh::new(positions, positions, triangles).map_err(|_| BenchError::Mesh)?;
+
+    let (model, lights, material) = (light_model(), [light()], material());
+    let t0 = clock.now();
+    let lighting = Lighting::<LIGHTS, K>::prepare(&model, &lights, &material);
+    let t1 = clock.now();
+    m.prepare = (t1 - t0).saturating_sub(overhead);
+    let lighting = lighting.map_err(|_| BenchError::Lighting)?;
+
+    let t0 = clock.now();
+    let r = Renderer::new(&lighting, WIDTH, HEIGHT).and_then(|mut r| {
+        r.set_modelview(Mat4::translate(Vec3::from_bits(0, 0, -3 << 16)));
+        r.projection = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
+        r.shading = scene.shading();
+        r.set_viewport(WIDTH, HEIGHT, u32::from(config.subpixel_bits))?;
+        r.interpolation = config.interpolation;
+        Ok(r)
+    });
+    let t1 = clock.now();
+    m.setup = (t1 - t0).saturating_sub(overhead);
+    let r = r.map_err(|_| BenchError::Renderer)?;
+
+    let mut fb =
+        Framebuffer::new(&mut *buf.color, WIDTH, HEIGHT).map_err(|_| BenchError::Buffer)?;
+    let mut zb =
+        DepthBuffer::new(&mut *buf.depth, WIDTH, 0..HEIGHT).map_err(|_| BenchError::Buffer)?;
+    let t0 = clock.now();
+    fb.clear(BACKGROUND);
+    zb.clear();
+    let t1 = clock.now();
+    let done = r.process(&mesh, buf.cache);
+    let t2 = clock.now();
+    let stats = r.draw_processed(&mesh, buf.cache, &mut fb, &mut zb);
+    let t3 = clock.now();
+    done.map_err(|_| BenchError::Draw)?;
+    m.stats = stats.map_err(|_| BenchError::Draw)?;
+    m.clear = (t1 - t0).saturating_sub(overhead);
+    m.vertex = (t2 - t1).saturating_sub(overhead);
+    m.raster = (t3 - t2).saturating_sub(overhead);
+    m.frame = (t3 - t0).saturating_sub(overhead);
+    let mut covered = 0u32;
+    m.checksum = hash_pixels(FNV_OFFSET, fb.data(), &mut covered);
+    m.pixels = covered;
     Ok(m)
 }

@@ -10,6 +10,33 @@
 #[cfg(target_os = "none")]
 mod fw;
 
+#[cfg(target_os = "none")]
+use microshade_bench::{run, BenchError, Buffers, Clock, Measure, Scene};
+
+/// This binary's scenes: the normative ones, [`Scene::ALL`].
+#[cfg(target_os = "none")]
+const SUITE: [&str; Scene::ALL.len()] = {
+    let mut names = [""; Scene::ALL.len()];
+    let mut i = 0;
+    while i < names.len() {
+        names[i] = Scene::ALL[i].name();
+        i += 1;
+    }
+    names
+};
+
+/// Runs scene `i` of [`SUITE`].
+#[cfg(target_os = "none")]
+fn run_scene<C: Clock>(
+    i: usize,
+    positions: &[microshade::math::Vec3],
+    triangles: &[[u16; 3]],
+    buf: &mut Buffers<'_>,
+    clock: &mut C,
+) -> Result<Measure, BenchError> {
+    run(Scene::ALL[i], positions, triangles, buf, clock)
+}
+
 #[cfg(not(target_os = "none"))]
 fn main() {
     eprintln!(

@@ -216,8 +216,8 @@ trait Stepper<const N: usize> {
     /// Moves to the start of row `y` at `x`, `dx` pixels right of the previous row's start
     /// (`first` for the triangle's first row).
     fn row(&mut self, x: i32, y: i32, dx: i32, first: bool);
-    /// Starts a span at the current row start.
-    fn begin_span(&mut self);
+    /// Starts a span at the current row start, `len` pixels long.
+    fn begin_span(&mut self, len: i32);
     fn current(&self) -> &[i32; N];
     fn step(&mut self);
 }
@@ -270,7 +270,7 @@ impl<const N: usize> Stepper<N> for Linear<'_, N> {
         }
     }
     #[inline(always)]
-    fn begin_span(&mut self) {
+    fn begin_span(&mut self, _len: i32) {
         for k in 0..N {
             self.a[k] = self.t[k].row;
         }
@@ -299,6 +299,8 @@ struct Perspective<const N: usize> {
     log2: u32,
     x: i32,
     y: i32,
+    end: i32,
+    seg: i32,
     left: u32,
     cur: [i32; N],
     next: [i32; N],
@@ -317,12 +319,21 @@ impl<const N: usize> Perspective<N> {
         })
     }
 
+    /// The next exact point: `2^log2` pixels on, or the span's last pixel if nearer, so that
+    /// no segment reaches outside the triangle (where the weights extrapolate badly).
     fn segment(&mut self) {
-        self.next = self.at(self.x + (1 << self.log2));
+        let n = (self.end - self.x).clamp(1, 1 << self.log2);
+        self.next = self.at(self.x + n);
         for k in 0..N {
-            self.inc[k] = ((i64::from(self.next[k]) - i64::from(self.cur[k])) >> self.log2) as i32;
+            let d = i64::from(self.next[k]) - i64::from(self.cur[k]);
+            self.inc[k] = if n == 1 << self.log2 {
+                d >> self.log2
+            } else {
+                d / i64::from(n)
+            } as i32;
         }
-        self.left = 1 << self.log2;
+        self.left = n as u32;
+        self.seg = n;
     }
 }
 
@@ -331,7 +342,9 @@ impl<const N: usize> Stepper<N> for Perspective<N> {
         self.x = x;
         self.y = y;
     }
-    fn begin_span(&mut self) {
+    fn begin_span(&mut self, len: i32) {
+        // The last pixel: segments end there at the latest.
+        self.end = self.x + len - 1;
         self.cur = self.at(self.x);
         self.segment();
     }
@@ -343,7 +356,7 @@ impl<const N: usize> Stepper<N> for Perspective<N> {
     fn step(&mut self) {
         self.left -= 1;
         if self.left == 0 {
-            self.x += 1 << self.log2;
+            self.x += self.seg;
             self.cur = self.next;
             self.segment();
         } else {
@@ -473,6 +486,8 @@ pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
                 log2: log2.min(8),
                 x: 0,
                 y: 0,
+                end: 0,
+                seg: 1,
                 left: 1,
                 cur: [0; N],
                 next: [0; N],
@@ -526,7 +541,7 @@ fn rows_loop<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<N>>(
             st.row(lo, y, dx, first);
             prev = lo;
             if lo < hi {
-                st.begin_span();
+                st.begin_span(hi - lo);
                 span(
                     cfg, py as u16, lo as u16, hi as u16, zt.row, zt.gx, st, target, depth, shade,
                 );

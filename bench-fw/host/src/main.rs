@@ -2,14 +2,17 @@
 //! (`microshade_bench::run`) and prints the same lines, with host nanoseconds in the timing
 //! fields (target `host-ns`): the pixel counts and checksums are what the firmware must match.
 //!
-//! `--ppm DIR` also writes each image as a binary PPM into DIR.
+//! The configuration variants ([`microshade_bench::VARIANTS`]) follow the normative scenes;
+//! `--no-variants` leaves them out. `--ppm DIR` also writes each image as a binary PPM into
+//! DIR.
 
 use std::time::Instant;
 
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
 use microshade::pipeline::CachedVertex;
 use microshade_bench::{
-    generate_sphere, run, Buffers, Clock, Scene, HEIGHT, PIXELS, TRIANGLES, VERTICES, WIDTH,
+    generate_sphere, run, run_variant, BenchError, Buffers, Clock, Measure, Scene, HEIGHT, PIXELS,
+    TRIANGLES, VARIANTS, VERTICES, WIDTH,
 };
 
 struct Nanos(Instant);
@@ -45,28 +48,45 @@ fn main() {
     let mut cache = vec![CachedVertex::default(); VERTICES];
     let mut clock = Nanos(Instant::now());
     let mut failed = false;
-    for scene in Scene::ALL {
+    let mut jobs: Vec<(&str, bool)> = Scene::ALL
+        .iter()
+        .map(|s| (s.name(), *s != Scene::S1Bands))
+        .collect();
+    if !args.iter().any(|a| a == "--no-variants") {
+        jobs.extend(VARIANTS.iter().map(|v| (v.name, true)));
+    }
+    for (i, &(name, whole)) in jobs.iter().enumerate() {
         let mut buf = Buffers {
             color: &mut color,
             depth: &mut depth,
             cache: &mut cache,
         };
-        match run(scene, &positions[..], &triangles[..], &mut buf, &mut clock) {
+        let result: Result<Measure, BenchError> = match Scene::ALL.get(i) {
+            Some(&scene) => run(scene, &positions[..], &triangles[..], &mut buf, &mut clock),
+            None => run_variant(
+                &VARIANTS[i - Scene::ALL.len()],
+                &positions[..],
+                &triangles[..],
+                &mut buf,
+                &mut clock,
+            ),
+        };
+        match result {
             Ok(m) => {
                 let pp = m.per_pixel_x100();
                 println!(
                     "{} host-ns frame={} clear={} vertex={} raster={} prepare={} pixels={} per_pixel={}.{:02} checksum=0x{:08x}",
-                    scene.name(), m.frame, m.clear, m.vertex, m.raster, m.prepare, m.pixels,
+                    name, m.frame, m.clear, m.vertex, m.raster, m.prepare, m.pixels,
                     pp / 100, pp % 100, m.checksum
                 );
                 println!(
                     "# {} host-ns setup={} triangles={} rasterized={} culled={} rejected={} clipped={}",
-                    scene.name(), m.setup, m.stats.triangles, m.stats.rasterized,
+                    name, m.setup, m.stats.triangles, m.stats.rasterized,
                     m.stats.culled, m.stats.rejected, m.stats.clipped
                 );
-                if let (Some(dir), true) = (&ppm, scene != Scene::S1Bands) {
+                if let (Some(dir), true) = (&ppm, whole) {
                     let _ = std::fs::create_dir_all(dir);
-                    let path = dir.join(format!("{}.ppm", scene.name()));
+                    let path = dir.join(format!("{name}.ppm"));
                     if let Err(e) = write_ppm(&path, &color) {
                         eprintln!("{}: {e}", path.display());
                         failed = true;
@@ -74,7 +94,7 @@ fn main() {
                 }
             }
             Err(e) => {
-                println!("{} host-ns error={e:?}", scene.name());
+                println!("{name} host-ns error={e:?}");
                 failed = true;
             }
         }

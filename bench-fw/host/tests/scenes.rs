@@ -1,11 +1,13 @@
 //! The benchmark's scenes on the host: the sphere is the normative one, and the banded frame is
-//! the whole frame.
+//! the whole frame; the configuration variants render what they say.
 
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
 use microshade::math::Vec3;
 use microshade::pipeline::CachedVertex;
+use microshade::pipeline::Interpolation;
 use microshade_bench::{
-    generate_sphere, run, Buffers, Clock, Measure, Scene, PIXELS, TRIANGLES, VERTICES,
+    generate_sphere, run, run_variant, Buffers, Clock, Config, Measure, Scene, Variant, PIXELS,
+    POW_TABLE_SIZES, TRIANGLES, VARIANTS, VERTICES,
 };
 
 struct Zero;
@@ -22,7 +24,7 @@ fn sphere() -> (Vec<Vec3>, Vec<[u16; 3]>) {
     (p.to_vec(), t.to_vec())
 }
 
-fn render(scene: Scene) -> Measure {
+fn render_with(f: impl FnOnce(&[Vec3], &[[u16; 3]], &mut Buffers<'_>) -> Measure) -> Measure {
     let (p, t) = sphere();
     let mut color = vec![Rgb565::BLACK; PIXELS];
     let mut depth = vec![0u16; PIXELS];
@@ -32,7 +34,15 @@ fn render(scene: Scene) -> Measure {
         depth: &mut depth,
         cache: &mut cache,
     };
-    run(scene, &p, &t, &mut buf, &mut Zero).expect("scene renders")
+    f(&p, &t, &mut buf)
+}
+
+fn render(scene: Scene) -> Measure {
+    render_with(|p, t, buf| run(scene, p, t, buf, &mut Zero).expect("scene renders"))
+}
+
+fn render_variant(v: &Variant) -> Measure {
+    render_with(|p, t, buf| run_variant(v, p, t, buf, &mut Zero).expect("variant renders"))
 }
 
 #[test]
@@ -93,5 +103,83 @@ fn every_mode_covers_the_same_pixels() {
         let m = render(scene);
         assert_eq!(m.pixels, s1.pixels, "{scene:?}");
         assert_ne!(m.checksum, s1.checksum, "{scene:?}");
+    }
+}
+
+#[test]
+fn variants_are_distinct_and_named_after_their_setting() {
+    for (i, v) in VARIANTS.iter().enumerate() {
+        assert!(
+            VARIANTS[i + 1..]
+                .iter()
+                .all(|w| w.name != v.name && *w != *v),
+            "{} twice",
+            v.name
+        );
+        assert!(
+            POW_TABLE_SIZES.contains(&v.config.pow_entries),
+            "{}",
+            v.name
+        );
+        assert_ne!(v.scene, Scene::S1Bands);
+        let d = Config::DEFAULT;
+        let c = v.config;
+        let suffix = if c.pow_entries != d.pow_entries || c == d {
+            format!("K{}", c.pow_entries)
+        } else if c.subpixel_bits != d.subpixel_bits {
+            format!("sub{}", c.subpixel_bits)
+        } else {
+            match c.interpolation {
+                Interpolation::Perspective { log2_step } => format!("persp{log2_step}"),
+                Interpolation::Linear => unreachable!("{}", v.name),
+            }
+        };
+        // One setting changed at a time.
+        let changed = usize::from(c.pow_entries != d.pow_entries)
+            + usize::from(c.subpixel_bits != d.subpixel_bits)
+            + usize::from(c.interpolation != d.interpolation);
+        assert!(changed <= 1, "{}", v.name);
+        assert_eq!(v.name, format!("{}-{suffix}", v.scene.name()));
+    }
+}
+
+#[test]
+fn variants_at_the_defaults_are_the_scenes() {
+    let controls: Vec<&Variant> = VARIANTS
+        .iter()
+        .filter(|v| v.config == Config::DEFAULT)
+        .collect();
+    assert_eq!(controls.len(), 3);
+    for v in controls {
+        let (a, b) = (render_variant(v), render(v.scene));
+        assert_eq!((a.checksum, a.pixels), (b.checksum, b.pixels), "{}", v.name);
+        assert_eq!(a.stats, b.stats, "{}", v.name);
+    }
+}
+
+#[test]
+fn every_variant_changes_the_frame_it_should() {
+    let base = [Scene::S1, Scene::S2, Scene::S3].map(|s| (s, render(s)));
+    for v in VARIANTS.iter().filter(|v| v.config != Config::DEFAULT) {
+        let m = render_variant(v);
+        let b = &base.iter().find(|(s, _)| *s == v.scene).expect("base").1;
+        assert_ne!(
+            m.checksum, b.checksum,
+            "{}: same frame as {:?}",
+            v.name, v.scene
+        );
+        if v.config.subpixel_bits == Config::DEFAULT.subpixel_bits {
+            // Lighting tables and interpolation do not move edges.
+            assert_eq!(m.pixels, b.pixels, "{}", v.name);
+        } else {
+            let d = f64::from(m.pixels.abs_diff(b.pixels)) / f64::from(b.pixels);
+            assert!(
+                d < 0.002,
+                "{}: {} pixels against {}",
+                v.name,
+                m.pixels,
+                b.pixels
+            );
+        }
     }
 }

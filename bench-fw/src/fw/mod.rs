@@ -1,4 +1,7 @@
 //! Target-independent firmware: static buffers, stack painting, the scene loop and printing.
+//!
+//! Shared by the two firmware binaries, which differ only in their suite: the crate root of
+//! each defines `SUITE` (the names of its scenes, in order) and `run_scene(i, ...)`.
 
 use core::fmt::{self, Write};
 use core::mem::MaybeUninit;
@@ -7,7 +10,7 @@ use core::ptr::addr_of_mut;
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
 use microshade::math::Vec3;
 use microshade::pipeline::CachedVertex;
-use microshade_bench::{generate_sphere, run, Buffers, Clock, Scene, PIXELS, TRIANGLES, VERTICES};
+use microshade_bench::{generate_sphere, Buffers, Clock, PIXELS, TRIANGLES, VERTICES};
 
 #[cfg(target_arch = "arm")]
 #[path = "arm.rs"]
@@ -83,26 +86,31 @@ pub extern "C" fn bench_mark() {
     core::sync::atomic::compiler_fence(core::sync::atomic::Ordering::SeqCst);
 }
 
+/// The most scenes one binary can hold (bits of the selection mask).
+const MAX_SCENES: usize = 64;
+const _: () = assert!(
+    crate::SUITE.len() <= MAX_SCENES,
+    "more scenes than the mask holds"
+);
+
 /// The scenes named on the semihosting command line (`-semihosting-config ...,arg=S1`), or
-/// all of them.
-fn selected() -> [bool; 4] {
+/// all of them, as a mask over `crate::SUITE`.
+fn selected() -> u64 {
     let mut buf = [0u8; 128];
     let n = plat::cmdline(&mut buf);
     let line = core::str::from_utf8(&buf[..n]).unwrap_or("");
-    let mut sel = [false; 4];
-    let mut any = false;
+    let mut sel = 0u64;
     for word in line.split_ascii_whitespace() {
-        for (i, s) in Scene::ALL.iter().enumerate() {
-            if s.name() == word {
-                sel[i] = true;
-                any = true;
+        for (i, name) in crate::SUITE.iter().enumerate().take(MAX_SCENES) {
+            if *name == word {
+                sel |= 1 << i;
             }
         }
     }
-    if any {
+    if sel != 0 {
         sel
     } else {
-        [true; 4]
+        u64::MAX
     }
 }
 
@@ -177,8 +185,8 @@ pub fn bench_main() -> ! {
     let (stack_end, stack_start) = plat::stack_bounds();
     let mut ok = true;
     let sel = selected();
-    for (i, scene) in Scene::ALL.into_iter().enumerate() {
-        if !sel[i] {
+    for (i, &name) in crate::SUITE.iter().enumerate().take(MAX_SCENES) {
+        if sel & (1 << i) == 0 {
             continue;
         }
         let sp = plat::sp();
@@ -189,7 +197,7 @@ pub fn bench_main() -> ! {
             depth: &mut depth[..],
             cache: &mut cache[..],
         };
-        let result = run(scene, &positions[..], &triangles[..], &mut buf, &mut clock);
+        let result = crate::run_scene(i, &positions[..], &triangles[..], &mut buf, &mut clock);
         let low = deepest(lo, sp);
         let peak = stack_start - low;
         match result {
@@ -197,7 +205,7 @@ pub fn bench_main() -> ! {
                 let pp = m.per_pixel_x100();
                 say!(
                     "{} {} frame={} clear={} vertex={} raster={} prepare={} pixels={} per_pixel={}.{:02} checksum=0x{:08x}",
-                    scene.name(),
+                    name,
                     TARGET,
                     m.frame,
                     m.clear,
@@ -211,7 +219,7 @@ pub fn bench_main() -> ! {
                 );
                 say!(
                     "# {} {} setup={} stack_peak={} stack_at_call={} triangles={} rasterized={} culled={} rejected={} clipped={}",
-                    scene.name(),
+                    name,
                     TARGET,
                     m.setup,
                     peak,
@@ -225,7 +233,7 @@ pub fn bench_main() -> ! {
             }
             Err(e) => {
                 ok = false;
-                say!("{} {} error={:?}", scene.name(), TARGET, e);
+                say!("{} {} error={:?}", name, TARGET, e);
             }
         }
     }

@@ -1,0 +1,86 @@
+//! The tradeoff's S1 rows are the emulator's variants: the host render path with a case's
+//! configuration gives the pixels `bench-fw`'s frame gives for the variant the case names,
+//! so the instruction counts joined into the table are those of the same frame.
+
+use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+use microshade::math::Vec3;
+use microshade::pipeline::CachedVertex;
+use microshade_bench::cases;
+use microshade_bench::fw::{self, Buffers, Clock};
+use microshade_bench::render;
+
+struct Zero;
+impl Clock for Zero {
+    fn now(&mut self) -> u64 {
+        0
+    }
+}
+
+#[test]
+fn s1_cases_render_the_firmware_variants() {
+    let mut p = Box::new([Vec3::ZERO; fw::VERTICES]);
+    let mut t = Box::new([[0u16; 3]; fw::TRIANGLES]);
+    fw::generate_sphere(&mut p, &mut t);
+    let mut color = vec![Rgb565::BLACK; fw::PIXELS];
+    let mut depth = vec![0u16; fw::PIXELS];
+    let mut cache = vec![CachedVertex::default(); fw::VERTICES];
+    let scene = render::s1_scene();
+    let mut checked = 0;
+    for case in cases::all().iter().filter(|c| c.scene == "S1") {
+        let v = case.fw_variant().expect("variant");
+        let mut buf = Buffers {
+            color: &mut color,
+            depth: &mut depth,
+            cache: &mut cache,
+        };
+        let m = fw::run_variant(v, &p[..], &t[..], &mut buf, &mut Zero).expect("variant runs");
+        let frame = render::render(
+            &scene,
+            &case.config,
+            fw::WIDTH,
+            fw::HEIGHT,
+            fw::BACKGROUND,
+            0,
+        )
+        .expect("host render");
+        let mut covered = 0;
+        let h = fw::hash_pixels(fw::FNV_OFFSET, &frame.pixels, &mut covered);
+        assert_eq!(
+            (h, covered),
+            (m.checksum, m.pixels),
+            "{} ({:?})",
+            v.name,
+            case.config
+        );
+        checked += 1;
+    }
+    assert!(checked >= 28, "{checked}");
+}
+
+#[test]
+fn default_controls_are_the_normative_scenes() {
+    let mut p = Box::new([Vec3::ZERO; fw::VERTICES]);
+    let mut t = Box::new([[0u16; 3]; fw::TRIANGLES]);
+    fw::generate_sphere(&mut p, &mut t);
+    let mut color = vec![Rgb565::BLACK; fw::PIXELS];
+    let mut depth = vec![0u16; fw::PIXELS];
+    let mut cache = vec![CachedVertex::default(); fw::VERTICES];
+    for v in fw::VARIANTS
+        .iter()
+        .filter(|v| v.config == fw::Config::DEFAULT)
+    {
+        let mut buf = Buffers {
+            color: &mut color,
+            depth: &mut depth,
+            cache: &mut cache,
+        };
+        let a = fw::run_variant(v, &p[..], &t[..], &mut buf, &mut Zero).expect("variant");
+        let mut buf = Buffers {
+            color: &mut color,
+            depth: &mut depth,
+            cache: &mut cache,
+        };
+        let b = fw::run(v.scene, &p[..], &t[..], &mut buf, &mut Zero).expect("scene");
+        assert_eq!((a.checksum, a.pixels), (b.checksum, b.pixels), "{}", v.name);
+    }
+}
