@@ -12,10 +12,9 @@ use microshade::math::Vec3;
 use microshade::pipeline::{CachedVertex, FlatNormal, Interpolation, Renderer, Shading};
 use microshade::target::{DepthBuffer, Framebuffer, Pixel};
 use microshade::transform::Mat4;
-use microshade_ref as reference;
 use microshade_ref::mesh::Mesh as RefMesh;
 use microshade_ref::raster as rr;
-use microshade_scenes::{f, ref_lighting, Image, OwnedMesh, Scene};
+use microshade_scenes::{f, Image, OwnedMesh, Scene};
 
 use crate::fw;
 
@@ -284,14 +283,10 @@ pub fn image(pixels: &[Rgb888], depth: &[u16], w: u16, h: u16) -> Image {
     }
 }
 
-fn mat_f64(m: &Mat4) -> reference::transform::Mat4 {
-    m.to_f32().map(|r| r.map(f64::from))
-}
-
 /// Renders `scene` with the f64 reference from the triangles the library rasterizes with
 /// `subpixel_bits` (its captured, clipped, snapped triangles): screen-linear or
-/// perspective-correct. As `microshade_scenes::render_reference_with`, which has 4 bits
-/// (`subpixel: 16`) fixed.
+/// perspective-correct (`microshade_scenes::render_reference_from` with this crate's
+/// renderer).
 pub fn reference(
     scene: &Scene,
     shading: Shading,
@@ -307,80 +302,15 @@ pub fn reference(
         ..Config::defaults(shading)
     };
     let r = renderer(scene, &lighting, &cfg, w, h)?;
-    let mv = mat_f64(&scene.modelview);
-    let nm = reference::transform::normal_matrix(&mv);
-    let eye: Vec<[f64; 3]> = scene
-        .mesh
-        .positions
-        .iter()
-        .map(|&p| {
-            let p = f(p);
-            let e = reference::transform::mul_vec(&mv, [p[0], p[1], p[2], 1.0]);
-            [e[0], e[1], e[2]]
-        })
-        .collect();
-    let normals: Vec<[f64; 3]> = scene
-        .mesh
-        .normals
-        .iter()
-        .map(|&n| {
-            let n = f(n);
-            reference::normalize([
-                nm[0][0] * n[0] + nm[0][1] * n[1] + nm[0][2] * n[2],
-                nm[1][0] * n[0] + nm[1][1] * n[1] + nm[1][2] * n[2],
-                nm[2][0] * n[0] + nm[2][1] * n[1] + nm[2][2] * n[2],
-            ])
-        })
-        .collect();
-    let mut tris = Vec::new();
-    let mesh = scene.mesh.mesh();
-    r.capture(&mesh, |t| {
-        let idx = scene.mesh.triangles[t.source].map(usize::from);
-        let mix = |a: &[[f64; 3]], w: [i32; 3]| {
-            let mut o = [0.0; 3];
-            for k in 0..3 {
-                for (i, oi) in o.iter_mut().enumerate() {
-                    *oi += a[idx[k]][i] * f64::from(w[k]) / 65536.0;
-                }
-            }
-            o
-        };
-        let corner = |c: &microshade::pipeline::CapturedCorner| rr::RefVertex {
-            sx: i64::from(c.x),
-            sy: i64::from(c.y),
-            z: f64::from(c.z) / (64.0 * 65535.0),
-            inv_w: 65536.0 / f64::from(c.w.max(1)),
-            eye: mix(&eye, c.weights),
-            normal: mix(&normals, c.weights),
-        };
-        // Flat: the face normal from the eye positions, lit at the provoking vertex.
-        let (e0, e1, e2) = (eye[idx[0]], eye[idx[1]], eye[idx[2]]);
-        let d1 = reference::sub(e1, e0);
-        let d2 = reference::sub(e2, e0);
-        let face = reference::normalize([
-            d1[1] * d2[2] - d1[2] * d2[1],
-            d1[2] * d2[0] - d1[0] * d2[2],
-            d1[0] * d2[1] - d1[1] * d2[0],
-        ]);
-        tris.push(rr::RefTriangle {
-            v: t.corners.map(|c| corner(&c)),
-            flat: (e2, face),
-            back_facing: t.back_facing,
-        });
-    });
-    let (model, lights, material) = ref_lighting(scene);
-    let params = rr::Params {
-        width: usize::from(w),
-        height: usize::from(h),
-        subpixel: 1 << subpixel_bits,
-        mode: match shading {
-            Shading::Flat => rr::Mode::Flat,
-            Shading::Gouraud => rr::Mode::Gouraud,
-            Shading::Phong => rr::Mode::Phong,
-        },
+    Ok(microshade_scenes::render_reference_from(
+        scene,
+        &r,
+        shading,
         perspective,
-    };
-    Ok(rr::render(&params, &model, &lights, &material, &tris))
+        subpixel_bits,
+        w,
+        h,
+    ))
 }
 
 /// Black, the background of every host render.

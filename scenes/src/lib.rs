@@ -404,6 +404,21 @@ pub fn render_reference_with(
 ) -> rr::Image {
     let lighting = Lighting::new(&scene.model, &scene.lights, &scene.material).expect("lighting");
     let r = renderer(scene, &lighting, shading, w, h);
+    render_reference_from(scene, &r, shading, perspective, 4, w, h)
+}
+
+/// Renders `scene` with the f64 reference from the triangles that `r` (configured for the
+/// scene, with `subpixel_bits` of snapping) rasterizes: its captured, clipped, snapped
+/// triangles. Everything else the reference computes itself.
+pub fn render_reference_from<const L: usize, const K: usize>(
+    scene: &Scene,
+    r: &Renderer<'_, L, K>,
+    shading: Shading,
+    perspective: bool,
+    subpixel_bits: u32,
+    w: u16,
+    h: u16,
+) -> rr::Image {
     let mv = mat_f64(&scene.modelview);
     let nm = reference::transform::normal_matrix(&mv);
     let src = &scene.mesh.source;
@@ -471,7 +486,7 @@ pub fn render_reference_with(
     let params = rr::Params {
         width: usize::from(w),
         height: usize::from(h),
-        subpixel: 16,
+        subpixel: 1 << subpixel_bits,
         mode: match shading {
             Shading::Flat => rr::Mode::Flat,
             Shading::Gouraud => rr::Mode::Gouraud,
