@@ -1,9 +1,7 @@
 //! The comparison of a library image with the f64 reference, in 8 bits per channel.
 //!
-//! As `microshade_scenes::compare` (the same handling of near depth ties), with the squared
-//! error summed too, for the PSNR.
+//! `microshade_scenes::compare`'s figures, with the PSNR.
 
-use microshade_ref as reference;
 use microshade_ref::raster as rr;
 use microshade_scenes::Image;
 
@@ -41,59 +39,19 @@ pub fn psnr(mse: f64) -> f64 {
     }
 }
 
-/// Compares `img` with `reference` pixel by pixel.
-///
-/// At a pixel both cover, a channel's error is its difference from the reference's visible
-/// fragment; where that exceeds one level and another fragment lies within 2/65535 in depth
-/// (a tie the 16-bit depth buffer may resolve the other way), the smaller difference counts.
+/// Compares `img` with `reference` pixel by pixel (`microshade_scenes::compare`: at a pixel
+/// both cover, a channel's error is its difference from the reference's visible fragment, or
+/// from a fragment within 2/65535 in depth where that is smaller).
 pub fn compare(img: &Image, reference: &rr::Image) -> Errors {
-    let mut e = Errors::default();
-    let (mut sum, mut sq, mut exact, mut channels) = (0u64, 0u64, 0u64, 0u64);
-    for py in 0..img.height {
-        for px in 0..img.width {
-            let i = py * img.width + px;
-            let drawn = img.depth[i] != u16::MAX;
-            let vis = reference.visible(px, py);
-            if vis.is_some() {
-                e.covered += 1;
-            }
-            match (drawn, vis) {
-                (true, Some(v)) => {
-                    let d = |col: [f64; 3]| {
-                        let r = reference::to_u8(col);
-                        (0..3)
-                            .map(|k| img.rgb[i][k].abs_diff(r[k]))
-                            .max()
-                            .unwrap_or(0)
-                    };
-                    let mut worst = d(v.color);
-                    if worst > 1 {
-                        for fr in reference.pixel(px, py) {
-                            if (fr.z - v.z).abs() <= 2.0 / 65535.0 && d(fr.color) < worst {
-                                worst = d(fr.color);
-                            }
-                        }
-                    }
-                    let r = reference::to_u8(v.color);
-                    for (&fk, &rk) in img.rgb[i].iter().zip(r.iter()) {
-                        let dk = u64::from(fk.abs_diff(rk).min(worst));
-                        sum += dk;
-                        sq += dk * dk;
-                        exact += u64::from(dk == 0);
-                        channels += 1;
-                    }
-                    e.max = e.max.max(worst);
-                }
-                (false, None) => {}
-                _ => e.coverage_mismatch += 1,
-            }
-        }
+    let c = microshade_scenes::compare(img, reference);
+    Errors {
+        covered: c.covered,
+        coverage_mismatch: c.coverage_mismatch,
+        max: c.max,
+        mean: c.mean,
+        mse: c.mse,
+        exact: c.exact,
     }
-    let n = channels.max(1) as f64;
-    e.mean = sum as f64 / n;
-    e.mse = sq as f64 / n;
-    e.exact = exact as f64 / n;
-    e
 }
 
 /// Pixels whose coverage (drawn or not, from the depth buffers) differs between two renders

@@ -508,6 +508,8 @@ pub struct Comparison {
     pub max: u8,
     /// Mean channel difference.
     pub mean: f64,
+    /// Mean squared channel difference (levels², for the PSNR).
+    pub mse: f64,
     /// Share of channels exactly equal.
     pub exact: f64,
     /// Pixels where a nearly tied fragment (depth within 2/65535) other than the reference's
@@ -521,6 +523,7 @@ pub struct Comparison {
 pub fn compare(img: &Image, reference: &rr::Image) -> Comparison {
     let mut c = Comparison::default();
     let mut sum = 0u64;
+    let mut sq = 0u64;
     let mut exact = 0u64;
     let mut channels = 0u64;
     for py in 0..img.height {
@@ -552,9 +555,10 @@ pub fn compare(img: &Image, reference: &rr::Image) -> Comparison {
                     }
                     let r = reference::to_u8(v.color);
                     for (&fk, &rk) in img.rgb[i].iter().zip(r.iter()) {
-                        let dk = fk.abs_diff(rk);
-                        sum += u64::from(dk.min(e));
-                        exact += u64::from(dk.min(e) == 0);
+                        let dk = u64::from(fk.abs_diff(rk).min(e));
+                        sum += dk;
+                        sq += dk * dk;
+                        exact += u64::from(dk == 0);
                         channels += 1;
                     }
                     if e > c.max {
@@ -568,6 +572,7 @@ pub fn compare(img: &Image, reference: &rr::Image) -> Comparison {
         }
     }
     c.mean = sum as f64 / channels.max(1) as f64;
+    c.mse = sq as f64 / channels.max(1) as f64;
     c.exact = exact as f64 / channels.max(1) as f64;
     c
 }
