@@ -13,7 +13,8 @@
 # Every run also writes the results as tab-separated values (one line per scene and target,
 # host included) to target/results.tsv, or to BENCH_RESULTS.
 #
-# Environment: BENCH_TIMEOUT (seconds per QEMU run, default 120), BENCH_TARGETS (a subset of
+# Environment: BENCH_TIMEOUT (seconds per QEMU run, default 120), PROFILE_TOP (rows per profile
+# table, default 10), BENCH_TARGETS (a subset of
 # the targets, space-separated), BENCH_VARIANTS=0 (skip the configuration variants: only the
 # normative scenes S1-S3 and S1-bands), BENCH_RESULTS (where to write the results).
 set -euo pipefail
@@ -135,7 +136,7 @@ if [ "$mode" = profile ]; then
     echo
     echo "=== $scene on $t"
     run_qemu "$t" "$elf" -icount shift=6 -d in_asm,exec,nochain -D "$trace" | grep -v '^#' || true
-    python3 profile.py "$elf" "$trace" 10
+    python3 profile.py "$elf" "$trace" "${PROFILE_TOP:-10}"
     rm -f "$trace"
   done
   exit 0

@@ -58,6 +58,36 @@ pub enum Interpolation {
     },
 }
 
+/// How Phong shading evaluates the lighting across a triangle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PhongEval {
+    /// The full lighting at every pixel from the interpolated, renormalized normal.
+    Exact,
+    /// Second-order forward differences (Bishop–Weimer style): per light, `N·L` and the
+    /// specular argument (of the renormalized normal) are fitted per triangle by the quadratic
+    /// through their exact values at the corners and at the edge midpoints, and stepped by two
+    /// additions each per pixel; the power is a table read.
+    ///
+    /// Each triangle's fit is checked against the exact lighting at four more points (the
+    /// centroid, where a cubic's interior error peaks, and a quarter of the way along each
+    /// edge): if the colours differ there by more than `tolerance` eighths of an 8-bit level,
+    /// the triangle is evaluated exactly instead. `u8::MAX` skips the check.
+    ///
+    /// For directional lights without spot cones and an infinite viewer (the terms then depend
+    /// on the normal alone), up to 4 lights; other lightings, and slivers thinner than a quarter
+    /// pixel, are evaluated exactly.
+    Quadratic {
+        /// Largest colour difference at the check points, in eighths of a level.
+        tolerance: u8,
+    },
+}
+
+impl PhongEval {
+    /// Quadratic Phong that falls back to exact evaluation where its fit is off by more than
+    /// half a level at a check point.
+    pub const QUADRATIC: PhongEval = PhongEval::Quadratic { tolerance: 4 };
+}
+
 /// The normal of a flat-shaded triangle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FlatNormal {
@@ -95,6 +125,9 @@ pub struct DrawStats {
     pub clipped: u32,
     /// Sent to the rasterizer (after clipping, counting each piece).
     pub rasterized: u32,
+    /// Of those, Phong shaded by quadratic Phong ([`PhongEval::Quadratic`]); the other Phong
+    /// shaded ones were evaluated exactly.
+    pub quadratic: u32,
 }
 
 /// One vertex after the vertex stage, as kept in the caller's cache.
@@ -154,6 +187,8 @@ pub struct Renderer<'l, const L: usize = 8, const K: usize = 128> {
     pub flat_normal: FlatNormal,
     /// Attribute interpolation.
     pub interpolation: Interpolation,
+    /// How Phong shading evaluates the lighting.
+    pub phong: PhongEval,
     /// Lighting off: vertices carry their own colours (immediate mode's `color`).
     pub(crate) unlit: bool,
 }
@@ -184,6 +219,29 @@ impl<P: Pixel, const L: usize, const K: usize> Shade<3, P> for PhongDir<'_, L, K
     fn pixel(&self, a: &[i32; 3], x: u16, y: u16) -> P {
         let n = normalize_near_unit(V3::new(a[0], a[1], a[2]), F);
         pixel_from_q15(self.0.shade_unit(V3::ZERO, n), x, y)
+    }
+}
+
+/// What [`Renderer::phong_quadratic`] draws: screen corners, their attributes, the normals'
+/// sign, the raster settings, the tolerance (Q15, `None`: unchecked).
+type QuadArgs<'a> = (
+    &'a [ScreenVertex<0>; 3],
+    &'a [[i32; 6]; 3],
+    i32,
+    &'a Raster,
+    Option<u32>,
+);
+
+/// Quadratic Phong: the interpolated terms of `Lighting::quadratic_terms`, two per light.
+struct PhongQuad<'a, const L: usize, const K: usize> {
+    lighting: &'a Lighting<L, K>,
+    base: [u32; 3],
+}
+
+impl<P: Pixel, const N: usize, const L: usize, const K: usize> Shade<N, P> for PhongQuad<'_, L, K> {
+    #[inline(always)]
+    fn pixel(&self, a: &[i32; N], x: u16, y: u16) -> P {
+        pixel_from_q15(self.lighting.shade_quadratic(&self.base, a), x, y)
     }
 }
 
@@ -231,6 +289,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
             depth_test: true,
             flat_normal: FlatNormal::Face,
             interpolation: Interpolation::Linear,
+            phong: PhongEval::Exact,
             unlit: false,
         };
         r.set_viewport(width, height, 4)?;
@@ -418,11 +477,11 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
                 return;
             };
             stats.rasterized += 1;
-            self.draw_one(&s, &attrs, source, back, target, depth);
+            stats.quadratic += u32::from(self.draw_one(&s, &attrs, source, back, target, depth));
         } else {
             stats.clipped += 1;
             let clips = pos.map(|p| self.eye_clip(p).1);
-            let (drawn, culled) = self.draw_clipped(
+            let (drawn, culled, quadratic) = self.draw_clipped(
                 clips,
                 attrs,
                 source,
@@ -433,6 +492,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
             );
             stats.rasterized += drawn;
             stats.culled += culled;
+            stats.quadratic += quadratic;
         }
     }
 
@@ -463,7 +523,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
         target: &mut T,
         depth: &mut DepthBuffer,
         mut capture: impl FnMut(&[ScreenVertex<9>; 3]),
-    ) -> (u32, u32) {
+    ) -> (u32, u32, u32) {
         let mut tri = [ClipVertex {
             clip: [0; 4],
             attrs: [0i32; 9],
@@ -481,11 +541,11 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
                 Some(p) => {
                     let _ = s.push(p);
                 }
-                None => return (0, 0),
+                None => return (0, 0, 0),
             }
         }
         if s.len() < 3 {
-            return (0, 0);
+            return (0, 0, 0);
         }
         // Facing from the clipped polygon on screen (as OpenGL does): its signed area.
         let mut area = 0i64;
@@ -493,9 +553,9 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
             area += area2((s[0].x, s[0].y), (s[i].x, s[i].y), (s[i + 1].x, s[i + 1].y));
         }
         let Some(back) = self.facing(area) else {
-            return (0, 1);
+            return (0, 1, 0);
         };
-        let mut drawn = 0;
+        let (mut drawn, mut quadratic) = (0, 0);
         for i in 1..s.len() - 1 {
             let t = [s[0], s[i], s[i + 1]];
             capture(&t);
@@ -511,14 +571,15 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
                 a.copy_from_slice(&v.attrs[..6]);
                 a
             });
-            self.draw_one(&sv, &at, source, back, target, depth);
+            quadratic += u32::from(self.draw_one(&sv, &at, source, back, target, depth));
             drawn += 1;
         }
-        (drawn, 0)
+        (drawn, 0, quadratic)
     }
 
     /// Shades and rasterizes one screen triangle with corner attributes `attrs`; `source` are
-    /// the attributes of the unclipped triangle, from which a flat colour is computed.
+    /// the attributes of the unclipped triangle, from which a flat colour is computed. Returns
+    /// whether quadratic Phong drew it.
     fn draw_one<T: Target>(
         &self,
         s: &[ScreenVertex<0>; 3],
@@ -527,7 +588,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
         back: bool,
         target: &mut T,
         depth: &mut DepthBuffer,
-    ) {
+    ) -> bool {
         let cfg = self.raster_cfg();
         let flip = back && self.lighting.two_sided();
         let shading = match self.shading {
@@ -536,7 +597,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
                 let l = |i: usize| (c[i] as u32 * T::Pixel::SCALE[i] + (1 << 14)) >> 15;
                 let sh = Flat([l(0), l(1), l(2)]);
                 raster::triangle(&cfg, [&s[0], &s[1], &s[2]], target, depth, &sh);
-                return;
+                return false;
             }
             _ if self.unlit => Shading::Gouraud,
             m => m,
@@ -579,6 +640,24 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
             }
             Shading::Phong => {
                 let sign = if flip { -1 } else { 1 };
+                if let PhongEval::Quadratic { tolerance } = self.phong {
+                    let tol = if tolerance == u8::MAX {
+                        None
+                    } else {
+                        // Eighths of a level (1/255) in Q15.
+                        Some((u32::from(tolerance) * 4096 + 127) / 255)
+                    };
+                    let q = (s, attrs, sign, &cfg, tol);
+                    let done = match self.lighting.quadratic_lights() {
+                        Some(1) => self.phong_quadratic::<2, T>(q, target, depth),
+                        Some(2) => self.phong_quadratic::<4, T>(q, target, depth),
+                        Some(3 | 4) => self.phong_quadratic::<8, T>(q, target, depth),
+                        _ => false,
+                    };
+                    if done {
+                        return true;
+                    }
+                }
                 if self.lighting.needs_position() {
                     let base = V3::new(attrs[0][0], attrs[0][1], attrs[0][2]);
                     // Deltas to the first corner, shifted to fit 22 bits.
@@ -629,6 +708,97 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
                 }
             }
         }
+        false
+    }
+
+    /// Quadratic Phong for one screen triangle (`N` = 2 × lights, padded with zero terms):
+    /// corners, their attributes, the normals' sign, the raster settings and the tolerance
+    /// (Q15). `false` if the fit failed its check or the rasterizer found it ill-conditioned:
+    /// nothing was drawn.
+    fn phong_quadratic<const N: usize, T: Target>(
+        &self,
+        (s, attrs, sign, cfg, tol): QuadArgs<'_>,
+        target: &mut T,
+        depth: &mut DepthBuffer,
+    ) -> bool {
+        let n = attrs.map(|a| V3::new(sign * a[3], sign * a[4], sign * a[5]));
+        // The normal at the screen point with barycentric weights ∝ `c`: the weighted mean of
+        // the corners' normals, or with perspective-correct interpolation the mean weighted by
+        // c_i/w_i (∝ c_i·w_j·w_k).
+        let at = |c: [i64; 3]| -> V3 {
+            let wt = match cfg.perspective {
+                None => c,
+                Some(_) => {
+                    let w = s.map(|v| i64::from(v.w.max(1)));
+                    let sh = (64 - w[0].max(w[1]).max(w[2]).leading_zeros()).saturating_sub(15);
+                    let w = w.map(|v| v >> sh);
+                    [c[0] * w[1] * w[2], c[1] * w[0] * w[2], c[2] * w[0] * w[1]]
+                }
+            };
+            // Bring the weights to 14 bits so that every sum of products fits 32 bits.
+            let m = wt.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
+            let sh = (64 - m.leading_zeros()).saturating_sub(14);
+            let wt = wt.map(|v| (v >> sh) as i32);
+            let comp = |f: fn(V3) -> i32| wt[0] * f(n[0]) + wt[1] * f(n[1]) + wt[2] * f(n[2]);
+            normalize(V3::new(comp(|v| v.x), comp(|v| v.y), comp(|v| v.z)))
+        };
+        let normals = [
+            n[0],
+            n[1],
+            n[2],
+            at([1, 1, 0]),
+            at([0, 1, 1]),
+            at([1, 0, 1]),
+        ];
+        let mut samples = [[0i32; 6]; N];
+        for j in 0..N / 2 {
+            for (k, nk) in normals.iter().enumerate() {
+                let t = self.lighting.quadratic_terms(j, *nk);
+                samples[2 * j][k] = t[0];
+                samples[2 * j + 1][k] = t[1];
+            }
+        }
+        if let Some(tol) = tol {
+            // The quadratic at the check points from its Lagrange form (weights in ninths and
+            // eighths), against the exact terms there.
+            let v = |q: &[i32; 6], i: usize| i64::from(q[i]);
+            let centroid = |q: &[i32; 6]| {
+                let sum = -(v(q, 0) + v(q, 1) + v(q, 2)) + 4 * (v(q, 3) + v(q, 4) + v(q, 5));
+                (sum / 9) as i32
+            };
+            // A quarter of the way from corner i to corner j, along the edge with midpoint m.
+            let quarter = |q: &[i32; 6], i: usize, j: usize, m: usize| {
+                ((3 * v(q, i) - v(q, j) + 6 * v(q, m)) / 8) as i32
+            };
+            let checks: [([i64; 3], [usize; 3]); 4] = [
+                ([1, 1, 1], [0, 0, 0]),
+                ([3, 1, 0], [0, 1, 3]),
+                ([0, 3, 1], [1, 2, 4]),
+                ([1, 0, 3], [2, 0, 5]),
+            ];
+            for (k, (c, e)) in checks.iter().enumerate() {
+                let nc = at(*c);
+                let mut gap = 0u32;
+                for j in 0..N / 2 {
+                    let (qd, qs) = (&samples[2 * j], &samples[2 * j + 1]);
+                    let fit = if k == 0 {
+                        [centroid(qd), centroid(qs)]
+                    } else {
+                        [quarter(qd, e[0], e[1], e[2]), quarter(qs, e[0], e[1], e[2])]
+                    };
+                    let exact = self.lighting.quadratic_terms(j, nc);
+                    gap += self.lighting.quadratic_gap(j, exact, fit);
+                }
+                if gap > tol {
+                    return false;
+                }
+            }
+        }
+        let sh = PhongQuad {
+            lighting: self.lighting,
+            base: self.lighting.quadratic_base(),
+        };
+        raster::triangle_quadratic(cfg, [&s[0], &s[1], &s[2]], &samples, target, depth, &sh)
     }
 
     /// The unit face normal from the corners' eye positions, oriented to the front side.

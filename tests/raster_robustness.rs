@@ -11,12 +11,12 @@ use common::Rng;
 use core::ops::Range;
 use embedded_graphics::pixelcolor::Rgb565;
 use microshade::light::Lighting;
-use microshade::pipeline::{CachedVertex, Cull, DrawStats, Renderer, Shading};
+use microshade::pipeline::{CachedVertex, Cull, DrawStats, PhongEval, Renderer, Shading};
 use microshade::target::DepthBuffer;
 use microshade::transform::Mat4;
 use support::{
-    assert_counts_equal, captured, pixel_renderer, reference_counts, v3, white_lighting, Counting,
-    Owned, S,
+    assert_counts_equal, captured, directional_lighting, pixel_renderer, reference_counts, v3,
+    white_lighting, Counting, Owned, S,
 };
 
 const W: u16 = 64;
@@ -510,6 +510,8 @@ fn wild(rng: &mut Rng) -> f32 {
 #[test]
 fn random_wild_triangles() {
     let lighting = white_lighting();
+    // Phong with its quadratic path (unchecked, so that it draws whatever it can fit).
+    let directional = directional_lighting();
     let mut rng = Rng(0xbad_c0de);
     let projections = [
         Mat4::ortho(0.0, f32::from(W), f32::from(H), 0.0, -1.0, 1.0),
@@ -517,12 +519,21 @@ fn random_wild_triangles() {
         Mat4::perspective(90.0, 1.0, 1.0, 100.0),
         Mat4::perspective(30.0, 1.5, 0.01, 20000.0),
     ];
-    let (mut drew, mut clipped) = (0, 0);
+    let (mut drew, mut clipped, mut quadratic) = (0, 0, 0);
     for i in 0..3000 {
-        let mut r = pixel_renderer(&lighting, W, H);
+        let mode = (i / 3) % 4;
+        let mut r = pixel_renderer(if mode == 3 { &directional } else { &lighting }, W, H);
         r.projection = projections[i % projections.len()];
         r.cull = [Cull::None, Cull::Back, Cull::Front][i % 3];
-        r.shading = [Shading::Flat, Shading::Gouraud, Shading::Phong][(i / 3) % 3];
+        r.shading = [
+            Shading::Flat,
+            Shading::Gouraud,
+            Shading::Phong,
+            Shading::Phong,
+        ][mode];
+        if mode == 3 {
+            r.phong = PhongEval::Quadratic { tolerance: u8::MAX };
+        }
         r.depth_test = i % 2 == 0;
         let mut p = || [wild(&mut rng), wild(&mut rng), wild(&mut rng)];
         let mut t = [p(), p(), p()];
@@ -537,13 +548,15 @@ fn random_wild_triangles() {
         }
         let (owned, mv) = Owned::eye_triangles(&[t]);
         r.set_modelview(mv);
-        let what = format!("#{i} {t:?} {:?} {:?}", r.cull, r.shading);
+        let what = format!("#{i} {t:?} {:?} {:?} {:?}", r.cull, r.shading, r.phong);
         let (counts, stats) = check(&r, &owned, &what);
         check_rows(&r, &owned, 17..30, &format!("{what} band 17..30"));
         drew += u32::from(written(&counts) > 0);
         clipped += u32::from(stats.clipped > 0);
+        quadratic += stats.quadratic;
     }
-    println!("{drew} of 3000 drew pixels, {clipped} were clipped");
+    println!("{drew} of 3000 drew pixels, {clipped} were clipped, {quadratic} quadratic Phong");
+    assert!(quadratic > 50, "quadratic Phong drew {quadratic} pieces");
     assert!(
         drew > 300 && clipped > 1000,
         "drew {drew}, clipped {clipped}"

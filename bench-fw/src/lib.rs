@@ -31,7 +31,7 @@ use embedded_graphics_core::pixelcolor::{IntoStorage, Rgb565, RgbColor};
 use microshade::geometry::Mesh;
 use microshade::light::{Light, LightModel, Lighting, Material};
 use microshade::math::{Rgb, Vec3};
-use microshade::pipeline::{CachedVertex, DrawStats, Interpolation, Renderer, Shading};
+use microshade::pipeline::{CachedVertex, DrawStats, Interpolation, PhongEval, Renderer, Shading};
 use microshade::target::{DepthBuffer, Framebuffer};
 use microshade::transform::{sin_cos, Mat4};
 
@@ -109,6 +109,8 @@ pub struct Config {
     pub subpixel_bits: u8,
     /// Attribute interpolation.
     pub interpolation: Interpolation,
+    /// How Phong shading evaluates the lighting (S2 only).
+    pub phong: PhongEval,
 }
 
 impl Config {
@@ -117,6 +119,7 @@ impl Config {
         pow_entries: 128,
         subpixel_bits: 4,
         interpolation: Interpolation::Linear,
+        phong: PhongEval::Exact,
     };
 
     const fn k(pow_entries: usize) -> Config {
@@ -129,6 +132,13 @@ impl Config {
     const fn sub(subpixel_bits: u8) -> Config {
         Config {
             subpixel_bits,
+            ..Config::DEFAULT
+        }
+    }
+
+    const fn quad(tolerance: u8) -> Config {
+        Config {
+            phong: PhongEval::Quadratic { tolerance },
             ..Config::DEFAULT
         }
     }
@@ -170,7 +180,7 @@ const fn variant(name: &'static str, scene: Scene, config: Config) -> Variant {
 /// as the controls its other variants compare with: the variants binary holds five
 /// instantiations of the library, so the compiler inlines differently there and its counts
 /// for the same frame differ slightly from the normative binary's.
-pub const VARIANTS: [Variant; 28] = [
+pub const VARIANTS: [Variant; 31] = [
     variant("S1-K16", Scene::S1, Config::k(16)),
     variant("S1-K32", Scene::S1, Config::k(32)),
     variant("S1-K64", Scene::S1, Config::k(64)),
@@ -195,6 +205,9 @@ pub const VARIANTS: [Variant; 28] = [
     variant("S2-persp2", Scene::S2, Config::persp(2)),
     variant("S2-persp3", Scene::S2, Config::persp(3)),
     variant("S2-persp4", Scene::S2, Config::persp(4)),
+    variant("S2-quad", Scene::S2, Config::quad(4)),
+    variant("S2-quad16", Scene::S2, Config::quad(16)),
+    variant("S2-quad-unchecked", Scene::S2, Config::quad(u8::MAX)),
     variant("S3-K128", Scene::S3, Config::k(128)),
     variant("S3-sub2", Scene::S3, Config::sub(2)),
     variant("S3-sub3", Scene::S3, Config::sub(3)),
@@ -515,6 +528,7 @@ fn frame<C: Clock, const K: usize>(
         r.shading = scene.shading();
         r.set_viewport(WIDTH, HEIGHT, u32::from(config.subpixel_bits))?;
         r.interpolation = config.interpolation;
+        r.phong = config.phong;
         Ok(r)
     });
     let t1 = clock.now();

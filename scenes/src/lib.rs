@@ -7,9 +7,11 @@
 //! interpolation) the reference computes itself in f64.
 
 use microshade::geometry::Mesh;
-use microshade::light::{Attenuation, Light, LightModel, Lighting, Material, Spot};
+use microshade::light::{Attenuation, Light, LightModel, LightPosition, Lighting, Material, Spot};
 use microshade::math::{Rgb, Vec3};
-use microshade::pipeline::{CachedVertex, Cull, FlatNormal, Interpolation, Renderer, Shading};
+use microshade::pipeline::{
+    CachedVertex, Cull, FlatNormal, Interpolation, PhongEval, Renderer, Shading,
+};
 use microshade::target::{DepthBuffer, Framebuffer};
 use microshade::transform::Mat4;
 use microshade_ref as reference;
@@ -254,6 +256,21 @@ pub fn scene(name: &str) -> Option<Scene> {
     Some(s)
 }
 
+/// Scene `name` lit by directional lights only (what quadratic Phong evaluates): each
+/// positional light becomes a directional one from the same direction (spot cones and
+/// attenuation dropped), colours kept.
+pub fn directional_scene(name: &str) -> Option<Scene> {
+    let mut s = scene(name)?;
+    for l in &mut s.lights {
+        if let LightPosition::Positional(p) = l.position {
+            l.position = LightPosition::Directional(p);
+            l.spot = None;
+            l.attenuation = Attenuation::default();
+        }
+    }
+    Some(s)
+}
+
 /// An RGB image with its depth buffer.
 pub struct Image {
     /// Width.
@@ -297,9 +314,31 @@ pub fn render_fixed_with(
     h: u16,
     background: [u8; 3],
 ) -> Image {
+    render_fixed_phong(
+        scene,
+        shading,
+        interpolation,
+        PhongEval::Exact,
+        w,
+        h,
+        background,
+    )
+}
+
+/// [`render_fixed_with`] with a choice of Phong evaluation.
+pub fn render_fixed_phong(
+    scene: &Scene,
+    shading: Shading,
+    interpolation: Interpolation,
+    phong: PhongEval,
+    w: u16,
+    h: u16,
+    background: [u8; 3],
+) -> Image {
     let lighting = Lighting::new(&scene.model, &scene.lights, &scene.material).expect("lighting");
     let mut r = renderer(scene, &lighting, shading, w, h);
     r.interpolation = interpolation;
+    r.phong = phong;
     let n = usize::from(w) * usize::from(h);
     let mut px = vec![Rgb888::BLACK; n];
     let mut zb = vec![0u16; n];
@@ -517,6 +556,8 @@ pub struct Comparison {
     pub depth_ties: usize,
     /// Position of the largest difference.
     pub worst_at: (usize, usize),
+    /// Pixels with a channel more than 2 levels off.
+    pub above_two: usize,
 }
 
 /// Compares `img` with `reference` pixel by pixel.
@@ -565,6 +606,7 @@ pub fn compare(img: &Image, reference: &rr::Image) -> Comparison {
                         c.max = e;
                         c.worst_at = (px, py);
                     }
+                    c.above_two += usize::from(e > 2);
                 }
                 (false, None) => {}
                 _ => c.coverage_mismatch += 1,

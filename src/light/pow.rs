@@ -35,6 +35,21 @@ pub(crate) enum PowKind {
     Cross,
 }
 
+/// Fractional bits of a table position in [`PowTable::index_of`] and [`PowTable::at_index`]:
+/// positions up to `2·(K − 1)` for `K ≤ 256` stay below 2²⁹.
+pub(crate) const INDEX_FRAC: u32 = 20;
+
+/// `m, s` with `(a · m) >> s ≈ a · steps · 2^INDEX_FRAC / end` and `m < 2³²`, so that the
+/// product with an argument below 2³² fits 64 bits.
+fn index_mult(steps: u64, end: u32) -> (u64, u32) {
+    let end = u64::from(end.max(1));
+    let mut s = 0;
+    while s < 40 && ((steps << (INDEX_FRAC + s + 1)) / end) < (1 << 32) {
+        s += 1;
+    }
+    ((steps << (INDEX_FRAC + s)) / end, s)
+}
+
 /// A tabulated power function with `K` entries (`K − 1` interpolation intervals).
 #[derive(Clone, Debug)]
 pub(crate) struct PowTable<const K: usize> {
@@ -44,6 +59,9 @@ pub(crate) struct PowTable<const K: usize> {
     pre: u32,
     mult: u32,
     post: u32,
+    /// [`PowTable::index_of`]'s multiplier and shift.
+    imul: u64,
+    ishift: u32,
     entries: [u16; K],
 }
 
@@ -94,6 +112,8 @@ impl<const K: usize> PowTable<K> {
             pre: 0,
             mult: 0,
             post: 0,
+            imul: 0,
+            ishift: 0,
             entries: [0; K],
         };
         if !matches!(kind, PowKind::Dot | PowKind::Cross) || K < 2 {
@@ -147,7 +167,44 @@ impl<const K: usize> PowTable<K> {
         t.pre = pre;
         t.post = post;
         t.mult = ((steps << (15 + post)) / ap) as u32;
+        (t.imul, t.ishift) = index_mult(steps, end);
         t
+    }
+
+    /// The kind of evaluation.
+    #[inline(always)]
+    pub(crate) fn kind_of(&self) -> PowKind {
+        self.kind
+    }
+
+    /// The argument `a` (in the kind's units: `δ` Q15 for [`PowKind::Dot`], `sin²` Q30 for
+    /// [`PowKind::Cross`]) as a table position with [`INDEX_FRAC`] fractional bits, clamped
+    /// to `[0, 2·(K − 1)]` entries (beyond `K − 1` the result is zero): the form in which
+    /// quadratic Phong interpolates it, so that a pixel's look-up needs no multiply.
+    pub(crate) fn index_of(&self, a: u32) -> i32 {
+        if self.end == 0 {
+            return 0;
+        }
+        let a = u64::from(a.min(self.end.saturating_mul(2)));
+        // (K − 1) entries span [0, end): one u64 product and shift, no division per point.
+        ((a * self.imul) >> self.ishift) as i32
+    }
+
+    /// `max(c, 0)^n` in Q15 at table position `pos` ([`INDEX_FRAC`] fractional bits, from a
+    /// quadratic through [`PowTable::index_of`] values): a clamp, two reads, one product.
+    #[inline(always)]
+    pub(crate) fn at_index(&self, pos: i32) -> u32 {
+        let pos = pos.max(0) as u32;
+        let idx = (pos >> INDEX_FRAC) as usize;
+        let fr = (pos >> (INDEX_FRAC - 15)) & 0x7FFF;
+        match (self.entries.get(idx), self.entries.get(idx + 1)) {
+            (Some(&e0), Some(&e1)) => {
+                let (e0, e1) = (u32::from(e0), u32::from(e1));
+                e0 - (((e0 - e1) * fr + (1 << 14)) >> 15)
+            }
+            // At or beyond the last entry, where the function is taken as zero.
+            _ => 0,
+        }
     }
 
     #[cfg(test)]

@@ -5,7 +5,7 @@
 //! directional lights seen by an infinite viewer, the half vector. The per-point code that
 //! remains uses 32-bit multiplies only.
 
-use super::pow::PowTable;
+use super::pow::{PowKind, PowTable};
 use super::{Facing, Light, LightError, LightModel, LightPosition, Material, Specular, Viewer};
 use crate::math::{normalize, normalize_with_length, Fx, Rgb, Unit, Vec3, ONE, V3};
 use heapless::Vec;
@@ -236,6 +236,136 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     /// local viewer); if not, per-pixel shading need not interpolate positions.
     pub fn needs_position(&self) -> bool {
         self.uses_position
+    }
+
+    /// The number of lights if quadratic Phong can evaluate this lighting (directional lights
+    /// only, no spot cones, an infinite viewer: then every term depends on the normal alone),
+    /// else `None`.
+    pub(crate) fn quadratic_lights(&self) -> Option<usize> {
+        if self.uses_position || self.local_viewer {
+            return None;
+        }
+        for light in &self.lights {
+            match light.source {
+                Source::Directional { h, .. } if light.spot.is_none() => {
+                    if self.half_vector && h.is_none() {
+                        return None;
+                    }
+                }
+                _ => return None,
+            }
+        }
+        Some(self.lights.len())
+    }
+
+    /// The two smooth terms of light `j` at unit normal `n` that quadratic Phong fits per
+    /// triangle: `N·L` in Q29, and the specular argument in the form the pixel reads it (a
+    /// power-table position from [`PowTable::index_of`]; the cosine in Q29 for exponent 1;
+    /// 0 for exponent 0). Only for lights [`Lighting::quadratic_lights`] accepts.
+    pub(crate) fn quadratic_terms(&self, j: usize, n: V3) -> [i32; 2] {
+        let Some(light) = self.lights.get(j) else {
+            return [0, 0];
+        };
+        let Source::Directional { l, h } = light.source else {
+            return [0, 0];
+        };
+        let v = V3::new(0, 0, ONE);
+        let (c, sin2) = match h {
+            Some(h) if self.half_vector => (n.dot(h), n.cross_sq(h)),
+            _ => {
+                let ndl = n.dot(l);
+                let r = V3::new(
+                    ((n.x * ndl + (1 << 13)) >> 14) - l.x,
+                    ((n.y * ndl + (1 << 13)) >> 14) - l.y,
+                    ((n.z * ndl + (1 << 13)) >> 14) - l.z,
+                );
+                (r.dot(v), r.cross_sq(v))
+            }
+        };
+        let spec = match self.shine.kind_of() {
+            PowKind::One => 0,
+            PowKind::Linear => c.clamp(-ONE, ONE) << 14,
+            PowKind::Dot => self.shine.index_of((ONE - c.clamp(-ONE, ONE)) as u32),
+            // sin² does not tell the two hemispheres apart; past 90° the argument goes on
+            // growing (2 − sin² = 1 + cos²), so that it stays continuous and beyond the table.
+            PowKind::Cross => {
+                let arg = if c > 0 {
+                    sin2
+                } else {
+                    (2u32 << 30) - sin2.min(1 << 30)
+                };
+                self.shine.index_of(arg)
+            }
+        };
+        [n.dot_q30(l) >> 1, spec]
+    }
+
+    /// How far apart (Q15 colour, the largest channel) the colours of light `j` are from its
+    /// terms `a` and `b` (as from [`Lighting::quadratic_terms`]): quadratic Phong's check of
+    /// its fit against the exact terms.
+    pub(crate) fn quadratic_gap(&self, j: usize, a: [i32; 2], b: [i32; 2]) -> u32 {
+        let Some(light) = self.lights.get(j) else {
+            return 0;
+        };
+        let kind = self.shine.kind_of();
+        let terms = |t: [i32; 2]| -> (u32, u32) {
+            if t[0] <= 0 {
+                return (0, 0);
+            }
+            let spec = match kind {
+                PowKind::One => ONE as u32,
+                PowKind::Linear => (t[1] >> 14).clamp(0, ONE) as u32,
+                _ => self.shine.at_index(t[1]),
+            };
+            (((t[0] >> 14) as u32).min(ONE as u32), spec)
+        };
+        let ((da, sa), (db, sb)) = (terms(a), terms(b));
+        (0..3)
+            .map(|i| (light.dif[i] * da.abs_diff(db) + light.spe[i] * sa.abs_diff(sb)) >> 15)
+            .max()
+            .unwrap_or(0)
+    }
+
+    /// `ke + ga·ka + Σ la·ka`: what quadratic Phong adds to every pixel.
+    pub(crate) fn quadratic_base(&self) -> [u32; 3] {
+        let mut b = self.base;
+        for light in &self.lights {
+            for (acc, a) in b.iter_mut().zip(light.amb) {
+                *acc = acc.saturating_add(a);
+            }
+        }
+        b
+    }
+
+    /// The colour (Q15 channels) from the interpolated terms of [`Lighting::quadratic_terms`],
+    /// two per light, and `base` from [`Lighting::quadratic_base`]: the same sums as
+    /// [`Lighting::shade_unit`] for directional lights.
+    #[inline(always)]
+    pub(crate) fn shade_quadratic<const N: usize>(
+        &self,
+        base: &[u32; 3],
+        a: &[i32; N],
+    ) -> [u32; 3] {
+        let mut sum = *base;
+        let kind = self.shine.kind_of();
+        for (light, t) in self.lights.iter().zip(a.chunks_exact(2)) {
+            let d = t[0];
+            if d <= 0 {
+                continue;
+            }
+            let dif = ((d >> 14) as u32).min(ONE as u32);
+            let spec = match kind {
+                PowKind::One => ONE as u32,
+                PowKind::Linear => (t[1] >> 14).clamp(0, ONE) as u32,
+                _ => self.shine.at_index(t[1]),
+            };
+            for (i, acc) in sum.iter_mut().enumerate() {
+                // Each product ≤ 2³⁰: the sum fits u32.
+                let t = (light.dif[i] * dif + light.spe[i] * spec + (1 << 14)) >> 15;
+                *acc = acc.saturating_add(t);
+            }
+        }
+        sum.map(|c| c.min(ONE as u32))
     }
 
     /// The lit colour at eye-space point `p` with normal `n` (any length; zero gives only the

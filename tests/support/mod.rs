@@ -16,6 +16,19 @@ use microshade_ref::raster::covers;
 /// Subpixels per pixel (the renderer's default of 4 bits).
 pub const S: i64 = 16;
 
+/// One white directional light with a highlight (shininess 32) and white emission: every
+/// fragment is drawn, and Phong shading can take its quadratic path.
+pub fn directional_lighting() -> Lighting {
+    let material = Material {
+        emission: Rgb::WHITE,
+        specular: Rgb::WHITE,
+        shininess: 32,
+        ..Material::DEFAULT
+    };
+    let light = Light::directional(Vec3::from_f32(0.3, 0.5, 1.0).expect("direction"));
+    Lighting::new(&LightModel::opengl(), &[light], &material).expect("directional lighting")
+}
+
 /// No lights, white emission: every fragment is white, whatever its normal.
 pub fn white_lighting() -> Lighting {
     let model = LightModel {
