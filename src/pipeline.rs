@@ -8,7 +8,7 @@
 
 use crate::clip::{clip_polygon, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES, MAX_POLY};
 use crate::geometry::Mesh;
-use crate::light::Lighting;
+use crate::light::{Lighting, QuadShade};
 use crate::math::{normalize, normalize_near_unit, Vec3, V3};
 use crate::raster::{self, Flat, Gouraud, Raster, Shade, F, LEVEL_FRAC};
 use crate::target::{pixel_from_q15, DepthBuffer, Pixel, Target};
@@ -232,16 +232,15 @@ type QuadArgs<'a> = (
     Option<u32>,
 );
 
-/// Quadratic Phong: the interpolated terms of `Lighting::quadratic_terms`, two per light.
-struct PhongQuad<'a, const L: usize, const K: usize> {
-    lighting: &'a Lighting<L, K>,
-    base: [u32; 3],
-}
+/// Quadratic Phong: the interpolated terms of `Lighting::quadratic_terms`, two per light,
+/// shaded with constants folded for the pixel format.
+struct PhongQuad<'a, const K: usize, const M: usize>(QuadShade<'a, K, M>);
 
-impl<P: Pixel, const N: usize, const L: usize, const K: usize> Shade<N, P> for PhongQuad<'_, L, K> {
+impl<P: Pixel, const N: usize, const K: usize, const M: usize> Shade<N, P> for PhongQuad<'_, K, M> {
     #[inline(always)]
     fn pixel(&self, a: &[i32; N], x: u16, y: u16) -> P {
-        pixel_from_q15(self.lighting.shade_quadratic(&self.base, a), x, y)
+        let [r, g, b] = self.0.levels(a, P::SCALE);
+        P::from_levels(r, g, b, x, y)
     }
 }
 
@@ -649,9 +648,9 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
                     };
                     let q = (s, attrs, sign, &cfg, tol);
                     let done = match self.lighting.quadratic_lights() {
-                        Some(1) => self.phong_quadratic::<2, T>(q, target, depth),
-                        Some(2) => self.phong_quadratic::<4, T>(q, target, depth),
-                        Some(3 | 4) => self.phong_quadratic::<8, T>(q, target, depth),
+                        Some(1) => self.phong_quadratic::<2, 1, T>(q, target, depth),
+                        Some(2) => self.phong_quadratic::<4, 2, T>(q, target, depth),
+                        Some(3 | 4) => self.phong_quadratic::<8, 4, T>(q, target, depth),
                         _ => false,
                     };
                     if done {
@@ -715,7 +714,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
     /// corners, their attributes, the normals' sign, the raster settings and the tolerance
     /// (Q15). `false` if the fit failed its check or the rasterizer found it ill-conditioned:
     /// nothing was drawn.
-    fn phong_quadratic<const N: usize, T: Target>(
+    fn phong_quadratic<const N: usize, const M: usize, T: Target>(
         &self,
         (s, attrs, sign, cfg, tol): QuadArgs<'_>,
         target: &mut T,
@@ -794,10 +793,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
                 }
             }
         }
-        let sh = PhongQuad {
-            lighting: self.lighting,
-            base: self.lighting.quadratic_base(),
-        };
+        let sh = PhongQuad(self.lighting.quadratic_shade::<M>(T::Pixel::SCALE));
         raster::triangle_quadratic(cfg, [&s[0], &s[1], &s[2]], &samples, target, depth, &sh)
     }
 

@@ -192,9 +192,13 @@ impl<const K: usize> PowTable<K> {
 
     /// `max(c, 0)^n` in Q15 at table position `pos` ([`INDEX_FRAC`] fractional bits, from a
     /// quadratic through [`PowTable::index_of`] values): a clamp, two reads, one product.
+    /// Positions beyond the table read its last entry (at most 2⁻¹⁵, where the function is
+    /// taken as zero).
     #[inline(always)]
     pub(crate) fn at_index(&self, pos: i32) -> u32 {
-        let pos = pos.max(0) as u32;
+        // Just below the last entry: the interpolation then ends on it, with no third case.
+        let top = ((K.max(2) as i32 - 1) << INDEX_FRAC) - 1;
+        let pos = pos.clamp(0, top) as u32;
         let idx = (pos >> INDEX_FRAC) as usize;
         let fr = (pos >> (INDEX_FRAC - 15)) & 0x7FFF;
         match (self.entries.get(idx), self.entries.get(idx + 1)) {
@@ -202,7 +206,6 @@ impl<const K: usize> PowTable<K> {
                 let (e0, e1) = (u32::from(e0), u32::from(e1));
                 e0 - (((e0 - e1) * fr + (1 << 14)) >> 15)
             }
-            // At or beyond the last entry, where the function is taken as zero.
             _ => 0,
         }
     }
@@ -324,6 +327,18 @@ mod tests {
             worst.0,
             worst.1
         );
+    }
+
+    /// [`PowTable::at_index`] clamps positions beyond the table to its last entry: that entry
+    /// must be (almost) the zero the look-up by argument returns there.
+    #[test]
+    fn last_entry_is_negligible() {
+        for n in 2..=128u8 {
+            let (t, t16) = (PowTable::<128>::new(n), PowTable::<16>::new(n));
+            assert!(t.entries[127] <= 1 && t16.entries[15] <= 1, "n = {n}");
+            assert_eq!(t.at_index(i32::MAX), u32::from(t.entries[127]));
+            assert_eq!(t.at_index(-5), u32::from(t.entries[0]));
+        }
     }
 
     #[test]

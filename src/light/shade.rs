@@ -326,46 +326,30 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             .unwrap_or(0)
     }
 
-    /// `ke + ga·ka + Σ la·ka`: what quadratic Phong adds to every pixel.
-    pub(crate) fn quadratic_base(&self) -> [u32; 3] {
-        let mut b = self.base;
+    /// Quadratic Phong's per-pixel constants for a pixel format with `scale` levels per
+    /// channel and up to `M` lights: every product that does not vary per pixel, folded once
+    /// (the base colour, light × material × scale), in units of 2⁻²¹ level.
+    pub(crate) fn quadratic_shade<const M: usize>(&self, scale: [u32; 3]) -> QuadShade<'_, K, M> {
+        let mut base = self.base;
         for light in &self.lights {
-            for (acc, a) in b.iter_mut().zip(light.amb) {
+            for (acc, a) in base.iter_mut().zip(light.amb) {
                 *acc = acc.saturating_add(a);
             }
         }
-        b
-    }
-
-    /// The colour (Q15 channels) from the interpolated terms of [`Lighting::quadratic_terms`],
-    /// two per light, and `base` from [`Lighting::quadratic_base`]: the same sums as
-    /// [`Lighting::shade_unit`] for directional lights.
-    #[inline(always)]
-    pub(crate) fn shade_quadratic<const N: usize>(
-        &self,
-        base: &[u32; 3],
-        a: &[i32; N],
-    ) -> [u32; 3] {
-        let mut sum = *base;
-        let kind = self.shine.kind_of();
-        for (light, t) in self.lights.iter().zip(a.chunks_exact(2)) {
-            let d = t[0];
-            if d <= 0 {
-                continue;
-            }
-            let dif = ((d >> 14) as u32).min(ONE as u32);
-            let spec = match kind {
-                PowKind::One => ONE as u32,
-                PowKind::Linear => (t[1] >> 14).clamp(0, ONE) as u32,
-                _ => self.shine.at_index(t[1]),
-            };
-            for (i, acc) in sum.iter_mut().enumerate() {
-                // Each product ≤ 2³⁰: the sum fits u32.
-                let t = (light.dif[i] * dif + light.spe[i] * spec + (1 << 14)) >> 15;
-                *acc = acc.saturating_add(t);
-            }
+        let mut q = QuadShade {
+            // Q15 · levels · 2⁶ = 2²¹ per level, plus half a level for rounding: ≤ 2²⁹ + 2²⁰.
+            base: [0, 1, 2]
+                .map(|i| (((base[i].min(ONE as u32) * scale[i]) << 6) + (1 << 20)) as i32),
+            dif: [[0; 3]; M],
+            spe: [[0; 3]; M],
+            shine: &self.shine,
+        };
+        for (j, light) in self.lights.iter().take(M).enumerate() {
+            // Q15 × levels / 2⁹ < 2¹⁴: times a Q15 term, below 2²⁹ and in 2⁻²¹ level.
+            q.dif[j] = [0, 1, 2].map(|i| ((light.dif[i] * scale[i]) >> 9) as i32);
+            q.spe[j] = [0, 1, 2].map(|i| ((light.spe[i] * scale[i]) >> 9) as i32);
         }
-        sum.map(|c| c.min(ONE as u32))
+        q
     }
 
     /// The lit colour at eye-space point `p` with normal `n` (any length; zero gives only the
@@ -465,5 +449,47 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             }
         }
         sum.map(|c| c.min(ONE as u32))
+    }
+}
+
+/// Quadratic Phong's per-pixel evaluation for one pixel format (see
+/// [`Lighting::quadratic_shade`]): from the interpolated terms of
+/// [`Lighting::quadratic_terms`], two per light, to the format's levels.
+pub(crate) struct QuadShade<'a, const K: usize, const M: usize> {
+    base: [i32; 3],
+    dif: [[i32; 3]; M],
+    spe: [[i32; 3]; M],
+    shine: &'a PowTable<K>,
+}
+
+impl<const K: usize, const M: usize> QuadShade<'_, K, M> {
+    /// The levels at a pixel with terms `a` (`N = 2·M`), for a format with `scale` levels
+    /// (the format's constant: `2^k − 1`, so that each clamp is one saturation).
+    #[inline(always)]
+    pub(crate) fn levels<const N: usize>(&self, a: &[i32; N], scale: [u32; 3]) -> [u32; 3] {
+        let mut acc = self.base;
+        // Lights beyond the lighting's own (padding up to M) have zero terms and products.
+        for j in 0..M {
+            let d = a[2 * j];
+            if d <= 0 {
+                continue;
+            }
+            let dq = (d >> 14).min(ONE);
+            let s = match self.shine.kind_of() {
+                PowKind::One => ONE,
+                PowKind::Linear => (a[2 * j + 1] >> 14).clamp(0, ONE),
+                _ => self.shine.at_index(a[2 * j + 1]) as i32,
+            };
+            for (i, acc) in acc.iter_mut().enumerate() {
+                let t = self.dif[j][i] * dq + self.spe[j][i] * s;
+                // One light: base + t < 1.5·2³⁰ fits; more may saturate.
+                *acc = if M == 1 {
+                    *acc + t
+                } else {
+                    acc.saturating_add(t)
+                };
+            }
+        }
+        [0, 1, 2].map(|i| (acc[i] >> 21).clamp(0, scale[i] as i32) as u32)
     }
 }
