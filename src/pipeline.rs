@@ -10,7 +10,7 @@ use crate::clip::{clip_polygon, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES,
 use crate::geometry::Mesh;
 use crate::light::{Lighting, QuadShade};
 use crate::math::{normalize, normalize_near_unit, Vec3, V3};
-use crate::raster::{self, Flat, Gouraud, Raster, Shade, F, LEVEL_FRAC};
+use crate::raster::{self, Flat, Gouraud, Raster, Shade, F, LEVEL_BIAS, LEVEL_FRAC};
 use crate::target::{pixel_from_q15, DepthBuffer, Pixel, Target};
 use crate::transform::{round16, Mat4, NormalMatrix};
 
@@ -626,6 +626,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
                         // Q15 colour × scale = levels in Q15; to LEVEL_FRAC bits.
                         ((attrs[k][off + i] as u32 * T::Pixel::SCALE[i]) >> (15 - LEVEL_FRAC))
                             as i32
+                            + LEVEL_BIAS
                     };
                     ScreenVertex {
                         x: s[k].x,

@@ -568,6 +568,7 @@ impl<const N: usize> Stepper<N> for Quadratic<N> {
 /// the midpoints of the edges 01, 12, 20 (input order). Returns `false`, drawing nothing, if
 /// the fit is ill-conditioned (a sliver, or values that are not smooth): the caller then
 /// draws it another way.
+#[inline(never)]
 pub(crate) fn triangle_quadratic<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
     cfg: &Raster,
     v: [&ScreenVertex<0>; 3],
@@ -729,6 +730,7 @@ fn setup<const N: usize, T: Target>(
 
 /// Draws one triangle of screen vertices (any winding; degenerate ones draw nothing) with its
 /// attributes interpolated linearly (screen-space or perspective-correct).
+#[inline(never)]
 pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
     cfg: &Raster,
     v: [&ScreenVertex<N>; 3],
@@ -960,15 +962,24 @@ pub(crate) struct Gouraud;
 /// Fractional bits of the per-vertex levels for Gouraud shading.
 pub(crate) const LEVEL_FRAC: u32 = 12;
 
+/// Half a level, added to every Gouraud vertex level: interpolation carries it to every
+/// pixel exactly (the planes' gradients do not change), so the span rounds by truncating.
+pub(crate) const LEVEL_BIAS: i32 = 1 << (LEVEL_FRAC - 1);
+
 impl<P: Pixel> Shade<3, P> for Gouraud {
     #[inline(always)]
     fn pixel(&self, a: &[i32; 3], x: u16, y: u16) -> P {
+        // The vertex levels carry half a level (see `LEVEL_BIAS`), so truncation rounds. At
+        // covered pixels each value is a convex combination of non-negative vertex levels up to
+        // a few units of gradient rounding, far less than that half: no clamp is needed.
         const S: u32 = LEVEL_FRAC + F;
-        // At covered pixels the value is a convex combination of non-negative vertex levels
-        // up to a few units of gradient rounding, far less than the rounding half added: no
-        // clamp is needed.
-        let l = |v: i32| (v.wrapping_add(1 << (S - 1)) as u32) >> S;
-        P::from_levels(l(a[0]), l(a[1]), l(a[2]), x, y)
+        P::from_levels(
+            (a[0] as u32) >> S,
+            (a[1] as u32) >> S,
+            (a[2] as u32) >> S,
+            x,
+            y,
+        )
     }
 }
 
