@@ -180,7 +180,7 @@ const fn variant(name: &'static str, scene: Scene, config: Config) -> Variant {
 /// as the controls its other variants compare with: the variants binary holds five
 /// instantiations of the library, so the compiler inlines differently there and its counts
 /// for the same frame differ slightly from the normative binary's.
-pub const VARIANTS: [Variant; 31] = [
+pub const VARIANTS: [Variant; 32] = [
     variant("S1-K16", Scene::S1, Config::k(16)),
     variant("S1-K32", Scene::S1, Config::k(32)),
     variant("S1-K64", Scene::S1, Config::k(64)),
@@ -205,6 +205,7 @@ pub const VARIANTS: [Variant; 31] = [
     variant("S2-persp2", Scene::S2, Config::persp(2)),
     variant("S2-persp3", Scene::S2, Config::persp(3)),
     variant("S2-persp4", Scene::S2, Config::persp(4)),
+    variant("S2-quad0", Scene::S2, Config::quad(0)),
     variant("S2-quad", Scene::S2, Config::quad(4)),
     variant("S2-quad16", Scene::S2, Config::quad(16)),
     variant("S2-quad-unchecked", Scene::S2, Config::quad(u8::MAX)),

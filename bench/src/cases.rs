@@ -8,19 +8,46 @@
 //!   snapped with the same bits;
 //! - perspective-correct interpolation every 2^n pixels, against the perspective-correct
 //!   reference, with the screen-linear default beside it (Gouraud and Phong on the floor, the
-//!   sphere and S1).
+//!   sphere and S1);
+//! - the Phong evaluation: quadratic Phong (`PhongEval::Quadratic`, second-order forward
+//!   differences) with the tolerances in [`PHONG_TOLERANCES`] against exact per-pixel Phong
+//!   (the default), against the screen-linear reference, on S1 and on the directional
+//!   versions of the demo scenes ([`DIRECTIONAL_SCENES`]: quadratic Phong applies to
+//!   directional lights only; these scenes are rendered in Phong shading alone).
 //!
 //! The configurations compared with each other (one Pareto front) are those of one scene,
 //! mode and reference: a [`Group`].
 
-use microshade::pipeline::{Interpolation, Shading};
+use microshade::pipeline::{Interpolation, PhongEval, Shading};
 
 use crate::fw;
 use crate::render::{Config, DEFAULT_K, DEFAULT_SUBPIXEL_BITS, POW_TABLE_SIZES};
 
-/// The scenes, in table order: the scenes crate's five demo scenes, its floor, and the
-/// emulator benchmark's S1 sphere.
-pub const SCENES: [&str; 7] = ["sphere", "torus", "cube", "teapot", "bunny", "floor", "S1"];
+/// The scenes, in table order: the scenes crate's five demo scenes, its floor, the
+/// directional versions of four demo scenes ([`DIRECTIONAL_SCENES`]), and the emulator
+/// benchmark's S1 sphere.
+pub const SCENES: [&str; 11] = [
+    "sphere",
+    "torus",
+    "cube",
+    "teapot",
+    "bunny",
+    "floor",
+    "sphere-dir",
+    "torus-dir",
+    "teapot-dir",
+    "bunny-dir",
+    "S1",
+];
+/// Demo scenes with every positional light made directional
+/// (`microshade_scenes::directional_scene`, see `render::scene`): rendered in Phong shading
+/// only, with the defaults and the Phong evaluation sweep. (The cube is left out: its flat
+/// faces have constant normals, which any quadratic fits exactly.)
+pub const DIRECTIONAL_SCENES: [&str; 4] = ["sphere-dir", "torus-dir", "teapot-dir", "bunny-dir"];
+/// Scenes with the Phong evaluation sweep: the directional scenes and S1 (whose light is
+/// directional).
+pub const PHONG_EVAL_SCENES: [&str; 5] =
+    ["sphere-dir", "torus-dir", "teapot-dir", "bunny-dir", "S1"];
 /// Scenes with the interpolation sweep.
 pub const PERSPECTIVE_SCENES: [&str; 3] = ["sphere", "floor", "S1"];
 /// The modes.
@@ -29,6 +56,9 @@ pub const MODES: [Shading; 3] = [Shading::Flat, Shading::Gouraud, Shading::Phong
 pub const SUBPIXEL_BITS: [u32; 4] = [2, 3, 4, 6];
 /// Perspective correction intervals swept (log2 of pixels).
 pub const PERSPECTIVE_STEPS: [u8; 4] = [0, 2, 3, 4];
+/// Quadratic Phong tolerances swept (eighths of an 8-bit level at the check points; 4 is
+/// `PhongEval::QUADRATIC`, `u8::MAX` unchecked).
+pub const PHONG_TOLERANCES: [u8; 4] = [0, 4, 16, u8::MAX];
 
 /// Which reference a configuration is compared with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -60,6 +90,8 @@ pub enum Sweep {
     Subpixel,
     /// The interpolation.
     Interpolation,
+    /// The Phong evaluation (quadratic Phong and its tolerance).
+    PhongEval,
 }
 
 /// One configuration of one scene.
@@ -108,6 +140,7 @@ impl Case {
                 && v.config.pow_entries == self.config.k
                 && u32::from(v.config.subpixel_bits) == self.config.subpixel_bits
                 && v.config.interpolation == self.config.interpolation
+                && v.config.phong == self.config.phong
         })
     }
 }
@@ -125,7 +158,13 @@ pub fn mode_name(s: Shading) -> &'static str {
 pub fn all() -> Vec<Case> {
     let mut out = Vec::new();
     for scene in SCENES {
-        for shading in MODES {
+        let modes: &[Shading] = if DIRECTIONAL_SCENES.contains(&scene) {
+            &[Shading::Phong]
+        } else {
+            &MODES
+        };
+        let directional = DIRECTIONAL_SCENES.contains(&scene);
+        for &shading in modes {
             let d = Config::defaults(shading);
             let case = |config: Config, reference, sweep| Case {
                 scene,
@@ -134,6 +173,19 @@ pub fn all() -> Vec<Case> {
                 sweep,
             };
             out.push(case(d, Reference::Linear, Sweep::Default));
+            if shading == Shading::Phong && PHONG_EVAL_SCENES.contains(&scene) {
+                for tolerance in PHONG_TOLERANCES {
+                    let phong = PhongEval::Quadratic { tolerance };
+                    out.push(case(
+                        Config { phong, ..d },
+                        Reference::Linear,
+                        Sweep::PhongEval,
+                    ));
+                }
+            }
+            if directional {
+                continue;
+            }
             if shading != Shading::Flat {
                 for k in POW_TABLE_SIZES.into_iter().filter(|&k| k != DEFAULT_K) {
                     out.push(case(Config { k, ..d }, Reference::Linear, Sweep::PowTable));
@@ -192,8 +244,69 @@ mod tests {
                     format!("{base}persp{log2_step}")
                 }
                 (Sweep::Interpolation, Interpolation::Linear) => unreachable!(),
+                (Sweep::PhongEval, _) => match c.config.phong {
+                    PhongEval::Quadratic { tolerance: 4 } => format!("{base}quad"),
+                    PhongEval::Quadratic { tolerance: u8::MAX } => format!("{base}quad-unchecked"),
+                    PhongEval::Quadratic { tolerance } => format!("{base}quad{tolerance}"),
+                    PhongEval::Exact => unreachable!(),
+                },
             };
             assert_eq!(v.name, expected);
+        }
+    }
+
+    #[test]
+    fn the_phong_evaluation_sweep_is_on_s1_and_the_directional_scenes() {
+        let cases = all();
+        for scene in PHONG_EVAL_SCENES {
+            let q: Vec<u8> = cases
+                .iter()
+                .filter(|c| c.scene == scene && c.sweep == Sweep::PhongEval)
+                .map(|c| {
+                    assert_eq!(c.config.shading, Shading::Phong);
+                    assert_eq!(c.reference, Reference::Linear);
+                    match c.config.phong {
+                        PhongEval::Quadratic { tolerance } => tolerance,
+                        PhongEval::Exact => panic!("{c:?}"),
+                    }
+                })
+                .collect();
+            assert_eq!(q, PHONG_TOLERANCES, "{scene}");
+        }
+        // Only there; and the directional scenes are Phong only.
+        assert!(cases
+            .iter()
+            .filter(|c| c.config.phong != PhongEval::Exact)
+            .all(|c| PHONG_EVAL_SCENES.contains(&c.scene)));
+        assert!(cases
+            .iter()
+            .filter(|c| DIRECTIONAL_SCENES.contains(&c.scene))
+            .all(|c| c.config.shading == Shading::Phong
+                && matches!(c.sweep, Sweep::Default | Sweep::PhongEval)));
+        // The S1 ones run as S2-quad0, S2-quad, S2-quad16 and S2-quad-unchecked.
+        let names: Vec<&str> = cases
+            .iter()
+            .filter(|c| c.scene == "S1" && c.sweep == Sweep::PhongEval)
+            .map(|c| c.fw_variant().expect("variant").name)
+            .collect();
+        assert_eq!(
+            names,
+            ["S2-quad0", "S2-quad", "S2-quad16", "S2-quad-unchecked"]
+        );
+    }
+
+    #[test]
+    fn directional_scenes_exist_and_have_only_directional_lights() {
+        for name in DIRECTIONAL_SCENES {
+            let Some(s) = crate::render::scene(name) else {
+                // The teapot and the bunny need the scenes crate's assets.
+                continue;
+            };
+            assert_eq!(s.name, name);
+            assert!(s
+                .lights
+                .iter()
+                .all(|l| matches!(l.position, microshade::light::LightPosition::Directional(_))));
         }
     }
 

@@ -2,14 +2,17 @@
 //!
 //! The same steps as `microshade_scenes::render_fixed_with` and `render_reference_with`, with
 //! the power-table size `K` (a const generic of `Lighting<L, K>`: one instantiation per
-//! size in [`POW_TABLE_SIZES`]) and the subpixel bits as parameters.
+//! size in [`POW_TABLE_SIZES`]), the subpixel bits, the interpolation and the Phong evaluation
+//! as parameters.
 
 use std::time::{Duration, Instant};
 
 use embedded_graphics_core::pixelcolor::{Rgb888, RgbColor};
 use microshade::light::Lighting;
 use microshade::math::Vec3;
-use microshade::pipeline::{CachedVertex, FlatNormal, Interpolation, Renderer, Shading};
+use microshade::pipeline::{
+    CachedVertex, DrawStats, FlatNormal, Interpolation, PhongEval, Renderer, Shading,
+};
 use microshade::target::{DepthBuffer, Framebuffer, Pixel};
 use microshade::transform::Mat4;
 use microshade_ref::mesh::Mesh as RefMesh;
@@ -41,16 +44,20 @@ pub struct Config {
     pub subpixel_bits: u32,
     /// Attribute interpolation.
     pub interpolation: Interpolation,
+    /// How Phong shading evaluates the lighting (no effect on flat and Gouraud).
+    pub phong: PhongEval,
 }
 
 impl Config {
-    /// The library's defaults for `shading`: K = 128, 4 subpixel bits, screen-linear.
+    /// The library's defaults for `shading`: K = 128, 4 subpixel bits, screen-linear, exact
+    /// Phong.
     pub const fn defaults(shading: Shading) -> Config {
         Config {
             shading,
             k: DEFAULT_K,
             subpixel_bits: DEFAULT_SUBPIXEL_BITS,
             interpolation: Interpolation::Linear,
+            phong: PhongEval::Exact,
         }
     }
 
@@ -101,10 +108,20 @@ pub fn s1_scene() -> Scene {
     }
 }
 
-/// A host scene by name: one of `microshade_scenes::SCENE_NAMES`, `floor`, or `S1`.
-pub fn scene(name: &str) -> Option<Scene> {
+/// The suffix of a scene name that asks for its directional version.
+pub const DIRECTIONAL_SUFFIX: &str = "-dir";
+
+/// A host scene by name: one of `microshade_scenes::SCENE_NAMES`, `floor`, `S1`, or a
+/// scenes-crate name with [`DIRECTIONAL_SUFFIX`] (`sphere-dir`: the scene with every
+/// positional light made directional, `microshade_scenes::directional_scene`, which quadratic
+/// Phong evaluates).
+pub fn scene(name: &'static str) -> Option<Scene> {
     if name == "S1" {
         Some(s1_scene())
+    } else if let Some(base) = name.strip_suffix(DIRECTIONAL_SUFFIX) {
+        let mut s = microshade_scenes::directional_scene(base)?;
+        s.name = name;
+        Some(s)
     } else {
         microshade_scenes::scene(name)
     }
@@ -126,6 +143,7 @@ fn renderer<'l, const K: usize>(
     r.cull = scene.cull;
     r.flat_normal = FlatNormal::Face;
     r.interpolation = cfg.interpolation;
+    r.phong = cfg.phong;
     Ok(r)
 }
 
@@ -167,6 +185,8 @@ pub trait Timed<P> {
     fn frame(&mut self) -> Result<Duration, String>;
     /// The last frame's pixels and depth.
     fn buffers(&self) -> (&[P], &[u16]);
+    /// What the last frame's draw call did.
+    fn stats(&self) -> DrawStats;
 }
 
 struct Prepared<'s, P, const K: usize> {
@@ -179,6 +199,7 @@ struct Prepared<'s, P, const K: usize> {
     px: Vec<P>,
     zb: Vec<u16>,
     cache: Vec<CachedVertex>,
+    stats: DrawStats,
 }
 
 impl<P: Pixel, const K: usize> Timed<P> for Prepared<'_, P, K> {
@@ -194,12 +215,16 @@ impl<P: Pixel, const K: usize> Timed<P> for Prepared<'_, P, K> {
         depth.clear();
         let drawn = r.draw_mesh(&mesh, &mut self.cache, &mut fb, &mut depth);
         let t = t0.elapsed();
-        drawn.map_err(|e| format!("draw: {e:?}"))?;
+        self.stats = drawn.map_err(|e| format!("draw: {e:?}"))?;
         Ok(t)
     }
 
     fn buffers(&self) -> (&[P], &[u16]) {
         (&self.px, &self.zb)
+    }
+
+    fn stats(&self) -> DrawStats {
+        self.stats
     }
 }
 
@@ -225,6 +250,7 @@ fn prepare_k<'s, P: Pixel + 's, const K: usize>(
         px: vec![background; n],
         zb: vec![0u16; n],
         cache: vec![CachedVertex::default(); scene.mesh.positions.len()],
+        stats: DrawStats::default(),
     }))
 }
 

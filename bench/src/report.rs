@@ -4,7 +4,7 @@
 use std::fmt::Write;
 use std::time::Duration;
 
-use microshade::pipeline::{Interpolation, Shading};
+use microshade::pipeline::{Interpolation, PhongEval, Shading};
 
 use crate::cases::{mode_name, Case, Group, Reference, Sweep, MODES, SCENES};
 use crate::metrics::Errors;
@@ -33,6 +33,10 @@ pub struct Row {
     pub m4f_prepare: Option<u64>,
     /// Bytes of the prepared lighting (`Lighting<8, K>`).
     pub lighting_bytes: usize,
+    /// Triangles sent to the rasterizer in the host frame (`DrawStats::rasterized`).
+    pub rasterized: u32,
+    /// Of those, drawn by quadratic Phong (`DrawStats::quadratic`; the rest exactly).
+    pub quadratic: u32,
     /// On the front of error against cost (M4F instructions or host time).
     pub front: bool,
     /// On the front of error against cost, coverage difference and lighting memory.
@@ -144,6 +148,30 @@ pub fn setting(case: &Case) -> String {
             }
             Interpolation::Linear => "linear".into(),
         },
+        Sweep::PhongEval => phong_text(c.phong),
+    }
+}
+
+/// A Phong evaluation as the tables name it: `exact Phong`, `quadratic Phong, tolerance ½
+/// level`, `… unchecked`.
+pub fn phong_text(p: PhongEval) -> String {
+    match p {
+        PhongEval::Exact => "exact Phong".into(),
+        PhongEval::Quadratic { tolerance } => {
+            format!("quadratic Phong, {}", tolerance_text(tolerance))
+        }
+    }
+}
+
+/// A quadratic Phong tolerance (eighths of a level) in words.
+fn tolerance_text(t: u8) -> String {
+    match t {
+        u8::MAX => "unchecked".into(),
+        0 => "tolerance 0".into(),
+        4 => "tolerance ½ level".into(),
+        8 => "tolerance 1 level".into(),
+        t if t % 8 == 0 => format!("tolerance {} levels", t / 8),
+        t => format!("tolerance {t}/8 level"),
     }
 }
 
@@ -229,6 +257,7 @@ pub fn markdown(rows: &[Row], meta: &Meta) -> String {
     method(w, rows, meta);
     defaults_section(w, rows);
     sweep_summary(w, rows);
+    phong_section(w, rows);
     s1_section(w, rows, meta);
 
     let _ = writeln!(w, "## Every configuration\n");
@@ -297,6 +326,30 @@ fn method(w: &mut String, rows: &[Row], meta: &Meta) {
     );
     let _ = writeln!(
         w,
+        "- **Phong evaluation.** Exact per-pixel Phong (`PhongEval::Exact`, the default: the \
+         full lighting at every pixel from the interpolated, renormalized normal) against \
+         second-order forward-difference Phong in the style of Bishop and Weimer \
+         (`PhongEval::Quadratic {{ tolerance }}`: per triangle and light, N·L and the specular \
+         argument are fitted by the quadratic through their exact values at the corners and \
+         the edge midpoints and stepped by two additions per pixel; the fit is checked against \
+         the exact lighting at four points and the triangle is evaluated exactly instead where \
+         it is off by more than `tolerance` eighths of a level). Tolerances {}, against the \
+         screen-linear reference. Quadratic Phong applies to directional lights with an \
+         infinite viewer only (other lightings silently take the exact path), so the sweep is \
+         on S1 (one directional light) and on {}: the demo scenes with every positional light \
+         made directional, spot cone and attenuation dropped \
+         (`microshade_scenes::directional_scene`), in Phong shading only, each compared with \
+         its own f64 reference. The cube is left out (its faces' normals are constant: any \
+         quadratic fits them).",
+        crate::cases::PHONG_TOLERANCES
+            .iter()
+            .map(|&t| format!("{t} ({})", tolerance_text(t)))
+            .collect::<Vec<_>>()
+            .join(", "),
+        crate::cases::DIRECTIONAL_SCENES.join(", ")
+    );
+    let _ = writeln!(
+        w,
         "- **Reference.** The f64 reference renderer (`reference/src/raster.rs`) draws the \
          triangles the library's rasterizer receives (`Renderer::capture`: culled, clipped and \
          snapped with the configuration's subpixel bits, and the reference is told the same \
@@ -362,7 +415,7 @@ fn method(w: &mut String, rows: &[Row], meta: &Meta) {
         "| column | meaning |\n|---|---|\n\
          | mode | flat, Gouraud or Phong shading |\n\
          | ref | the reference: `linear` (screen-linear interpolation) or `persp` (perspective-correct) |\n\
-         | setting | what differs from the defaults (K = 128, 4 subpixel bits, screen-linear) |\n\
+         | setting | what differs from the defaults (K = 128, 4 subpixel bits, screen-linear, exact Phong) |\n\
          | covered | pixels the reference covers |\n\
          | cov Δ | pixels whose coverage differs from the library's own render with {} subpixel bits (the finest a 240-pixel viewport allows): the geometric cost of snapping, which the error columns do not see |\n\
          | max | largest channel error, 8-bit levels |\n\
@@ -570,6 +623,167 @@ fn sweep_summary(w: &mut String, rows: &[Row]) {
     let _ = writeln!(w);
 }
 
+/// Exact against quadratic Phong: per group with the Phong evaluation sweep, its rows, and
+/// which Phong evaluations are on the front.
+fn phong_section(w: &mut String, rows: &[Row]) {
+    let groups: Vec<Group> = groups_in_order(rows)
+        .into_iter()
+        .filter(|g| {
+            rows.iter()
+                .any(|r| r.case.group() == *g && r.case.sweep == Sweep::PhongEval)
+        })
+        .collect();
+    if groups.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        w,
+        "## Exact against quadratic Phong
+"
+    );
+    let _ = writeln!(
+        w,
+        "Per group with the Phong evaluation sweep: exact Phong (the defaults) and quadratic \
+         Phong at each tolerance, with the share of the rasterized triangles the quadratic \
+         path drew (the rest failed the check, or are slivers, and were evaluated exactly) \
+         and the cost against exact Phong: M4F instructions on S1 (the front's cost there; \
+         M0 beside it), host time elsewhere. The other Phong rows of these groups (K, \
+         subpixel bits) are on the same front but not listed here.\n"
+    );
+    let _ = writeln!(
+        w,
+        "| scene | Phong evaluation | quadratic triangles | mean | max | PSNR dB | exact % | cost | vs exact | M0 vs exact | front |"
+    );
+    let _ = writeln!(w, "|---|---|--:|--:|--:|--:|--:|--:|--:|--:|:-:|");
+    let mut verdicts = Vec::new();
+    for g in &groups {
+        let Some(d) = default_of(rows, g) else {
+            continue;
+        };
+        let instr = d.cost_is_instructions;
+        let tol = tolerances(instr);
+        let phong_rows: Vec<&Row> = std::iter::once(d)
+            .chain(
+                rows.iter()
+                    .filter(|r| r.case.group() == *g && r.case.sweep == Sweep::PhongEval),
+            )
+            .collect();
+        for r in &phong_rows {
+            let e = &r.errors;
+            let quad = if r.case.config.phong == PhongEval::Exact {
+                "–".to_string()
+            } else if r.rasterized == 0 {
+                "0".to_string()
+            } else {
+                format!(
+                    "{} of {} ({:.0} %)",
+                    r.quadratic,
+                    r.rasterized,
+                    100.0 * f64::from(r.quadratic) / f64::from(r.rasterized)
+                )
+            };
+            let (cost, vs) = if instr {
+                (
+                    format!("{} M4F instr", opt(r.m4f)),
+                    pct(r.cost(true), d.cost(true)),
+                )
+            } else {
+                (
+                    format!("{} µs host", micros(r.host)),
+                    pct(r.cost(false), d.cost(false)),
+                )
+            };
+            let m0 = match (r.m0, d.m0) {
+                (Some(a), Some(b)) => pct(a as f64, b as f64),
+                _ => "–".into(),
+            };
+            let _ = writeln!(
+                w,
+                "| {} | {} | {} | {:.4} | {} | {} | {:.2} | {} | {} | {} | {} |",
+                g.scene,
+                phong_text(r.case.config.phong),
+                quad,
+                e.mean,
+                e.max,
+                psnr_text(e),
+                100.0 * e.exact,
+                cost,
+                if std::ptr::eq(*r, d) {
+                    "–".into()
+                } else {
+                    vs
+                },
+                if std::ptr::eq(*r, d) {
+                    "–".into()
+                } else {
+                    m0
+                },
+                mark(r.front)
+            );
+        }
+        // Which evaluations are on the front, and whether a quadratic one dominates exact.
+        let on: Vec<String> = phong_rows
+            .iter()
+            .filter(|r| r.front)
+            .map(|r| phong_text(r.case.config.phong))
+            .collect();
+        let over_exact: Vec<String> = phong_rows[1..]
+            .iter()
+            .filter(|r| dominates(&r.point(instr), &d.point(instr), &tol))
+            .map(|r| tolerance_text(tolerance_of(r)))
+            .collect();
+        let cheaper: Vec<String> = phong_rows[1..]
+            .iter()
+            .filter(|r| r.cost(instr) < d.cost(instr) * (1.0 - tol[0]))
+            .map(|r| tolerance_text(tolerance_of(r)))
+            .collect();
+        let on_text = if on.is_empty() {
+            "none of them (other Phong rows of the group dominate them all)".to_string()
+        } else {
+            on.join(", ")
+        };
+        let verdict = if !over_exact.is_empty() {
+            format!(
+                "quadratic Phong dominates exact Phong ({}: lower mean error at no higher \
+                 cost, or the same error for less)",
+                over_exact.join(", ")
+            )
+        } else if !cheaper.is_empty() {
+            format!(
+                "quadratic Phong is cheaper ({}) but less accurate: it trades error for \
+                 cost, and exact Phong {} on the front",
+                cheaper.join(", "),
+                if d.front { "stays" } else { "is not" }
+            )
+        } else {
+            "quadratic Phong is no cheaper than exact Phong here".to_string()
+        };
+        verdicts.push(format!(
+            "- **{} Phong** ({}): on the front: {}; {}.",
+            g.scene,
+            if instr {
+                "M4F instructions"
+            } else {
+                "host time"
+            },
+            on_text,
+            verdict
+        ));
+    }
+    let _ = writeln!(w);
+    for v in verdicts {
+        let _ = writeln!(w, "{v}");
+    }
+    let _ = writeln!(w);
+}
+
+fn tolerance_of(r: &Row) -> u8 {
+    match r.case.config.phong {
+        PhongEval::Quadratic { tolerance } => tolerance,
+        PhongEval::Exact => 0,
+    }
+}
+
 fn s1_section(w: &mut String, rows: &[Row], meta: &Meta) {
     let rs: Vec<&Row> = rows.iter().filter(|r| r.case.scene == "S1").collect();
     if rs.is_empty() {
@@ -668,6 +882,18 @@ fn marker(sweep: Sweep, x: f64, y: f64, fill: &str, stroke: &str, title: &str) -
             x - r - 1.0,
             y + r
         ),
+        Sweep::PhongEval => {
+            // A five-pointed star.
+            let (outer, inner) = (r + 2.0, 0.45 * (r + 2.0));
+            let pts: Vec<String> = (0..10)
+                .map(|i| {
+                    let a = std::f64::consts::PI * (f64::from(i) / 5.0 - 0.5);
+                    let d = if i % 2 == 0 { outer } else { inner };
+                    format!("{:.1},{:.1}", x + d * a.cos(), y + d * a.sin())
+                })
+                .collect();
+            format!(r#"<polygon points="{}""#, pts.join(" "))
+        }
     };
     format!(
         r#"{shape} fill="{fill}" stroke="{stroke}" stroke-width="1.5"><title>{}</title></{}>"#,
@@ -893,7 +1119,7 @@ fn panel(
 /// The plot: mean error (log) against cost, one marker per configuration; left S1 against
 /// M4F instructions per frame, right the other scenes against host time.
 pub fn svg(rows: &[Row]) -> String {
-    let (w, h) = (1060.0, 560.0);
+    let (w, h) = (1060.0, 576.0);
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -940,7 +1166,7 @@ pub fn svg(rows: &[Row]) -> String {
             0.0,
             0.0,
             pw,
-            h - 90.0,
+            h - 106.0,
             "S1 (no emulator counts): host time",
             "host wall time per frame (µs, log; indicative)",
             1.0,
@@ -953,7 +1179,7 @@ pub fn svg(rows: &[Row]) -> String {
             0.0,
             0.0,
             pw,
-            h - 90.0,
+            h - 106.0,
             "S1 on the Cortex-M4F (emulated)",
             "instructions per frame (millions, log)",
             1e6,
@@ -966,8 +1192,8 @@ pub fn svg(rows: &[Row]) -> String {
         pw,
         0.0,
         pw,
-        h - 90.0,
-        "Scenes crate (sphere … floor): host",
+        h - 106.0,
+        "Scenes crate (sphere … floor, *-dir): host",
         "host wall time per frame (µs, log; indicative)",
         1.0,
         &others,
@@ -1002,6 +1228,7 @@ pub fn svg(rows: &[Row]) -> String {
         (Sweep::PowTable, "K (table size)"),
         (Sweep::Subpixel, "subpixel bits"),
         (Sweep::Interpolation, "perspective"),
+        (Sweep::PhongEval, "quadratic Phong"),
     ] {
         y += 22.0;
         let _ = writeln!(
@@ -1065,12 +1292,13 @@ pub fn svg(rows: &[Row]) -> String {
         "Fronts are per scene, mode and reference: K and subpixel rows against the screen-linear reference, interpolation rows",
         "(with the defaults) against the perspective-correct one. Filled: on the front of mean error against cost (the axes).",
         "Host times are wall time on a shared machine: indicative. The cost on the left is exact (emulated instructions).",
+        "Stars: quadratic (forward-difference) Phong, tolerances 0, ½ and 2 levels and unchecked, against exact Phong (the defaults).",
     ];
     for (i, line) in note.iter().enumerate() {
         let _ = writeln!(
             out,
             r##"<text x="20" y="{:.1}" font-size="11" fill="#444">{}</text>"##,
-            h - 62.0 + 16.0 * i as f64,
+            h - 78.0 + 16.0 * i as f64,
             xml(line)
         );
     }

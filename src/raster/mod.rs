@@ -166,6 +166,7 @@ struct Plane {
 
 impl Plane {
     /// From the vertex values (in coverage order) over the subpixel triangle.
+    #[inline(always)]
     fn new(p: [(i64, i64); 3], a: [i64; 3], recip: &Recip, sub_bits: u32) -> Plane {
         let (x0, y0) = p[0];
         let (dx1, dy1) = (p[1].0 - x0, p[1].1 - y0);
@@ -613,10 +614,6 @@ pub(crate) fn triangle_quadratic<const N: usize, T: Target, S: Shade<N, T::Pixel
     true
 }
 
-/// A non-horizontal edge before setup: its ends, whether it bounds rows on the left, and its
-/// y range.
-type Side = ((i32, i32), (i32, i32), bool, i64, i64);
-
 /// A triangle after the coverage setup: its rows, edges and depth plane, and what attribute
 /// set-up needs (the corners in coverage order and the reciprocal of the area).
 struct Setup {
@@ -671,48 +668,31 @@ fn setup<const N: usize, T: Target>(
     ys.sort_unstable();
     let (y_top, y_mid, y_bot) = (ys[0], ys[1], ys[2]);
     let row_mid = ceil_shr(y_mid - half, cfg.sub_bits).clamp(row_lo, row_hi);
-    let mut sides: [Option<Side>; 3] = [None; 3];
-    for (i, e) in sides.iter_mut().enumerate() {
+    // One pass over the edges: each non-horizontal one bounds the upper half (it starts at
+    // the top) or the lower one, on the left (it runs upwards: the corners are clockwise on
+    // screen) or the right. An edge spanning the whole height serves both halves: it is set
+    // up once (below the middle vertex, `None` means "keep stepping the upper half's edge").
+    // Edges of an empty half are not set up, except that one.
+    let (mut upper, mut lower) = ([None, None], [None, None]);
+    for i in 0..3 {
         let (a, b) = (p[i], p[(i + 1) % 3]);
-        if a.1 != b.1 {
-            *e = Some((
-                (a.0 as i32, a.1 as i32),
-                (b.0 as i32, b.1 as i32),
-                b.1 < a.1,
-                a.1.min(b.1),
-                a.1.max(b.1),
-            ));
+        if a.1 == b.1 {
+            continue;
+        }
+        let side = usize::from(b.1 >= a.1);
+        let (lo, hi) = (a.1.min(b.1), a.1.max(b.1));
+        let ends = ((a.0 as i32, a.1 as i32), (b.0 as i32, b.1 as i32));
+        if lo == y_top {
+            if row_lo < row_mid || hi == y_bot {
+                upper[side] = Some(Edge::new(ends.0, ends.1, row_lo * sub + half, sub));
+            }
+        } else if hi == y_bot && row_mid < row_hi {
+            lower[side] = Some(Edge::new(ends.0, ends.1, row_mid * sub + half, sub));
         }
     }
-    // An edge spanning the whole height serves both halves: it is set up once (below the
-    // middle vertex, `None` means "keep stepping the upper half's edge").
-    let pick = |left: bool, upper: bool, row: i64| -> Option<Edge> {
-        let mut found = None;
-        for &(a, b, l, lo, hi) in sides.iter().flatten() {
-            let wanted = if upper {
-                lo == y_top
-            } else {
-                hi == y_bot && lo != y_top
-            };
-            if l == left && wanted {
-                found = Some(Edge::new(a, b, row * sub + half, sub));
-            }
-        }
-        found
-    };
     let halves = [
-        (
-            row_lo,
-            row_mid,
-            pick(true, true, row_lo),
-            pick(false, true, row_lo),
-        ),
-        (
-            row_mid,
-            row_hi,
-            pick(true, false, row_mid),
-            pick(false, false, row_mid),
-        ),
+        (row_lo, row_mid, upper[0], upper[1]),
+        (row_mid, row_hi, lower[0], lower[1]),
     ];
     let recip = Recip::new(area);
     let zs = order.map(|i| i64::from(v[i].z));

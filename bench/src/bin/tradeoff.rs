@@ -262,6 +262,7 @@ fn main() {
                     .unwrap_or_else(|e| panic!("{scene_name} reference: {e}"))
             });
             let (px, depth) = p.buffers();
+            let stats = p.stats();
             let errors = compare(&render::image(px, depth, SIZE, SIZE), reference);
             let v = case.fw_variant();
             let get = |t: &str| v.and_then(|v| fw.get(v.name, t));
@@ -274,6 +275,8 @@ fn main() {
                 m4f: get(M4F).map(|r| r.frame),
                 m4f_prepare: get(M4F).map(|r| r.prepare),
                 lighting_bytes: cfg.lighting_bytes(),
+                rasterized: stats.rasterized,
+                quadratic: stats.quadratic,
                 front: false,
                 front_all: false,
                 cost_is_instructions: false,
