@@ -118,9 +118,52 @@ struct Recip {
 /// with a distance (below 2¹⁸ subpixels) stays within i64; a sliver covers a pixel or two.
 const G: i64 = 1 << 44;
 
+/// `floor(2⁶² / a)` for `a` in `(2³¹, 2³²)`, without a 64-bit division (a library call of
+/// some hundred instructions on the M0 and the M4 alike): a 32-bit division for 16 bits, one
+/// Newton step, and an exact correction by the remainder.
+fn div_2_62(a: u32) -> u32 {
+    // An under-estimate of 2⁴⁸/a from the top 16 bits rounded up.
+    let t = u32::MAX / ((a >> 16) + 1);
+    let a64 = u64::from(a);
+    let q0 = u64::from(t) << 14;
+    // 2⁶² − q0·a ≥ 0 and below 2⁴⁹; times 2⁴⁸/a over 2⁴⁸ is the missing part of q.
+    let r = (1u64 << 62) - q0 * a64;
+    let mut q = q0 + (((r >> 16) * u64::from(t)) >> 32);
+    // q·a < 2⁶³: the remainder fits i64.
+    let mut rem = (1i64 << 62) - (q * a64) as i64;
+    while rem < 0 {
+        q -= 1;
+        rem += a64 as i64;
+    }
+    while rem >= a64 as i64 {
+        q += 1;
+        rem -= a64 as i64;
+    }
+    q as u32
+}
+
 impl Recip {
     fn new(area: i64) -> Recip {
-        let inv = (1u64 << 62) / area.unsigned_abs().max(1);
+        let a = area.unsigned_abs().max(1);
+        if let Ok(a) = u32::try_from(a) {
+            // floor(2⁶²/a) to 31 significant bits: with a normalized to [2³¹, 2³²) by z
+            // bits, that is floor(2⁶²/(a·2^z)) and the exponent 62 − z; a power of two
+            // has one bit more in its quotient, so one shift more.
+            let z = a.leading_zeros();
+            let an = a << z;
+            return if an == 1 << 31 {
+                Recip {
+                    m: 1 << 30,
+                    e: 61 - z as i32,
+                }
+            } else {
+                Recip {
+                    m: i64::from(div_2_62(an)),
+                    e: 62 - z as i32,
+                }
+            };
+        }
+        let inv = (1u64 << 62) / a;
         let s = (64 - inv.leading_zeros()).saturating_sub(31);
         Recip {
             m: (inv >> s) as i64,
@@ -1095,6 +1138,34 @@ mod tests {
         // In value units (2²⁹ = 1.0 for N·L): at 100 pixels from the reference pixel about
         // 10⁴ units, 2·10⁻⁵, a two-hundredth of an 8-bit level.
         assert!(worst <= 1.0, "error {worst} × the bound");
+    }
+
+    /// The reciprocal without a 64-bit division is the one with it, bit for bit.
+    #[test]
+    fn reciprocal_equals_the_division() {
+        let reference = |area: i64| {
+            let inv = (1u64 << 62) / area.unsigned_abs().max(1);
+            let s = (64 - inv.leading_zeros()).saturating_sub(31);
+            ((inv >> s) as i64, 62 - s as i32)
+        };
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        let mut areas: [i64; 64] = core::array::from_fn(|i| 1i64 << (i % 40));
+        areas[40..]
+            .iter_mut()
+            .enumerate()
+            .for_each(|(i, a)| *a = (1i64 << (i + 8)) - 1);
+        let randoms = (0..20000).map(|_| {
+            let bits = rng.range(1, 33) as u32;
+            rng.range(1, 1i64 << bits)
+        });
+        for a in areas
+            .into_iter()
+            .chain(randoms)
+            .chain([0, 1, 2, 3, u32::MAX as i64, -7])
+        {
+            let r = Recip::new(a);
+            assert_eq!((r.m, r.e), reference(a), "area {a}");
+        }
     }
 
     #[test]
