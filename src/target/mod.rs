@@ -157,9 +157,8 @@ impl<'a, P: Pixel> Framebuffer<'a, P> {
     /// Fills the held rows with one colour.
     pub fn clear(&mut self, p: P) {
         let n = usize::from(self.width) * usize::from(self.rows.end - self.rows.start);
-        for px in self.data.iter_mut().take(n) {
-            *px = p;
-        }
+        let n = n.min(self.data.len());
+        fill_pixels(&mut self.data[..n], p);
     }
 
     /// The pixel at `(x, y)`, if held.
@@ -240,9 +239,8 @@ impl<'a> DepthBuffer<'a> {
     /// Clears to the far value.
     pub fn clear(&mut self) {
         let n = usize::from(self.width) * usize::from(self.rows.end - self.rows.start);
-        for d in self.data.iter_mut().take(n) {
-            *d = Self::FAR;
-        }
+        let n = n.min(self.data.len());
+        fill_u16(&mut self.data[..n], Self::FAR);
     }
 
     /// Moves the band to other rows (the same size).
@@ -278,6 +276,73 @@ impl<'a> DepthBuffer<'a> {
         let w = usize::from(self.width);
         let i = usize::from(y - self.rows.start) * w;
         self.data.get_mut(i..i + w)
+    }
+}
+
+/// Whether unaligned 32-bit stores are single instructions (ARMv7-M). ARMv6-M, which faults on
+/// them, is the ARM profile without compare-and-swap atomics, the only way `cfg` tells them apart.
+const UNALIGNED_WORDS: bool = cfg!(any(
+    all(target_arch = "arm", target_has_atomic = "32"),
+    target_arch = "x86_64",
+    target_arch = "aarch64"
+));
+
+/// Fills `s` with `p`. A plain loop of a constant becomes `memset`, which stores a word per
+/// loop turn (1.5 instructions per 16-bit pixel on a Cortex-M); unrolled stores of a value the
+/// compiler cannot see through cost about half that (M0) or a third (M4, two pixels per store).
+#[inline]
+fn fill_pixels<P: Copy>(s: &mut [P], p: P) {
+    let p = core::hint::black_box(p);
+    if UNALIGNED_WORDS {
+        // A pixel pair is one (unaligned) word store; the alignment of `P` is all the compiler
+        // may assume, and only v7-M turns such a pair into one store.
+        // Each pair passes through `black_box` on its own: the compiler then loads it as one
+        // word and keeps it in a register (from a visibly constant array it stores halfwords).
+        let (pairs, rest) = s.as_chunks_mut::<2>();
+        let pp: [[P; 2]; 4] = core::array::from_fn(|_| core::hint::black_box([p, p]));
+        let mut it = pairs.chunks_exact_mut(16);
+        for c in &mut it {
+            for q in c.chunks_exact_mut(4) {
+                q.copy_from_slice(&pp);
+            }
+        }
+        for c in it.into_remainder() {
+            *c = [p, p];
+        }
+        for x in rest {
+            *x = p;
+        }
+    } else {
+        let mut it = s.chunks_exact_mut(32);
+        for c in &mut it {
+            c.copy_from_slice(&[p; 32]);
+        }
+        for x in it.into_remainder() {
+            *x = p;
+        }
+    }
+}
+
+/// Fills `s` with `v` by aligned words: a slice of `u16` may be viewed as words safely, and
+/// the words go out four at a time (`STM` / `STRD`), a tenth of an instruction per value.
+#[inline]
+fn fill_u16(s: &mut [u16], v: u16) {
+    let (head, words, tail) = bytemuck::pod_align_to_mut::<u16, u32>(s);
+    for x in head.iter_mut().chain(tail.iter_mut()) {
+        *x = v;
+    }
+    let w = u32::from(v) * 0x1_0001;
+    // Four copies the compiler cannot prove equal stay in four registers: one multiple store
+    // writes them all (with one copy it stores a register at a time).
+    let ws: [u32; 4] = core::array::from_fn(|_| core::hint::black_box(w));
+    let mut it = words.chunks_exact_mut(16);
+    for c in &mut it {
+        for q in c.chunks_exact_mut(4) {
+            q.copy_from_slice(&ws);
+        }
+    }
+    for x in it.into_remainder() {
+        *x = w;
     }
 }
 
