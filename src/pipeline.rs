@@ -9,10 +9,10 @@
 use crate::clip::{clip_polygon, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES, MAX_POLY};
 use crate::geometry::Mesh;
 use crate::light::Lighting;
-use crate::math::{normalize, normalize_near_unit, Vec3, V3};
+use crate::math::{mul_wide, normalize, normalize_near_unit, Vec3, V3};
 use crate::raster::{self, Flat, Gouraud, Raster, Shade, F, LEVEL_FRAC};
 use crate::target::{pixel_from_q15, DepthBuffer, Pixel, Target};
-use crate::transform::{round16, Mat4, NormalMatrix};
+use crate::transform::{Mat4, NormalMatrix, VertexPlan};
 
 /// How triangles are shaded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -159,11 +159,10 @@ pub struct Renderer<'l, const L: usize = 8, const K: usize = 128> {
 }
 
 fn clip_of(proj: &Mat4, eye: V3) -> [i64; 4] {
-    let e = [i64::from(eye.x), i64::from(eye.y), i64::from(eye.z)];
     proj.m.map(|r| {
-        (i64::from(r[0]) * e[0]
-            + i64::from(r[1]) * e[1]
-            + i64::from(r[2]) * e[2]
+        (mul_wide(r[0], eye.x)
+            + mul_wide(r[1], eye.y)
+            + mul_wide(r[2], eye.z)
             + (i64::from(r[3]) << 16)
             + (1 << 15))
             >> 16
@@ -284,30 +283,45 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
 
     /// Eye position (16.16) and clip coordinates of a model-space point.
     fn eye_clip(&self, p: Vec3) -> (V3, [i64; 4]) {
-        let e = self.modelview.point_q32(p.bits());
-        let eye = V3::new(round16(e[0]), round16(e[1]), round16(e[2]));
+        let eye = self.modelview.eye_point(p.bits());
         (eye, clip_of(&self.projection, eye))
     }
 
     /// The vertex stage for one vertex with a given colour (used when lighting is off).
     pub(crate) fn vertex_colored(&self, p: Vec3, n: Vec3, color: crate::math::Rgb) -> CachedVertex {
+        let plan = VertexPlan::GENERAL;
         if !self.unlit {
-            return self.vertex(p, n);
+            return self.vertex(p, n, plan);
         }
-        let mut v = self.vertex(p, Vec3::ZERO);
+        let mut v = self.vertex(p, Vec3::ZERO, plan);
         let c = color.q15().map(|c| c as i32);
         v.attrs = [c[0], c[1], c[2], c[0], c[1], c[2]];
         v
     }
 
     /// The vertex stage for one vertex.
-    pub(crate) fn vertex(&self, p: Vec3, n: Vec3) -> CachedVertex {
-        let (eye, clip) = self.eye_clip(p);
+    #[inline(always)]
+    fn vertex(&self, p: Vec3, n: Vec3, plan: VertexPlan) -> CachedVertex {
+        let p = p.bits();
+        let eye = if plan.translation {
+            // e = p·2^16 + t·2^16 exactly: round16 of it is p + t, saturated.
+            let t = &self.modelview.m;
+            V3::new(
+                p.x.saturating_add(t[0][3]),
+                p.y.saturating_add(t[1][3]),
+                p.z.saturating_add(t[2][3]),
+            )
+        } else {
+            self.modelview.eye_point(p)
+        };
+        let clip = if plan.perspective {
+            self.projection.perspective_clip(eye)
+        } else {
+            clip_of(&self.projection, eye)
+        };
         let code = self.viewport.outcode(&clip);
         let screen = if code & CLIP_PLANES == 0 {
-            self.viewport
-                .project(&ClipVertex { clip, attrs: [] })
-                .unwrap_or_default()
+            self.viewport.project_point(&clip)
         } else {
             ScreenVertex::default()
         };
@@ -342,8 +356,9 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
                 given: cache.len(),
             });
         };
+        let plan = VertexPlan::new(&self.modelview, &self.projection);
         for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
-            *c = self.vertex(p, nr);
+            *c = self.vertex(p, nr, plan);
         }
         Ok(())
     }

@@ -7,6 +7,8 @@
 //! off-screen the input. Triangles wholly outside one plane, or wholly beside the screen, are
 //! rejected.
 
+use crate::math::{mul_wide, to_i32};
+
 /// Outcode bits, one per plane.
 pub(crate) const NEAR: u8 = 1;
 pub(crate) const FAR: u8 = 2;
@@ -91,7 +93,7 @@ impl Viewport {
     #[inline]
     pub fn outcode(&self, c: &[i64; 4]) -> u8 {
         let [x, y, z, w] = *c;
-        let g = self.guard * w;
+        let g = self.guard_times(w);
         let mut o = 0;
         if z < -w {
             o |= NEAR;
@@ -118,6 +120,80 @@ impl Viewport {
             o |= OFF_RIGHT;
         }
         o
+    }
+
+    /// `guard · w` (the guard is below 2^15), without a 64-bit multiply call when `w` fits
+    /// 32 bits.
+    #[inline(always)]
+    fn guard_times(&self, w: i64) -> i64 {
+        match (to_i32(w), to_i32(self.guard)) {
+            (Some(w), Some(g)) => mul_wide(w, g),
+            _ => self.guard * w,
+        }
+    }
+
+    /// [`Viewport::project`] of a vertex without attributes, the default vertex for `w ≤ 0`.
+    ///
+    /// The three quotients share their divisor `2w`: for `w < 2^27` one reciprocal serves all
+    /// three, each quotient estimated from it to within one and made exact by its remainder,
+    /// which then lies in `[−2w, 4w)` and is computed exactly in wrapping 32-bit arithmetic.
+    /// Anything else, or an estimate that does not settle, takes the general path.
+    #[inline]
+    pub fn project_point(&self, c: &[i64; 4]) -> ScreenVertex<0> {
+        self.project_fast(c).unwrap_or_else(|| {
+            self.project(&ClipVertex {
+                clip: *c,
+                attrs: [],
+            })
+            .unwrap_or_default()
+        })
+    }
+
+    #[inline(always)]
+    fn project_fast(&self, c: &[i64; 4]) -> Option<ScreenVertex<0>> {
+        let [x, y, z, w] = *c;
+        if !(2..1 << 27).contains(&w) {
+            return None;
+        }
+        let hw = i32::from(self.width) << self.sub_bits;
+        let hh = i32::from(self.height) << self.sub_bits;
+        // The numerators of `project`, exact: each factor fits 32 bits.
+        let nx = mul_wide(to_i32(x + w)?, hw) + w;
+        let ny = mul_wide(to_i32(w - y)?, hh) + w;
+        let nz = mul_wide(to_i32(z + w)?, Z_MAX) + w;
+        let d = (2 * w) as u32;
+        // D = 2w has b bits; with t = b − 3, D/2^t lies in [4, 8) and r = 2^(32+t)/D in
+        // (2^29, 2^30] (w ≥ 2 keeps b ≥ 3). For |n >> t| < 2^31 the estimate
+        // floor((n >> t)·r / 2^32) is off floor(n/D) by at most one either way: dropping the
+        // t low bits of n costs less than 1/4, the truncation of r less than 1/2.
+        let b = 32 - d.leading_zeros();
+        let t = b.saturating_sub(3);
+        let r = ((1u64 << (32 + t)) / u64::from(d)) as i32;
+        let div = |n: i64| -> Option<i32> {
+            let e = (mul_wide(to_i32(n >> t)?, r) >> 32) as i32;
+            // n − e·D lies in [−D, 2D): its low 32 bits, read signed, are exact.
+            let mut rem = (n as u32).wrapping_sub((e as u32).wrapping_mul(d)) as i32;
+            let mut q = e;
+            if rem < 0 {
+                rem = rem.wrapping_add(d as i32);
+                q -= 1;
+            }
+            if rem >= d as i32 {
+                rem -= d as i32;
+                q += 1;
+            }
+            (0..d as i32).contains(&rem).then_some(q)
+        };
+        let sx = div(nx)?;
+        let sy = div(ny)?;
+        let zz = div(nz)?.clamp(0, Z_MAX);
+        Some(ScreenVertex {
+            x: sx,
+            y: sy,
+            z: zz,
+            w: w as i32,
+            attrs: [],
+        })
     }
 
     /// Signed distance to plane `bit` (inside ≥ 0).
@@ -232,4 +308,57 @@ pub(crate) fn clip_polygon<const N: usize>(
         }
     }
     *out = a;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn next(state: &mut u64) -> u64 {
+        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// The shared-reciprocal projection against the three divisions, over every scale of `w`
+    /// and points across the guard band, the depth range and beyond them.
+    #[test]
+    fn project_point_equals_project() {
+        let mut st = 11u64;
+        for vp in [
+            Viewport::new(240, 240, 4),
+            Viewport::new(320, 200, 6),
+            Viewport::new(1, 1, 1),
+            Viewport::new(4096, 16, 3),
+        ] {
+            for i in 0..300_000u32 {
+                let w = match i % 4 {
+                    0 => (next(&mut st) % 64) as i64 - 8,
+                    1 => (next(&mut st) >> (34 + i % 30)) as i64,
+                    2 => (1i64 << (i % 32)) + (next(&mut st) % 3) as i64 - 1,
+                    _ => (next(&mut st) >> 36) as i64,
+                };
+                let span = |st: &mut u64| {
+                    let g = (vp.guard + 2) * w.abs().max(1);
+                    let r = (next(st) % (2 * g as u64 + 1)) as i64 - g;
+                    // Beyond the guard band too, as far as `project`'s products stay in range.
+                    if next(st).is_multiple_of(8) && r.unsigned_abs() < 1 << 20 {
+                        r << (next(st) % 20)
+                    } else {
+                        r
+                    }
+                };
+                // Depth within twice the range either side (project's own domain is the range).
+                let dz = 2 * w.abs().max(1);
+                let z = (next(&mut st) % (2 * dz as u64 + 1)) as i64 - dz;
+                let c = [span(&mut st), span(&mut st), z, w];
+                let want = vp
+                    .project(&ClipVertex { clip: c, attrs: [] })
+                    .unwrap_or_default();
+                assert_eq!(vp.project_point(&c), want, "{c:?} {vp:?}");
+            }
+        }
+    }
 }

@@ -19,6 +19,31 @@ pub type Unit = U1F15;
 /// Attenuation coefficients: unsigned 16.16 fixed point.
 pub type Coeff = U16F16;
 
+/// Whether 64-bit products are library calls: ARMv6-M has no `SMULL`, and `__aeabi_lmul` costs
+/// about 40 instructions a call. `cfg` tells that profile from ARMv7-M only by its lack of
+/// compare-and-swap atomics.
+pub(crate) const SLOW_MUL64: bool = cfg!(all(target_arch = "arm", not(target_has_atomic = "32")));
+
+/// The exact product `a · b`. Where 64-bit products are calls it is built from four 32-bit
+/// products of 16-bit halves (about 15 instructions inline); elsewhere it is one instruction.
+#[inline(always)]
+pub(crate) fn mul_wide(a: i32, b: i32) -> i64 {
+    if !SLOW_MUL64 {
+        return i64::from(a) * i64::from(b);
+    }
+    // a = ah·2^16 + al with al in [0, 2^16): ah·bl and al·bh stay within i32, al·bl within u32.
+    let (ah, al) = (a >> 16, a & 0xFFFF);
+    let (bh, bl) = (b >> 16, b & 0xFFFF);
+    let mid = i64::from(ah * bl) + i64::from(al * bh);
+    (i64::from(ah * bh) << 32) + (mid << 16) + i64::from(al as u32 * bl as u32)
+}
+
+/// `v` if it fits `i32`.
+#[inline(always)]
+pub(crate) fn to_i32(v: i64) -> Option<i32> {
+    i32::try_from(v).ok()
+}
+
 /// Q15 one: the internal representation of 1.0 for unit vectors, cosines and colours.
 pub(crate) const ONE: i32 = 1 << 15;
 

@@ -7,7 +7,7 @@
 // `!(x > 0.0)` is meant: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::math::{normalize, Scalar, Vec3, V3};
+use crate::math::{mul_wide, normalize, Scalar, Vec3, V3};
 
 /// A 4 × 4 matrix of 16.16 entries, `m[row][col]`, acting on column vectors.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -218,13 +218,64 @@ impl Mat4 {
 
     /// The homogeneous product of `(v, 1)`, exact, with 32 fractional bits.
     pub(crate) fn point_q32(&self, v: V3) -> [i64; 4] {
-        let (x, y, z) = (i64::from(v.x), i64::from(v.y), i64::from(v.z));
         self.m.map(|r| {
-            i64::from(r[0]) * x
-                + i64::from(r[1]) * y
-                + i64::from(r[2]) * z
+            mul_wide(r[0], v.x)
+                + mul_wide(r[1], v.y)
+                + mul_wide(r[2], v.z)
                 + (i64::from(r[3]) << 16)
         })
+    }
+
+    /// `round16` of the first three rows of [`Mat4::point_q32`]: an eye-space position.
+    #[inline(always)]
+    pub(crate) fn eye_point(&self, v: V3) -> V3 {
+        let row = |r: &[i32; 4]| {
+            round16(
+                mul_wide(r[0], v.x)
+                    + mul_wide(r[1], v.y)
+                    + mul_wide(r[2], v.z)
+                    + (i64::from(r[3]) << 16),
+            )
+        };
+        V3::new(row(&self.m[0]), row(&self.m[1]), row(&self.m[2]))
+    }
+
+    /// Whether the upper 3 × 3 is the identity (the matrix only translates), decided once
+    /// per mesh so that the per-vertex code skips nine products that would give `p·2^16`.
+    pub(crate) fn is_translation(&self) -> bool {
+        let m = &self.m;
+        (0..3).all(|i| (0..3).all(|j| m[i][j] == if i == j { ONE16 } else { 0 }))
+    }
+
+    /// Whether the matrix has the shape of [`Mat4::perspective`] (and of a centred
+    /// [`Mat4::frustum`]): `x` and `y` scaled, `z` mapped affinely, `w = −z`. Four of sixteen
+    /// products remain, and `w` needs none.
+    pub(crate) fn is_perspective(&self) -> bool {
+        let m = &self.m;
+        m[0][1] == 0
+            && m[0][2] == 0
+            && m[0][3] == 0
+            && m[1][0] == 0
+            && m[1][2] == 0
+            && m[1][3] == 0
+            && m[2][0] == 0
+            && m[2][1] == 0
+            && m[3] == [0, 0, -ONE16, 0]
+    }
+
+    /// Clip coordinates of an eye-space point through a matrix for which
+    /// [`Mat4::is_perspective`] holds: the general product's value with the zero terms left out
+    /// (`w = (−2^16·z + 2^15) >> 16 = −z` exactly).
+    #[inline(always)]
+    pub(crate) fn perspective_clip(&self, e: V3) -> [i64; 4] {
+        let m = &self.m;
+        let h = 1 << 15;
+        [
+            (mul_wide(m[0][0], e.x) + h) >> 16,
+            (mul_wide(m[1][1], e.y) + h) >> 16,
+            (mul_wide(m[2][2], e.z) + (i64::from(m[2][3]) << 16) + h) >> 16,
+            -i64::from(e.z),
+        ]
     }
 
     /// The matrix that maps normals: the cofactor matrix of the upper 3 × 3 (the inverse
@@ -262,7 +313,34 @@ impl Mat4 {
                 }
             })
         });
-        NormalMatrix { m }
+        let identity = m == [[1 << 29, 0, 0], [0, 1 << 29, 0], [0, 0, 1 << 29]];
+        NormalMatrix { m, identity }
+    }
+}
+
+/// The shapes of the model-view and projection matrices, found once per mesh: each shape's
+/// arithmetic gives the general product's exact value with the products by zero (and by one)
+/// left out.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct VertexPlan {
+    /// [`Mat4::is_translation`] of the model-view matrix.
+    pub translation: bool,
+    /// [`Mat4::is_perspective`] of the projection matrix.
+    pub perspective: bool,
+}
+
+impl VertexPlan {
+    /// Every product computed.
+    pub const GENERAL: VertexPlan = VertexPlan {
+        translation: false,
+        perspective: false,
+    };
+
+    pub fn new(modelview: &Mat4, projection: &Mat4) -> VertexPlan {
+        VertexPlan {
+            translation: modelview.is_translation(),
+            perspective: projection.is_perspective(),
+        }
     }
 }
 
@@ -270,15 +348,29 @@ impl Mat4 {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct NormalMatrix {
     m: [[i32; 3]; 3],
+    /// `m` is `2^29·I` (the normal matrix of any model-view matrix whose upper 3 × 3 is the
+    /// identity): the products are shifts.
+    identity: bool,
 }
 
 impl NormalMatrix {
     /// The eye-space unit normal (Q15 internally) of a model-space normal of any length.
     pub(crate) fn apply(&self, n: V3) -> V3 {
-        let (x, y, z) = (i64::from(n.x), i64::from(n.y), i64::from(n.z));
+        if self.identity {
+            // r = n·2^29 and s = max(bitlen(max|n|) + 29 − 31, 0) below: r >> s is n shifted by
+            // 29 − s ∈ [−1, 29], which fits 32 bits, so no 64-bit value is needed.
+            let max =
+                n.x.unsigned_abs()
+                    .max(n.y.unsigned_abs())
+                    .max(n.z.unsigned_abs());
+            let s = (32 - max.leading_zeros() as i32 - 2).max(0);
+            let t = 29 - s;
+            let f = |c: i32| if t >= 0 { c << t } else { c >> -t };
+            return normalize(V3::new(f(n.x), f(n.y), f(n.z)));
+        }
         let r = self
             .m
-            .map(|r| i64::from(r[0]) * x + i64::from(r[1]) * y + i64::from(r[2]) * z);
+            .map(|r| mul_wide(r[0], n.x) + mul_wide(r[1], n.y) + mul_wide(r[2], n.z));
         // Bring the 64-bit result to 31 bits before normalizing; direction is all that matters.
         let max = r.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
         let bits = 64 - max.leading_zeros() as i32;
@@ -364,6 +456,76 @@ mod tests {
         let got = [n.x, n.y, n.z].map(|c| c as f64 / 32768.0);
         for i in 0..3 {
             assert!((got[i] - want[i]).abs() < 1e-4, "{got:?}");
+        }
+    }
+
+    fn next(state: &mut u64) -> u64 {
+        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// A value of any magnitude: random bits shifted right by a random amount, either sign.
+    fn any(st: &mut u64) -> i32 {
+        let s = (next(st) % 32) as u32;
+        (next(st) as i32) >> s
+    }
+
+    /// The shortcuts for special matrices give the general products' values.
+    #[test]
+    fn special_shapes_equal_general_products() {
+        let mut st = 5u64;
+        let nm = Mat4::IDENTITY.normal_matrix();
+        assert!(nm.identity);
+        let general = NormalMatrix {
+            identity: false,
+            ..nm
+        };
+        let proj = Mat4::perspective(45.0, 1.3, 0.5, 100.0);
+        assert!(proj.is_perspective());
+        for _ in 0..200_000 {
+            let v = V3::new(any(&mut st), any(&mut st), any(&mut st));
+            assert_eq!(nm.apply(v), general.apply(v), "{v:?}");
+            let mut t = Mat4::translate(Vec3::from_bits(any(&mut st), any(&mut st), any(&mut st)));
+            t.m[3] = [any(&mut st), any(&mut st), any(&mut st), any(&mut st)];
+            assert!(t.is_translation());
+            let e = t.eye_point(v);
+            let q = t.point_q32(v);
+            assert_eq!(e, V3::new(round16(q[0]), round16(q[1]), round16(q[2])));
+            let want = [
+                v.x.saturating_add(t.m[0][3]),
+                v.y.saturating_add(t.m[1][3]),
+                v.z.saturating_add(t.m[2][3]),
+            ];
+            assert_eq!([e.x, e.y, e.z], want);
+            let general = proj.m.map(|r| {
+                (i64::from(r[0]) * i64::from(v.x)
+                    + i64::from(r[1]) * i64::from(v.y)
+                    + i64::from(r[2]) * i64::from(v.z)
+                    + (i64::from(r[3]) << 16)
+                    + (1 << 15))
+                    >> 16
+            });
+            assert_eq!(proj.perspective_clip(v), general, "{v:?}");
+        }
+    }
+
+    #[test]
+    fn wide_product_is_exact() {
+        let mut st = 9u64;
+        for (a, b) in [
+            (i32::MIN, i32::MIN),
+            (i32::MIN, i32::MAX),
+            (i32::MAX, i32::MAX),
+            (-1, 1),
+        ] {
+            assert_eq!(mul_wide(a, b), i64::from(a) * i64::from(b));
+        }
+        for _ in 0..100_000 {
+            let (a, b) = (any(&mut st), any(&mut st));
+            assert_eq!(mul_wide(a, b), i64::from(a) * i64::from(b));
         }
     }
 }
