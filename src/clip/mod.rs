@@ -7,7 +7,7 @@
 //! off-screen the input. Triangles wholly outside one plane, or wholly beside the screen, are
 //! rejected.
 
-use crate::math::{mul_wide, to_i32};
+use crate::math::{mul_wide, recip_q24, to_i32};
 
 /// Outcode bits, one per plane.
 pub(crate) const NEAR: u8 = 1;
@@ -168,7 +168,7 @@ impl Viewport {
         // t low bits of n costs less than 1/4, the truncation of r less than 1/2.
         let b = 32 - d.leading_zeros();
         let t = b.saturating_sub(3);
-        let r = ((1u64 << (32 + t)) / u64::from(d)) as i32;
+        let r = recip_pow2(d, b)?;
         let div = |n: i64| -> Option<i32> {
             let e = (mul_wide(to_i32(n >> t)?, r) >> 32) as i32;
             // n − e·D lies in [−D, 2D): its low 32 bits, read signed, are exact.
@@ -243,6 +243,34 @@ impl Viewport {
             attrs: v.attrs,
         })
     }
+}
+
+/// `floor(2^(b + 29) / d)` for `d` of `b` bits, `b` in 3..=28, without a division: a table
+/// estimate within 7·10⁻⁵, one Newton step (within a few units of 2^30), then exact by the
+/// remainder. `None` if the remainder does not settle (it does for every such `d`).
+#[inline(always)]
+fn recip_pow2(d: u32, b: u32) -> Option<i32> {
+    let k = b + 29;
+    let num = 1i64 << k;
+    // d·2^(32−b) = μ·2^31 with μ in [1, 2): 1/μ ≈ g/2^24, and 2^k/d = 2^30/μ ≈ g·2^6.
+    let x0 = (recip_q24((d << (32 - b)) >> 16) << 6) as i32;
+    // x1 = x0 + x0·e/2^k for e = 2^k − d·x0 (|e| < 2^(k−13)): e is taken to 2^(t+2) units.
+    let e = num - mul_wide(d as i32, x0);
+    let x1 = x0 as i64 + (mul_wide(x0, to_i32(e >> (b - 1))?) >> 30);
+    let mut x = to_i32(x1)?;
+    let mut rem = num - mul_wide(d as i32, x);
+    for _ in 0..16 {
+        if rem < 0 {
+            rem += i64::from(d);
+            x -= 1;
+        } else if rem >= i64::from(d) {
+            rem -= i64::from(d);
+            x += 1;
+        } else {
+            return Some(x);
+        }
+    }
+    None
 }
 
 /// The most vertices a clipped triangle can have: 3 plus one per clipping plane.
@@ -320,6 +348,21 @@ mod tests {
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         z ^ (z >> 31)
+    }
+
+    #[test]
+    fn reciprocal_is_exact() {
+        let mut st = 3u64;
+        for i in 0..400_000u32 {
+            let b = 3 + i % 26;
+            let d = if i % 3 == 0 {
+                (1u32 << (b - 1)) + (i / 26) % (1 << (b - 1)).min(64)
+            } else {
+                (1u32 << (b - 1)) | (next(&mut st) as u32 & ((1 << (b - 1)) - 1))
+            };
+            let want = ((1u64 << (b + 29)) / u64::from(d)) as i32;
+            assert_eq!(recip_pow2(d, b), Some(want), "{d}");
+        }
     }
 
     /// The shared-reciprocal projection against the three divisions, over every scale of `w`

@@ -32,6 +32,20 @@ const fn recip_table() -> [u32; RECIP_STEPS + 1] {
     t
 }
 
+/// `1/μ` in Q24 (relative error below 7·10⁻⁵) for `μ = m / 2^15` with `m` in [2¹⁵, 2¹⁶);
+/// 0 outside.
+#[inline(always)]
+pub(crate) fn recip_q24(m: u32) -> u32 {
+    // Index by the 6 bits below the leading one.
+    let idx = (m >> 9).wrapping_sub(64) as usize;
+    let frac = m & 0x1FF;
+    match (RECIP.get(idx), RECIP.get(idx + 1)) {
+        // a - b < 2^18, frac < 2^9: the product fits.
+        (Some(&a), Some(&b)) => a - (((a - b) * frac + 256) >> 9),
+        _ => 0,
+    }
+}
+
 pub(crate) const fn bit_length(x: u32) -> u32 {
     32 - x.leading_zeros()
 }
@@ -113,15 +127,10 @@ impl Fx {
                 e: 64,
             };
         }
-        // μ = m / 2^15 in [1, 2): index by the 6 bits below the leading one.
-        let idx = ((self.m >> 9) - 64) as usize;
-        let frac = self.m & 0x1FF;
-        let (a, b) = match (RECIP.get(idx), RECIP.get(idx + 1)) {
-            (Some(&a), Some(&b)) => (a, b),
-            _ => return Fx::ZERO,
-        };
-        // a - b < 2^18, frac < 2^9: the product fits.
-        let g = a - (((a - b) * frac + 256) >> 9);
+        let g = recip_q24(self.m);
+        if g == 0 {
+            return Fx::ZERO;
+        }
         // x = μ · 2^(15+e), 1/x = (g / 2^24) · 2^(-15-e).
         Fx::new(g, -24 - 15 - self.e)
     }

@@ -7,7 +7,7 @@
 mod fx;
 mod vector;
 
-pub(crate) use fx::Fx;
+pub(crate) use fx::{recip_q24, Fx};
 pub(crate) use vector::{normalize, normalize_near_unit, normalize_with_length, V3};
 
 pub use fixed::types::{I16F16, U16F16, U1F15};
