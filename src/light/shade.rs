@@ -116,6 +116,10 @@ pub struct Lighting<const L: usize = 8, const K: usize = 128> {
     two_sided: bool,
     half_vector: bool,
     uses_position: bool,
+    /// Every light is directional without a spot, the viewer infinite and the specular term
+    /// Blinn's (OpenGL's defaults): each light's weight is exactly one and its half vector
+    /// fixed, so `shade_unit` takes a path with neither.
+    directional: bool,
 }
 
 fn mul_rgb(a: Rgb, b: Rgb) -> [u32; 3] {
@@ -213,7 +217,12 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             // Capacity was checked above.
             let _ = out.push(prepared);
         }
+        let directional = half_vector
+            && out.iter().all(|l| {
+                l.spot.is_none() && matches!(l.source, Source::Directional { h: Some(_), .. })
+            });
         Ok(Lighting {
+            directional,
             base: [0, 1, 2].map(|i| ke[i] + ga_ka[i]),
             lights: out,
             shine: PowTable::new(material.shininess),
@@ -259,6 +268,9 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     /// oriented. Returns Q15 channels in [0, 2¹⁵].
     #[inline]
     pub(crate) fn shade_unit(&self, p: V3, n: V3) -> [u32; 3] {
+        if self.directional {
+            return self.shade_directional(n);
+        }
         // Only positional lights and a local viewer read the position.
         let p = if self.uses_position { clamp_pos(p) } else { p };
         let v = if self.local_viewer {
@@ -332,6 +344,33 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
                 let inner = (light.amb[i] << 15) + light.dif[i] * dif + light.spe[i] * spec;
                 let t = ((((inner + (1 << 14)) >> 15) * w.m + (1 << 14)) >> 15) << w.s;
                 *acc = acc.saturating_add(t);
+            }
+        }
+        sum.map(|c| c.min(ONE as u32))
+    }
+
+    /// [`Lighting::shade_unit`] when `self.directional` holds: the general loop's values with
+    /// the weight one (`((x·2^15 + 2^14) >> 15) << 0 = x`) and the stored half vector.
+    #[inline(always)]
+    fn shade_directional(&self, n: V3) -> [u32; 3] {
+        let mut sum = self.base;
+        for light in &self.lights {
+            // Every source is such when `directional` is set.
+            let Source::Directional { l, h: Some(h) } = light.source else {
+                continue;
+            };
+            let ndl = n.dot(l);
+            let (dif, spec) = if ndl > 0 {
+                (
+                    ndl.min(ONE) as u32,
+                    self.shine.eval(n.dot(h), || n.cross_sq(h)),
+                )
+            } else {
+                (0, 0)
+            };
+            for (i, acc) in sum.iter_mut().enumerate() {
+                let inner = (light.amb[i] << 15) + light.dif[i] * dif + light.spe[i] * spec;
+                *acc = acc.saturating_add((inner + (1 << 14)) >> 15);
             }
         }
         sum.map(|c| c.min(ONE as u32))

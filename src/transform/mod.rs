@@ -357,16 +357,15 @@ impl NormalMatrix {
     /// The eye-space unit normal (Q15 internally) of a model-space normal of any length.
     pub(crate) fn apply(&self, n: V3) -> V3 {
         if self.identity {
-            // r = n·2^29 and s = max(bitlen(max|n|) + 29 − 31, 0) below: r >> s is n shifted by
-            // 29 − s ∈ [−1, 29], which fits 32 bits, so no 64-bit value is needed.
-            let max =
-                n.x.unsigned_abs()
-                    .max(n.y.unsigned_abs())
-                    .max(n.z.unsigned_abs());
-            let s = (32 - max.leading_zeros() as i32 - 2).max(0);
-            let t = 29 - s;
-            let f = |c: i32| if t >= 0 { c << t } else { c >> -t };
-            return normalize(V3::new(f(n.x), f(n.y), f(n.z)));
+            // r = n·2^29 and s = max(bitlen(max|n|) − 2, 0) below: r >> s is n shifted left by
+            // 29 − s ≥ 0, unless a component is i32::MIN (then s = 30: n >> 1). normalize()
+            // brings its input to the same 15-bit range whatever power of two scales it, with
+            // the same rounding, so the left shift may be left out.
+            let min = |c: i32| c == i32::MIN;
+            if min(n.x) || min(n.y) || min(n.z) {
+                return normalize(V3::new(n.x >> 1, n.y >> 1, n.z >> 1));
+            }
+            return normalize(n);
         }
         let r = self
             .m
@@ -483,6 +482,16 @@ mod tests {
             identity: false,
             ..nm
         };
+        for v in [
+            V3::new(i32::MIN, 0, 0),
+            V3::new(i32::MIN, i32::MAX, -1),
+            V3::new(i32::MAX, i32::MIN, i32::MIN),
+            V3::new(0, 0, 0),
+            V3::new(3, -4, 1),
+            V3::new(1 << 30, -(1 << 30), 7),
+        ] {
+            assert_eq!(nm.apply(v), general.apply(v), "{v:?}");
+        }
         let proj = Mat4::perspective(45.0, 1.3, 0.5, 100.0);
         assert!(proj.is_perspective());
         for _ in 0..200_000 {
