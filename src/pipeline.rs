@@ -319,12 +319,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
         } else {
             clip_of(&self.projection, eye)
         };
-        let code = self.viewport.outcode(&clip);
-        let screen = if code & CLIP_PLANES == 0 {
-            self.viewport.project_point(&clip)
-        } else {
-            ScreenVertex::default()
-        };
+        let (code, screen) = self.viewport.code_and_screen(&clip);
         let n = self.normals.apply(n.bits());
         let attrs = match self.shading {
             _ if self.unlit => [0; 6],

@@ -7,7 +7,7 @@
 //! off-screen the input. Triangles wholly outside one plane, or wholly beside the screen, are
 //! rejected.
 
-use crate::math::{mul_wide, recip_q24, to_i32};
+use crate::math::{mul_wide, recip_q24, to_i32, SLOW_MUL64};
 
 /// Outcode bits, one per plane.
 pub(crate) const NEAR: u8 = 1;
@@ -69,8 +69,11 @@ pub(crate) struct Viewport {
     pub width: u16,
     pub height: u16,
     pub sub_bits: u32,
-    /// Guard band half-width in NDC units (an integer ≥ 1).
+    /// Guard band half-width in NDC units (an integer in [1, 2^15]).
     pub guard: i64,
+    /// Bound on `w` for the fast projection: below it, and below 2^27, `(guard + 1)·w` fits
+    /// 31 bits.
+    fast_w: i64,
 }
 
 impl Viewport {
@@ -86,6 +89,7 @@ impl Viewport {
             height,
             sub_bits,
             guard,
+            fast_w: ((1i64 << 31) / (guard + 2)).min(1 << 27),
         }
     }
 
@@ -122,55 +126,64 @@ impl Viewport {
         o
     }
 
-    /// `guard · w` (the guard is below 2^15), without a 64-bit multiply call when `w` fits
-    /// 32 bits.
+    /// `guard · w` without a 64-bit multiply call when `w` fits 32 bits (the guard is at
+    /// most 2^15).
     #[inline(always)]
     fn guard_times(&self, w: i64) -> i64 {
-        match (to_i32(w), to_i32(self.guard)) {
-            (Some(w), Some(g)) => mul_wide(w, g),
-            _ => self.guard * w,
+        match to_i32(w) {
+            Some(w) => mul_small(w, self.guard as u32),
+            None => self.guard * w,
         }
     }
 
-    /// [`Viewport::project`] of a vertex without attributes, the default vertex for `w ≤ 0`.
+    /// The outcode of a clip-space point and, if it lies inside the guard band and the depth
+    /// range, its [`Viewport::project`]ion (the default vertex where that gives `None`).
     ///
-    /// The three quotients share their divisor `2w`: for `w < 2^27` one reciprocal serves all
-    /// three, each quotient estimated from it to within one and made exact by its remainder,
+    /// For `w` in `[2, fast_w)` the three quotients, which share their divisor `2w`, come from
+    /// one reciprocal: each estimate is off by at most one and is made exact by its remainder,
     /// which then lies in `[−2w, 4w)` and is computed exactly in wrapping 32-bit arithmetic.
-    /// Anything else, or an estimate that does not settle, takes the general path.
-    #[inline]
-    pub fn project_point(&self, c: &[i64; 4]) -> ScreenVertex<0> {
-        self.project_fast(c).unwrap_or_else(|| {
+    /// Being inside bounds every intermediate (see `fast_w`). Other points take `project`.
+    #[inline(always)]
+    pub fn code_and_screen(&self, c: &[i64; 4]) -> (u8, ScreenVertex<0>) {
+        let code = self.outcode(c);
+        if code & CLIP_PLANES != 0 {
+            return (code, ScreenVertex::default());
+        }
+        let screen = self.project_inside(c).unwrap_or_else(|| {
             self.project(&ClipVertex {
                 clip: *c,
                 attrs: [],
             })
             .unwrap_or_default()
-        })
+        });
+        (code, screen)
     }
 
+    /// The fast projection of a point inside: `|x|, |y| ≤ guard·w`, `|z| ≤ w`.
     #[inline(always)]
-    fn project_fast(&self, c: &[i64; 4]) -> Option<ScreenVertex<0>> {
+    fn project_inside(&self, c: &[i64; 4]) -> Option<ScreenVertex<0>> {
         let [x, y, z, w] = *c;
-        if !(2..1 << 27).contains(&w) {
+        if !(2..self.fast_w).contains(&w) {
             return None;
         }
-        let hw = i32::from(self.width) << self.sub_bits;
-        let hh = i32::from(self.height) << self.sub_bits;
-        // The numerators of `project`, exact: each factor fits 32 bits.
-        let nx = mul_wide(to_i32(x + w)?, hw) + w;
-        let ny = mul_wide(to_i32(w - y)?, hh) + w;
-        let nz = mul_wide(to_i32(z + w)?, Z_MAX) + w;
+        let hw = u32::from(self.width) << self.sub_bits;
+        let hh = u32::from(self.height) << self.sub_bits;
+        // The numerators of `project`, exact. Inside, |x + w| and |w − y| are at most
+        // (guard + 1)·w < 2^31, and 0 ≤ z + w ≤ 2w < 2^28.
+        let nx = mul_small((x + w) as i32, hw) + w;
+        let ny = mul_small((w - y) as i32, hh) + w;
+        let nz = times_z_max((z + w) as i32) + w;
         let d = (2 * w) as u32;
         // D = 2w has b bits; with t = b − 3, D/2^t lies in [4, 8) and r = 2^(32+t)/D in
-        // (2^29, 2^30] (w ≥ 2 keeps b ≥ 3). For |n >> t| < 2^31 the estimate
-        // floor((n >> t)·r / 2^32) is off floor(n/D) by at most one either way: dropping the
-        // t low bits of n costs less than 1/4, the truncation of r less than 1/2.
+        // (2^29, 2^30] (w ≥ 2 keeps b ≥ 3). The estimate floor((n >> t)·r / 2^32) is off
+        // floor(n/D) by at most one either way: dropping the t low bits of n costs less than
+        // 1/4, the truncation of r less than 1/2 (|n >> t| < 2^31).
         let b = 32 - d.leading_zeros();
-        let t = b.saturating_sub(3);
+        let t = b - 3;
         let r = recip_pow2(d, b)?;
         let div = |n: i64| -> Option<i32> {
-            let e = (mul_wide(to_i32(n >> t)?, r) >> 32) as i32;
+            // Inside, |nx|, |ny| < 2^17·w < 2^(b+16) and nz < 2^(b+23): n >> t fits.
+            let e = (mul_wide((n >> t) as i32, r) >> 32) as i32;
             // n − e·D lies in [−D, 2D): its low 32 bits, read signed, are exact.
             let mut rem = (n as u32).wrapping_sub((e as u32).wrapping_mul(d)) as i32;
             let mut q = e;
@@ -245,6 +258,25 @@ impl Viewport {
     }
 }
 
+/// `a · b` for `b < 2^16`, exact; two 32-bit products where 64-bit ones are calls.
+#[inline(always)]
+fn mul_small(a: i32, b: u32) -> i64 {
+    if !SLOW_MUL64 {
+        return i64::from(a) * i64::from(b);
+    }
+    // |a >> 16| ≤ 2^15 and (a & 0xFFFF) < 2^16: both products fit their types.
+    (i64::from((a >> 16) * b as i32) << 16) + i64::from((a & 0xFFFF) as u32 * b)
+}
+
+/// `v · Z_MAX` for `Z_MAX = (2^16 − 1)·2^6`: shifts where 64-bit products are calls.
+#[inline(always)]
+fn times_z_max(v: i32) -> i64 {
+    if !SLOW_MUL64 {
+        return i64::from(v) * i64::from(Z_MAX);
+    }
+    (i64::from(v) << 22) - (i64::from(v) << 6)
+}
+
 /// `floor(2^(b + 29) / d)` for `d` of `b` bits, `b` in 3..=28, without a division: a table
 /// estimate within 7·10⁻⁵, one Newton step (within a few units of 2^30), then exact by the
 /// remainder. `None` if the remainder does not settle (it does for every such `d`).
@@ -256,16 +288,17 @@ fn recip_pow2(d: u32, b: u32) -> Option<i32> {
     let x0 = (recip_q24((d << (32 - b)) >> 16) << 6) as i32;
     // x1 = x0 + x0·e/2^k for e = 2^k − d·x0 (|e| < 2^(k−13)): e is taken to 2^(t+2) units.
     let e = num - mul_wide(d as i32, x0);
-    let x1 = x0 as i64 + (mul_wide(x0, to_i32(e >> (b - 1))?) >> 30);
-    let mut x = to_i32(x1)?;
+    // Should the estimate be off (it cannot), the check of the remainder below fails.
+    let x1 = x0 as i64 + (mul_wide(x0, (e >> (b - 1)) as i32) >> 30);
+    let mut x = x1 as i32;
     let mut rem = num - mul_wide(d as i32, x);
     for _ in 0..16 {
         if rem < 0 {
             rem += i64::from(d);
-            x -= 1;
+            x = x.wrapping_sub(1);
         } else if rem >= i64::from(d) {
             rem -= i64::from(d);
-            x += 1;
+            x = x.wrapping_add(1);
         } else {
             return Some(x);
         }
@@ -365,7 +398,7 @@ mod tests {
         }
     }
 
-    /// The shared-reciprocal projection against the three divisions, over every scale of `w`
+    /// The shared-reciprocal projection (of the points inside) against the three divisions, over every scale of `w`
     /// and points across the guard band, the depth range and beyond them.
     #[test]
     fn project_point_equals_project() {
@@ -397,10 +430,37 @@ mod tests {
                 let dz = 2 * w.abs().max(1);
                 let z = (next(&mut st) % (2 * dz as u64 + 1)) as i64 - dz;
                 let c = [span(&mut st), span(&mut st), z, w];
-                let want = vp
-                    .project(&ClipVertex { clip: c, attrs: [] })
-                    .unwrap_or_default();
-                assert_eq!(vp.project_point(&c), want, "{c:?} {vp:?}");
+                let code = vp.outcode(&c);
+                let want = if code & CLIP_PLANES == 0 {
+                    vp.project(&ClipVertex { clip: c, attrs: [] })
+                        .unwrap_or_default()
+                } else {
+                    ScreenVertex::default()
+                };
+                assert_eq!(vp.code_and_screen(&c), (code, want), "{c:?} {vp:?}");
+            }
+            // The corners of the guard band and the depth range, at every scale of w and
+            // around the fast path's limit.
+            let ws =
+                (1..40)
+                    .map(|k| 1i64 << k)
+                    .chain([2, 3, vp.fast_w - 1, vp.fast_w, vp.fast_w + 1]);
+            for w0 in ws {
+                for w in [w0 - 1, w0, w0 + 1] {
+                    let g = vp.guard * w;
+                    for c in [
+                        [g, -g, w, w],
+                        [-g, g, -w, w],
+                        [g - 1, g, 0, w],
+                        [-g + 1, -g, w - 1, w],
+                        [0, 0, -w + 1, w],
+                    ] {
+                        let want = vp
+                            .project(&ClipVertex { clip: c, attrs: [] })
+                            .unwrap_or_default();
+                        assert_eq!(vp.code_and_screen(&c), (vp.outcode(&c), want), "{c:?}");
+                    }
+                }
             }
         }
     }
