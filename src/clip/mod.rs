@@ -183,7 +183,7 @@ impl Viewport {
         let r = recip_pow2(d, b)?;
         let div = |n: i64| -> Option<i32> {
             // Inside, |nx|, |ny| < 2^17·w < 2^(b+16) and nz < 2^(b+23): n >> t fits.
-            let e = (mul_wide((n >> t) as i32, r) >> 32) as i32;
+            let e = (mul_wide(shr_low(n, t), r) >> 32) as i32;
             // n − e·D lies in [−D, 2D): its low 32 bits, read signed, are exact.
             let mut rem = (n as u32).wrapping_sub((e as u32).wrapping_mul(d)) as i32;
             let mut q = e;
@@ -258,6 +258,15 @@ impl Viewport {
     }
 }
 
+/// The low 32 bits of `v >> s` for `s` in 0..32, from the halves of `v` (a variable 64-bit
+/// shift is a library call on the M0).
+#[inline(always)]
+fn shr_low(v: i64, s: u32) -> i32 {
+    let (lo, hi) = (v as u32, (v >> 32) as u32);
+    // (hi << 1) << (31 − s) is hi << (32 − s), and 0 for s = 0.
+    ((lo >> s) | ((hi << 1) << (31 - s))) as i32
+}
+
 /// `a · b` for `b < 2^16`, exact; two 32-bit products where 64-bit ones are calls.
 #[inline(always)]
 fn mul_small(a: i32, b: u32) -> i64 {
@@ -289,7 +298,7 @@ fn recip_pow2(d: u32, b: u32) -> Option<i32> {
     // x1 = x0 + x0·e/2^k for e = 2^k − d·x0 (|e| < 2^(k−13)): e is taken to 2^(t+2) units.
     let e = num - mul_wide(d as i32, x0);
     // Should the estimate be off (it cannot), the check of the remainder below fails.
-    let x1 = x0 as i64 + (mul_wide(x0, (e >> (b - 1)) as i32) >> 30);
+    let x1 = x0 as i64 + (mul_wide(x0, shr_low(e, b - 1)) >> 30);
     let mut x = x1 as i32;
     let mut rem = num - mul_wide(d as i32, x);
     for _ in 0..16 {
@@ -381,6 +390,16 @@ mod tests {
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         z ^ (z >> 31)
+    }
+
+    #[test]
+    fn low_shift() {
+        let mut st = 1u64;
+        for _ in 0..100_000 {
+            let v = next(&mut st) as i64 >> (next(&mut st) % 64);
+            let s = (next(&mut st) % 32) as u32;
+            assert_eq!(shr_low(v, s), (v >> s) as i32, "{v} {s}");
+        }
     }
 
     #[test]
