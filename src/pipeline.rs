@@ -324,7 +324,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
         let attrs = match self.shading {
             _ if self.unlit => [0; 6],
             Shading::Gouraud => {
-                let f = self.lighting.shade_unit(eye, n);
+                let f = self.lighting.shade_unit_inline(eye, n);
                 let b = if self.lighting.two_sided() {
                     self.lighting.shade_unit(eye, n.neg())
                 } else {

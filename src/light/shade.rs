@@ -266,11 +266,29 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
 
     /// The core evaluation: `p` in clamped 16.16 bits, `n` a unit (or zero) Q15 normal already
     /// oriented. Returns Q15 channels in [0, 2¹⁵].
-    #[inline]
+    ///
+    /// Out of line: inlined into the rasterizer's per-triangle and per-pixel code, it changed
+    /// that code's register allocation (S1 raster on the M4F +13k instructions, though Phong
+    /// on the M0 −1M, S2 18.7M -> 17.7M). The vertex stage calls
+    /// [`Lighting::shade_unit_inline`].
+    #[inline(never)]
     pub(crate) fn shade_unit(&self, p: V3, n: V3) -> [u32; 3] {
+        self.shade_unit_inline(p, n)
+    }
+
+    /// [`Lighting::shade_unit`] with its common case inline: a call and its saved registers
+    /// cost about 20 instructions per vertex.
+    #[inline(always)]
+    pub(crate) fn shade_unit_inline(&self, p: V3, n: V3) -> [u32; 3] {
         if self.directional {
-            return self.shade_directional(n);
+            self.shade_directional(n)
+        } else {
+            self.shade_general(p, n)
         }
+    }
+
+    #[inline(never)]
+    fn shade_general(&self, p: V3, n: V3) -> [u32; 3] {
         // Only positional lights and a local viewer read the position.
         let p = if self.uses_position { clamp_pos(p) } else { p };
         let v = if self.local_viewer {
