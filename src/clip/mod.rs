@@ -270,9 +270,15 @@ fn shr_low(v: i64, s: u32) -> i32 {
 /// `a · b` for `b < 2^16`, exact; two 32-bit products where 64-bit ones are calls.
 #[inline(always)]
 fn mul_small(a: i32, b: u32) -> i64 {
-    if !SLOW_MUL64 {
-        return i64::from(a) * i64::from(b);
+    if SLOW_MUL64 {
+        mul_small_split(a, b)
+    } else {
+        i64::from(a) * i64::from(b)
     }
+}
+
+#[inline(always)]
+fn mul_small_split(a: i32, b: u32) -> i64 {
     // |a >> 16| ≤ 2^15 and (a & 0xFFFF) < 2^16: both products fit their types.
     (i64::from((a >> 16) * b as i32) << 16) + i64::from((a & 0xFFFF) as u32 * b)
 }
@@ -280,10 +286,11 @@ fn mul_small(a: i32, b: u32) -> i64 {
 /// `v · Z_MAX` for `Z_MAX = (2^16 − 1)·2^6`: shifts where 64-bit products are calls.
 #[inline(always)]
 fn times_z_max(v: i32) -> i64 {
-    if !SLOW_MUL64 {
-        return i64::from(v) * i64::from(Z_MAX);
+    if SLOW_MUL64 {
+        (i64::from(v) << 22) - (i64::from(v) << 6)
+    } else {
+        i64::from(v) * i64::from(Z_MAX)
     }
-    (i64::from(v) << 22) - (i64::from(v) << 6)
 }
 
 /// `floor(2^(b + 29) / d)` for `d` of `b` bits, `b` in 3..=28, without a division: a table
@@ -390,6 +397,29 @@ mod tests {
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         z ^ (z >> 31)
+    }
+
+    /// The M0 forms of the products, which the host does not otherwise run.
+    #[test]
+    fn split_products_are_exact() {
+        let mut st = 2u64;
+        for i in 0..200_000u32 {
+            let a = (next(&mut st) as i32) >> (i % 32);
+            let b = (next(&mut st) as u32) >> (16 + i % 16);
+            assert_eq!(
+                mul_small_split(a, b),
+                i64::from(a) * i64::from(b),
+                "{a} {b}"
+            );
+            let v = a >> 3;
+            assert_eq!(
+                (i64::from(v) << 22) - (i64::from(v) << 6),
+                i64::from(v) * i64::from(Z_MAX)
+            );
+        }
+        for a in [i32::MIN, i32::MAX, -1, 0] {
+            assert_eq!(mul_small_split(a, 65535), i64::from(a) * 65535);
+        }
     }
 
     #[test]

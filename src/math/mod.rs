@@ -28,14 +28,29 @@ pub(crate) const SLOW_MUL64: bool = cfg!(all(target_arch = "arm", not(target_has
 /// products of 16-bit halves (about 15 instructions inline); elsewhere it is one instruction.
 #[inline(always)]
 pub(crate) fn mul_wide(a: i32, b: i32) -> i64 {
-    if !SLOW_MUL64 {
-        return i64::from(a) * i64::from(b);
+    if SLOW_MUL64 {
+        mul_wide_split(a, b)
+    } else {
+        i64::from(a) * i64::from(b)
     }
+}
+
+/// [`mul_wide`] from 16-bit halves, in 32-bit operations only.
+#[inline(always)]
+pub(crate) fn mul_wide_split(a: i32, b: i32) -> i64 {
     // a = ah·2^16 + al with al in [0, 2^16): ah·bl and al·bh stay within i32, al·bl within u32.
     let (ah, al) = (a >> 16, a & 0xFFFF);
     let (bh, bl) = (b >> 16, b & 0xFFFF);
-    let mid = i64::from(ah * bl) + i64::from(al * bh);
-    (i64::from(ah * bh) << 32) + (mid << 16) + i64::from(al as u32 * bl as u32)
+    let (m1, m2) = (ah * bl, al * bh);
+    // a·b = ah·bh·2^32 + (m1 + m2)·2^16 + al·bl, each m·2^16 split into a high word m >> 16
+    // and a low word (m & 0xFFFF) << 16, the carries of the low sum going to the high one.
+    let (lo, c1) = (al as u32 * bl as u32).overflowing_add((m1 as u32) << 16);
+    let (lo, c2) = lo.overflowing_add((m2 as u32) << 16);
+    let hi = (ah * bh)
+        .wrapping_add(m1 >> 16)
+        .wrapping_add(m2 >> 16)
+        .wrapping_add(i32::from(c1) + i32::from(c2));
+    (i64::from(hi) << 32) | i64::from(lo)
 }
 
 /// `v` if it fits `i32`.

@@ -7,6 +7,8 @@
 // `!(x > 0.0)` is meant: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+#[cfg(test)]
+use crate::math::mul_wide_split;
 use crate::math::{mul_wide, normalize, Scalar, Vec3, V3};
 
 /// A 4 × 4 matrix of 16.16 entries, `m[row][col]`, acting on column vectors.
@@ -524,16 +526,25 @@ mod tests {
     #[test]
     fn wide_product_is_exact() {
         let mut st = 9u64;
-        for (a, b) in [
-            (i32::MIN, i32::MIN),
-            (i32::MIN, i32::MAX),
-            (i32::MAX, i32::MAX),
-            (-1, 1),
-        ] {
-            assert_eq!(mul_wide(a, b), i64::from(a) * i64::from(b));
+        let edges = [
+            i32::MIN,
+            i32::MIN + 1,
+            i32::MAX,
+            -1,
+            0,
+            1,
+            65535,
+            -65536,
+            65536,
+        ];
+        for a in edges {
+            for b in edges {
+                assert_eq!(mul_wide_split(a, b), i64::from(a) * i64::from(b), "{a} {b}");
+            }
         }
-        for _ in 0..100_000 {
+        for _ in 0..300_000 {
             let (a, b) = (any(&mut st), any(&mut st));
+            assert_eq!(mul_wide_split(a, b), i64::from(a) * i64::from(b), "{a} {b}");
             assert_eq!(mul_wide(a, b), i64::from(a) * i64::from(b));
         }
     }
