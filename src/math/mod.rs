@@ -19,10 +19,13 @@ pub type Unit = U1F15;
 /// Attenuation coefficients: unsigned 16.16 fixed point.
 pub type Coeff = U16F16;
 
-/// Whether 64-bit products are library calls: ARMv6-M has no `SMULL`, and `__aeabi_lmul` costs
-/// about 40 instructions a call. `cfg` tells that profile from ARMv7-M only by its lack of
+/// ARMv6-M (Cortex-M0/M0+). `cfg` tells that profile from ARMv7-M only by its lack of
 /// compare-and-swap atomics.
-pub(crate) const SLOW_MUL64: bool = cfg!(all(target_arch = "arm", not(target_has_atomic = "32")));
+pub(crate) const ARMV6M: bool = cfg!(all(target_arch = "arm", not(target_has_atomic = "32")));
+
+/// Whether 64-bit products are library calls: ARMv6-M has no `SMULL`, and `__aeabi_lmul` costs
+/// about 40 instructions a call.
+pub(crate) const SLOW_MUL64: bool = ARMV6M;
 
 /// The exact product `a · b`. Where 64-bit products are calls it is built from four 32-bit
 /// products of 16-bit halves (about 15 instructions inline); elsewhere it is one instruction.

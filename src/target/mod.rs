@@ -324,10 +324,11 @@ fn fill_pixels<P: Copy>(s: &mut [P], p: P) {
 }
 
 /// Fills `s` with `v` by aligned words: a slice of `u16` may be viewed as words safely, and
-/// the words go out four at a time (`STM` / `STRD`), a tenth of an instruction per value.
+/// the words go out several at a time (`STRD` / `STM`): about a quarter of an instruction per
+/// value on v7-M, under a half on v6-M.
 #[inline]
 fn fill_u16(s: &mut [u16], v: u16) {
-    let (head, words, tail) = bytemuck::pod_align_to_mut::<u16, u32>(s);
+    let (head, quads, tail) = bytemuck::pod_align_to_mut::<u16, [u32; 4]>(s);
     for x in head.iter_mut().chain(tail.iter_mut()) {
         *x = v;
     }
@@ -335,14 +336,22 @@ fn fill_u16(s: &mut [u16], v: u16) {
     // Four copies the compiler cannot prove equal stay in four registers: one multiple store
     // writes them all (with one copy it stores a register at a time).
     let ws: [u32; 4] = core::array::from_fn(|_| core::hint::black_box(w));
-    let mut it = words.chunks_exact_mut(16);
-    for c in &mut it {
-        for q in c.chunks_exact_mut(4) {
-            q.copy_from_slice(&ws);
+    if !crate::math::ARMV6M {
+        // Four quads a turn: eight STRD with offsets on v7-M (one quad a turn: 12 % more, and
+        // 11 % more on RV32).
+        let mut it = quads.chunks_exact_mut(4);
+        for c in &mut it {
+            c.copy_from_slice(&[ws; 4]);
         }
-    }
-    for x in it.into_remainder() {
-        *x = w;
+        for q in it.into_remainder() {
+            *q = ws;
+        }
+    } else {
+        // v6-M: STM with write-back, one quad a turn: 11 % fewer instructions than four a
+        // turn, which the compiler stores with offsets.
+        for q in quads.iter_mut() {
+            *q = ws;
+        }
     }
 }
 
