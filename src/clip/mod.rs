@@ -7,6 +7,8 @@
 //! off-screen the input. Triangles wholly outside one plane, or wholly beside the screen, are
 //! rejected.
 
+use crate::math::{mul_wide, recip_q24, to_i32, SLOW_MUL64};
+
 /// Outcode bits, one per plane.
 pub(crate) const NEAR: u8 = 1;
 pub(crate) const FAR: u8 = 2;
@@ -67,8 +69,11 @@ pub(crate) struct Viewport {
     pub width: u16,
     pub height: u16,
     pub sub_bits: u32,
-    /// Guard band half-width in NDC units (an integer ≥ 1).
+    /// Guard band half-width in NDC units (an integer in [1, 2^15]).
     pub guard: i64,
+    /// Bound on `w` for the fast projection: below it, and below 2^27, `(guard + 1)·w` fits
+    /// 31 bits.
+    fast_w: i64,
 }
 
 impl Viewport {
@@ -84,6 +89,7 @@ impl Viewport {
             height,
             sub_bits,
             guard,
+            fast_w: ((1i64 << 31) / (guard + 2)).min(1 << 27),
         }
     }
 
@@ -91,7 +97,7 @@ impl Viewport {
     #[inline]
     pub fn outcode(&self, c: &[i64; 4]) -> u8 {
         let [x, y, z, w] = *c;
-        let g = self.guard * w;
+        let g = self.guard_times(w);
         let mut o = 0;
         if z < -w {
             o |= NEAR;
@@ -118,6 +124,89 @@ impl Viewport {
             o |= OFF_RIGHT;
         }
         o
+    }
+
+    /// `guard · w` without a 64-bit multiply call when `w` fits 32 bits (the guard is at
+    /// most 2^15).
+    #[inline(always)]
+    fn guard_times(&self, w: i64) -> i64 {
+        match to_i32(w) {
+            Some(w) => mul_small(w, self.guard as u32),
+            None => self.guard * w,
+        }
+    }
+
+    /// The outcode of a clip-space point and, if it lies inside the guard band and the depth
+    /// range, its [`Viewport::project`]ion (the default vertex where that gives `None`).
+    ///
+    /// For `w` in `[2, fast_w)` the three quotients, which share their divisor `2w`, come from
+    /// one reciprocal: each estimate is off by at most one and is made exact by its remainder,
+    /// which then lies in `[−2w, 4w)` and is computed exactly in wrapping 32-bit arithmetic.
+    /// Being inside bounds every intermediate (see `fast_w`). Other points take `project`.
+    #[inline(always)]
+    pub fn code_and_screen(&self, c: &[i64; 4]) -> (u8, ScreenVertex<0>) {
+        let code = self.outcode(c);
+        if code & CLIP_PLANES != 0 {
+            return (code, ScreenVertex::default());
+        }
+        let screen = self.project_inside(c).unwrap_or_else(|| {
+            self.project(&ClipVertex {
+                clip: *c,
+                attrs: [],
+            })
+            .unwrap_or_default()
+        });
+        (code, screen)
+    }
+
+    /// The fast projection of a point inside: `|x|, |y| ≤ guard·w`, `|z| ≤ w`.
+    #[inline(always)]
+    fn project_inside(&self, c: &[i64; 4]) -> Option<ScreenVertex<0>> {
+        let [x, y, z, w] = *c;
+        if !(2..self.fast_w).contains(&w) {
+            return None;
+        }
+        let hw = u32::from(self.width) << self.sub_bits;
+        let hh = u32::from(self.height) << self.sub_bits;
+        // The numerators of `project`, exact. Inside, |x + w| and |w − y| are at most
+        // (guard + 1)·w < 2^31, and 0 ≤ z + w ≤ 2w < 2^28.
+        let nx = mul_small((x + w) as i32, hw) + w;
+        let ny = mul_small((w - y) as i32, hh) + w;
+        let nz = times_z_max((z + w) as i32) + w;
+        let d = (2 * w) as u32;
+        // D = 2w has b bits; with t = b − 3, D/2^t lies in [4, 8) and r = 2^(32+t)/D in
+        // (2^29, 2^30] (w ≥ 2 keeps b ≥ 3). The estimate floor((n >> t)·r / 2^32) is off
+        // floor(n/D) by at most one either way: dropping the t low bits of n costs less than
+        // 1/4, the truncation of r less than 1/2 (|n >> t| < 2^31).
+        let b = 32 - d.leading_zeros();
+        let t = b - 3;
+        let r = recip_pow2(d, b)?;
+        let div = |n: i64| -> Option<i32> {
+            // Inside, |nx|, |ny| < 2^17·w < 2^(b+16) and nz < 2^(b+23): n >> t fits.
+            let e = (mul_wide(shr_low(n, t), r) >> 32) as i32;
+            // n − e·D lies in [−D, 2D): its low 32 bits, read signed, are exact.
+            let mut rem = (n as u32).wrapping_sub((e as u32).wrapping_mul(d)) as i32;
+            let mut q = e;
+            if rem < 0 {
+                rem = rem.wrapping_add(d as i32);
+                q -= 1;
+            }
+            if rem >= d as i32 {
+                rem -= d as i32;
+                q += 1;
+            }
+            (0..d as i32).contains(&rem).then_some(q)
+        };
+        let sx = div(nx)?;
+        let sy = div(ny)?;
+        let zz = div(nz)?.clamp(0, Z_MAX);
+        Some(ScreenVertex {
+            x: sx,
+            y: sy,
+            z: zz,
+            w: w as i32,
+            attrs: [],
+        })
     }
 
     /// Signed distance to plane `bit` (inside ≥ 0).
@@ -167,6 +256,70 @@ impl Viewport {
             attrs: v.attrs,
         })
     }
+}
+
+/// The low 32 bits of `v >> s` for `s` in 0..32, from the halves of `v` (a variable 64-bit
+/// shift is a library call on the M0).
+#[inline(always)]
+fn shr_low(v: i64, s: u32) -> i32 {
+    let (lo, hi) = (v as u32, (v >> 32) as u32);
+    // (hi << 1) << (31 − s) is hi << (32 − s), and 0 for s = 0.
+    ((lo >> s) | ((hi << 1) << (31 - s))) as i32
+}
+
+/// `a · b` for `b < 2^16`, exact; two 32-bit products where 64-bit ones are calls.
+#[inline(always)]
+fn mul_small(a: i32, b: u32) -> i64 {
+    if SLOW_MUL64 {
+        mul_small_split(a, b)
+    } else {
+        i64::from(a) * i64::from(b)
+    }
+}
+
+#[inline(always)]
+fn mul_small_split(a: i32, b: u32) -> i64 {
+    // |a >> 16| ≤ 2^15 and (a & 0xFFFF) < 2^16: both products fit their types.
+    (i64::from((a >> 16) * b as i32) << 16) + i64::from((a & 0xFFFF) as u32 * b)
+}
+
+/// `v · Z_MAX` for `Z_MAX = (2^16 − 1)·2^6`: shifts where 64-bit products are calls.
+#[inline(always)]
+fn times_z_max(v: i32) -> i64 {
+    if SLOW_MUL64 {
+        (i64::from(v) << 22) - (i64::from(v) << 6)
+    } else {
+        i64::from(v) * i64::from(Z_MAX)
+    }
+}
+
+/// `floor(2^(b + 29) / d)` for `d` of `b` bits, `b` in 3..=28, without a division: a table
+/// estimate within 7·10⁻⁵, one Newton step (within a few units of 2^30), then exact by the
+/// remainder. `None` if the remainder does not settle (it does for every such `d`).
+#[inline(always)]
+fn recip_pow2(d: u32, b: u32) -> Option<i32> {
+    let k = b + 29;
+    let num = 1i64 << k;
+    // d·2^(32−b) = μ·2^31 with μ in [1, 2): 1/μ ≈ g/2^24, and 2^k/d = 2^30/μ ≈ g·2^6.
+    let x0 = (recip_q24((d << (32 - b)) >> 16) << 6) as i32;
+    // x1 = x0 + x0·e/2^k for e = 2^k − d·x0 (|e| < 2^(k−13)): e is taken to 2^(t+2) units.
+    let e = num - mul_wide(d as i32, x0);
+    // Should the estimate be off (it cannot), the check of the remainder below fails.
+    let x1 = x0 as i64 + (mul_wide(x0, shr_low(e, b - 1)) >> 30);
+    let mut x = x1 as i32;
+    let mut rem = num - mul_wide(d as i32, x);
+    for _ in 0..16 {
+        if rem < 0 {
+            rem += i64::from(d);
+            x = x.wrapping_sub(1);
+        } else if rem >= i64::from(d) {
+            rem -= i64::from(d);
+            x = x.wrapping_add(1);
+        } else {
+            return Some(x);
+        }
+    }
+    None
 }
 
 /// The most vertices a clipped triangle can have: 3 plus one per clipping plane.
@@ -232,4 +385,132 @@ pub(crate) fn clip_polygon<const N: usize>(
         }
     }
     *out = a;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn next(state: &mut u64) -> u64 {
+        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// The M0 forms of the products, which the host does not otherwise run.
+    #[test]
+    fn split_products_are_exact() {
+        let mut st = 2u64;
+        for i in 0..200_000u32 {
+            let a = (next(&mut st) as i32) >> (i % 32);
+            let b = (next(&mut st) as u32) >> (16 + i % 16);
+            assert_eq!(
+                mul_small_split(a, b),
+                i64::from(a) * i64::from(b),
+                "{a} {b}"
+            );
+            let v = a >> 3;
+            assert_eq!(
+                (i64::from(v) << 22) - (i64::from(v) << 6),
+                i64::from(v) * i64::from(Z_MAX)
+            );
+        }
+        for a in [i32::MIN, i32::MAX, -1, 0] {
+            assert_eq!(mul_small_split(a, 65535), i64::from(a) * 65535);
+        }
+    }
+
+    #[test]
+    fn low_shift() {
+        let mut st = 1u64;
+        for _ in 0..100_000 {
+            let v = next(&mut st) as i64 >> (next(&mut st) % 64);
+            let s = (next(&mut st) % 32) as u32;
+            assert_eq!(shr_low(v, s), (v >> s) as i32, "{v} {s}");
+        }
+    }
+
+    #[test]
+    fn reciprocal_is_exact() {
+        let mut st = 3u64;
+        for i in 0..400_000u32 {
+            let b = 3 + i % 26;
+            let d = if i % 3 == 0 {
+                (1u32 << (b - 1)) + (i / 26) % (1 << (b - 1)).min(64)
+            } else {
+                (1u32 << (b - 1)) | (next(&mut st) as u32 & ((1 << (b - 1)) - 1))
+            };
+            let want = ((1u64 << (b + 29)) / u64::from(d)) as i32;
+            assert_eq!(recip_pow2(d, b), Some(want), "{d}");
+        }
+    }
+
+    /// The shared-reciprocal projection (of the points inside) against the three divisions, over every scale of `w`
+    /// and points across the guard band, the depth range and beyond them.
+    #[test]
+    fn project_point_equals_project() {
+        let mut st = 11u64;
+        for vp in [
+            Viewport::new(240, 240, 4),
+            Viewport::new(320, 200, 6),
+            Viewport::new(1, 1, 1),
+            Viewport::new(4096, 16, 3),
+        ] {
+            for i in 0..300_000u32 {
+                let w = match i % 4 {
+                    0 => (next(&mut st) % 64) as i64 - 8,
+                    1 => (next(&mut st) >> (34 + i % 30)) as i64,
+                    2 => (1i64 << (i % 32)) + (next(&mut st) % 3) as i64 - 1,
+                    _ => (next(&mut st) >> 36) as i64,
+                };
+                let span = |st: &mut u64| {
+                    let g = (vp.guard + 2) * w.abs().max(1);
+                    let r = (next(st) % (2 * g as u64 + 1)) as i64 - g;
+                    // Beyond the guard band too, as far as `project`'s products stay in range.
+                    if next(st).is_multiple_of(8) && r.unsigned_abs() < 1 << 20 {
+                        r << (next(st) % 20)
+                    } else {
+                        r
+                    }
+                };
+                // Depth within twice the range either side (project's own domain is the range).
+                let dz = 2 * w.abs().max(1);
+                let z = (next(&mut st) % (2 * dz as u64 + 1)) as i64 - dz;
+                let c = [span(&mut st), span(&mut st), z, w];
+                let code = vp.outcode(&c);
+                let want = if code & CLIP_PLANES == 0 {
+                    vp.project(&ClipVertex { clip: c, attrs: [] })
+                        .unwrap_or_default()
+                } else {
+                    ScreenVertex::default()
+                };
+                assert_eq!(vp.code_and_screen(&c), (code, want), "{c:?} {vp:?}");
+            }
+            // The corners of the guard band and the depth range, at every scale of w and
+            // around the fast path's limit.
+            let ws =
+                (1..40)
+                    .map(|k| 1i64 << k)
+                    .chain([2, 3, vp.fast_w - 1, vp.fast_w, vp.fast_w + 1]);
+            for w0 in ws {
+                for w in [w0 - 1, w0, w0 + 1] {
+                    let g = vp.guard * w;
+                    for c in [
+                        [g, -g, w, w],
+                        [-g, g, -w, w],
+                        [g - 1, g, 0, w],
+                        [-g + 1, -g, w - 1, w],
+                        [0, 0, -w + 1, w],
+                    ] {
+                        let want = vp
+                            .project(&ClipVertex { clip: c, attrs: [] })
+                            .unwrap_or_default();
+                        assert_eq!(vp.code_and_screen(&c), (vp.outcode(&c), want), "{c:?}");
+                    }
+                }
+            }
+        }
+    }
 }

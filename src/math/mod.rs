@@ -7,7 +7,7 @@
 mod fx;
 mod vector;
 
-pub(crate) use fx::Fx;
+pub(crate) use fx::{recip_q24, Fx};
 pub(crate) use vector::{normalize, normalize_near_unit, normalize_with_length, V3};
 
 pub use fixed::types::{I16F16, U16F16, U1F15};
@@ -18,6 +18,49 @@ pub type Scalar = I16F16;
 pub type Unit = U1F15;
 /// Attenuation coefficients: unsigned 16.16 fixed point.
 pub type Coeff = U16F16;
+
+/// ARMv6-M (Cortex-M0/M0+). `cfg` tells that profile from ARMv7-M only by its lack of
+/// compare-and-swap atomics.
+pub(crate) const ARMV6M: bool = cfg!(all(target_arch = "arm", not(target_has_atomic = "32")));
+
+/// Whether 64-bit products are library calls: ARMv6-M has no `SMULL`, and `__aeabi_lmul` costs
+/// about 40 instructions a call.
+pub(crate) const SLOW_MUL64: bool = ARMV6M;
+
+/// The exact product `a · b`. Where 64-bit products are calls it is built from four 32-bit
+/// products of 16-bit halves (about 15 instructions inline); elsewhere it is one instruction.
+#[inline(always)]
+pub(crate) fn mul_wide(a: i32, b: i32) -> i64 {
+    if SLOW_MUL64 {
+        mul_wide_split(a, b)
+    } else {
+        i64::from(a) * i64::from(b)
+    }
+}
+
+/// [`mul_wide`] from 16-bit halves, in 32-bit operations only.
+#[inline(always)]
+pub(crate) fn mul_wide_split(a: i32, b: i32) -> i64 {
+    // a = ah·2^16 + al with al in [0, 2^16): ah·bl and al·bh stay within i32, al·bl within u32.
+    let (ah, al) = (a >> 16, a & 0xFFFF);
+    let (bh, bl) = (b >> 16, b & 0xFFFF);
+    let (m1, m2) = (ah * bl, al * bh);
+    // a·b = ah·bh·2^32 + (m1 + m2)·2^16 + al·bl, each m·2^16 split into a high word m >> 16
+    // and a low word (m & 0xFFFF) << 16, the carries of the low sum going to the high one.
+    let (lo, c1) = (al as u32 * bl as u32).overflowing_add((m1 as u32) << 16);
+    let (lo, c2) = lo.overflowing_add((m2 as u32) << 16);
+    let hi = (ah * bh)
+        .wrapping_add(m1 >> 16)
+        .wrapping_add(m2 >> 16)
+        .wrapping_add(i32::from(c1) + i32::from(c2));
+    (i64::from(hi) << 32) | i64::from(lo)
+}
+
+/// `v` if it fits `i32`.
+#[inline(always)]
+pub(crate) fn to_i32(v: i64) -> Option<i32> {
+    i32::try_from(v).ok()
+}
 
 /// Q15 one: the internal representation of 1.0 for unit vectors, cosines and colours.
 pub(crate) const ONE: i32 = 1 << 15;
