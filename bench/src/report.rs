@@ -656,6 +656,7 @@ fn phong_section(w: &mut String, rows: &[Row]) {
     );
     let _ = writeln!(w, "|---|---|--:|--:|--:|--:|--:|--:|--:|--:|:-:|");
     let mut verdicts = Vec::new();
+    let (mut dominating, mut quad_on_front) = (0, 0);
     for g in &groups {
         let Some(d) = default_of(rows, g) else {
             continue;
@@ -722,65 +723,99 @@ fn phong_section(w: &mut String, rows: &[Row]) {
             );
         }
         // Which evaluations are on the front, and whether a quadratic one dominates exact.
+        let quad = &phong_rows[1..];
         let on: Vec<String> = phong_rows
             .iter()
             .filter(|r| r.front)
-            .map(|r| phong_text(r.case.config.phong))
+            .map(|r| short_phong(r.case.config.phong))
             .collect();
-        let over_exact: Vec<String> = phong_rows[1..]
+        let over_exact: Vec<String> = quad
             .iter()
             .filter(|r| dominates(&r.point(instr), &d.point(instr), &tol))
-            .map(|r| tolerance_text(tolerance_of(r)))
+            .map(|r| short_phong(r.case.config.phong))
             .collect();
-        let cheaper: Vec<String> = phong_rows[1..]
+        let cheaper: Vec<String> = quad
             .iter()
             .filter(|r| r.cost(instr) < d.cost(instr) * (1.0 - tol[0]))
-            .map(|r| tolerance_text(tolerance_of(r)))
+            .map(|r| {
+                format!(
+                    "{} {}",
+                    short_phong(r.case.config.phong),
+                    pct(r.cost(instr), d.cost(instr))
+                )
+            })
             .collect();
+        let exact_by: Vec<String> = rows
+            .iter()
+            .filter(|r| r.case.group() == *g && !std::ptr::eq(*r, d))
+            .filter(|r| dominates(&r.point(instr), &d.point(instr), &tol))
+            .map(|r| format!("{} ({:.4})", setting_plain(&r.case), r.errors.mean))
+            .collect();
+        let exact_state = if d.front {
+            "exact Phong stays on the front".to_string()
+        } else {
+            format!(
+                "exact Phong is off the front, dominated by {}",
+                exact_by.join(", ")
+            )
+        };
         let on_text = if on.is_empty() {
-            "none of them (other Phong rows of the group dominate them all)".to_string()
+            "none of them (other rows of the group dominate them all)".to_string()
         } else {
             on.join(", ")
         };
         let verdict = if !over_exact.is_empty() {
             format!(
-                "quadratic Phong dominates exact Phong ({}: lower mean error at no higher \
-                 cost, or the same error for less)",
+                "Quadratic Phong dominates exact Phong ({}: lower mean error at no higher \
+                 cost, or the same error for less); {exact_state}",
                 over_exact.join(", ")
             )
         } else if !cheaper.is_empty() {
             format!(
-                "quadratic Phong is cheaper ({}) but less accurate: it trades error for \
-                 cost, and exact Phong {} on the front",
-                cheaper.join(", "),
-                if d.front { "stays" } else { "is not" }
+                "Quadratic Phong does not dominate exact Phong: it is cheaper ({}) but less \
+                 accurate, a trade of error for cost; {exact_state}",
+                cheaper.join(", ")
             )
         } else {
-            "quadratic Phong is no cheaper than exact Phong here".to_string()
+            format!(
+                "Quadratic Phong is no cheaper than exact Phong here (beyond the noise), so \
+                 it buys nothing; {exact_state}"
+            )
         };
         verdicts.push(format!(
-            "- **{} Phong** ({}): on the front: {}; {}.",
+            "- **{}** ({}): Phong evaluations on the front: {}. {}.",
             g.scene,
             if instr {
-                "M4F instructions"
+                "cost M4F instructions"
             } else {
-                "host time"
+                "cost host time"
             },
             on_text,
             verdict
         ));
+        dominating += usize::from(!over_exact.is_empty());
+        quad_on_front += usize::from(quad.iter().any(|r| r.front));
     }
     let _ = writeln!(w);
+    let _ = writeln!(
+        w,
+        "Which Phong evaluation is on the front, per group: of {} groups, quadratic Phong \
+         dominates exact Phong (a lower mean error at no higher cost, or the same error for \
+         less) in {dominating}, and some quadratic configuration is on the front in \
+         {quad_on_front}.\n",
+        verdicts.len()
+    );
     for v in verdicts {
         let _ = writeln!(w, "{v}");
     }
     let _ = writeln!(w);
 }
 
-fn tolerance_of(r: &Row) -> u8 {
-    match r.case.config.phong {
-        PhongEval::Quadratic { tolerance } => tolerance,
-        PhongEval::Exact => 0,
+/// A Phong evaluation in a list: `exact`, `quadratic (tolerance ½ level)`.
+fn short_phong(p: PhongEval) -> String {
+    match p {
+        PhongEval::Exact => "exact".into(),
+        PhongEval::Quadratic { tolerance } => format!("quadratic ({})", tolerance_text(tolerance)),
     }
 }
 
@@ -1119,7 +1154,7 @@ fn panel(
 /// The plot: mean error (log) against cost, one marker per configuration; left S1 against
 /// M4F instructions per frame, right the other scenes against host time.
 pub fn svg(rows: &[Row]) -> String {
-    let (w, h) = (1060.0, 576.0);
+    let (w, h) = (1090.0, 576.0);
     let mut out = String::new();
     let _ = writeln!(
         out,
