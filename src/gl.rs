@@ -571,11 +571,10 @@ impl<'a, 'd, T: Target, const L: usize> Context<'a, 'd, T, L> {
         } else {
             r.vertex_colored(provoking.p, provoking.n, provoking.c)
         };
-        let src = [cv[0].attrs, cv[1].attrs, pv.attrs];
         r.draw_cached(
             [&cv[0], &cv[1], &cv[2]],
-            t.map(|v| v.p),
-            &src,
+            [&t[0].p, &t[1].p, &t[2].p],
+            [&cv[0].attrs, &cv[1].attrs, &pv.attrs],
             self.target,
             self.depth,
             &mut self.stats,

@@ -452,9 +452,16 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
             else {
                 continue;
             };
-            let pos = idx.map(|i| mesh.positions()[i]);
-            let src = [a.attrs, b.attrs, c.attrs];
-            self.draw_cached([a, b, c], pos, &src, target, depth, &mut stats);
+            let p = mesh.positions();
+            let pos = [&p[idx[0]], &p[idx[1]], &p[idx[2]]];
+            self.draw_cached(
+                [a, b, c],
+                pos,
+                [&a.attrs, &b.attrs, &c.attrs],
+                target,
+                depth,
+                &mut stats,
+            );
         }
         Ok(stats)
     }
@@ -465,8 +472,8 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
     pub(crate) fn draw_cached<T: Target>(
         &self,
         v: [&CachedVertex; 3],
-        pos: [Vec3; 3],
-        source: &[[i32; 6]; 3],
+        pos: [&Vec3; 3],
+        source: [&[i32; 6]; 3],
         target: &mut T,
         depth: &mut DepthBuffer,
         stats: &mut DrawStats,
@@ -477,22 +484,25 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
             stats.rejected += 1;
             return;
         }
-        let attrs = v.map(|c| c.attrs);
         if (a.code | b.code | c.code) & CLIP_PLANES == 0 {
-            let s = v.map(|c| c.screen);
-            let ar = area2((s[0].x, s[0].y), (s[1].x, s[1].y), (s[2].x, s[2].y));
+            // Culling first: about half of a closed mesh goes no further, so nothing is copied
+            // for it.
+            let xy = |c: &CachedVertex| (c.screen.x, c.screen.y);
+            let ar = area2(xy(a), xy(b), xy(c));
             let Some(back) = self.facing(ar) else {
                 stats.culled += 1;
                 return;
             };
             stats.rasterized += 1;
+            let s = [a.screen, b.screen, c.screen];
+            let attrs = [a.attrs, b.attrs, c.attrs];
             stats.quadratic += u32::from(self.draw_one(&s, &attrs, source, back, target, depth));
         } else {
             stats.clipped += 1;
-            let clips = pos.map(|p| self.eye_clip(p).1);
+            let clips = pos.map(|p| self.eye_clip(*p).1);
             let (drawn, culled, quadratic) = self.draw_clipped(
                 clips,
-                attrs,
+                v.map(|c| c.attrs),
                 source,
                 a.code | b.code | c.code,
                 target,
@@ -527,7 +537,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
         &self,
         clips: [[i64; 4]; 3],
         attrs: [[i32; 6]; 3],
-        source: &[[i32; 6]; 3],
+        source: [&[i32; 6]; 3],
         codes: u8,
         target: &mut T,
         depth: &mut DepthBuffer,
@@ -593,7 +603,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
         &self,
         s: &[ScreenVertex<0>; 3],
         attrs: &[[i32; 6]; 3],
-        source: &[[i32; 6]; 3],
+        source: [&[i32; 6]; 3],
         back: bool,
         target: &mut T,
         depth: &mut DepthBuffer,
@@ -602,7 +612,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
         let flip = back && self.lighting.two_sided();
         let shading = match self.shading {
             Shading::Flat if self.unlit => {
-                let c = &source[2];
+                let c = source[2];
                 let l = |i: usize| (c[i] as u32 * T::Pixel::SCALE[i] + (1 << 14)) >> 15;
                 let sh = Flat([l(0), l(1), l(2)]);
                 raster::triangle(&cfg, [&s[0], &s[1], &s[2]], target, depth, &sh);
@@ -615,7 +625,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
         match shading {
             Shading::Flat => {
                 // Lighting at the provoking (last) vertex with the chosen normal.
-                let a = &source[2];
+                let a = source[2];
                 let eye = V3::new(a[0], a[1], a[2]);
                 let mut n = match self.flat_normal {
                     FlatNormal::Provoking => V3::new(a[3], a[4], a[5]),
@@ -809,7 +819,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
     }
 
     /// The unit face normal from the corners' eye positions, oriented to the front side.
-    fn face_normal(&self, attrs: &[[i32; 6]; 3]) -> V3 {
+    fn face_normal(&self, attrs: [&[i32; 6]; 3]) -> V3 {
         let e = |k: usize, i: usize| i64::from(attrs[k][i]);
         let d1 = [e(1, 0) - e(0, 0), e(1, 1) - e(0, 1), e(1, 2) - e(0, 2)];
         let d2 = [e(2, 0) - e(0, 0), e(2, 1) - e(0, 1), e(2, 2) - e(0, 2)];
