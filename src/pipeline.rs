@@ -74,8 +74,9 @@ pub enum PhongEval {
     /// the triangle is evaluated exactly instead. `u8::MAX` skips the check.
     ///
     /// For directional lights without spot cones and an infinite viewer (the terms then depend
-    /// on the normal alone), up to 4 lights; other lightings, and slivers thinner than a quarter
-    /// pixel, are evaluated exactly.
+    /// on the normal alone), up to 4 lights; other lightings, triangles under 12 pixels (where
+    /// the fit costs more than it saves) and slivers thinner than a quarter pixel are evaluated
+    /// exactly.
     Quadratic {
         /// Largest colour difference at the check points, in eighths of a level.
         tolerance: u8,
@@ -86,6 +87,28 @@ impl PhongEval {
     /// Quadratic Phong that falls back to exact evaluation where its fit is off by more than
     /// half a level at a check point.
     pub const QUADRATIC: PhongEval = PhongEval::Quadratic { tolerance: 4 };
+}
+
+/// Numeric presets: each is a configuration on the time-against-error fronts measured by
+/// `docs/tradeoff.md` (errors against the f64 reference, cost in emulated instructions).
+///
+/// The power-table size is the `K` of [`Lighting`]: 128 in all three (the tables' cost is
+/// memory and preparation time, not frame time).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Preset {
+    /// Quadratic Phong checked at half a level ([`PhongEval::QUADRATIC`]), screen-linear,
+    /// 4 subpixel bits: the cheap end of the Phong fronts. On the benchmark sphere it takes
+    /// 45 % fewer instructions than exact Phong on the Cortex-M4F (31 % on the M0) for a mean
+    /// error of 0.026 level instead of 0.004, max 1; on the coarser demo meshes max 1–2.
+    Fast,
+    /// [`Renderer::new`]'s settings: exact Phong, screen-linear, 4 subpixel bits: within one
+    /// level of the screen-linear reference in every mode (mean ≤ 0.016).
+    Balanced,
+    /// Perspective-correct interpolation exact every 4 pixels and exact Phong: within one level
+    /// of OpenGL's perspective-correct result on the benchmark sphere (mean 0.005; screen-linear
+    /// is off by 0.12 on average and up to 30 levels on a floor at a grazing angle), for several
+    /// times the frame cost (two divisions every 4 pixels: see `docs/tradeoff.md`).
+    PerspectiveCorrect,
 }
 
 /// The normal of a flat-shaded triangle.
@@ -221,6 +244,10 @@ impl<P: Pixel, const L: usize, const K: usize> Shade<3, P> for PhongDir<'_, L, K
     }
 }
 
+/// Triangles smaller than this many pixels are Phong shaded exactly even with
+/// [`PhongEval::Quadratic`]: their fit would cost more than it saves.
+const QUADRATIC_MIN_PIXELS: u64 = 12;
+
 /// What [`Renderer::phong_quadratic`] draws: screen corners, their attributes, the normals'
 /// sign, the raster settings, the tolerance (Q15, `None`: unchecked).
 type QuadArgs<'a> = (
@@ -292,6 +319,22 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
         };
         r.set_viewport(width, height, 4)?;
         Ok(r)
+    }
+
+    /// Applies a [`Preset`]: interpolation, Phong evaluation and 4 subpixel bits (for the
+    /// current image size, which must allow them).
+    pub fn apply_preset(&mut self, preset: Preset) -> Result<(), RenderError> {
+        let (w, h) = (self.viewport.width, self.viewport.height);
+        self.set_viewport(w, h, 4)?;
+        (self.interpolation, self.phong) = match preset {
+            Preset::Fast => (Interpolation::Linear, PhongEval::QUADRATIC),
+            Preset::Balanced => (Interpolation::Linear, PhongEval::Exact),
+            Preset::PerspectiveCorrect => (
+                Interpolation::Perspective { log2_step: 2 },
+                PhongEval::Exact,
+            ),
+        };
+        Ok(())
     }
 
     /// Sets the image size and the subpixel precision (1..=8 bits; `size · 2^bits ≤ 2¹⁵`).
@@ -741,6 +784,13 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
         target: &mut T,
         depth: &mut DepthBuffer,
     ) -> bool {
+        // Below a dozen pixels the fit and its check cost more than exact evaluation saves
+        // (measured on the M4F: about 3 000 instructions a triangle against about 250 a pixel).
+        let xy = |v: &ScreenVertex<0>| (v.x, v.y);
+        let area = area2(xy(&s[0]), xy(&s[1]), xy(&s[2])).unsigned_abs();
+        if area < (2 * QUADRATIC_MIN_PIXELS) << (2 * cfg.sub_bits) {
+            return false;
+        }
         let n = attrs.map(|a| V3::new(sign * a[3], sign * a[4], sign * a[5]));
         // The normal at the screen point with barycentric weights ∝ `c`: the weighted mean of
         // the corners' normals, or with perspective-correct interpolation the mean weighted by
