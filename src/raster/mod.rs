@@ -885,8 +885,7 @@ fn span<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<N>>(
     depth: &mut DepthBuffer,
     shade: &S,
 ) {
-    let Some(zrow) = depth.row(y) else { return };
-    let Some(zrow) = zrow.get_mut(usize::from(x0)..usize::from(x1)) else {
+    let Some(zrow) = depth.span_mut(y, x0, x1) else {
         return;
     };
     let zshift = Z_FRAC + F;
@@ -894,10 +893,7 @@ fn span<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<N>>(
         *z = z.wrapping_add(dz);
         a.step();
     };
-    if let Some(row) = target.row(y) {
-        let Some(row) = row.get_mut(usize::from(x0)..usize::from(x1)) else {
-            return;
-        };
+    if let Some(row) = target.span_mut(y, x0, x1) {
         if cfg.depth_test {
             for (x, (px, zd)) in (x0..).zip(row.iter_mut().zip(zrow.iter_mut())) {
                 let zz = (z.max(0) >> zshift) as u16;

@@ -102,6 +102,12 @@ pub trait Target {
         let _ = y;
         None
     }
+    /// Pixels `x0..x1` of row `y`, if the target has them in memory. The rasterizer asks for
+    /// one span per row; a target may answer with a single bounds check.
+    #[inline]
+    fn span_mut(&mut self, y: u16, x0: u16, x1: u16) -> Option<&mut [Self::Pixel]> {
+        self.row(y)?.get_mut(usize::from(x0)..usize::from(x1))
+    }
     /// `len` pixels of one colour from `(x, y)`.
     fn fill_run(&mut self, y: u16, x: u16, len: u16, pixel: Self::Pixel);
     /// Pixels from `(x, y)` rightwards.
@@ -199,6 +205,10 @@ impl<P: Pixel> Target for Framebuffer<'_, P> {
         let i = usize::from(y - self.rows.start) * w;
         self.data.get_mut(i..i + w)
     }
+    #[inline]
+    fn span_mut(&mut self, y: u16, x0: u16, x1: u16) -> Option<&mut [P]> {
+        span_of(self.data, self.width, &self.rows, y, x0, x1)
+    }
     fn fill_run(&mut self, y: u16, x: u16, len: u16, pixel: P) {
         if let Some(r) = self.row(y) {
             let x = usize::from(x);
@@ -268,15 +278,29 @@ impl<'a> DepthBuffer<'a> {
         self.data.get(i).copied()
     }
 
+    /// Values `x0..x1` of row `y`.
     #[inline]
-    pub(crate) fn row(&mut self, y: u16) -> Option<&mut [u16]> {
-        if !self.rows.contains(&y) {
-            return None;
-        }
-        let w = usize::from(self.width);
-        let i = usize::from(y - self.rows.start) * w;
-        self.data.get_mut(i..i + w)
+    pub(crate) fn span_mut(&mut self, y: u16, x0: u16, x1: u16) -> Option<&mut [u16]> {
+        span_of(self.data, self.width, &self.rows, y, x0, x1)
     }
+}
+
+/// Elements `x0..x1` of row `y` of a `width`-wide buffer holding `rows`: one index and one
+/// bounds check.
+#[inline(always)]
+fn span_of<'s, T>(
+    data: &'s mut [T],
+    width: u16,
+    rows: &Range<u16>,
+    y: u16,
+    x0: u16,
+    x1: u16,
+) -> Option<&'s mut [T]> {
+    if !rows.contains(&y) || x1 > width || x0 > x1 {
+        return None;
+    }
+    let i = usize::from(y - rows.start) * usize::from(width) + usize::from(x0);
+    data.get_mut(i..i + usize::from(x1 - x0))
 }
 
 /// Whether unaligned 32-bit stores are single instructions (ARMv7-M). ARMv6-M, which faults on
