@@ -11,10 +11,14 @@
 //!
 //! - **Preparation** (once per frame, per light change or per triangle) may use 64-bit integer
 //!   arithmetic and divisions: it builds power tables, normalizes light directions and folds
-//!   light × material colour products, in the manner of Mesa's fixed-function lighting.
-//! - **Per point** (per vertex, and per pixel for Phong shading) uses only 32-bit integer
-//!   multiplies, additions, shifts and small table look-ups. It never calls a 64-bit multiply
-//!   or any division routine; the CI checks the Cortex-M0 machine code for that.
+//!   light × material colour products, in the manner of Mesa's fixed-function lighting, and per
+//!   triangle it sets up edges, plane equations and (quadratic Phong) the fitted terms.
+//! - **Per point lighting** (per vertex, and per pixel for Phong shading) uses only 32-bit
+//!   integer multiplies, additions, shifts and small table look-ups. It never calls a 64-bit
+//!   multiply or any division routine; the CI checks the Cortex-M0 machine code for that. The
+//!   span loops step their values by 32-bit additions. The vertex transform and projection
+//!   use exact 64-bit products (built from 32-bit halves on the M0) and one reciprocal per
+//!   vertex.
 //!
 //! The pipeline flows one way through the modules: [`math`] → [`light`] → [`geometry`] and
 //! [`transform`] → [`clip`] → [`raster`] → [`target`], tied together by [`pipeline`].

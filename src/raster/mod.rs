@@ -5,9 +5,11 @@
 //! scanline by an integer DDA (quotient and remainder), so the first and last pixel of every
 //! span are the exact ceiling divisions of the edge equations: triangles that share an edge
 //! cover each pixel on it once. Attributes are plane equations `V = C + Gx·px + Gy·py`, set up
-//! once per triangle, evaluated once per span and stepped by `Gx` per pixel.
+//! once per triangle and stepped by additions from row to row and pixel to pixel, exact modulo
+//! 2³². Quadratic Phong's terms are quadratics in `(px, py)` with integer coefficients, fitted
+//! per triangle and stepped by second-order forward differences, exact in the same way.
 //!
-//! The span loop is generic over the shading ([`Shade`]) and the pixel format, so each
+//! The span loop is generic over the shading (`Shade`) and the pixel format, so each
 //! combination is its own loop with no per-pixel branch on the mode.
 
 use crate::clip::{ScreenVertex, Z_FRAC};
