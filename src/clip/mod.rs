@@ -391,13 +391,7 @@ pub(crate) fn clip_polygon<const N: usize>(
 mod tests {
     use super::*;
 
-    fn next(state: &mut u64) -> u64 {
-        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = *state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
+    use crate::math::test_rng::next;
 
     /// The M0 forms of the products, which the host does not otherwise run.
     #[test]

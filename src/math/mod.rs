@@ -5,6 +5,8 @@
 //! per-point code uses. Everything per point stays within 32-bit multiplies.
 
 mod fx;
+#[cfg(test)]
+pub(crate) mod test_rng;
 mod vector;
 
 pub(crate) use fx::{recip_q24, Fx};

@@ -1012,10 +1012,7 @@ mod tests {
 
     impl Rng {
         fn next(&mut self) -> u64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            self.0
+            crate::math::test_rng::next(&mut self.0)
         }
         fn range(&mut self, lo: i64, hi: i64) -> i64 {
             lo + (self.next() % (hi - lo) as u64) as i64
