@@ -44,6 +44,22 @@ pub const VERTICES: usize = 2 + (RINGS - 1) * SEGMENTS;
 /// Triangles: two caps of `SEGMENTS` and `RINGS − 2` bands of `2·SEGMENTS`.
 pub const TRIANGLES: usize = 2 * SEGMENTS * (RINGS - 1);
 
+/// The filling quad's corners, which are also its normals (normalized by the pipeline): at
+/// z = 1 in model space (eye z = −2 after the scenes' translation) it covers the whole
+/// viewport, and its normals turn by about 100° across it, so the shaded values vary.
+pub const FILL_POSITIONS: [Vec3; 4] = {
+    const H: i32 = 78_643; // 1.2
+    const Z: i32 = 1 << 16;
+    [
+        Vec3::from_bits(-H, -H, Z),
+        Vec3::from_bits(H, -H, Z),
+        Vec3::from_bits(H, H, Z),
+        Vec3::from_bits(-H, H, Z),
+    ]
+};
+/// The filling quad's two triangles, counter-clockwise towards the viewer.
+pub const FILL_TRIANGLES: [[u16; 3]; 2] = [[0, 1, 2], [0, 2, 3]];
+
 /// Image width.
 pub const WIDTH: u16 = 240;
 /// Image height.
@@ -74,6 +90,13 @@ pub enum Scene {
     S3,
     /// S1 in four bands of 60 rows.
     S1Bands,
+    /// A two-triangle quad filling the screen, flat (variants only): the span loop's cost per
+    /// pixel, with the set-up spread over 57 600 pixels.
+    FillFlat,
+    /// The filling quad, Gouraud.
+    FillGouraud,
+    /// The filling quad, Phong.
+    FillPhong,
 }
 
 impl Scene {
@@ -87,16 +110,29 @@ impl Scene {
             Scene::S2 => "S2",
             Scene::S3 => "S3",
             Scene::S1Bands => "S1-bands",
+            Scene::FillFlat => "fill-flat",
+            Scene::FillGouraud => "fill-Gouraud",
+            Scene::FillPhong => "fill-Phong",
         }
     }
 
     /// The shading mode.
     pub const fn shading(self) -> Shading {
         match self {
-            Scene::S1 | Scene::S1Bands => Shading::Gouraud,
+            Scene::S1 | Scene::S1Bands | Scene::FillGouraud => Shading::Gouraud,
+            Scene::FillFlat => Shading::Flat,
+            Scene::FillPhong => Shading::Phong,
             Scene::S2 => Shading::Phong,
             Scene::S3 => Shading::Flat,
         }
+    }
+
+    /// Whether this is one of the filling-quad scenes (drawn from [`FILL_POSITIONS`]).
+    pub const fn is_fill(self) -> bool {
+        matches!(
+            self,
+            Scene::FillFlat | Scene::FillGouraud | Scene::FillPhong
+        )
     }
 }
 
@@ -180,7 +216,7 @@ const fn variant(name: &'static str, scene: Scene, config: Config) -> Variant {
 /// as the controls its other variants compare with: the variants binary holds five
 /// instantiations of the library, so the compiler inlines differently there and its counts
 /// for the same frame differ slightly from the normative binary's.
-pub const VARIANTS: [Variant; 32] = [
+pub const VARIANTS: [Variant; 36] = [
     variant("S1-K16", Scene::S1, Config::k(16)),
     variant("S1-K32", Scene::S1, Config::k(32)),
     variant("S1-K64", Scene::S1, Config::k(64)),
@@ -213,6 +249,10 @@ pub const VARIANTS: [Variant; 32] = [
     variant("S3-sub2", Scene::S3, Config::sub(2)),
     variant("S3-sub3", Scene::S3, Config::sub(3)),
     variant("S3-sub6", Scene::S3, Config::sub(6)),
+    variant("fill-flat", Scene::FillFlat, Config::DEFAULT),
+    variant("fill-Gouraud", Scene::FillGouraud, Config::DEFAULT),
+    variant("fill-Phong", Scene::FillPhong, Config::DEFAULT),
+    variant("fill-Phong-quad", Scene::FillPhong, Config::quad(u8::MAX)),
 ];
 
 /// Fills `positions` (which are also the normals) and `triangles` with the S1 sphere.
@@ -507,6 +547,11 @@ fn frame<C: Clock, const K: usize>(
     if scene == Scene::S1Bands {
         return Err(BenchError::Buffer);
     }
+    let (positions, triangles): (&[Vec3], &[[u16; 3]]) = if scene.is_fill() {
+        (&FILL_POSITIONS, &FILL_TRIANGLES)
+    } else {
+        (positions, triangles)
+    };
     let overhead = {
         let a = clock.now();
         let b = clock.now();

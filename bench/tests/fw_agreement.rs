@@ -67,7 +67,7 @@ fn default_controls_are_the_normative_scenes() {
     let mut cache = vec![CachedVertex::default(); fw::VERTICES];
     for v in fw::VARIANTS
         .iter()
-        .filter(|v| v.config == fw::Config::DEFAULT)
+        .filter(|v| v.config == fw::Config::DEFAULT && !v.scene.is_fill())
     {
         let mut buf = Buffers {
             color: &mut color,
