@@ -29,9 +29,11 @@
 
 use embedded_graphics_core::pixelcolor::{IntoStorage, Rgb565, RgbColor};
 use microshade::geometry::Mesh;
-use microshade::light::{Light, LightModel, Lighting, Material};
+use microshade::light::{Attenuation, Light, LightModel, Lighting, Material, Spot};
 use microshade::math::{Rgb, Vec3};
-use microshade::pipeline::{CachedVertex, DrawStats, Interpolation, PhongEval, Renderer, Shading};
+use microshade::pipeline::{
+    CachedVertex, Cull, DrawStats, Interpolation, PhongEval, Renderer, Shading,
+};
 use microshade::target::{DepthBuffer, Framebuffer};
 use microshade::transform::{sin_cos, Mat4};
 
@@ -59,6 +61,30 @@ pub const FILL_POSITIONS: [Vec3; 4] = {
 };
 /// The filling quad's two triangles, counter-clockwise towards the viewer.
 pub const FILL_TRIANGLES: [[u16; 3]; 2] = [[0, 1, 2], [0, 2, 3]];
+
+/// The baked demo meshes (`microshade bake`, crease 60°, from `assets/` of the library).
+///
+/// `bake` writes `const` arrays so that `Mesh::new` can run at compile time; the bunny's are
+/// above clippy's size threshold for `const`, which is what they are for.
+#[allow(missing_docs, clippy::large_const_arrays)]
+pub mod meshes {
+    include!("teapot.rs");
+    include!("bunny.rs");
+}
+
+/// The largest vertex count of the scenes' meshes: the variants' vertex cache.
+pub const MAX_VERTICES: usize = {
+    let (a, b) = (
+        meshes::TEAPOT_POSITIONS.len(),
+        meshes::BUNNY_POSITIONS.len(),
+    );
+    let m = if a > b { a } else { b };
+    if m > VERTICES {
+        m
+    } else {
+        VERTICES
+    }
+};
 
 /// Image width.
 pub const WIDTH: u16 = 240;
@@ -97,6 +123,15 @@ pub enum Scene {
     FillGouraud,
     /// The filling quad, Phong.
     FillPhong,
+    /// The S1 sphere, Phong, lit by S1's directional light, an attenuated point light and a
+    /// spot (variants only).
+    S4,
+    /// The Utah teapot (baked with crease 60°: 734 vertices, 992 triangles), Phong, a
+    /// directional key light and a spot, no culling (its patches are open; variants only).
+    Teapot,
+    /// The Stanford bunny (baked: 2 129 vertices, 3 674 triangles), Gouraud, a directional key
+    /// light and an attenuated point light, two-sided classical lighting (variants only).
+    Bunny,
 }
 
 impl Scene {
@@ -113,18 +148,27 @@ impl Scene {
             Scene::FillFlat => "fill-flat",
             Scene::FillGouraud => "fill-Gouraud",
             Scene::FillPhong => "fill-Phong",
+            Scene::S4 => "S4",
+            Scene::Teapot => "teapot",
+            Scene::Bunny => "bunny",
         }
     }
 
     /// The shading mode.
     pub const fn shading(self) -> Shading {
         match self {
-            Scene::S1 | Scene::S1Bands | Scene::FillGouraud => Shading::Gouraud,
+            Scene::S1 | Scene::S1Bands | Scene::FillGouraud | Scene::Bunny => Shading::Gouraud,
             Scene::FillFlat => Shading::Flat,
-            Scene::FillPhong => Shading::Phong,
+            Scene::FillPhong | Scene::S4 | Scene::Teapot => Shading::Phong,
             Scene::S2 => Shading::Phong,
             Scene::S3 => Shading::Flat,
         }
+    }
+
+    /// Whether this is one of the normative scenes S1, S2, S3 (whole frame) with their
+    /// variants' settings.
+    pub const fn is_s123(self) -> bool {
+        matches!(self, Scene::S1 | Scene::S2 | Scene::S3)
     }
 
     /// Whether this is one of the filling-quad scenes (drawn from [`FILL_POSITIONS`]).
@@ -216,7 +260,7 @@ const fn variant(name: &'static str, scene: Scene, config: Config) -> Variant {
 /// as the controls its other variants compare with: the variants binary holds five
 /// instantiations of the library, so the compiler inlines differently there and its counts
 /// for the same frame differ slightly from the normative binary's.
-pub const VARIANTS: [Variant; 36] = [
+pub const VARIANTS: [Variant; 39] = [
     variant("S1-K16", Scene::S1, Config::k(16)),
     variant("S1-K32", Scene::S1, Config::k(32)),
     variant("S1-K64", Scene::S1, Config::k(64)),
@@ -253,6 +297,9 @@ pub const VARIANTS: [Variant; 36] = [
     variant("fill-Gouraud", Scene::FillGouraud, Config::DEFAULT),
     variant("fill-Phong", Scene::FillPhong, Config::DEFAULT),
     variant("fill-Phong-quad", Scene::FillPhong, Config::quad(u8::MAX)),
+    variant("S4", Scene::S4, Config::DEFAULT),
+    variant("teapot", Scene::Teapot, Config::DEFAULT),
+    variant("bunny", Scene::Bunny, Config::DEFAULT),
 ];
 
 /// Fills `positions` (which are also the normals) and `triangles` with the S1 sphere.
@@ -508,6 +555,156 @@ pub fn run<C: Clock>(
     Ok(m)
 }
 
+/// The light capacity of the variants' lighting (S4 has three lights).
+pub const VARIANT_LIGHTS: usize = 4;
+
+/// What a variant draws: mesh, model-view, lights, material, light model and culling.
+struct Staging<'a> {
+    positions: &'a [Vec3],
+    normals: &'a [Vec3],
+    triangles: &'a [[u16; 3]],
+    modelview: Mat4,
+    lights: [Light; 3],
+    count: usize,
+    material: Material,
+    model: LightModel,
+    cull: Cull,
+}
+
+/// A white-ish directional key light from the upper left front.
+fn key_light() -> Light {
+    let mut l = Light::directional(Vec3::from_bits(-(1 << 16), 1 << 16, 1 << 16));
+    l.diffuse = Rgb::from_f32(0.9, 0.9, 0.85).unwrap_or(Rgb::WHITE);
+    l
+}
+
+/// An attenuated point light at `at` (eye space, 16.16 bits) of colour `c`.
+fn point_light(at: [i32; 3], c: [f32; 3]) -> Light {
+    let mut l = Light::point(Vec3::from_bits(at[0], at[1], at[2]));
+    l.diffuse = Rgb::from_f32(c[0], c[1], c[2]).unwrap_or(Rgb::WHITE);
+    l.specular = l.diffuse;
+    l.attenuation = Attenuation::from_f32(0.3, 0.15, 0.1).unwrap_or_default();
+    l
+}
+
+/// A spot light at `at` aimed at the scenes' centre (0, 0, −3).
+fn spot_light(at: [i32; 3], cutoff: f32, exponent: u8) -> Light {
+    let d = Vec3::from_bits(-at[0], -at[1], (-3 << 16) - at[2]);
+    // The cutoff is a finite constant: `from_degrees` fails only for NaN.
+    let Ok(spot) = Spot::from_degrees(d, exponent, cutoff) else {
+        return light();
+    };
+    let mut l = Light::spot(Vec3::from_bits(at[0], at[1], at[2]), spot);
+    l.diffuse = Rgb::from_f32(1.0, 0.95, 0.8).unwrap_or(Rgb::WHITE);
+    l
+}
+
+/// A plastic material: ambient = diffuse, a white highlight.
+fn plastic(r: f32, g: f32, b: f32, shininess: u8) -> Material {
+    let k = Rgb::from_f32(r, g, b).unwrap_or(Rgb::BLACK);
+    Material {
+        emission: Rgb::BLACK,
+        ambient: k,
+        diffuse: k,
+        specular: Rgb::from_f32(0.6, 0.6, 0.6).unwrap_or(Rgb::BLACK),
+        shininess,
+    }
+}
+
+/// The model-view that centres `positions` at (0, 0, −3) with a largest extent of 2 (the S1
+/// sphere's), turned by `yaw` degrees about y. `f32` arithmetic rounds alike everywhere.
+fn fit(positions: &[Vec3], yaw: f32) -> Mat4 {
+    let (mut lo, mut hi) = ([i32::MAX; 3], [i32::MIN; 3]);
+    for p in positions {
+        for (i, v) in [p.x, p.y, p.z].map(|c| c.to_bits()).into_iter().enumerate() {
+            lo[i] = lo[i].min(v);
+            hi[i] = hi[i].max(v);
+        }
+    }
+    let ext = (0..3)
+        .map(|i| hi[i].saturating_sub(lo[i]))
+        .max()
+        .unwrap_or(1)
+        .max(1);
+    let s = 2.0 * 65536.0 / ext as f32;
+    let c = Vec3::from_bits(
+        -((lo[0] / 2) + (hi[0] / 2)),
+        -((lo[1] / 2) + (hi[1] / 2)),
+        -((lo[2] / 2) + (hi[2] / 2)),
+    );
+    Mat4::translate(Vec3::from_bits(0, 0, -3 << 16))
+        .mul(&Mat4::rotate(yaw, [0.0, 1.0, 0.0]))
+        .mul(&Mat4::scale(
+            Vec3::from_f32(s, s, s).unwrap_or(Vec3::from_bits(1 << 16, 1 << 16, 1 << 16)),
+        ))
+        .mul(&Mat4::translate(c))
+}
+
+fn staging<'a>(scene: Scene, positions: &'a [Vec3], triangles: &'a [[u16; 3]]) -> Staging<'a> {
+    let sphere = Staging {
+        positions,
+        normals: positions,
+        triangles,
+        modelview: Mat4::translate(Vec3::from_bits(0, 0, -3 << 16)),
+        lights: [light(); 3],
+        count: 1,
+        material: material(),
+        model: light_model(),
+        cull: Cull::Back,
+    };
+    match scene {
+        Scene::FillFlat | Scene::FillGouraud | Scene::FillPhong => Staging {
+            positions: &FILL_POSITIONS,
+            normals: &FILL_POSITIONS,
+            triangles: &FILL_TRIANGLES,
+            ..sphere
+        },
+        Scene::S4 => Staging {
+            lights: [
+                light(),
+                point_light([98_304, -65_536, -98_304], [0.3, 0.4, 1.0]),
+                spot_light([-98_304, 98_304, -65_536], 20.0, 8),
+            ],
+            count: 3,
+            ..sphere
+        },
+        Scene::Teapot => Staging {
+            positions: &meshes::TEAPOT_POSITIONS,
+            normals: &meshes::TEAPOT_NORMALS,
+            triangles: &meshes::TEAPOT_TRIANGLES,
+            modelview: fit(&meshes::TEAPOT_POSITIONS, -30.0),
+            lights: [
+                key_light(),
+                spot_light([98_304, 98_304, -65_536], 25.0, 4),
+                light(),
+            ],
+            count: 2,
+            material: plastic(0.85, 0.75, 0.3, 48),
+            model: LightModel::opengl(),
+            cull: Cull::None,
+        },
+        Scene::Bunny => Staging {
+            positions: &meshes::BUNNY_POSITIONS,
+            normals: &meshes::BUNNY_NORMALS,
+            triangles: &meshes::BUNNY_TRIANGLES,
+            modelview: fit(&meshes::BUNNY_POSITIONS, 20.0),
+            lights: [
+                key_light(),
+                point_light([65_536, 65_536, -65_536], [0.6, 0.6, 0.9]),
+                light(),
+            ],
+            count: 2,
+            material: plastic(0.75, 0.7, 0.65, 24),
+            model: LightModel {
+                two_sided: true,
+                ..LightModel::classical()
+            },
+            cull: Cull::None,
+        },
+        _ => sphere,
+    }
+}
+
 /// [`run`] for a configuration variant: the same measured frame (whole frame only), with the
 /// variant's power-table size, subpixel bits and interpolation. A power-table size outside
 /// [`POW_TABLE_SIZES`] is a [`BenchError::Lighting`].
@@ -547,31 +744,28 @@ fn frame<C: Clock, const K: usize>(
     if scene == Scene::S1Bands {
         return Err(BenchError::Buffer);
     }
-    let (positions, triangles): (&[Vec3], &[[u16; 3]]) = if scene.is_fill() {
-        (&FILL_POSITIONS, &FILL_TRIANGLES)
-    } else {
-        (positions, triangles)
-    };
+    let st = staging(scene, positions, triangles);
     let overhead = {
         let a = clock.now();
         let b = clock.now();
         b - a
     };
     let mut m = Measure::default();
-    let mesh = Mesh::new(positions, positions, triangles).map_err(|_| BenchError::Mesh)?;
+    let mesh = Mesh::new(st.positions, st.normals, st.triangles).map_err(|_| BenchError::Mesh)?;
 
-    let (model, lights, material) = (light_model(), [light()], material());
     let t0 = clock.now();
-    let lighting = Lighting::<LIGHTS, K>::prepare(&model, &lights, &material);
+    let lighting =
+        Lighting::<VARIANT_LIGHTS, K>::prepare(&st.model, &st.lights[..st.count], &st.material);
     let t1 = clock.now();
     m.prepare = (t1 - t0).saturating_sub(overhead);
     let lighting = lighting.map_err(|_| BenchError::Lighting)?;
 
     let t0 = clock.now();
     let r = Renderer::new(&lighting, WIDTH, HEIGHT).and_then(|mut r| {
-        r.set_modelview(Mat4::translate(Vec3::from_bits(0, 0, -3 << 16)));
+        r.set_modelview(st.modelview);
         r.projection = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
         r.shading = scene.shading();
+        r.cull = st.cull;
         r.set_viewport(WIDTH, HEIGHT, u32::from(config.subpixel_bits))?;
         r.interpolation = config.interpolation;
         r.phong = config.phong;

@@ -13,6 +13,10 @@ mod fw;
 #[cfg(target_os = "none")]
 use microshade_bench::{run, BenchError, Buffers, Clock, Measure, Scene};
 
+/// Vertex cache entries: the sphere's.
+#[cfg(target_os = "none")]
+const CACHE_VERTICES: usize = microshade_bench::VERTICES;
+
 /// This binary's scenes: the normative ones, [`Scene::ALL`].
 #[cfg(target_os = "none")]
 const SUITE: [&str; Scene::ALL.len()] = {

@@ -17,6 +17,10 @@ mod fw;
 #[cfg(target_os = "none")]
 use microshade_bench::{run_variant, BenchError, Buffers, Clock, Measure, VARIANTS};
 
+/// Vertex cache entries: enough for every variant's mesh.
+#[cfg(target_os = "none")]
+const CACHE_VERTICES: usize = microshade_bench::MAX_VERTICES;
+
 /// This binary's scenes: [`VARIANTS`].
 #[cfg(target_os = "none")]
 const SUITE: [&str; VARIANTS.len()] = {

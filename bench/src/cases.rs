@@ -136,7 +136,7 @@ impl Case {
             return None;
         }
         fw::VARIANTS.iter().find(|v| {
-            !v.scene.is_fill()
+            v.scene.is_s123()
                 && v.scene.shading() == self.config.shading
                 && v.config.pow_entries == self.config.k
                 && u32::from(v.config.subpixel_bits) == self.config.subpixel_bits

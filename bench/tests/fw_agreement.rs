@@ -23,7 +23,7 @@ fn s1_cases_render_the_firmware_variants() {
     fw::generate_sphere(&mut p, &mut t);
     let mut color = vec![Rgb565::BLACK; fw::PIXELS];
     let mut depth = vec![0u16; fw::PIXELS];
-    let mut cache = vec![CachedVertex::default(); fw::VERTICES];
+    let mut cache = vec![CachedVertex::default(); fw::MAX_VERTICES];
     let scene = render::s1_scene();
     let mut checked = 0;
     for case in cases::all().iter().filter(|c| c.scene == "S1") {
@@ -64,10 +64,10 @@ fn default_controls_are_the_normative_scenes() {
     fw::generate_sphere(&mut p, &mut t);
     let mut color = vec![Rgb565::BLACK; fw::PIXELS];
     let mut depth = vec![0u16; fw::PIXELS];
-    let mut cache = vec![CachedVertex::default(); fw::VERTICES];
+    let mut cache = vec![CachedVertex::default(); fw::MAX_VERTICES];
     for v in fw::VARIANTS
         .iter()
-        .filter(|v| v.config == fw::Config::DEFAULT && !v.scene.is_fill())
+        .filter(|v| v.config == fw::Config::DEFAULT && v.scene.is_s123())
     {
         let mut buf = Buffers {
             color: &mut color,

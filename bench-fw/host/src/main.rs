@@ -45,7 +45,7 @@ fn main() {
     generate_sphere(&mut positions, &mut triangles);
     let mut color = vec![Rgb565::BLACK; PIXELS];
     let mut depth = vec![0u16; PIXELS];
-    let mut cache = vec![CachedVertex::default(); VERTICES];
+    let mut cache = vec![CachedVertex::default(); microshade_bench::MAX_VERTICES];
     let mut clock = Nanos(Instant::now());
     let mut failed = false;
     let mut jobs: Vec<(&str, bool)> = Scene::ALL

@@ -24,7 +24,7 @@ const TARGET: &str = env!("BENCH_TARGET");
 // The frame's memory, in .bss (counted as static RAM).
 static mut COLOR: [Rgb565; PIXELS] = [Rgb565::BLACK; PIXELS];
 static mut DEPTH: [u16; PIXELS] = [0; PIXELS];
-static mut CACHE: MaybeUninit<[CachedVertex; VERTICES]> = MaybeUninit::uninit();
+static mut CACHE: MaybeUninit<[CachedVertex; crate::CACHE_VERTICES]> = MaybeUninit::uninit();
 static mut POSITIONS: [Vec3; VERTICES] = [Vec3::ZERO; VERTICES];
 static mut TRIANGLE_LIST: [[u16; 3]; TRIANGLES] = [[0; 3]; TRIANGLES];
 
@@ -148,7 +148,7 @@ pub fn bench_main() -> ! {
     let (color, depth, cache, positions, triangles) = unsafe {
         // Element by element: a whole-array temporary would sit on the stack (21 KiB).
         let first = addr_of_mut!(CACHE) as *mut CachedVertex;
-        for i in 0..VERTICES {
+        for i in 0..crate::CACHE_VERTICES {
             first.add(i).write(CachedVertex::default());
         }
         let cache = (*addr_of_mut!(CACHE)).assume_init_mut();
