@@ -62,14 +62,15 @@ pub const FILL_POSITIONS: [Vec3; 4] = {
 /// The filling quad's two triangles, counter-clockwise towards the viewer.
 pub const FILL_TRIANGLES: [[u16; 3]; 2] = [[0, 1, 2], [0, 2, 3]];
 
-/// The baked demo meshes (`microshade bake`, crease 60°, from `assets/` of the library).
+/// The baked demo meshes (`microshade bake`, crease 60°, from `assets/` of the library): the
+/// files the CLI's tests keep fresh (`cli/tests/bake.rs` bakes them anew and compares).
 ///
 /// `bake` writes `const` arrays so that `Mesh::new` can run at compile time; the bunny's are
 /// above clippy's size threshold for `const`, which is what they are for.
 #[allow(missing_docs, clippy::large_const_arrays)]
 pub mod meshes {
-    include!("teapot.rs");
-    include!("bunny.rs");
+    include!("../../cli/tests/baked/teapot.rs");
+    include!("../../cli/tests/baked/bunny.rs");
 }
 
 /// The largest vertex count of the scenes' meshes: the variants' vertex cache.

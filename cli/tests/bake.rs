@@ -1,5 +1,6 @@
-//! `microshade bake`: the committed `baked/teapot.rs` is exactly what the tool writes, and the
-//! `const` mesh it defines renders exactly like the OBJ loaded by the CLI with crease 60.
+//! `microshade bake`: the committed `baked/teapot.rs` and `baked/bunny.rs` (which the emulator
+//! benchmark renders) are exactly what the tool writes, and the teapot's `const` mesh renders
+//! exactly like the OBJ loaded by the CLI with crease 60.
 
 mod common;
 
@@ -47,6 +48,25 @@ fn bake_reproduces_the_committed_file() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(std::fs::read_to_string(&out).unwrap(), COMMITTED);
+}
+
+#[test]
+fn bake_reproduces_the_committed_bunny() {
+    let obj = root().join("assets/bunny.obj");
+    let o = run(&[
+        "bake",
+        obj.to_str().unwrap(),
+        "--crease",
+        "60",
+        "--name",
+        "BUNNY",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.stdout == include_bytes!("baked/bunny.rs"),
+        "`microshade bake assets/bunny.obj --crease 60 --name BUNNY` no longer writes \
+         cli/tests/baked/bunny.rs: regenerate it with `-o cli/tests/baked/bunny.rs`"
+    );
 }
 
 #[test]
