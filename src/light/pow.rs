@@ -173,7 +173,7 @@ impl<const K: usize> PowTable<K> {
 
     /// The kind of evaluation.
     #[inline(always)]
-    pub(crate) fn kind_of(&self) -> PowKind {
+    pub(crate) fn kind(&self) -> PowKind {
         self.kind
     }
 
@@ -208,11 +208,6 @@ impl<const K: usize> PowTable<K> {
             }
             _ => 0,
         }
-    }
-
-    #[cfg(test)]
-    pub(crate) fn kind(&self) -> PowKind {
-        self.kind
     }
 
     /// Table look-up at argument `a` in the kind's units, Q15 result.

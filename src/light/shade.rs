@@ -116,9 +116,11 @@ pub struct Lighting<const L: usize = 8, const K: usize = 128> {
     two_sided: bool,
     half_vector: bool,
     uses_position: bool,
-    /// Every light is directional without a spot, the viewer infinite and the specular term
-    /// Blinn's (OpenGL's defaults): each light's weight is exactly one and its half vector
-    /// fixed, so `shade_unit` takes a path with neither.
+    /// Every light is directional without a spot and the viewer infinite: the lighting depends
+    /// on the normal alone (what quadratic Phong evaluates).
+    normal_only: bool,
+    /// `normal_only` with Blinn's specular term (OpenGL's defaults): each light's weight is
+    /// exactly one and its half vector fixed, so `shade_unit` takes a path with neither.
     directional: bool,
 }
 
@@ -217,12 +219,13 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             // Capacity was checked above.
             let _ = out.push(prepared);
         }
-        let directional = half_vector
-            && out.iter().all(|l| {
-                l.spot.is_none() && matches!(l.source, Source::Directional { h: Some(_), .. })
-            });
+        // Directional sources carry their half vector exactly when the viewer is infinite.
+        let normal_only = out.iter().all(|l| {
+            l.spot.is_none() && matches!(l.source, Source::Directional { h: Some(_), .. })
+        });
         Ok(Lighting {
-            directional,
+            normal_only,
+            directional: normal_only && half_vector,
             base: [0, 1, 2].map(|i| ke[i] + ga_ka[i]),
             lights: out,
             shine: PowTable::new(material.shininess),
@@ -251,20 +254,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     /// only, no spot cones, an infinite viewer: then every term depends on the normal alone),
     /// else `None`.
     pub(crate) fn quadratic_lights(&self) -> Option<usize> {
-        if self.uses_position || self.local_viewer {
-            return None;
-        }
-        for light in &self.lights {
-            match light.source {
-                Source::Directional { h, .. } if light.spot.is_none() => {
-                    if self.half_vector && h.is_none() {
-                        return None;
-                    }
-                }
-                _ => return None,
-            }
-        }
-        Some(self.lights.len())
+        self.normal_only.then_some(self.lights.len())
     }
 
     /// The two smooth terms of light `j` at unit normal `n` that quadratic Phong fits per
@@ -291,7 +281,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
                 (r.dot(v), r.cross_sq(v))
             }
         };
-        let spec = match self.shine.kind_of() {
+        let spec = match self.shine.kind() {
             PowKind::One => 0,
             PowKind::Linear => c.clamp(-ONE, ONE) << 14,
             PowKind::Dot => self.shine.index_of((ONE - c.clamp(-ONE, ONE)) as u32),
@@ -316,17 +306,9 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
         let Some(light) = self.lights.get(j) else {
             return 0;
         };
-        let kind = self.shine.kind_of();
-        let terms = |t: [i32; 2]| -> (u32, u32) {
-            if t[0] <= 0 {
-                return (0, 0);
-            }
-            let spec = match kind {
-                PowKind::One => ONE as u32,
-                PowKind::Linear => (t[1] >> 14).clamp(0, ONE) as u32,
-                _ => self.shine.at_index(t[1]),
-            };
-            (((t[0] >> 14) as u32).min(ONE as u32), spec)
+        let terms = |t: [i32; 2]| {
+            let (d, s) = quadratic_light(&self.shine, t[0], t[1]).unwrap_or((0, 0));
+            (d as u32, s as u32)
         };
         let ((da, sa), (db, sb)) = (terms(a), terms(b));
         (0..3)
@@ -509,6 +491,22 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     }
 }
 
+/// One light's diffuse and specular factors (Q15) from its interpolated quadratic Phong terms
+/// (`N·L` in Q29 and the specular argument, see [`Lighting::quadratic_terms`]), or `None`
+/// where `N·L ≤ 0` and the light adds only its ambient term.
+#[inline(always)]
+fn quadratic_light<const K: usize>(shine: &PowTable<K>, ndl: i32, arg: i32) -> Option<(i32, i32)> {
+    if ndl <= 0 {
+        return None;
+    }
+    let s = match shine.kind() {
+        PowKind::One => ONE,
+        PowKind::Linear => (arg >> 14).clamp(0, ONE),
+        _ => shine.at_index(arg) as i32,
+    };
+    Some(((ndl >> 14).min(ONE), s))
+}
+
 /// Quadratic Phong's per-pixel evaluation for one pixel format (see
 /// [`Lighting::quadratic_shade`]): from the interpolated terms of
 /// [`Lighting::quadratic_terms`], two per light, to the format's levels.
@@ -527,15 +525,8 @@ impl<const K: usize, const M: usize> QuadShade<'_, K, M> {
         let mut acc = self.base;
         // Lights beyond the lighting's own (padding up to M) have zero terms and products.
         for j in 0..M {
-            let d = a[2 * j];
-            if d <= 0 {
+            let Some((dq, s)) = quadratic_light(self.shine, a[2 * j], a[2 * j + 1]) else {
                 continue;
-            }
-            let dq = (d >> 14).min(ONE);
-            let s = match self.shine.kind_of() {
-                PowKind::One => ONE,
-                PowKind::Linear => (a[2 * j + 1] >> 14).clamp(0, ONE),
-                _ => self.shine.at_index(a[2 * j + 1]) as i32,
             };
             for (i, acc) in acc.iter_mut().enumerate() {
                 let t = self.dif[j][i] * dq + self.spe[j][i] * s;

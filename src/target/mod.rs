@@ -303,13 +303,10 @@ fn span_of<'s, T>(
     data.get_mut(i..i + usize::from(x1 - x0))
 }
 
-/// Whether unaligned 32-bit stores are single instructions (ARMv7-M). ARMv6-M, which faults on
-/// them, is the ARM profile without compare-and-swap atomics, the only way `cfg` tells them apart.
-const UNALIGNED_WORDS: bool = cfg!(any(
-    all(target_arch = "arm", target_has_atomic = "32"),
-    target_arch = "x86_64",
-    target_arch = "aarch64"
-));
+/// Whether unaligned 32-bit stores are single instructions: ARM except ARMv6-M (which faults
+/// on them), and the hosts.
+const UNALIGNED_WORDS: bool = (cfg!(target_arch = "arm") && !crate::math::ARMV6M)
+    || cfg!(any(target_arch = "x86_64", target_arch = "aarch64"));
 
 /// Fills `s` with `p`. A plain loop of a constant becomes `memset`, which stores a word per
 /// loop turn (1.5 instructions per 16-bit pixel on a Cortex-M); unrolled stores of a value the
