@@ -1,0 +1,254 @@
+//! Plane equations over pixels and the steppers that follow attributes along rows and spans:
+//! screen-linear (additions only) and perspective-correct (exact every `2^k` pixels).
+
+use super::setup::Recip;
+use super::F;
+
+/// A plane equation `V(px, py) = C + Gx·px + Gy·py` over pixel indices, values with `F` extra
+/// fractional bits.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Plane {
+    c: i64,
+    /// The x gradient (stepping uses it modulo 2³², see [`Track`]).
+    gx_exact: i64,
+    gy: i64,
+}
+
+impl Plane {
+    /// From the vertex values (in coverage order) over the subpixel triangle.
+    #[inline(always)]
+    pub(super) fn new(p: [(i64, i64); 3], a: [i64; 3], recip: &Recip, sub_bits: u32) -> Plane {
+        let (x0, y0) = p[0];
+        let (dx1, dy1) = (p[1].0 - x0, p[1].1 - y0);
+        let (dx2, dy2) = (p[2].0 - x0, p[2].1 - y0);
+        let (da1, da2) = (a[1] - a[0], a[2] - a[0]);
+        // Per subpixel: ∂a/∂x = (da1·dy2 − da2·dy1)/A, ∂a/∂y = (da2·dx1 − da1·dx2)/A; per
+        // pixel times S, with F extra bits. Rounded to nearest.
+        let gx = recip.scaled(da1 * dy2 - da2 * dy1, F + sub_bits);
+        let gy = recip.scaled(da2 * dx1 - da1 * dx2, F + sub_bits);
+        let half = 1i64 << (sub_bits - 1);
+        // V at the centre of pixel (0, 0): a0 + (gx·(S/2 − x0) + gy·(S/2 − y0))/S.
+        let c = (a[0] << F) + ((gx * (half - x0) + gy * (half - y0)) >> sub_bits);
+        Plane {
+            c,
+            gx_exact: gx,
+            gy,
+        }
+    }
+
+    /// The value at a pixel modulo 2³² (see [`Track`]).
+    fn at_wrapping(&self, px: i32, py: i32) -> i32 {
+        let v = self
+            .c
+            .wrapping_add(self.gx_exact.wrapping_mul(i64::from(px)))
+            .wrapping_add(self.gy.wrapping_mul(i64::from(py)));
+        v as i32
+    }
+
+    #[inline(always)]
+    fn at(&self, px: i32, py: i32) -> i32 {
+        let v = self.c + self.gx_exact * i64::from(px) + self.gy * i64::from(py);
+        v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
+    }
+}
+
+/// Attribute values along the rows and spans of a triangle.
+pub(super) trait Stepper<const N: usize> {
+    /// Moves to the start of row `y` at `x`, `dx` pixels right of the previous row's start
+    /// (`first` for the triangle's first row).
+    fn row(&mut self, x: i32, y: i32, dx: i32, first: bool);
+    /// Starts a span at the current row start, `len` pixels long.
+    fn begin_span(&mut self, len: i32);
+    fn current(&self) -> &[i32; N];
+    fn step(&mut self);
+}
+
+/// A plane's value followed from row to row by additions.
+///
+/// The plane `C + Gx·px + Gy·py` has integer coefficients, so stepping it in 32-bit wrapping
+/// arithmetic is exact modulo 2³²: wherever the true value fits 32 bits (at every covered
+/// pixel), the stepped value equals it, with no drift over any number of rows.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Track {
+    pub(super) row: i32,
+    pub(super) gx: i32,
+    gy: i32,
+}
+
+impl Track {
+    pub(super) fn new(p: &Plane) -> Track {
+        Track {
+            row: 0,
+            gx: p.gx_exact as i32,
+            gy: p.gy as i32,
+        }
+    }
+
+    #[inline(always)]
+    pub(super) fn row(&mut self, p: &Plane, x: i32, y: i32, dx: i32, first: bool) {
+        self.row = if first {
+            p.at_wrapping(x, y)
+        } else {
+            self.row
+                .wrapping_add(self.gy)
+                .wrapping_add(self.gx.wrapping_mul(dx))
+        };
+    }
+}
+
+/// Screen-space linear: plane equations stepped by their gradients.
+pub(super) struct Linear<'a, const N: usize> {
+    planes: &'a [Plane; N],
+    t: [Track; N],
+    a: [i32; N],
+}
+
+impl<'a, const N: usize> Linear<'a, N> {
+    pub(super) fn new(planes: &'a [Plane; N]) -> Self {
+        Linear {
+            planes,
+            t: planes.map(|p| Track::new(&p)),
+            a: [0; N],
+        }
+    }
+}
+
+impl<const N: usize> Stepper<N> for Linear<'_, N> {
+    #[inline(always)]
+    fn row(&mut self, x: i32, y: i32, dx: i32, first: bool) {
+        for k in 0..N {
+            self.t[k].row(&self.planes[k], x, y, dx, first);
+        }
+    }
+    #[inline(always)]
+    fn begin_span(&mut self, _len: i32) {
+        for k in 0..N {
+            self.a[k] = self.t[k].row;
+        }
+    }
+    #[inline(always)]
+    fn current(&self) -> &[i32; N] {
+        &self.a
+    }
+    #[inline(always)]
+    fn step(&mut self) {
+        for k in 0..N {
+            self.a[k] = self.a[k].wrapping_add(self.t[k].gx);
+        }
+    }
+}
+
+/// Perspective-correct: the barycentric weights `λi·qi / Σ λj·qj` (`qi ∝ 1/wi`) are exact at
+/// the ends of `2^log2`-pixel segments (one division each, per segment, not per pixel) and the
+/// attributes linear between them.
+pub(super) struct Perspective<const N: usize> {
+    /// Planes of `λi·qi`.
+    lq: [Plane; 3],
+    a0: [i64; N],
+    d1: [i64; N],
+    d2: [i64; N],
+    log2: u32,
+    x: i32,
+    y: i32,
+    end: i32,
+    seg: i32,
+    left: u32,
+    cur: [i32; N],
+    next: [i32; N],
+    inc: [i32; N],
+}
+
+impl<const N: usize> Perspective<N> {
+    /// For the corners `p` (coverage order) with their clip-space `w` and attributes.
+    pub(super) fn new(
+        p: [(i64, i64); 3],
+        w: [i32; 3],
+        raw: [[i64; N]; 3],
+        recip: &Recip,
+        sub_bits: u32,
+        log2: u32,
+    ) -> Self {
+        // q_i = w_min / w_i in Q16: only ratios matter.
+        let w = w.map(|w| i64::from(w.max(1)));
+        let wmin = w[0].min(w[1]).min(w[2]);
+        let q = w.map(|w| (wmin << 16) / w);
+        let lq = [0, 1, 2].map(|j| {
+            let mut vals = [0i64; 3];
+            vals[j] = q[j];
+            Plane::new(p, vals, recip, sub_bits)
+        });
+        Perspective {
+            lq,
+            a0: raw[0],
+            d1: core::array::from_fn(|k| raw[1][k] - raw[0][k]),
+            d2: core::array::from_fn(|k| raw[2][k] - raw[0][k]),
+            log2: log2.min(8),
+            x: 0,
+            y: 0,
+            end: 0,
+            seg: 1,
+            left: 1,
+            cur: [0; N],
+            next: [0; N],
+            inc: [0; N],
+        }
+    }
+
+    fn at(&self, x: i32) -> [i32; N] {
+        let p = self.lq.map(|pl| i64::from(pl.at(x, self.y)).max(0));
+        let s = (p[0] + p[1] + p[2]).max(1);
+        let b1 = (p[1] << 16) / s;
+        let b2 = (p[2] << 16) / s;
+        core::array::from_fn(|k| {
+            let v = (self.a0[k] << F) + (((b1 * self.d1[k] + b2 * self.d2[k]) << F) >> 16);
+            v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
+        })
+    }
+
+    /// The next exact point: `2^log2` pixels on, or the span's last pixel if nearer, so that
+    /// no segment reaches outside the triangle (where the weights extrapolate badly).
+    fn segment(&mut self) {
+        let n = (self.end - self.x).clamp(1, 1 << self.log2);
+        self.next = self.at(self.x + n);
+        for k in 0..N {
+            let d = i64::from(self.next[k]) - i64::from(self.cur[k]);
+            self.inc[k] = if n == 1 << self.log2 {
+                d >> self.log2
+            } else {
+                d / i64::from(n)
+            } as i32;
+        }
+        self.left = n as u32;
+        self.seg = n;
+    }
+}
+
+impl<const N: usize> Stepper<N> for Perspective<N> {
+    fn row(&mut self, x: i32, y: i32, _dx: i32, _first: bool) {
+        self.x = x;
+        self.y = y;
+    }
+    fn begin_span(&mut self, len: i32) {
+        // The last pixel: segments end there at the latest.
+        self.end = self.x + len - 1;
+        self.cur = self.at(self.x);
+        self.segment();
+    }
+    #[inline(always)]
+    fn current(&self) -> &[i32; N] {
+        &self.cur
+    }
+    #[inline(always)]
+    fn step(&mut self) {
+        self.left -= 1;
+        if self.left == 0 {
+            self.x += self.seg;
+            self.cur = self.next;
+            self.segment();
+        } else {
+            for k in 0..N {
+                self.cur[k] = self.cur[k].wrapping_add(self.inc[k]);
+            }
+        }
+    }
+}

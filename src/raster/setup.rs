@@ -1,0 +1,315 @@
+//! Triangle set-up: the exact edge walkers of the top-left rule, the one reciprocal of the
+//! area, and the coverage set-up that splits a triangle at its middle vertex.
+
+use super::plane::Plane;
+use super::Raster;
+use crate::clip::ScreenVertex;
+use crate::target::{DepthBuffer, Target};
+
+/// One edge walked scanline by scanline: `q` is the first pixel at or right of the edge
+/// (left edges: first covered; right edges: first uncovered).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Edge {
+    pub(super) q: i32,
+    r: i32,
+    den: i32,
+    step_q: i32,
+    step_r: i32,
+}
+
+/// `ceil(n / 2^k)`.
+pub(super) fn ceil_shr(n: i64, k: u32) -> i64 {
+    -((-n) >> k)
+}
+
+/// `ceil(n / d)` and the remainder `ceil·d − n` in `[0, d)`, for `d > 0`.
+pub(super) fn ceil_div(n: i64, d: i64) -> (i64, i64) {
+    let q = n.div_euclid(d) + i64::from(n.rem_euclid(d) != 0);
+    (q, q * d - n)
+}
+
+impl Edge {
+    /// The edge `a → b` (non-horizontal) at the scanline centre `yc`.
+    pub(super) fn new(a: (i32, i32), b: (i32, i32), yc: i64, sub: i64) -> Edge {
+        let (dx, dy) = (
+            i64::from(b.0) - i64::from(a.0),
+            i64::from(b.1) - i64::from(a.1),
+        );
+        // Translating by whole pixels leaves coverage unchanged: measure from the pixel corner
+        // at or left of `a`, so that edges up to 1024 pixels long fit 32-bit arithmetic (one
+        // hardware division on the M4, a short library call rather than a 64-bit one on the M0).
+        // `sub` is a power of two: a mask floors to the pixel corner.
+        let ox = i64::from(a.0) & !(sub - 1);
+        let (ax, ay) = (i64::from(a.0) - ox, i64::from(a.1));
+        let sigma = if dy > 0 { 1 } else { -1 };
+        let d = dy.abs();
+        let den = sub * d;
+        // num = σ·dx·(yc − ay) + D·(ax − S/2); bound = ceil(num / (S·D)).
+        let num = sigma * dx * (yc - ay) + d * (ax - sub / 2);
+        // Per scanline num grows by σ·dx·S = a·den + b with b in [0, den).
+        let inc = sigma * dx * sub;
+        let small = |v: i64| v.unsigned_abs() < 1 << 30;
+        let (q, r, a, b) = if small(num) && small(den) && small(inc) {
+            let (num, den, inc) = (num as i32, den as i32, inc as i32);
+            let fl = num.div_euclid(den);
+            let q = fl + i32::from(fl * den != num);
+            let a = inc.div_euclid(den);
+            (
+                i64::from(q),
+                i64::from(q * den - num),
+                i64::from(a),
+                i64::from(inc - a * den),
+            )
+        } else {
+            let (q, r) = ceil_div(num, den);
+            let a = inc.div_euclid(den);
+            (q, r, a, inc - a * den)
+        };
+        Edge {
+            q: (q + ox / sub).clamp(-(1 << 30), 1 << 30) as i32,
+            r: r as i32,
+            den: den as i32,
+            step_q: a as i32,
+            step_r: b as i32,
+        }
+    }
+
+    #[inline(always)]
+    pub(super) fn step(&mut self) {
+        self.q = self.q.wrapping_add(self.step_q);
+        self.r -= self.step_r;
+        if self.r < 0 {
+            self.r += self.den;
+            self.q = self.q.wrapping_add(1);
+        }
+    }
+}
+
+/// `1/A` for a triangle's doubled area `A > 0` as `m · 2^-e` with `m` below 2³¹: the one
+/// division of the triangle setup; every gradient is then a multiplication.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Recip {
+    m: i64,
+    e: i32,
+}
+
+/// Gradients are bounded: slivers of tiny area have huge ones, and bounded, every product
+/// with a distance (below 2¹⁸ subpixels) stays within i64; a sliver covers a pixel or two.
+pub(super) const G: i64 = 1 << 44;
+
+/// `floor(2⁶² / a)` for `a` in `(2³¹, 2³²)`, without a 64-bit division (a library call of
+/// some hundred instructions on the M0 and the M4 alike): a 32-bit division for 16 bits, one
+/// Newton step, and an exact correction by the remainder.
+pub(super) fn div_2_62(a: u32) -> u32 {
+    // An under-estimate of 2⁴⁸/a from the top 16 bits rounded up.
+    let t = u32::MAX / ((a >> 16) + 1);
+    let a64 = u64::from(a);
+    let q0 = u64::from(t) << 14;
+    // 2⁶² − q0·a ≥ 0 and below 2⁴⁹; times 2⁴⁸/a over 2⁴⁸ is the missing part of q.
+    let r = (1u64 << 62) - q0 * a64;
+    let mut q = q0 + (((r >> 16) * u64::from(t)) >> 32);
+    // q·a < 2⁶³: the remainder fits i64.
+    let mut rem = (1i64 << 62) - (q * a64) as i64;
+    while rem < 0 {
+        q -= 1;
+        rem += a64 as i64;
+    }
+    while rem >= a64 as i64 {
+        q += 1;
+        rem -= a64 as i64;
+    }
+    q as u32
+}
+
+impl Recip {
+    pub(super) fn new(area: i64) -> Recip {
+        let a = area.unsigned_abs().max(1);
+        if let Ok(a) = u32::try_from(a) {
+            // floor(2⁶²/a) to 31 significant bits: with a normalized to [2³¹, 2³²) by z
+            // bits, that is floor(2⁶²/(a·2^z)) and the exponent 62 − z; a power of two
+            // has one bit more in its quotient, so one shift more.
+            let z = a.leading_zeros();
+            let an = a << z;
+            return if an == 1 << 31 {
+                Recip {
+                    m: 1 << 30,
+                    e: 61 - z as i32,
+                }
+            } else {
+                Recip {
+                    m: i64::from(div_2_62(an)),
+                    e: 62 - z as i32,
+                }
+            };
+        }
+        let inv = (1u64 << 62) / a;
+        let s = (64 - inv.leading_zeros()).saturating_sub(31);
+        Recip {
+            m: (inv >> s) as i64,
+            e: 62 - s as i32,
+        }
+    }
+
+    /// `round(n · 2^k / A)`, clamped to ±`G`. Both factors are cut to 31 significant bits:
+    /// a relative error below 2⁻²⁹.
+    pub(super) fn scaled(&self, n: i64, k: u32) -> i64 {
+        if n == 0 {
+            return 0;
+        }
+        let an = n.unsigned_abs();
+        let sn = (64 - an.leading_zeros()).saturating_sub(31);
+        let prod = (an >> sn) as i64 * self.m;
+        let sh = self.e - sn as i32 - k as i32;
+        let v = if sh > 0 {
+            (prod + (1 << (sh - 1))) >> sh
+        } else if sh > -18 && prod < (G >> -sh) {
+            prod << -sh
+        } else {
+            G
+        };
+        let v = v.min(G);
+        if n < 0 {
+            -v
+        } else {
+            v
+        }
+    }
+}
+
+/// A triangle after the coverage setup: its rows, edges and depth plane, and what attribute
+/// set-up needs (the corners in coverage order and the reciprocal of the area).
+pub(super) struct Setup {
+    /// Subpixel corners, counter-clockwise on screen (y down).
+    pub(super) p: [(i64, i64); 3],
+    /// `order[k]`: which input vertex is corner `k`.
+    pub(super) order: [usize; 3],
+    pub(super) recip: Recip,
+    pub(super) row_lo: i64,
+    pub(super) width: i32,
+    pub(super) halves: [(i64, i64, Option<Edge>, Option<Edge>); 2],
+    pub(super) zplane: Plane,
+}
+
+/// The coverage setup of a triangle (any winding), or `None` if it covers no row of the target.
+#[inline(always)]
+pub(super) fn setup<const N: usize, T: Target>(
+    cfg: &Raster,
+    v: [&ScreenVertex<N>; 3],
+    target: &T,
+    depth: &DepthBuffer,
+) -> Option<Setup> {
+    let pt = |v: &ScreenVertex<N>| (i64::from(v.x), i64::from(v.y));
+    let (mut p, mut order) = ([pt(v[0]), pt(v[1]), pt(v[2])], [0usize, 1, 2]);
+    let mut area = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[2].0 - p[0].0) * (p[1].1 - p[0].1);
+    if area == 0 {
+        return None;
+    }
+    if area < 0 {
+        p.swap(1, 2);
+        order.swap(1, 2);
+        area = -area;
+    }
+    let sub = 1i64 << cfg.sub_bits;
+    let half = sub / 2;
+    // Rows whose centre lies in [ymin, ymax), clipped to the target's band.
+    let ymin = p.iter().map(|q| q.1).min().unwrap_or(0);
+    let ymax = p.iter().map(|q| q.1).max().unwrap_or(0);
+    let rows = target.rows();
+    let band = depth.rows();
+    let row_lo = ceil_shr(ymin - half, cfg.sub_bits).max(i64::from(rows.start.max(band.start)));
+    let row_hi = ceil_shr(ymax - half, cfg.sub_bits).min(i64::from(rows.end.min(band.end)));
+    if row_lo >= row_hi {
+        return None;
+    }
+    let width = i32::from(target.width().min(depth.width()));
+
+    // Split at the middle vertex: above it and below it each side is one edge, so a row
+    // costs two edge steps. (For a convex triangle, the edge spanning a row is the one that
+    // bounds it: the other edge of that side lies outside there.)
+    let mut ys = [p[0].1, p[1].1, p[2].1];
+    ys.sort_unstable();
+    let (y_top, y_mid, y_bot) = (ys[0], ys[1], ys[2]);
+    let row_mid = ceil_shr(y_mid - half, cfg.sub_bits).clamp(row_lo, row_hi);
+    // One pass over the edges: each non-horizontal one bounds the upper half (it starts at
+    // the top) or the lower one, on the left (it runs upwards: the corners are clockwise on
+    // screen) or the right. An edge spanning the whole height serves both halves: it is set
+    // up once (below the middle vertex, `None` means "keep stepping the upper half's edge").
+    // Edges of an empty half are not set up, except that one.
+    let (mut upper, mut lower) = ([None, None], [None, None]);
+    for i in 0..3 {
+        let (a, b) = (p[i], p[(i + 1) % 3]);
+        if a.1 == b.1 {
+            continue;
+        }
+        let side = usize::from(b.1 >= a.1);
+        let (lo, hi) = (a.1.min(b.1), a.1.max(b.1));
+        let ends = ((a.0 as i32, a.1 as i32), (b.0 as i32, b.1 as i32));
+        if lo == y_top {
+            if row_lo < row_mid || hi == y_bot {
+                upper[side] = Some(Edge::new(ends.0, ends.1, row_lo * sub + half, sub));
+            }
+        } else if hi == y_bot && row_mid < row_hi {
+            lower[side] = Some(Edge::new(ends.0, ends.1, row_mid * sub + half, sub));
+        }
+    }
+    let halves = [
+        (row_lo, row_mid, upper[0], upper[1]),
+        (row_mid, row_hi, lower[0], lower[1]),
+    ];
+    let recip = Recip::new(area);
+    let zs = order.map(|i| i64::from(v[i].z));
+    let zplane = Plane::new(p, zs, &recip, cfg.sub_bits);
+    Some(Setup {
+        p,
+        order,
+        recip,
+        row_lo,
+        width,
+        halves,
+        zplane,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Rng(u64);
+
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            crate::math::test_rng::next(&mut self.0)
+        }
+        fn range(&mut self, lo: i64, hi: i64) -> i64 {
+            lo + (self.next() % (hi - lo) as u64) as i64
+        }
+    }
+
+    /// The reciprocal without a 64-bit division is the one with it, bit for bit.
+    #[test]
+    fn reciprocal_equals_the_division() {
+        let reference = |area: i64| {
+            let inv = (1u64 << 62) / area.unsigned_abs().max(1);
+            let s = (64 - inv.leading_zeros()).saturating_sub(31);
+            ((inv >> s) as i64, 62 - s as i32)
+        };
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        let mut areas: [i64; 64] = core::array::from_fn(|i| 1i64 << (i % 40));
+        areas[40..]
+            .iter_mut()
+            .enumerate()
+            .for_each(|(i, a)| *a = (1i64 << (i + 8)) - 1);
+        let randoms = (0..20000).map(|_| {
+            let bits = rng.range(1, 33) as u32;
+            rng.range(1, 1i64 << bits)
+        });
+        for a in areas
+            .into_iter()
+            .chain(randoms)
+            .chain([0, 1, 2, 3, u32::MAX as i64, -7])
+        {
+            let r = Recip::new(a);
+            assert_eq!((r.m, r.e), reference(a), "area {a}");
+        }
+    }
+}
