@@ -463,10 +463,25 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
         sum.map(|c| c.min(ONE as u32))
     }
 
+    /// Whether every light is directional without a spot cone, the viewer infinite and the
+    /// specular term Blinn's (OpenGL's defaults): then the lighting depends on the normal alone
+    /// and takes the short path that a renderer configured with
+    /// [`Directional`](crate::pipeline::config::Directional) links alone.
+    pub fn is_directional(&self) -> bool {
+        self.directional
+    }
+
+    /// [`Lighting::shade_unit`] for a lighting that [`Lighting::is_directional`], out of line
+    /// for the per-pixel code (see [`Lighting::shade_unit`]).
+    #[inline(never)]
+    pub(crate) fn shade_unit_directional(&self, n: V3) -> [u32; 3] {
+        self.shade_directional(n)
+    }
+
     /// [`Lighting::shade_unit`] when `self.directional` holds: the general loop's values with
     /// the weight one (`((x·2^15 + 2^14) >> 15) << 0 = x`) and the stored half vector.
     #[inline(always)]
-    fn shade_directional(&self, n: V3) -> [u32; 3] {
+    pub(crate) fn shade_directional(&self, n: V3) -> [u32; 3] {
         let mut sum = self.base;
         for light in &self.lights {
             // Every source is such when `directional` is set.

@@ -40,21 +40,23 @@ pub(crate) trait Shade<const N: usize, P: Pixel> {
     }
 }
 
-/// Rasterization settings for one triangle.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Raster {
-    pub sub_bits: u32,
-    pub depth_test: bool,
+/// Rasterization settings. A configuration fixed at compile time answers with constants, so
+/// the paths it does not take (depth test off, perspective correction) are not linked.
+pub(crate) trait RasterCfg: Copy {
+    /// Fractional bits of the screen coordinates.
+    fn sub_bits(&self) -> u32;
+    /// Depth test (less) and depth writes.
+    fn depth_test(&self) -> bool;
     /// Perspective-correct attributes, exact every `2^log2` pixels and linear between;
     /// `None` for screen-space linear interpolation.
-    pub perspective: Option<u32>,
+    fn perspective(&self) -> Option<u32>;
 }
 
 /// Draws one triangle of screen vertices (any winding; degenerate ones draw nothing) with its
 /// attributes interpolated linearly (screen-space or perspective-correct).
 #[inline(never)]
-pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
-    cfg: &Raster,
+pub(crate) fn triangle<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::Pixel>>(
+    cfg: &R,
     v: [&ScreenVertex<N>; 3],
     target: &mut T,
     depth: &mut DepthBuffer,
@@ -72,11 +74,11 @@ pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
     else {
         return;
     };
-    match cfg.perspective {
+    match cfg.perspective() {
         Some(log2) if N > 0 => {
             let w = order.map(|i| v[i].w);
             let raw = order.map(|i| v[i].attrs.map(i64::from));
-            let mut st = Perspective::new(p, w, raw, &recip, cfg.sub_bits, log2);
+            let mut st = Perspective::new(p, w, raw, &recip, cfg.sub_bits(), log2);
             rows_loop(
                 cfg, row_lo, width, &halves, &zplane, &mut st, target, depth, shade,
             );
@@ -84,7 +86,7 @@ pub(crate) fn triangle<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
         _ => {
             let planes: [Plane; N] = core::array::from_fn(|k| {
                 let a = order.map(|i| i64::from(v[i].attrs[k]));
-                Plane::new(p, a, &recip, cfg.sub_bits)
+                Plane::new(p, a, &recip, cfg.sub_bits())
             });
             let mut st = Linear::new(&planes);
             rows_loop(

@@ -4,7 +4,7 @@
 use super::plane::Stepper;
 use super::setup::{setup, Recip};
 use super::span::rows_loop;
-use super::{Raster, Shade};
+use super::{RasterCfg, Shade};
 use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Target};
 
@@ -210,8 +210,8 @@ impl<const N: usize> Stepper<N> for Quadratic<N> {
 /// the fit is ill-conditioned (a sliver, or values that are not smooth): the caller then
 /// draws it another way.
 #[inline(never)]
-pub(crate) fn triangle_quadratic<const N: usize, T: Target, S: Shade<N, T::Pixel>>(
-    cfg: &Raster,
+pub(crate) fn triangle_quadratic<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::Pixel>>(
+    cfg: &R,
     v: [&ScreenVertex<0>; 3],
     samples: &[[i32; 6]; N],
     target: &mut T,
@@ -221,7 +221,7 @@ pub(crate) fn triangle_quadratic<const N: usize, T: Target, S: Shade<N, T::Pixel
     let Some(su) = setup(cfg, v, target, depth) else {
         return true;
     };
-    let Some(bary) = Bary::new(&su.p, &su.recip, cfg.sub_bits) else {
+    let Some(bary) = Bary::new(&su.p, &su.recip, cfg.sub_bits()) else {
         return false;
     };
     // Midpoint of input vertices i and j in `samples`.

@@ -2,7 +2,7 @@
 //! area, and the coverage set-up that splits a triangle at its middle vertex.
 
 use super::plane::Plane;
-use super::Raster;
+use super::RasterCfg;
 use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Target};
 
@@ -192,8 +192,8 @@ pub(super) struct Setup {
 
 /// The coverage setup of a triangle (any winding), or `None` if it covers no row of the target.
 #[inline(always)]
-pub(super) fn setup<const N: usize, T: Target>(
-    cfg: &Raster,
+pub(super) fn setup<R: RasterCfg, const N: usize, T: Target>(
+    cfg: &R,
     v: [&ScreenVertex<N>; 3],
     target: &T,
     depth: &DepthBuffer,
@@ -209,15 +209,15 @@ pub(super) fn setup<const N: usize, T: Target>(
         order.swap(1, 2);
         area = -area;
     }
-    let sub = 1i64 << cfg.sub_bits;
+    let sub = 1i64 << cfg.sub_bits();
     let half = sub / 2;
     // Rows whose centre lies in [ymin, ymax), clipped to the target's band.
     let ymin = p.iter().map(|q| q.1).min().unwrap_or(0);
     let ymax = p.iter().map(|q| q.1).max().unwrap_or(0);
     let rows = target.rows();
     let band = depth.rows();
-    let row_lo = ceil_shr(ymin - half, cfg.sub_bits).max(i64::from(rows.start.max(band.start)));
-    let row_hi = ceil_shr(ymax - half, cfg.sub_bits).min(i64::from(rows.end.min(band.end)));
+    let row_lo = ceil_shr(ymin - half, cfg.sub_bits()).max(i64::from(rows.start.max(band.start)));
+    let row_hi = ceil_shr(ymax - half, cfg.sub_bits()).min(i64::from(rows.end.min(band.end)));
     if row_lo >= row_hi {
         return None;
     }
@@ -229,7 +229,7 @@ pub(super) fn setup<const N: usize, T: Target>(
     let mut ys = [p[0].1, p[1].1, p[2].1];
     ys.sort_unstable();
     let (y_top, y_mid, y_bot) = (ys[0], ys[1], ys[2]);
-    let row_mid = ceil_shr(y_mid - half, cfg.sub_bits).clamp(row_lo, row_hi);
+    let row_mid = ceil_shr(y_mid - half, cfg.sub_bits()).clamp(row_lo, row_hi);
     // One pass over the edges: each non-horizontal one bounds the upper half (it starts at
     // the top) or the lower one, on the left (it runs upwards: the corners are clockwise on
     // screen) or the right. An edge spanning the whole height serves both halves: it is set
@@ -258,7 +258,7 @@ pub(super) fn setup<const N: usize, T: Target>(
     ];
     let recip = Recip::new(area);
     let zs = order.map(|i| i64::from(v[i].z));
-    let zplane = Plane::new(p, zs, &recip, cfg.sub_bits);
+    let zplane = Plane::new(p, zs, &recip, cfg.sub_bits());
     Some(Setup {
         p,
         order,

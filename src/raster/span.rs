@@ -3,14 +3,20 @@
 
 use super::plane::{Plane, Stepper, Track};
 use super::setup::Edge;
-use super::{Raster, Shade, F};
+use super::{RasterCfg, Shade, F};
 use crate::clip::Z_FRAC;
 use crate::target::{DepthBuffer, Pixel, Target};
 
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub(super) fn rows_loop<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<N>>(
-    cfg: &Raster,
+pub(super) fn rows_loop<
+    R: RasterCfg,
+    const N: usize,
+    T: Target,
+    S: Shade<N, T::Pixel>,
+    A: Stepper<N>,
+>(
+    cfg: &R,
     row_lo: i64,
     width: i32,
     halves: &[(i64, i64, Option<Edge>, Option<Edge>); 2],
@@ -54,8 +60,14 @@ pub(super) const RUN: usize = 64;
 
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub(super) fn span<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<N>>(
-    cfg: &Raster,
+pub(super) fn span<
+    R: RasterCfg,
+    const N: usize,
+    T: Target,
+    S: Shade<N, T::Pixel>,
+    A: Stepper<N>,
+>(
+    cfg: &R,
     y: u16,
     x0: u16,
     x1: u16,
@@ -74,8 +86,13 @@ pub(super) fn span<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<
         *z = z.wrapping_add(dz);
         a.step();
     };
-    if let Some(row) = target.span_mut(y, x0, x1) {
-        if cfg.depth_test {
+    let row = if T::HAS_MEMORY {
+        target.span_mut(y, x0, x1)
+    } else {
+        None
+    };
+    if let Some(row) = row {
+        if cfg.depth_test() {
             for (x, (px, zd)) in (x0..).zip(row.iter_mut().zip(zrow.iter_mut())) {
                 let zz = (z.max(0) >> zshift) as u16;
                 if zz < *zd {
@@ -93,6 +110,9 @@ pub(super) fn span<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<
         }
         return;
     }
+    if !T::SENDS_RUNS {
+        return;
+    }
     // No memory: runs of visible pixels, each sent once.
     let constant = shade.constant();
     let mut buf = [T::Pixel::from_levels(0, 0, 0, 0, 0); RUN];
@@ -100,8 +120,8 @@ pub(super) fn span<const N: usize, T: Target, S: Shade<N, T::Pixel>, A: Stepper<
     let mut start = x0;
     for (x, zd) in (x0..).zip(zrow.iter_mut()) {
         let zz = (z.max(0) >> zshift) as u16;
-        if !cfg.depth_test || zz < *zd {
-            if cfg.depth_test {
+        if !cfg.depth_test() || zz < *zd {
+            if cfg.depth_test() {
                 *zd = zz;
             }
             if n == 0 {

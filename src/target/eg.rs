@@ -71,6 +71,7 @@ where
     D::Color: Pixel,
 {
     type Pixel = D::Color;
+    const HAS_MEMORY: bool = false;
     fn width(&self) -> u16 {
         self.width
     }

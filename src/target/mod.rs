@@ -97,6 +97,14 @@ pub trait Target {
     fn width(&self) -> u16;
     /// The rows of the image this target holds.
     fn rows(&self) -> Range<u16>;
+    /// Whether [`Target::span_mut`] may return pixels. A target that never does says `false`,
+    /// and the rasterizer does not ask (nor link the code that writes spans in place).
+    const HAS_MEMORY: bool = true;
+    /// Whether a span that [`Target::span_mut`] does not return goes out through
+    /// [`Target::fill_run`] and [`Target::write_run`]. A target whose memory holds every span
+    /// it is asked for (the rasterizer clips spans to [`Target::width`] and
+    /// [`Target::rows`]) says `false`, and the code that gathers runs is not linked.
+    const SENDS_RUNS: bool = true;
     /// The pixels of row `y` (in `rows()`), if the target has them in memory.
     fn row(&mut self, y: u16) -> Option<&mut [Self::Pixel]> {
         let _ = y;
@@ -190,6 +198,7 @@ impl<'a, P: Pixel> Framebuffer<'a, P> {
 
 impl<P: Pixel> Target for Framebuffer<'_, P> {
     type Pixel = P;
+    const SENDS_RUNS: bool = false;
     fn width(&self) -> u16 {
         self.width
     }

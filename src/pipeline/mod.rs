@@ -6,13 +6,17 @@
 //! vertex is transformed and lit once ([`Renderer::process`]), then the triangles are drawn
 //! from the cache ([`Renderer::draw_processed`]) as often as there are bands.
 
+pub mod config;
+mod shading;
+
 use crate::clip::{clip_polygon, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES, MAX_POLY};
 use crate::geometry::Mesh;
-use crate::light::{Lighting, QuadShade};
-use crate::math::{mul_wide, normalize, normalize_near_unit, Vec3, V3};
-use crate::raster::{self, Flat, Gouraud, Raster, Shade, F, LEVEL_BIAS, LEVEL_FRAC};
-use crate::target::{pixel_from_q15, DepthBuffer, Pixel, Target};
+use crate::light::Lighting;
+use crate::math::{mul_wide, Vec3, V3};
+use crate::raster::RasterCfg;
+use crate::target::{DepthBuffer, Target};
 use crate::transform::{Mat4, NormalMatrix, VertexPlan};
+use config::{Config, Dynamic};
 
 /// How triangles are shaded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -126,6 +130,9 @@ pub enum RenderError {
     /// `width · 2^subpixel_bits` or `height · 2^subpixel_bits` exceeds 2¹⁵, or a size is 0,
     /// or the subpixel bits are outside 1..=8.
     Viewport,
+    /// The configuration links only the directional lighting path
+    /// ([`config::Directional`]) and the lighting is not such ([`Lighting::is_directional`]).
+    Lighting,
     /// The vertex cache is shorter than the mesh's vertex count.
     CacheTooSmall {
         /// Entries needed.
@@ -191,29 +198,63 @@ pub struct CapturedCorner {
 }
 
 /// The pipeline state.
-pub struct Renderer<'l, const L: usize = 8, const K: usize = 128> {
+///
+/// `C` decides what a draw call does ([`config`]): by default [`Dynamic`], whose fields
+/// (`shading`, `interpolation`, `depth_test`, `phong`) are reached through the renderer
+/// itself and may change between draws; or a [`config::Fixed`] configuration, which links only
+/// its own paths.
+pub struct Renderer<'l, const L: usize = 8, const K: usize = 128, C: Config = Dynamic> {
     lighting: &'l Lighting<L, K>,
     modelview: Mat4,
     normals: NormalMatrix,
     /// The projection matrix.
     pub projection: Mat4,
     viewport: Viewport,
-    /// The shading mode.
-    pub shading: Shading,
+    config: C,
     /// Face culling.
     pub cull: Cull,
     /// Front-face winding.
     pub front_face: FrontFace,
-    /// Depth test (less) and depth writes.
-    pub depth_test: bool,
     /// The normal used by flat shading.
     pub flat_normal: FlatNormal,
-    /// Attribute interpolation.
-    pub interpolation: Interpolation,
-    /// How Phong shading evaluates the lighting.
-    pub phong: PhongEval,
-    /// Lighting off: vertices carry their own colours (immediate mode's `color`).
-    pub(crate) unlit: bool,
+}
+
+impl<const L: usize, const K: usize> core::ops::Deref for Renderer<'_, L, K, Dynamic> {
+    type Target = Dynamic;
+    fn deref(&self) -> &Dynamic {
+        &self.config
+    }
+}
+
+impl<const L: usize, const K: usize> core::ops::DerefMut for Renderer<'_, L, K, Dynamic> {
+    fn deref_mut(&mut self) -> &mut Dynamic {
+        &mut self.config
+    }
+}
+
+/// The raster settings of a renderer: its subpixel bits and its configuration's answers.
+#[derive(Clone, Copy)]
+struct RasterOf<C> {
+    sub_bits: u32,
+    config: C,
+}
+
+impl<C: Config> RasterCfg for RasterOf<C> {
+    #[inline(always)]
+    fn sub_bits(&self) -> u32 {
+        self.sub_bits
+    }
+    #[inline(always)]
+    fn depth_test(&self) -> bool {
+        self.config.depth_test()
+    }
+    #[inline(always)]
+    fn perspective(&self) -> Option<u32> {
+        match self.config.interpolation() {
+            Interpolation::Linear => None,
+            Interpolation::Perspective { log2_step } => Some(u32::from(log2_step.min(8))),
+        }
+    }
 }
 
 fn clip_of(proj: &Mat4, eye: V3) -> [i64; 4] {
@@ -233,92 +274,12 @@ fn area2(a: (i32, i32), b: (i32, i32), c: (i32, i32)) -> i64 {
     (i64::from(b.0) - ax) * (i64::from(c.1) - ay) - (i64::from(c.0) - ax) * (i64::from(b.1) - ay)
 }
 
-/// Phong shading of a unit normal (no position needed).
-struct PhongDir<'a, const L: usize, const K: usize>(&'a Lighting<L, K>);
-
-impl<P: Pixel, const L: usize, const K: usize> Shade<3, P> for PhongDir<'_, L, K> {
-    #[inline(always)]
-    fn pixel(&self, a: &[i32; 3], x: u16, y: u16) -> P {
-        let n = normalize_near_unit(V3::new(a[0], a[1], a[2]), F);
-        pixel_from_q15(self.0.shade_unit(V3::ZERO, n), x, y)
-    }
-}
-
-/// Triangles smaller than this many pixels are Phong shaded exactly even with
-/// [`PhongEval::Quadratic`]: their fit would cost more than it saves.
-const QUADRATIC_MIN_PIXELS: u64 = 12;
-
-/// What [`Renderer::phong_quadratic`] draws: screen corners, their attributes, the normals'
-/// sign, the raster settings, the tolerance (Q15, `None`: unchecked).
-type QuadArgs<'a> = (
-    &'a [ScreenVertex<0>; 3],
-    &'a [[i32; 6]; 3],
-    i32,
-    &'a Raster,
-    Option<u32>,
-);
-
-/// Quadratic Phong: the interpolated terms of `Lighting::quadratic_terms`, two per light,
-/// shaded with constants folded for the pixel format.
-struct PhongQuad<'a, const K: usize, const M: usize>(QuadShade<'a, K, M>);
-
-impl<P: Pixel, const N: usize, const K: usize, const M: usize> Shade<N, P> for PhongQuad<'_, K, M> {
-    #[inline(always)]
-    fn pixel(&self, a: &[i32; N], x: u16, y: u16) -> P {
-        let [r, g, b] = self.0.levels(a, P::SCALE);
-        P::from_levels(r, g, b, x, y)
-    }
-}
-
-/// Phong shading with the eye position interpolated relative to a triangle's first vertex.
-struct PhongPos<'a, const L: usize, const K: usize> {
-    lighting: &'a Lighting<L, K>,
-    base: V3,
-    /// Position deltas are stored `>> shift` (and carry `F` more fractional bits).
-    shift: u32,
-}
-
-impl<P: Pixel, const L: usize, const K: usize> Shade<6, P> for PhongPos<'_, L, K> {
-    #[inline(always)]
-    fn pixel(&self, a: &[i32; 6], x: u16, y: u16) -> P {
-        let n = normalize_near_unit(V3::new(a[0], a[1], a[2]), F);
-        let d = |v: i32| -> i32 {
-            if self.shift >= F {
-                v << (self.shift - F)
-            } else {
-                v >> (F - self.shift)
-            }
-        };
-        let p = V3::new(
-            self.base.x.saturating_add(d(a[3])),
-            self.base.y.saturating_add(d(a[4])),
-            self.base.z.saturating_add(d(a[5])),
-        );
-        pixel_from_q15(self.lighting.shade_unit(p, n), x, y)
-    }
-}
-
-impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
+impl<'l, const L: usize, const K: usize> Renderer<'l, L, K, Dynamic> {
     /// A renderer for a `width × height` image with 4 subpixel bits, identity matrices,
-    /// Gouraud shading, back-face culling, depth test on, face normals for flat shading.
+    /// Gouraud shading, back-face culling, depth test on, face normals for flat shading, every
+    /// choice open at run time ([`Dynamic`]).
     pub fn new(lighting: &'l Lighting<L, K>, width: u16, height: u16) -> Result<Self, RenderError> {
-        let mut r = Renderer {
-            lighting,
-            modelview: Mat4::IDENTITY,
-            normals: Mat4::IDENTITY.normal_matrix(),
-            projection: Mat4::IDENTITY,
-            viewport: Viewport::new(1, 1, 4),
-            shading: Shading::Gouraud,
-            cull: Cull::Back,
-            front_face: FrontFace::Ccw,
-            depth_test: true,
-            flat_normal: FlatNormal::Face,
-            interpolation: Interpolation::Linear,
-            phong: PhongEval::Exact,
-            unlit: false,
-        };
-        r.set_viewport(width, height, 4)?;
-        Ok(r)
+        Self::with_config(lighting, width, height, Dynamic::default())
     }
 
     /// Applies a [`Preset`]: interpolation, Phong evaluation and 4 subpixel bits (for the
@@ -335,6 +296,50 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
             ),
         };
         Ok(())
+    }
+}
+
+impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
+    /// A renderer with the configuration `config` (see [`Renderer::new`] for the other
+    /// settings). `Err(RenderError::Lighting)` if the configuration links only the directional
+    /// lighting path and `lighting` needs another.
+    pub fn with_config(
+        lighting: &'l Lighting<L, K>,
+        width: u16,
+        height: u16,
+        config: C,
+    ) -> Result<Self, RenderError> {
+        if config.directional_only() && !lighting.is_directional() {
+            return Err(RenderError::Lighting);
+        }
+        let mut r = Renderer {
+            lighting,
+            modelview: Mat4::IDENTITY,
+            normals: Mat4::IDENTITY.normal_matrix(),
+            projection: Mat4::IDENTITY,
+            viewport: Viewport::new(1, 1, 4),
+            config,
+            cull: Cull::Back,
+            front_face: FrontFace::Ccw,
+            flat_normal: FlatNormal::Face,
+        };
+        r.set_viewport(width, height, 4)?;
+        Ok(r)
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &C {
+        &self.config
+    }
+
+    /// The lighting at a point through the path the configuration links.
+    #[inline(always)]
+    fn shade_point(&self, p: V3, n: V3) -> [u32; 3] {
+        if self.config.directional_only() {
+            self.lighting.shade_unit_directional(n)
+        } else {
+            self.lighting.shade_unit(p, n)
+        }
     }
 
     /// Sets the image size and the subpixel precision (1..=8 bits; `size · 2^bits ≤ 2¹⁵`).
@@ -371,14 +376,10 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
         self.lighting
     }
 
-    fn raster_cfg(&self) -> Raster {
-        Raster {
+    fn raster_cfg(&self) -> RasterOf<C> {
+        RasterOf {
             sub_bits: self.viewport.sub_bits,
-            depth_test: self.depth_test,
-            perspective: match self.interpolation {
-                Interpolation::Linear => None,
-                Interpolation::Perspective { log2_step } => Some(u32::from(log2_step.min(8))),
-            },
+            config: self.config,
         }
     }
 
@@ -391,7 +392,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
     /// The vertex stage for one vertex with a given colour (used when lighting is off).
     pub(crate) fn vertex_colored(&self, p: Vec3, n: Vec3, color: crate::math::Rgb) -> CachedVertex {
         let plan = VertexPlan::GENERAL;
-        if !self.unlit {
+        if !self.config.unlit() {
             return self.vertex(p, n, plan);
         }
         let mut v = self.vertex(p, Vec3::ZERO, plan);
@@ -422,12 +423,16 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
         };
         let (code, screen) = self.viewport.code_and_screen(&clip);
         let n = self.normals.apply(n.bits());
-        let attrs = match self.shading {
-            _ if self.unlit => [0; 6],
+        let attrs = match self.config.shading() {
+            _ if self.config.unlit() => [0; 6],
             Shading::Gouraud => {
-                let f = self.lighting.shade_unit_inline(eye, n);
+                let f = if self.config.directional_only() {
+                    self.lighting.shade_directional(n)
+                } else {
+                    self.lighting.shade_unit_inline(eye, n)
+                };
                 let b = if self.lighting.two_sided() {
-                    self.lighting.shade_unit(eye, n.neg())
+                    self.shade_point(eye, n.neg())
                 } else {
                     f
                 };
@@ -637,269 +642,6 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
             drawn += 1;
         }
         (drawn, 0, quadratic)
-    }
-
-    /// Shades and rasterizes one screen triangle with corner attributes `attrs`; `source` are
-    /// the attributes of the unclipped triangle, from which a flat colour is computed. Returns
-    /// whether quadratic Phong drew it.
-    fn draw_one<T: Target>(
-        &self,
-        s: &[ScreenVertex<0>; 3],
-        attrs: &[[i32; 6]; 3],
-        source: [&[i32; 6]; 3],
-        back: bool,
-        target: &mut T,
-        depth: &mut DepthBuffer,
-    ) -> bool {
-        let cfg = self.raster_cfg();
-        let flip = back && self.lighting.two_sided();
-        let shading = match self.shading {
-            Shading::Flat if self.unlit => {
-                let c = source[2];
-                let l = |i: usize| (c[i] as u32 * T::Pixel::SCALE[i] + (1 << 14)) >> 15;
-                let sh = Flat([l(0), l(1), l(2)]);
-                raster::triangle(&cfg, [&s[0], &s[1], &s[2]], target, depth, &sh);
-                return false;
-            }
-            _ if self.unlit => Shading::Gouraud,
-            m => m,
-        };
-        let flip = flip && !self.unlit;
-        match shading {
-            Shading::Flat => {
-                // Lighting at the provoking (last) vertex with the chosen normal.
-                let a = source[2];
-                let eye = V3::new(a[0], a[1], a[2]);
-                let mut n = match self.flat_normal {
-                    FlatNormal::Provoking => V3::new(a[3], a[4], a[5]),
-                    FlatNormal::Face => self.face_normal(source),
-                };
-                if flip {
-                    n = n.neg();
-                }
-                let c = self.lighting.shade_unit(eye, n);
-                let l = |i: usize| (c[i] * T::Pixel::SCALE[i] + (1 << 14)) >> 15;
-                let sh = Flat([l(0), l(1), l(2)]);
-                raster::triangle(&cfg, [&s[0], &s[1], &s[2]], target, depth, &sh);
-            }
-            Shading::Gouraud => {
-                let off = if flip { 3 } else { 0 };
-                let v = core::array::from_fn::<ScreenVertex<3>, 3, _>(|k| {
-                    let lv = |i: usize| {
-                        // Q15 colour × scale = levels in Q15; to LEVEL_FRAC bits.
-                        ((attrs[k][off + i] as u32 * T::Pixel::SCALE[i]) >> (15 - LEVEL_FRAC))
-                            as i32
-                            + LEVEL_BIAS
-                    };
-                    ScreenVertex {
-                        x: s[k].x,
-                        y: s[k].y,
-                        z: s[k].z,
-                        w: s[k].w,
-                        attrs: [lv(0), lv(1), lv(2)],
-                    }
-                });
-                raster::triangle(&cfg, [&v[0], &v[1], &v[2]], target, depth, &Gouraud);
-            }
-            Shading::Phong => {
-                let sign = if flip { -1 } else { 1 };
-                if let PhongEval::Quadratic { tolerance } = self.phong {
-                    let tol = if tolerance == u8::MAX {
-                        None
-                    } else {
-                        // Eighths of a level (1/255) in Q15.
-                        Some((u32::from(tolerance) * 4096 + 127) / 255)
-                    };
-                    let q = (s, attrs, sign, &cfg, tol);
-                    let done = match self.lighting.quadratic_lights() {
-                        Some(1) => self.phong_quadratic::<2, 1, T>(q, target, depth),
-                        Some(2) => self.phong_quadratic::<4, 2, T>(q, target, depth),
-                        Some(3 | 4) => self.phong_quadratic::<8, 4, T>(q, target, depth),
-                        _ => false,
-                    };
-                    if done {
-                        return true;
-                    }
-                }
-                if self.lighting.needs_position() {
-                    let base = V3::new(attrs[0][0], attrs[0][1], attrs[0][2]);
-                    // Deltas to the first corner, shifted to fit 22 bits.
-                    let mut maxd = 0u32;
-                    for a in attrs.iter() {
-                        for i in 0..3 {
-                            let d = (i64::from(a[i]) - i64::from(attrs[0][i])).unsigned_abs();
-                            maxd = maxd.max(d.min(u64::from(u32::MAX)) as u32);
-                        }
-                    }
-                    let shift = (32 - maxd.leading_zeros()).saturating_sub(22);
-                    let v = core::array::from_fn::<ScreenVertex<6>, 3, _>(|k| {
-                        let a = &attrs[k];
-                        let d =
-                            |i: usize| ((i64::from(a[i]) - i64::from(attrs[0][i])) >> shift) as i32;
-                        ScreenVertex {
-                            x: s[k].x,
-                            y: s[k].y,
-                            z: s[k].z,
-                            w: s[k].w,
-                            attrs: [sign * a[3], sign * a[4], sign * a[5], d(0), d(1), d(2)],
-                        }
-                    });
-                    let sh = PhongPos {
-                        lighting: self.lighting,
-                        base,
-                        shift,
-                    };
-                    raster::triangle(&cfg, [&v[0], &v[1], &v[2]], target, depth, &sh);
-                } else {
-                    let v = core::array::from_fn::<ScreenVertex<3>, 3, _>(|k| {
-                        let a = &attrs[k];
-                        ScreenVertex {
-                            x: s[k].x,
-                            y: s[k].y,
-                            z: s[k].z,
-                            w: s[k].w,
-                            attrs: [sign * a[3], sign * a[4], sign * a[5]],
-                        }
-                    });
-                    raster::triangle(
-                        &cfg,
-                        [&v[0], &v[1], &v[2]],
-                        target,
-                        depth,
-                        &PhongDir(self.lighting),
-                    );
-                }
-            }
-        }
-        false
-    }
-
-    /// Quadratic Phong for one screen triangle (`N` = 2 × lights, padded with zero terms):
-    /// corners, their attributes, the normals' sign, the raster settings and the tolerance
-    /// (Q15). `false` if the fit failed its check or the rasterizer found it ill-conditioned:
-    /// nothing was drawn.
-    fn phong_quadratic<const N: usize, const M: usize, T: Target>(
-        &self,
-        (s, attrs, sign, cfg, tol): QuadArgs<'_>,
-        target: &mut T,
-        depth: &mut DepthBuffer,
-    ) -> bool {
-        // Below a dozen pixels the fit and its check cost more than exact evaluation saves
-        // (measured on the M4F: about 3 000 instructions a triangle against about 250 a pixel).
-        let xy = |v: &ScreenVertex<0>| (v.x, v.y);
-        let area = area2(xy(&s[0]), xy(&s[1]), xy(&s[2])).unsigned_abs();
-        if area < (2 * QUADRATIC_MIN_PIXELS) << (2 * cfg.sub_bits) {
-            return false;
-        }
-        let n = attrs.map(|a| V3::new(sign * a[3], sign * a[4], sign * a[5]));
-        // The normal at the screen point with barycentric weights ∝ `c`: the weighted mean of
-        // the corners' normals, or with perspective-correct interpolation the mean weighted by
-        // c_i/w_i (∝ c_i·w_j·w_k).
-        let at = |c: [i64; 3]| -> V3 {
-            let wt = match cfg.perspective {
-                None => c,
-                Some(_) => {
-                    let w = s.map(|v| i64::from(v.w.max(1)));
-                    let sh = (64 - w[0].max(w[1]).max(w[2]).leading_zeros()).saturating_sub(15);
-                    let w = w.map(|v| v >> sh);
-                    [c[0] * w[1] * w[2], c[1] * w[0] * w[2], c[2] * w[0] * w[1]]
-                }
-            };
-            // Bring the weights to 14 bits so that every sum of products fits 32 bits.
-            let m = wt.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
-            let sh = (64 - m.leading_zeros()).saturating_sub(14);
-            let wt = wt.map(|v| (v >> sh) as i32);
-            let comp = |f: fn(V3) -> i32| wt[0] * f(n[0]) + wt[1] * f(n[1]) + wt[2] * f(n[2]);
-            normalize(V3::new(comp(|v| v.x), comp(|v| v.y), comp(|v| v.z)))
-        };
-        let normals = [
-            n[0],
-            n[1],
-            n[2],
-            at([1, 1, 0]),
-            at([0, 1, 1]),
-            at([1, 0, 1]),
-        ];
-        let mut samples = [[0i32; 6]; N];
-        for j in 0..N / 2 {
-            for (k, nk) in normals.iter().enumerate() {
-                let t = self.lighting.quadratic_terms(j, *nk);
-                samples[2 * j][k] = t[0];
-                samples[2 * j + 1][k] = t[1];
-            }
-        }
-        if let Some(tol) = tol {
-            // The quadratic at the check points from its Lagrange form (weights in ninths and
-            // eighths), against the exact terms there.
-            let v = |q: &[i32; 6], i: usize| i64::from(q[i]);
-            let centroid = |q: &[i32; 6]| {
-                let sum = -(v(q, 0) + v(q, 1) + v(q, 2)) + 4 * (v(q, 3) + v(q, 4) + v(q, 5));
-                (sum / 9) as i32
-            };
-            // A quarter of the way from corner i to corner j, along the edge with midpoint m.
-            let quarter = |q: &[i32; 6], i: usize, j: usize, m: usize| {
-                ((3 * v(q, i) - v(q, j) + 6 * v(q, m)) / 8) as i32
-            };
-            let checks: [([i64; 3], [usize; 3]); 4] = [
-                ([1, 1, 1], [0, 0, 0]),
-                ([3, 1, 0], [0, 1, 3]),
-                ([0, 3, 1], [1, 2, 4]),
-                ([1, 0, 3], [2, 0, 5]),
-            ];
-            for (k, (c, e)) in checks.iter().enumerate() {
-                let nc = at(*c);
-                let mut gap = 0u32;
-                for j in 0..N / 2 {
-                    let (qd, qs) = (&samples[2 * j], &samples[2 * j + 1]);
-                    let fit = if k == 0 {
-                        [centroid(qd), centroid(qs)]
-                    } else {
-                        [quarter(qd, e[0], e[1], e[2]), quarter(qs, e[0], e[1], e[2])]
-                    };
-                    let exact = self.lighting.quadratic_terms(j, nc);
-                    gap += self.lighting.quadratic_gap(j, exact, fit);
-                }
-                if gap > tol {
-                    return false;
-                }
-            }
-        }
-        let sh = PhongQuad(self.lighting.quadratic_shade::<M>(T::Pixel::SCALE));
-        raster::triangle_quadratic(cfg, [&s[0], &s[1], &s[2]], &samples, target, depth, &sh)
-    }
-
-    /// The unit face normal from the corners' eye positions, oriented to the front side.
-    fn face_normal(&self, attrs: [&[i32; 6]; 3]) -> V3 {
-        let e = |k: usize, i: usize| i64::from(attrs[k][i]);
-        let d1 = [e(1, 0) - e(0, 0), e(1, 1) - e(0, 1), e(1, 2) - e(0, 2)];
-        let d2 = [e(2, 0) - e(0, 0), e(2, 1) - e(0, 1), e(2, 2) - e(0, 2)];
-        // Bring the deltas to 30 bits so the cross product fits i64.
-        let m = d1
-            .iter()
-            .chain(d2.iter())
-            .map(|v| v.unsigned_abs())
-            .max()
-            .unwrap_or(0);
-        let s = (64 - m.leading_zeros() as i32 - 30).max(0);
-        let d1 = d1.map(|v| v >> s);
-        let d2 = d2.map(|v| v >> s);
-        let c = [
-            d1[1] * d2[2] - d1[2] * d2[1],
-            d1[2] * d2[0] - d1[0] * d2[2],
-            d1[0] * d2[1] - d1[1] * d2[0],
-        ];
-        let m = c.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
-        let s = (64 - m.leading_zeros() as i32 - 31).max(0);
-        let n = normalize(V3::new(
-            (c[0] >> s) as i32,
-            (c[1] >> s) as i32,
-            (c[2] >> s) as i32,
-        ));
-        if self.front_face == FrontFace::Ccw {
-            n
-        } else {
-            n.neg()
-        }
     }
 
     /// Reports every triangle of `mesh` as the rasterizer would receive it, after culling,

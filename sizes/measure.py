@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+"""Builds the flash probes (one binary per configuration, see Cargo.toml) for a target and
+prints, per probe, the code (.text) and read-only data of each crate, attributing every symbol
+to the crate that its demangled name starts with (`<a::B as c::D>::f` counts for `a`).
+
+    python3 sizes/measure.py [--target thumbv6m-none-eabi] [--profile release]
+                             [--limit PROBE=BYTES ...] [--markdown]
+
+With --limit, exits 1 if microshade's .text in a probe exceeds its limit (CI's size check).
+Compiler builtins (`__aeabi_*`, `compiler_builtins`) are counted apart from the library.
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+PROBES = ["gouraud", "flat", "all"]
+# Library code inlined into a probe's entry point counts as the library's, less the entry
+# point of `null`, which draws nothing.
+BASELINE = "null"
+
+
+def crate_of(name):
+    if name.startswith("__") or name.startswith("compiler_builtins"):
+        return "compiler_builtins"
+    m = re.search(r"([A-Za-z_][A-Za-z0-9_]*)::", name)
+    if not m:
+        return "(firmware)" if name in ("_start", "main") else "(other)"
+    return m.group(1)
+
+
+def sizes(elf):
+    out = subprocess.run(
+        ["llvm-nm", "--print-size", "--size-sort", "--demangle", elf],
+        check=True, capture_output=True, text=True).stdout
+    per = {}
+    for line in out.splitlines():
+        parts = line.split(None, 3)
+        if len(parts) < 4:
+            continue
+        size, kind, name = int(parts[1], 16), parts[2], parts[3]
+        sect = "text" if kind in "tT" else "rodata" if kind in "rR" else None
+        if sect is None:
+            continue
+        c = crate_of(name)
+        c = {"embedded_graphics_core": "embedded_graphics_core", "microshade_sizes": "(firmware)"}.get(c, c)
+        per.setdefault(c, {"text": 0, "rodata": 0})[sect] += size
+    return per
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--target", default="thumbv6m-none-eabi")
+    ap.add_argument("--profile", default="release")
+    ap.add_argument("--limit", action="append", default=[])
+    ap.add_argument("--markdown", action="store_true")
+    a = ap.parse_args()
+    target_dir = os.environ.get("CARGO_TARGET_DIR", os.path.join(HERE, "target"))
+    env = dict(os.environ)
+    env.pop("RUSTFLAGS", None)
+    subprocess.run(["cargo", "build", "-q", "--profile", a.profile, "--target", a.target,
+                    "--manifest-path", os.path.join(HERE, "Cargo.toml")], check=True, env=env)
+    prof_dir = "release" if a.profile == "release" else a.profile
+    limits = dict((k, int(v)) for k, v in (l.split("=") for l in a.limit))
+    failed = False
+    rows = []
+    elf = lambda p: os.path.join(target_dir, a.target, prof_dir, p)
+    base = sizes(elf(BASELINE)).get("(firmware)", {"text": 0})["text"]
+    for p in PROBES:
+        per = sizes(elf(p))
+        inlined = max(per.pop("(firmware)", {"text": 0})["text"] - base, 0)
+        lib = per.get("microshade", {"text": 0, "rodata": 0})
+        lib["text"] += inlined
+        builtins = per.get("compiler_builtins", {"text": 0})["text"]
+        other = sum(v["text"] for k, v in per.items() if k not in ("microshade", "compiler_builtins"))
+        if os.environ.get("SIZES_VERBOSE"):
+            print(p, {k: v for k, v in per.items() if k != "microshade"}, file=sys.stderr)
+        rows.append((p, lib["text"], lib["rodata"], builtins, other))
+        if p in limits and lib["text"] > limits[p]:
+            failed = True
+            print(f"FAIL: {p}: microshade .text {lib['text']} B > limit {limits[p]} B", file=sys.stderr)
+    if a.markdown:
+        print(f"| probe ({a.target}, {a.profile}) | microshade .text | microshade .rodata | compiler builtins | other crates' .text |")
+        print("|---|--:|--:|--:|--:|")
+        for r in rows:
+            print("| %s | %d | %d | %d | %d |" % r)
+    else:
+        for r in rows:
+            print("%-8s microshade text %6d  rodata %6d  builtins %6d  other %6d" % r)
+    if a.limit and not failed:
+        print("size limits hold: " + ", ".join(f"{k} ≤ {v} B" for k, v in limits.items()))
+    sys.exit(1 if failed else 0)
+
+
+main()

@@ -1,0 +1,246 @@
+//! What a draw call does, chosen at compile time or at run time.
+//!
+//! Every choice the pipeline makes per triangle or per pixel (shading mode, interpolation,
+//! depth test, Phong evaluation, which lighting path) is asked of a [`Config`]. [`Dynamic`]
+//! answers from fields set at run time, so one renderer can do everything, and everything is
+//! linked. [`Fixed`] answers with constants: the compiler folds every question away, and a
+//! firmware that draws Gouraud with directional lights links the Gouraud path and nothing else,
+//! with the same pixels as [`Dynamic`] set to the same choices.
+//!
+//! ```
+//! use microshade::pipeline::config::{DepthLess, Directional, Fixed, Gouraud, Linear};
+//! // S1's configuration: Gouraud, screen-linear, depth test, directional lights only.
+//! type S1 = Fixed<Gouraud, Linear, DepthLess, Directional>;
+//! ```
+
+use core::marker::PhantomData;
+
+use super::{Interpolation, PhongEval, Shading};
+
+/// The choices of a draw call. Implemented by [`Dynamic`] and [`Fixed`].
+pub trait Config: Copy {
+    /// The shading mode.
+    fn shading(&self) -> Shading;
+    /// Attribute interpolation.
+    fn interpolation(&self) -> Interpolation;
+    /// Depth test (less) and depth writes.
+    fn depth_test(&self) -> bool;
+    /// How Phong shading evaluates the lighting.
+    fn phong(&self) -> PhongEval;
+    /// Whether only the directional lighting path is linked: directional lights without spot
+    /// cones, an infinite viewer and Blinn's half vector (OpenGL's defaults). A renderer with
+    /// such a configuration refuses any other lighting when it is made.
+    fn directional_only(&self) -> bool;
+    /// Lighting off: vertices carry their own colours (immediate mode's `color`).
+    fn unlit(&self) -> bool {
+        false
+    }
+}
+
+/// Choices made at run time: the renderer's fields `shading`, `interpolation`, `depth_test`
+/// and `phong` (reached through the renderer itself). Every path is linked.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Dynamic {
+    /// The shading mode.
+    pub shading: Shading,
+    /// Attribute interpolation.
+    pub interpolation: Interpolation,
+    /// Depth test (less) and depth writes.
+    pub depth_test: bool,
+    /// How Phong shading evaluates the lighting.
+    pub phong: PhongEval,
+    pub(crate) unlit: bool,
+}
+
+impl Default for Dynamic {
+    /// Gouraud, screen-linear, depth test on, exact Phong.
+    fn default() -> Self {
+        Dynamic {
+            shading: Shading::Gouraud,
+            interpolation: Interpolation::Linear,
+            depth_test: true,
+            phong: PhongEval::Exact,
+            unlit: false,
+        }
+    }
+}
+
+impl Config for Dynamic {
+    #[inline(always)]
+    fn shading(&self) -> Shading {
+        self.shading
+    }
+    #[inline(always)]
+    fn interpolation(&self) -> Interpolation {
+        self.interpolation
+    }
+    #[inline(always)]
+    fn depth_test(&self) -> bool {
+        self.depth_test
+    }
+    #[inline(always)]
+    fn phong(&self) -> PhongEval {
+        self.phong
+    }
+    #[inline(always)]
+    fn directional_only(&self) -> bool {
+        false
+    }
+    #[inline(always)]
+    fn unlit(&self) -> bool {
+        self.unlit
+    }
+}
+
+/// A shading mode fixed at compile time: [`Flat`], [`Gouraud`], [`Phong`] or
+/// [`PhongQuadratic`].
+pub trait Mode {
+    /// The mode.
+    const SHADING: Shading;
+    /// The Phong evaluation (exact for the modes that are not Phong).
+    const PHONG: PhongEval = PhongEval::Exact;
+}
+
+/// Flat shading (one lighting evaluation per triangle).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Flat;
+/// Gouraud shading (lighting per vertex, colours interpolated).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Gouraud;
+/// Phong shading evaluated exactly at every pixel.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Phong;
+/// Quadratic Phong ([`PhongEval::Quadratic`]) with a tolerance in eighths of a level (default
+/// half a level, [`PhongEval::QUADRATIC`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PhongQuadratic<const TOLERANCE: u8 = 4>;
+
+impl Mode for Flat {
+    const SHADING: Shading = Shading::Flat;
+}
+impl Mode for Gouraud {
+    const SHADING: Shading = Shading::Gouraud;
+}
+impl Mode for Phong {
+    const SHADING: Shading = Shading::Phong;
+}
+impl<const TOLERANCE: u8> Mode for PhongQuadratic<TOLERANCE> {
+    const SHADING: Shading = Shading::Phong;
+    const PHONG: PhongEval = PhongEval::Quadratic {
+        tolerance: TOLERANCE,
+    };
+}
+
+/// Interpolation fixed at compile time: [`Linear`] or [`Perspective`].
+pub trait Interp {
+    /// The interpolation.
+    const INTERPOLATION: Interpolation;
+}
+
+/// Screen-space linear interpolation.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Linear;
+/// Perspective-correct interpolation, exact every `2^LOG2_STEP` pixels (0..=8).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Perspective<const LOG2_STEP: u8 = 0>;
+
+impl Interp for Linear {
+    const INTERPOLATION: Interpolation = Interpolation::Linear;
+}
+impl<const LOG2_STEP: u8> Interp for Perspective<LOG2_STEP> {
+    const INTERPOLATION: Interpolation = Interpolation::Perspective {
+        log2_step: LOG2_STEP,
+    };
+}
+
+/// The depth test fixed at compile time: [`DepthLess`] or [`NoDepth`].
+pub trait Depth {
+    /// Whether fragments are depth tested (less) and their depth written.
+    const TEST: bool;
+}
+
+/// Depth test "less", with depth writes.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct DepthLess;
+/// No depth test and no depth writes (the depth buffer is neither read nor written).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoDepth;
+
+impl Depth for DepthLess {
+    const TEST: bool = true;
+}
+impl Depth for NoDepth {
+    const TEST: bool = false;
+}
+
+/// The lighting path fixed at compile time: [`AnyLights`] or [`Directional`].
+pub trait Lights {
+    /// Whether only the directional path is linked (see [`Config::directional_only`]).
+    const DIRECTIONAL_ONLY: bool;
+}
+
+/// Any lighting the light model allows.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct AnyLights;
+/// Directional lights without spot cones, an infinite viewer and Blinn's half vector only.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Directional;
+
+impl Lights for AnyLights {
+    const DIRECTIONAL_ONLY: bool = false;
+}
+impl Lights for Directional {
+    const DIRECTIONAL_ONLY: bool = true;
+}
+
+/// Choices fixed at compile time: shading mode `M`, interpolation `I`, depth test `D`,
+/// lighting path `Lt`. A zero-sized value.
+pub struct Fixed<M, I = Linear, D = DepthLess, Lt = AnyLights>(PhantomData<(M, I, D, Lt)>);
+
+impl<M, I, D, Lt> Fixed<M, I, D, Lt> {
+    /// The configuration.
+    pub const NEW: Self = Fixed(PhantomData);
+}
+
+impl<M, I, D, Lt> Default for Fixed<M, I, D, Lt> {
+    fn default() -> Self {
+        Self::NEW
+    }
+}
+
+impl<M, I, D, Lt> Clone for Fixed<M, I, D, Lt> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<M, I, D, Lt> Copy for Fixed<M, I, D, Lt> {}
+
+impl<M, I, D, Lt> core::fmt::Debug for Fixed<M, I, D, Lt> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("Fixed")
+    }
+}
+
+impl<M: Mode, I: Interp, D: Depth, Lt: Lights> Config for Fixed<M, I, D, Lt> {
+    #[inline(always)]
+    fn shading(&self) -> Shading {
+        M::SHADING
+    }
+    #[inline(always)]
+    fn interpolation(&self) -> Interpolation {
+        I::INTERPOLATION
+    }
+    #[inline(always)]
+    fn depth_test(&self) -> bool {
+        D::TEST
+    }
+    #[inline(always)]
+    fn phong(&self) -> PhongEval {
+        M::PHONG
+    }
+    #[inline(always)]
+    fn directional_only(&self) -> bool {
+        Lt::DIRECTIONAL_ONLY
+    }
+}

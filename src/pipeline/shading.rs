@@ -1,0 +1,353 @@
+//! The shading set-up stage: from a screen triangle and its corner attributes to what the
+//! rasterizer steps, per mode. Flat shading lights the triangle once; Gouraud turns the
+//! vertex colours into pixel-format levels; Phong hands the rasterizer normals (and positions,
+//! where the lighting reads them) and a per-pixel shading, or fits quadratic Phong's terms.
+//! What the configuration rules out is never instantiated.
+
+use super::config::Config;
+use super::{area2, FlatNormal, FrontFace, PhongEval, RasterOf, Renderer, Shading};
+use crate::clip::ScreenVertex;
+use crate::light::{Lighting, QuadShade};
+use crate::math::{normalize, normalize_near_unit, V3};
+use crate::raster::{self, Flat, Gouraud, RasterCfg, Shade, F, LEVEL_BIAS, LEVEL_FRAC};
+use crate::target::{pixel_from_q15, DepthBuffer, Pixel, Target};
+
+/// Phong shading of a unit normal (no position needed); `DIR`: the lighting is directional
+/// and only that path is linked.
+struct PhongDir<'a, const L: usize, const K: usize, const DIR: bool>(&'a Lighting<L, K>);
+
+impl<P: Pixel, const L: usize, const K: usize, const DIR: bool> Shade<3, P>
+    for PhongDir<'_, L, K, DIR>
+{
+    #[inline(always)]
+    fn pixel(&self, a: &[i32; 3], x: u16, y: u16) -> P {
+        let n = normalize_near_unit(V3::new(a[0], a[1], a[2]), F);
+        let c = if DIR {
+            self.0.shade_unit_directional(n)
+        } else {
+            self.0.shade_unit(V3::ZERO, n)
+        };
+        pixel_from_q15(c, x, y)
+    }
+}
+
+/// Triangles smaller than this many pixels are Phong shaded exactly even with
+/// [`PhongEval::Quadratic`]: their fit would cost more than it saves.
+const QUADRATIC_MIN_PIXELS: u64 = 12;
+
+/// What [`Renderer::phong_quadratic`] draws: screen corners, their attributes, the normals'
+/// sign, the raster settings, the tolerance (Q15, `None`: unchecked).
+type QuadArgs<'a, C> = (
+    &'a [ScreenVertex<0>; 3],
+    &'a [[i32; 6]; 3],
+    i32,
+    &'a RasterOf<C>,
+    Option<u32>,
+);
+
+/// Quadratic Phong: the interpolated terms of `Lighting::quadratic_terms`, two per light,
+/// shaded with constants folded for the pixel format.
+struct PhongQuad<'a, const K: usize, const M: usize>(QuadShade<'a, K, M>);
+
+impl<P: Pixel, const N: usize, const K: usize, const M: usize> Shade<N, P> for PhongQuad<'_, K, M> {
+    #[inline(always)]
+    fn pixel(&self, a: &[i32; N], x: u16, y: u16) -> P {
+        let [r, g, b] = self.0.levels(a, P::SCALE);
+        P::from_levels(r, g, b, x, y)
+    }
+}
+
+/// Phong shading with the eye position interpolated relative to a triangle's first vertex.
+struct PhongPos<'a, const L: usize, const K: usize> {
+    lighting: &'a Lighting<L, K>,
+    base: V3,
+    /// Position deltas are stored `>> shift` (and carry `F` more fractional bits).
+    shift: u32,
+}
+
+impl<P: Pixel, const L: usize, const K: usize> Shade<6, P> for PhongPos<'_, L, K> {
+    #[inline(always)]
+    fn pixel(&self, a: &[i32; 6], x: u16, y: u16) -> P {
+        let n = normalize_near_unit(V3::new(a[0], a[1], a[2]), F);
+        let d = |v: i32| -> i32 {
+            if self.shift >= F {
+                v << (self.shift - F)
+            } else {
+                v >> (F - self.shift)
+            }
+        };
+        let p = V3::new(
+            self.base.x.saturating_add(d(a[3])),
+            self.base.y.saturating_add(d(a[4])),
+            self.base.z.saturating_add(d(a[5])),
+        );
+        pixel_from_q15(self.lighting.shade_unit(p, n), x, y)
+    }
+}
+
+impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
+    /// Shades and rasterizes one screen triangle with corner attributes `attrs`; `source` are
+    /// the attributes of the unclipped triangle, from which a flat colour is computed. Returns
+    /// whether quadratic Phong drew it.
+    pub(super) fn draw_one<T: Target>(
+        &self,
+        s: &[ScreenVertex<0>; 3],
+        attrs: &[[i32; 6]; 3],
+        source: [&[i32; 6]; 3],
+        back: bool,
+        target: &mut T,
+        depth: &mut DepthBuffer,
+    ) -> bool {
+        let cfg = self.raster_cfg();
+        let flip = back && self.lighting.two_sided();
+        let shading = match self.config.shading() {
+            Shading::Flat if self.config.unlit() => {
+                let c = source[2];
+                let l = |i: usize| (c[i] as u32 * T::Pixel::SCALE[i] + (1 << 14)) >> 15;
+                let sh = Flat([l(0), l(1), l(2)]);
+                raster::triangle(&cfg, [&s[0], &s[1], &s[2]], target, depth, &sh);
+                return false;
+            }
+            _ if self.config.unlit() => Shading::Gouraud,
+            m => m,
+        };
+        let flip = flip && !self.config.unlit();
+        match shading {
+            Shading::Flat => {
+                // Lighting at the provoking (last) vertex with the chosen normal.
+                let a = source[2];
+                let eye = V3::new(a[0], a[1], a[2]);
+                let mut n = match self.flat_normal {
+                    FlatNormal::Provoking => V3::new(a[3], a[4], a[5]),
+                    FlatNormal::Face => self.face_normal(source),
+                };
+                if flip {
+                    n = n.neg();
+                }
+                let c = self.shade_point(eye, n);
+                let l = |i: usize| (c[i] * T::Pixel::SCALE[i] + (1 << 14)) >> 15;
+                let sh = Flat([l(0), l(1), l(2)]);
+                raster::triangle(&cfg, [&s[0], &s[1], &s[2]], target, depth, &sh);
+            }
+            Shading::Gouraud => {
+                let off = if flip { 3 } else { 0 };
+                let v = core::array::from_fn::<ScreenVertex<3>, 3, _>(|k| {
+                    let lv = |i: usize| {
+                        // Q15 colour × scale = levels in Q15; to LEVEL_FRAC bits.
+                        ((attrs[k][off + i] as u32 * T::Pixel::SCALE[i]) >> (15 - LEVEL_FRAC))
+                            as i32
+                            + LEVEL_BIAS
+                    };
+                    ScreenVertex {
+                        x: s[k].x,
+                        y: s[k].y,
+                        z: s[k].z,
+                        w: s[k].w,
+                        attrs: [lv(0), lv(1), lv(2)],
+                    }
+                });
+                raster::triangle(&cfg, [&v[0], &v[1], &v[2]], target, depth, &Gouraud);
+            }
+            Shading::Phong => {
+                let sign = if flip { -1 } else { 1 };
+                if let PhongEval::Quadratic { tolerance } = self.config.phong() {
+                    let tol = if tolerance == u8::MAX {
+                        None
+                    } else {
+                        // Eighths of a level (1/255) in Q15.
+                        Some((u32::from(tolerance) * 4096 + 127) / 255)
+                    };
+                    let q = (s, attrs, sign, &cfg, tol);
+                    let done = match self.lighting.quadratic_lights() {
+                        Some(1) => self.phong_quadratic::<2, 1, T>(q, target, depth),
+                        Some(2) => self.phong_quadratic::<4, 2, T>(q, target, depth),
+                        Some(3 | 4) => self.phong_quadratic::<8, 4, T>(q, target, depth),
+                        _ => false,
+                    };
+                    if done {
+                        return true;
+                    }
+                }
+                // A directional lighting never reads the position.
+                if !self.config.directional_only() && self.lighting.needs_position() {
+                    let base = V3::new(attrs[0][0], attrs[0][1], attrs[0][2]);
+                    // Deltas to the first corner, shifted to fit 22 bits.
+                    let mut maxd = 0u32;
+                    for a in attrs.iter() {
+                        for i in 0..3 {
+                            let d = (i64::from(a[i]) - i64::from(attrs[0][i])).unsigned_abs();
+                            maxd = maxd.max(d.min(u64::from(u32::MAX)) as u32);
+                        }
+                    }
+                    let shift = (32 - maxd.leading_zeros()).saturating_sub(22);
+                    let v = core::array::from_fn::<ScreenVertex<6>, 3, _>(|k| {
+                        let a = &attrs[k];
+                        let d =
+                            |i: usize| ((i64::from(a[i]) - i64::from(attrs[0][i])) >> shift) as i32;
+                        ScreenVertex {
+                            x: s[k].x,
+                            y: s[k].y,
+                            z: s[k].z,
+                            w: s[k].w,
+                            attrs: [sign * a[3], sign * a[4], sign * a[5], d(0), d(1), d(2)],
+                        }
+                    });
+                    let sh = PhongPos {
+                        lighting: self.lighting,
+                        base,
+                        shift,
+                    };
+                    raster::triangle(&cfg, [&v[0], &v[1], &v[2]], target, depth, &sh);
+                } else {
+                    let v = core::array::from_fn::<ScreenVertex<3>, 3, _>(|k| {
+                        let a = &attrs[k];
+                        ScreenVertex {
+                            x: s[k].x,
+                            y: s[k].y,
+                            z: s[k].z,
+                            w: s[k].w,
+                            attrs: [sign * a[3], sign * a[4], sign * a[5]],
+                        }
+                    });
+                    let v = [&v[0], &v[1], &v[2]];
+                    if self.config.directional_only() {
+                        let sh = PhongDir::<L, K, true>(self.lighting);
+                        raster::triangle(&cfg, v, target, depth, &sh);
+                    } else {
+                        let sh = PhongDir::<L, K, false>(self.lighting);
+                        raster::triangle(&cfg, v, target, depth, &sh);
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    /// Quadratic Phong for one screen triangle (`N` = 2 × lights, padded with zero terms):
+    /// corners, their attributes, the normals' sign, the raster settings and the tolerance
+    /// (Q15). `false` if the fit failed its check or the rasterizer found it ill-conditioned:
+    /// nothing was drawn.
+    fn phong_quadratic<const N: usize, const M: usize, T: Target>(
+        &self,
+        (s, attrs, sign, cfg, tol): QuadArgs<'_, C>,
+        target: &mut T,
+        depth: &mut DepthBuffer,
+    ) -> bool {
+        // Below a dozen pixels the fit and its check cost more than exact evaluation saves
+        // (measured on the M4F: about 3 000 instructions a triangle against about 250 a pixel).
+        let xy = |v: &ScreenVertex<0>| (v.x, v.y);
+        let area = area2(xy(&s[0]), xy(&s[1]), xy(&s[2])).unsigned_abs();
+        if area < (2 * QUADRATIC_MIN_PIXELS) << (2 * cfg.sub_bits()) {
+            return false;
+        }
+        let n = attrs.map(|a| V3::new(sign * a[3], sign * a[4], sign * a[5]));
+        // The normal at the screen point with barycentric weights ∝ `c`: the weighted mean of
+        // the corners' normals, or with perspective-correct interpolation the mean weighted by
+        // c_i/w_i (∝ c_i·w_j·w_k).
+        let at = |c: [i64; 3]| -> V3 {
+            let wt = match cfg.perspective() {
+                None => c,
+                Some(_) => {
+                    let w = s.map(|v| i64::from(v.w.max(1)));
+                    let sh = (64 - w[0].max(w[1]).max(w[2]).leading_zeros()).saturating_sub(15);
+                    let w = w.map(|v| v >> sh);
+                    [c[0] * w[1] * w[2], c[1] * w[0] * w[2], c[2] * w[0] * w[1]]
+                }
+            };
+            // Bring the weights to 14 bits so that every sum of products fits 32 bits.
+            let m = wt.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
+            let sh = (64 - m.leading_zeros()).saturating_sub(14);
+            let wt = wt.map(|v| (v >> sh) as i32);
+            let comp = |f: fn(V3) -> i32| wt[0] * f(n[0]) + wt[1] * f(n[1]) + wt[2] * f(n[2]);
+            normalize(V3::new(comp(|v| v.x), comp(|v| v.y), comp(|v| v.z)))
+        };
+        let normals = [
+            n[0],
+            n[1],
+            n[2],
+            at([1, 1, 0]),
+            at([0, 1, 1]),
+            at([1, 0, 1]),
+        ];
+        let mut samples = [[0i32; 6]; N];
+        for j in 0..N / 2 {
+            for (k, nk) in normals.iter().enumerate() {
+                let t = self.lighting.quadratic_terms(j, *nk);
+                samples[2 * j][k] = t[0];
+                samples[2 * j + 1][k] = t[1];
+            }
+        }
+        if let Some(tol) = tol {
+            // The quadratic at the check points from its Lagrange form (weights in ninths and
+            // eighths), against the exact terms there.
+            let v = |q: &[i32; 6], i: usize| i64::from(q[i]);
+            let centroid = |q: &[i32; 6]| {
+                let sum = -(v(q, 0) + v(q, 1) + v(q, 2)) + 4 * (v(q, 3) + v(q, 4) + v(q, 5));
+                (sum / 9) as i32
+            };
+            // A quarter of the way from corner i to corner j, along the edge with midpoint m.
+            let quarter = |q: &[i32; 6], i: usize, j: usize, m: usize| {
+                ((3 * v(q, i) - v(q, j) + 6 * v(q, m)) / 8) as i32
+            };
+            let checks: [([i64; 3], [usize; 3]); 4] = [
+                ([1, 1, 1], [0, 0, 0]),
+                ([3, 1, 0], [0, 1, 3]),
+                ([0, 3, 1], [1, 2, 4]),
+                ([1, 0, 3], [2, 0, 5]),
+            ];
+            for (k, (c, e)) in checks.iter().enumerate() {
+                let nc = at(*c);
+                let mut gap = 0u32;
+                for j in 0..N / 2 {
+                    let (qd, qs) = (&samples[2 * j], &samples[2 * j + 1]);
+                    let fit = if k == 0 {
+                        [centroid(qd), centroid(qs)]
+                    } else {
+                        [quarter(qd, e[0], e[1], e[2]), quarter(qs, e[0], e[1], e[2])]
+                    };
+                    let exact = self.lighting.quadratic_terms(j, nc);
+                    gap += self.lighting.quadratic_gap(j, exact, fit);
+                }
+                if gap > tol {
+                    return false;
+                }
+            }
+        }
+        let sh = PhongQuad(self.lighting.quadratic_shade::<M>(T::Pixel::SCALE));
+        raster::triangle_quadratic(cfg, [&s[0], &s[1], &s[2]], &samples, target, depth, &sh)
+    }
+
+    /// The unit face normal from the corners' eye positions, oriented to the front side.
+    fn face_normal(&self, attrs: [&[i32; 6]; 3]) -> V3 {
+        let e = |k: usize, i: usize| i64::from(attrs[k][i]);
+        let d1 = [e(1, 0) - e(0, 0), e(1, 1) - e(0, 1), e(1, 2) - e(0, 2)];
+        let d2 = [e(2, 0) - e(0, 0), e(2, 1) - e(0, 1), e(2, 2) - e(0, 2)];
+        // Bring the deltas to 30 bits so the cross product fits i64.
+        let m = d1
+            .iter()
+            .chain(d2.iter())
+            .map(|v| v.unsigned_abs())
+            .max()
+            .unwrap_or(0);
+        let s = (64 - m.leading_zeros() as i32 - 30).max(0);
+        let d1 = d1.map(|v| v >> s);
+        let d2 = d2.map(|v| v >> s);
+        let c = [
+            d1[1] * d2[2] - d1[2] * d2[1],
+            d1[2] * d2[0] - d1[0] * d2[2],
+            d1[0] * d2[1] - d1[1] * d2[0],
+        ];
+        let m = c.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
+        let s = (64 - m.leading_zeros() as i32 - 31).max(0);
+        let n = normalize(V3::new(
+            (c[0] >> s) as i32,
+            (c[1] >> s) as i32,
+            (c[2] >> s) as i32,
+        ));
+        if self.front_face == FrontFace::Ccw {
+            n
+        } else {
+            n.neg()
+        }
+    }
+}

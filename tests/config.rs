@@ -1,0 +1,179 @@
+//! Compile-time configurations draw exactly what the run-time configuration draws with the
+//! same choices: every mode, interpolation, depth test and lighting path, in two pixel formats,
+//! on the demo scenes. And a directional-only configuration refuses other lightings.
+
+use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb565};
+use microshade::light::Lighting;
+use microshade::pipeline::config::{
+    AnyLights, Config, DepthLess, Directional, Dynamic, Fixed, Flat, Gouraud, Linear, NoDepth,
+    Perspective, Phong, PhongQuadratic,
+};
+use microshade::pipeline::{
+    CachedVertex, DrawStats, FlatNormal, Interpolation, PhongEval, RenderError, Renderer, Shading,
+};
+use microshade::target::{DepthBuffer, Framebuffer, Pixel};
+use microshade_scenes::{directional_scene, scene, Scene};
+
+const W: u16 = 96;
+
+fn render<C: Config, P: Pixel + Default + PartialEq>(
+    s: &Scene,
+    lighting: &Lighting,
+    config: C,
+    flat_normal: FlatNormal,
+) -> (Vec<P>, Vec<u16>, DrawStats) {
+    let mut r = Renderer::with_config(lighting, W, W, config).expect("renderer");
+    r.set_modelview(s.modelview);
+    r.projection = s.projection;
+    r.cull = s.cull;
+    r.flat_normal = flat_normal;
+    let n = usize::from(W) * usize::from(W);
+    let (mut px, mut zb) = (vec![P::default(); n], vec![0u16; n]);
+    let mut cache = vec![CachedVertex::default(); s.mesh.positions.len()];
+    let stats = {
+        let mut fb = Framebuffer::new(&mut px, W, W).expect("framebuffer");
+        let mut depth = DepthBuffer::new(&mut zb, W, 0..W).expect("depth");
+        depth.clear();
+        r.draw_mesh(&s.mesh.mesh(), &mut cache, &mut fb, &mut depth)
+            .expect("draw")
+    };
+    (px, zb, stats)
+}
+
+/// The run-time configuration with `C`'s choices.
+fn dynamic_of<C: Config>(c: &C) -> Dynamic {
+    let mut d = Dynamic::default();
+    d.shading = c.shading();
+    d.interpolation = c.interpolation();
+    d.depth_test = c.depth_test();
+    d.phong = c.phong();
+    d
+}
+
+/// `C` against `Dynamic` on `s`; returns the covered pixel count so callers can see that the
+/// comparison is not between two empty images.
+fn same<C: Config, P: Pixel + Default + PartialEq + core::fmt::Debug>(
+    s: &Scene,
+    config: C,
+) -> usize {
+    let lighting = Lighting::new(&s.model, &s.lights, &s.material).expect("lighting");
+    let mut covered = 0;
+    for flat_normal in [FlatNormal::Face, FlatNormal::Provoking] {
+        let (fp, fz, fs) = render::<C, P>(s, &lighting, config, flat_normal);
+        let (dp, dz, ds) = render::<Dynamic, P>(s, &lighting, dynamic_of(&config), flat_normal);
+        assert!(
+            fp == dp,
+            "{}: colours differ from the run-time path",
+            s.name
+        );
+        assert_eq!(fz, dz, "{}: depth differs from the run-time path", s.name);
+        assert_eq!(fs, ds, "{}: statistics differ", s.name);
+        covered = fz.iter().filter(|&&z| z != u16::MAX).count();
+        if !config.depth_test() {
+            covered = fp.iter().filter(|&&p| p != P::default()).count();
+        }
+        if config.shading() != Shading::Flat {
+            break;
+        }
+    }
+    covered
+}
+
+fn all_modes<I, D, Lt>(s: &Scene)
+where
+    I: microshade::pipeline::config::Interp,
+    D: microshade::pipeline::config::Depth,
+    Lt: microshade::pipeline::config::Lights,
+{
+    let c = [
+        same::<Fixed<Flat, I, D, Lt>, Rgb565>(s, Fixed::NEW),
+        same::<Fixed<Gouraud, I, D, Lt>, Rgb565>(s, Fixed::NEW),
+        same::<Fixed<Phong, I, D, Lt>, Rgb565>(s, Fixed::NEW),
+        same::<Fixed<PhongQuadratic, I, D, Lt>, Rgb565>(s, Fixed::NEW),
+        same::<Fixed<Gouraud, I, D, Lt>, BinaryColor>(s, Fixed::NEW),
+        same::<Fixed<Phong, I, D, Lt>, BinaryColor>(s, Fixed::NEW),
+    ];
+    assert!(c.iter().all(|&n| n > 500), "{}: covered {c:?}", s.name);
+}
+
+#[test]
+fn fixed_equals_dynamic_for_any_lights() {
+    for name in ["sphere", "teapot", "cube"] {
+        let s = scene(name).expect("scene");
+        all_modes::<Linear, DepthLess, AnyLights>(&s);
+        all_modes::<Perspective<2>, DepthLess, AnyLights>(&s);
+        all_modes::<Linear, NoDepth, AnyLights>(&s);
+    }
+}
+
+#[test]
+fn fixed_equals_dynamic_for_directional_lights() {
+    let mut drawn = 0;
+    for name in microshade_scenes::SCENE_NAMES {
+        let s = directional_scene(name).expect("scene");
+        let lighting = Lighting::new(&s.model, &s.lights, &s.material).expect("lighting");
+        // Some demo scenes use the classical reflection-vector specular term: not the
+        // directional path's.
+        if !lighting.is_directional() {
+            continue;
+        }
+        drawn += 1;
+        all_modes::<Linear, DepthLess, Directional>(&s);
+        all_modes::<Perspective<0>, DepthLess, Directional>(&s);
+        all_modes::<Linear, NoDepth, Directional>(&s);
+    }
+    assert!(drawn >= 2, "{drawn} scenes");
+}
+
+#[test]
+fn the_configurations_report_their_choices() {
+    let c = Fixed::<PhongQuadratic<3>, Perspective<5>, NoDepth, Directional>::NEW;
+    assert_eq!(c.shading(), Shading::Phong);
+    assert_eq!(c.phong(), PhongEval::Quadratic { tolerance: 3 });
+    assert_eq!(
+        c.interpolation(),
+        Interpolation::Perspective { log2_step: 5 }
+    );
+    assert!(!c.depth_test());
+    assert!(c.directional_only());
+    let c = Fixed::<Flat>::NEW;
+    assert_eq!(
+        (
+            c.shading(),
+            c.interpolation(),
+            c.depth_test(),
+            c.directional_only()
+        ),
+        (Shading::Flat, Interpolation::Linear, true, false)
+    );
+}
+
+#[test]
+fn directional_only_refuses_other_lightings() {
+    // The demo teapot has a spot, the sphere a point light: neither is directional.
+    for name in ["teapot", "sphere"] {
+        // Both use OpenGL's light model, so their directional versions qualify.
+        let s = scene(name).expect("scene");
+        let lighting = Lighting::new(&s.model, &s.lights, &s.material).expect("lighting");
+        assert!(!lighting.is_directional());
+        let r = Renderer::with_config(
+            &lighting,
+            W,
+            W,
+            Fixed::<Gouraud, Linear, DepthLess, Directional>::NEW,
+        );
+        assert_eq!(r.err(), Some(RenderError::Lighting), "{name}");
+        // Any lights: accepted.
+        assert!(Renderer::with_config(&lighting, W, W, Fixed::<Gouraud>::NEW).is_ok());
+        let d = directional_scene(name).expect("scene");
+        let lighting = Lighting::new(&d.model, &d.lights, &d.material).expect("lighting");
+        assert!(lighting.is_directional());
+        assert!(Renderer::with_config(
+            &lighting,
+            W,
+            W,
+            Fixed::<Gouraud, Linear, DepthLess, Directional>::NEW
+        )
+        .is_ok());
+    }
+}
