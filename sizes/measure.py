@@ -16,13 +16,15 @@ import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-PROBES = ["gouraud", "flat", "all"]
+PROBES = ["gouraud", "gouraud_noclip", "flat", "flat_noclip", "all"]
 # Library code inlined into a probe's entry point counts as the library's, less the entry
 # point of `null`, which draws nothing.
 BASELINE = "null"
 
 
 def crate_of(name):
+    # Trait impls of generic types can stay half-mangled: `_$LT$a..B$u20$as$u20$c..D$GT$::f`.
+    name = name.replace("$LT$", "<").replace("$GT$", ">").replace("..", "::")
     if name.startswith("__") or name.startswith("compiler_builtins"):
         return "compiler_builtins"
     m = re.search(r"([A-Za-z_][A-Za-z0-9_]*)::", name)

@@ -177,3 +177,32 @@ fn directional_only_refuses_other_lightings() {
         .is_ok());
     }
 }
+
+/// Without the clipper, a scene inside the view volume draws the same pixels; a triangle that
+/// crosses the near plane is counted and not drawn, and nothing else changes.
+#[test]
+fn no_clip_drops_only_what_needs_clipping() {
+    use microshade::math::Vec3;
+    use microshade::pipeline::config::NoClip;
+    use microshade::transform::Mat4;
+    type G = Fixed<Gouraud, Linear, DepthLess, AnyLights, NoClip>;
+    let s = scene("teapot").expect("scene");
+    let covered = same::<G, Rgb565>(&s, Fixed::NEW);
+    assert!(covered > 500);
+
+    // Move the teapot so that the near plane (z = −1) cuts it.
+    let mut near = scene("teapot").expect("scene");
+    near.modelview =
+        Mat4::translate(Vec3::from_f32(0.0, 0.0, 2.0).expect("in range")).mul(&s.modelview);
+    let lighting = Lighting::new(&near.model, &near.lights, &near.material).expect("lighting");
+    let (np, _, ns) = render::<G, Rgb565>(&near, &lighting, Fixed::NEW, FlatNormal::Face);
+    let (cp, _, cs) =
+        render::<Fixed<Gouraud>, Rgb565>(&near, &lighting, Fixed::NEW, FlatNormal::Face);
+    assert!(ns.dropped > 0 && ns.dropped == ns.clipped, "{ns:?}");
+    assert_eq!(cs.dropped, 0);
+    assert_eq!(ns.clipped, cs.clipped);
+    // The dropped triangles only remove pixels: fewer are drawn, and some still are.
+    let drawn = |p: &[Rgb565]| p.iter().filter(|&&c| c != Rgb565::default()).count();
+    assert!(drawn(&np) < drawn(&cp), "{} {}", drawn(&np), drawn(&cp));
+    assert!(drawn(&np) > 0);
+}

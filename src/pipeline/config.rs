@@ -31,6 +31,12 @@ pub trait Config: Copy {
     /// cones, an infinite viewer and Blinn's half vector (OpenGL's defaults). A renderer with
     /// such a configuration refuses any other lighting when it is made.
     fn directional_only(&self) -> bool;
+    /// Whether triangles that cross the near or far plane or the guard band are clipped. If
+    /// not, they are not drawn (and counted in [`DrawStats::dropped`](super::DrawStats)):
+    /// for scenes known to lie inside the view volume, which then do not link the clipper.
+    fn clipping(&self) -> bool {
+        true
+    }
     /// Lighting off: vertices carry their own colours (immediate mode's `color`).
     fn unlit(&self) -> bool {
         false
@@ -193,36 +199,59 @@ impl Lights for Directional {
     const DIRECTIONAL_ONLY: bool = true;
 }
 
-/// Choices fixed at compile time: shading mode `M`, interpolation `I`, depth test `D`,
-/// lighting path `Lt`. A zero-sized value.
-pub struct Fixed<M, I = Linear, D = DepthLess, Lt = AnyLights>(PhantomData<(M, I, D, Lt)>);
+/// Clipping fixed at compile time: [`Clipped`] or [`NoClip`].
+pub trait Clip {
+    /// Whether triangles are clipped (see [`Config::clipping`]).
+    const CLIPPING: bool;
+}
 
-impl<M, I, D, Lt> Fixed<M, I, D, Lt> {
+/// Triangles crossing the near or far plane or the guard band are clipped.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Clipped;
+/// Triangles that would need clipping are not drawn: for scenes that stay inside the view
+/// volume (and the guard band, 2¹⁵ subpixels wide), which then do not link the clipper.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoClip;
+
+impl Clip for Clipped {
+    const CLIPPING: bool = true;
+}
+impl Clip for NoClip {
+    const CLIPPING: bool = false;
+}
+
+/// Choices fixed at compile time: shading mode `M`, interpolation `I`, depth test `D`,
+/// lighting path `Lt`, clipping `Cl`. A zero-sized value.
+pub struct Fixed<M, I = Linear, D = DepthLess, Lt = AnyLights, Cl = Clipped>(
+    PhantomData<(M, I, D, Lt, Cl)>,
+);
+
+impl<M, I, D, Lt, Cl> Fixed<M, I, D, Lt, Cl> {
     /// The configuration.
     pub const NEW: Self = Fixed(PhantomData);
 }
 
-impl<M, I, D, Lt> Default for Fixed<M, I, D, Lt> {
+impl<M, I, D, Lt, Cl> Default for Fixed<M, I, D, Lt, Cl> {
     fn default() -> Self {
         Self::NEW
     }
 }
 
-impl<M, I, D, Lt> Clone for Fixed<M, I, D, Lt> {
+impl<M, I, D, Lt, Cl> Clone for Fixed<M, I, D, Lt, Cl> {
     fn clone(&self) -> Self {
         *self
     }
 }
 
-impl<M, I, D, Lt> Copy for Fixed<M, I, D, Lt> {}
+impl<M, I, D, Lt, Cl> Copy for Fixed<M, I, D, Lt, Cl> {}
 
-impl<M, I, D, Lt> core::fmt::Debug for Fixed<M, I, D, Lt> {
+impl<M, I, D, Lt, Cl> core::fmt::Debug for Fixed<M, I, D, Lt, Cl> {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.write_str("Fixed")
     }
 }
 
-impl<M: Mode, I: Interp, D: Depth, Lt: Lights> Config for Fixed<M, I, D, Lt> {
+impl<M: Mode, I: Interp, D: Depth, Lt: Lights, Cl: Clip> Config for Fixed<M, I, D, Lt, Cl> {
     #[inline(always)]
     fn shading(&self) -> Shading {
         M::SHADING
@@ -242,5 +271,9 @@ impl<M: Mode, I: Interp, D: Depth, Lt: Lights> Config for Fixed<M, I, D, Lt> {
     #[inline(always)]
     fn directional_only(&self) -> bool {
         Lt::DIRECTIONAL_ONLY
+    }
+    #[inline(always)]
+    fn clipping(&self) -> bool {
+        Cl::CLIPPING
     }
 }

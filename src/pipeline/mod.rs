@@ -153,6 +153,8 @@ pub struct DrawStats {
     pub culled: u32,
     /// Needed clipping.
     pub clipped: u32,
+    /// Of those, not drawn because the configuration does not clip ([`config::NoClip`]).
+    pub dropped: u32,
     /// Sent to the rasterizer (after clipping, counting each piece).
     pub rasterized: u32,
     /// Of those, Phong shaded by quadratic Phong ([`PhongEval::Quadratic`]); the other Phong
@@ -547,6 +549,10 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             stats.quadratic += u32::from(self.draw_one(&s, &attrs, source, back, target, depth));
         } else {
             stats.clipped += 1;
+            if !self.config.clipping() {
+                stats.dropped += 1;
+                return;
+            }
             let clips = pos.map(|p| self.eye_clip(*p).1);
             let (drawn, culled, quadratic) = self.draw_clipped(
                 clips,

@@ -9,7 +9,7 @@ use super::{area2, FlatNormal, FrontFace, PhongEval, RasterOf, Renderer, Shading
 use crate::clip::ScreenVertex;
 use crate::light::{Lighting, QuadShade};
 use crate::math::{normalize, normalize_near_unit, V3};
-use crate::raster::{self, Flat, Gouraud, RasterCfg, Shade, F, LEVEL_BIAS, LEVEL_FRAC};
+use crate::raster::{self, Flat, Gouraud, LinearSpan, RasterCfg, Shade, F, LEVEL_BIAS, LEVEL_FRAC};
 use crate::target::{pixel_from_q15, DepthBuffer, Pixel, Target};
 
 /// Phong shading of a unit normal (no position needed); `DIR`: the lighting is directional
@@ -28,6 +28,12 @@ impl<P: Pixel, const L: usize, const K: usize, const DIR: bool> Shade<3, P>
             self.0.shade_unit(V3::ZERO, n)
         };
         pixel_from_q15(c, x, y)
+    }
+
+    // Out of line on every target: the lighting per pixel dwarfs a call.
+    #[inline(never)]
+    fn linear_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<3>) {
+        raster::plain_linear_span::<3, P, Self, DEPTH>(self, row, zrow, sp);
     }
 }
 
@@ -82,6 +88,12 @@ impl<P: Pixel, const L: usize, const K: usize> Shade<6, P> for PhongPos<'_, L, K
             self.base.z.saturating_add(d(a[5])),
         );
         pixel_from_q15(self.lighting.shade_unit(p, n), x, y)
+    }
+
+    // Out of line on every target: the lighting per pixel dwarfs a call.
+    #[inline(never)]
+    fn linear_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<6>) {
+        raster::plain_linear_span::<6, P, Self, DEPTH>(self, row, zrow, sp);
     }
 }
 

@@ -18,7 +18,7 @@ mod setup;
 mod span;
 
 pub(crate) use quadratic::triangle_quadratic;
-pub(crate) use span::{Flat, Gouraud, LEVEL_BIAS, LEVEL_FRAC};
+pub(crate) use span::{plain_linear_span, Flat, Gouraud, LinearSpan, LEVEL_BIAS, LEVEL_FRAC};
 
 use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Pixel, Target};
@@ -37,6 +37,37 @@ pub(crate) trait Shade<const N: usize, P: Pixel> {
     /// to targets without memory then go out as one-colour runs.
     fn constant(&self) -> Option<P> {
         None
+    }
+    /// The values a linear span steps, from the exact values at its first pixel and their
+    /// exact steps (by default these themselves): a shading may pack them.
+    #[inline(always)]
+    fn pack(&self, v: [i32; N], d: [i32; N]) -> ([i32; N], [i32; N]) {
+        (v, d)
+    }
+    /// The pixel from values in [`Shade::pack`]'s form.
+    #[inline(always)]
+    fn pixel_packed(&self, attrs: &[i32; N], x: u16, y: u16) -> P {
+        self.pixel(attrs, x, y)
+    }
+    /// A span of values linear along it, into memory: out of line, so that its loop has the
+    /// registers to itself (inlined into the triangle's row loop, LLVM spilled the stepped
+    /// values and reloaded them per pixel), every value in a register and one addition per
+    /// value and pixel. `DEPTH`: the depth test is on.
+    // Inline on ARMv6-M, whose eight low registers spill the loop either way, so that a
+    // short span does not pay for a call (measured: S1 +3% out of line on the M0).
+    #[cfg_attr(
+        all(target_arch = "arm", not(target_has_atomic = "32")),
+        inline(always)
+    )]
+    #[cfg_attr(
+        not(all(target_arch = "arm", not(target_has_atomic = "32"))),
+        inline(never)
+    )]
+    fn linear_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<N>)
+    where
+        Self: Sized,
+    {
+        span::plain_linear_span::<N, P, Self, DEPTH>(self, row, zrow, sp);
     }
 }
 

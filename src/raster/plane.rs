@@ -61,6 +61,12 @@ pub(super) trait Stepper<const N: usize> {
     fn begin_span(&mut self, len: i32);
     fn current(&self) -> &[i32; N];
     fn step(&mut self);
+    /// The per-pixel increments, if the values are linear along every span: the span loop
+    /// then keeps them in registers rather than stepping the stepper through memory.
+    #[inline(always)]
+    fn linear_step(&self) -> Option<[i32; N]> {
+        None
+    }
 }
 
 /// A plane's value followed from row to row by additions.
@@ -135,6 +141,10 @@ impl<const N: usize> Stepper<N> for Linear<'_, N> {
         for k in 0..N {
             self.a[k] = self.a[k].wrapping_add(self.t[k].gx);
         }
+    }
+    #[inline(always)]
+    fn linear_step(&self) -> Option<[i32; N]> {
+        Some(self.t.map(|t| t.gx))
     }
 }
 
