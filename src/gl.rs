@@ -74,6 +74,11 @@ pub const MODELVIEW_DEPTH: usize = 16;
 /// Depth of the projection stack (OpenGL guarantees 2).
 pub const PROJECTION_DEPTH: usize = 4;
 
+/// Whether [`Renderer::new`] takes a `width × height` image (with 4 to 1 subpixel bits).
+fn size_ok(width: u16, height: u16) -> bool {
+    width > 0 && height > 0 && width.max(height) <= 16384
+}
+
 /// An immediate-mode context drawing into `target` and `depth`.
 pub struct Context<'a, 'd, T: Target, const L: usize = 8> {
     target: &'a mut T,
@@ -105,8 +110,13 @@ pub struct Context<'a, 'd, T: Target, const L: usize = 8> {
 impl<'a, 'd, T: Target, const L: usize> Context<'a, 'd, T, L> {
     /// A context for a `width × height` image, with OpenGL's initial state: identity
     /// matrices, lighting off, colour white, normal (0, 0, 1), smooth shading, no culling, depth
-    /// test off, the OpenGL light model (`LightModel::opengl()`), the default material and no lights. The target and
-    /// depth buffer may hold a band of the image.
+    /// test off, the OpenGL light model (`LightModel::opengl()`), the default material and no
+    /// lights. The target and depth buffer may hold a band of the image.
+    ///
+    /// A size the renderer cannot take (a side of 0 or beyond 16384, see
+    /// [`RenderError::Viewport`](crate::pipeline::RenderError::Viewport)) sets the error flag
+    /// to [`GlError::InvalidValue`], and nothing is drawn until [`Context::viewport`] sets a
+    /// good one.
     pub fn new(target: &'a mut T, depth: &'a mut DepthBuffer<'d>, width: u16, height: u16) -> Self {
         let mut modelview = Vec::new();
         let _ = modelview.push(Mat4::IDENTITY);
@@ -135,7 +145,7 @@ impl<'a, 'd, T: Target, const L: usize> Context<'a, 'd, T, L> {
             prim: None,
             verts: Vec::new(),
             count: 0,
-            error: None,
+            error: (!size_ok(width, height)).then_some(GlError::InvalidValue),
             stats: DrawStats::default(),
         }
     }
@@ -321,10 +331,10 @@ impl<'a, 'd, T: Target, const L: usize> Context<'a, 'd, T, L> {
     // ---- state ----
 
     /// `glViewport` over the whole image (the image size is fixed at creation; this sets the
-    /// size the projection maps to).
+    /// size the projection maps to). `Err` for a side of 0 or beyond 16384.
     pub fn viewport(&mut self, width: u16, height: u16) -> Result<(), GlError> {
         self.outside()?;
-        if width == 0 || height == 0 || u32::from(width.max(height)) << 4 > 1 << 15 {
+        if !size_ok(width, height) {
             return self.fail(GlError::InvalidValue);
         }
         self.width = width;
@@ -391,7 +401,9 @@ impl<'a, 'd, T: Target, const L: usize> Context<'a, 'd, T, L> {
     }
 
     /// `glLight` + `glEnable(GL_LIGHTi)`: sets light `i`, its position and spot direction
-    /// transformed by the current model-view matrix as OpenGL does. `None` disables it.
+    /// transformed by the current model-view matrix as OpenGL does. `None` disables it. Any
+    /// light and any matrix: the transformed position and direction are exact, then saturated
+    /// at the 16.16 range ([`Mat4::transform_point`], [`Mat4::transform_direction`]).
     pub fn light(&mut self, i: usize, light: Option<Light>) -> Result<(), GlError> {
         self.outside()?;
         if i >= L {
@@ -427,7 +439,8 @@ impl<'a, 'd, T: Target, const L: usize> Context<'a, 'd, T, L> {
         }
     }
 
-    /// `glNormal` from fixed-point components.
+    /// `glNormal` from fixed-point components: any `Vec3` (only its direction matters; zero
+    /// lights with the ambient and emitted terms only).
     pub fn normal_v(&mut self, n: Vec3) {
         self.normal = n;
     }
@@ -471,7 +484,8 @@ impl<'a, 'd, T: Target, const L: usize> Context<'a, 'd, T, L> {
         Ok(())
     }
 
-    /// `glVertex3f`: draws every triangle this vertex completes.
+    /// `glVertex3f`: draws every triangle this vertex completes. `Err` (`InvalidValue`) for
+    /// NaN, infinities and components beyond ±32768 (what [`Vec3::from_f32`] refuses).
     pub fn vertex(&mut self, x: f32, y: f32, z: f32) -> Result<(), GlError> {
         match Vec3::from_f32(x, y, z) {
             Ok(p) => self.vertex_v(p),
@@ -479,7 +493,12 @@ impl<'a, 'd, T: Target, const L: usize> Context<'a, 'd, T, L> {
         }
     }
 
-    /// `glVertex` from a fixed-point position.
+    /// `glVertex` from a fixed-point position: any `Vec3`. Unlike [`Mesh::new`], which holds
+    /// positions to ±16384, immediate mode takes the whole 16.16 range: the vertex stage is
+    /// exact for every position and matrix, and saturates eye-space coordinates at the 16.16
+    /// range (see [`Mat4`]).
+    ///
+    /// [`Mesh::new`]: crate::geometry::Mesh::new
     pub fn vertex_v(&mut self, p: Vec3) -> Result<(), GlError> {
         let Some(prim) = self.prim else {
             return self.fail(GlError::InvalidOperation);

@@ -9,7 +9,7 @@
 use crate::clip::{clip_polygon, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES, MAX_POLY};
 use crate::geometry::Mesh;
 use crate::light::{Lighting, QuadShade};
-use crate::math::{mul_wide, normalize, normalize_near_unit, Vec3, V3};
+use crate::math::{normalize, normalize_near_unit, row_point, Vec3, V3};
 use crate::raster::{self, Flat, Gouraud, Raster, Shade, F, LEVEL_BIAS, LEVEL_FRAC};
 use crate::target::{pixel_from_q15, DepthBuffer, Pixel, Target};
 use crate::transform::{Mat4, NormalMatrix, VertexPlan};
@@ -123,8 +123,11 @@ pub enum FlatNormal {
 /// Why drawing could not start.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RenderError {
-    /// `width · 2^subpixel_bits` or `height · 2^subpixel_bits` exceeds 2¹⁵, or a size is 0,
-    /// or the subpixel bits are outside 1..=8.
+    /// The image size and subpixel bits do not fit the rasterizer's 16-bit screen
+    /// coordinates: a size is 0, or `max(width, height) · 2^subpixel_bits` exceeds 2¹⁵, or the
+    /// subpixel bits are outside 1..=8. Sizes up to 2048 take 4 bits, up to 4096 3, up to 8192
+    /// 2 and up to 16384 1 ([`Renderer::new`] picks the most that fit); larger images must be
+    /// drawn as tiles of at most 16384 pixels a side (a projection per tile).
     Viewport,
     /// The vertex cache is shorter than the mesh's vertex count.
     CacheTooSmall {
@@ -216,15 +219,10 @@ pub struct Renderer<'l, const L: usize = 8, const K: usize = 128> {
     pub(crate) unlit: bool,
 }
 
+/// Clip coordinates (16.16 in `i64`) of an eye-space point: exact for any matrix and any
+/// point, below 2⁴⁸ in magnitude, which is the clipping stage's domain.
 fn clip_of(proj: &Mat4, eye: V3) -> [i64; 4] {
-    proj.m.map(|r| {
-        (mul_wide(r[0], eye.x)
-            + mul_wide(r[1], eye.y)
-            + mul_wide(r[2], eye.z)
-            + (i64::from(r[3]) << 16)
-            + (1 << 15))
-            >> 16
-    })
+    proj.m.map(|r| row_point(&r, eye))
 }
 
 /// Twice the signed area of three screen points (y down).
@@ -299,8 +297,11 @@ impl<P: Pixel, const L: usize, const K: usize> Shade<6, P> for PhongPos<'_, L, K
 }
 
 impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
-    /// A renderer for a `width × height` image with 4 subpixel bits, identity matrices,
-    /// Gouraud shading, back-face culling, depth test on, face normals for flat shading.
+    /// A renderer for a `width × height` image with the most subpixel bits (up to 4) that the
+    /// size allows (4 up to 2048 pixels a side, 3 up to 4096, 2 up to 8192, 1 up to 16384),
+    /// identity matrices, Gouraud shading, back-face culling, depth test on, face normals for
+    /// flat shading. `Err` for a zero size or a side beyond 16384 (see
+    /// [`RenderError::Viewport`]).
     pub fn new(lighting: &'l Lighting<L, K>, width: u16, height: u16) -> Result<Self, RenderError> {
         let mut r = Renderer {
             lighting,
@@ -317,7 +318,11 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K> {
             phong: PhongEval::Exact,
             unlit: false,
         };
-        r.set_viewport(width, height, 4)?;
+        // The most bits, from 4 down, for which the larger side fits; where none does (a side
+        // beyond 16384) or the size is 0, set_viewport refuses it.
+        let side = u32::from(width.max(height));
+        let bits = (1..=4).rev().find(|b| side << b <= 1 << 15).unwrap_or(4);
+        r.set_viewport(width, height, bits)?;
         Ok(r)
     }
 

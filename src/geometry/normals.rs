@@ -65,12 +65,19 @@ pub struct NormalsOutput {
 }
 
 /// The buffer sizes for a mesh of `vertices` positions and `triangles` triangles.
+///
+/// Saturating: for inputs so large that a size would exceed `usize::MAX` (no buffer can be that
+/// long), that size is `usize::MAX`, never a wrapped, too-small one; [`crease_normals`] refuses
+/// such inputs anyway ([`NormalsError::TooLarge`]).
 pub const fn normals_size(vertices: usize, triangles: usize) -> NormalsSize {
-    let corners = 3 * triangles;
+    let corners = triangles.saturating_mul(3);
     NormalsSize {
         // weld(n) + order(n) + offsets(n+1) + incidence(3m) + corner output(3m) + faces(4m)
         // + corner angles(3m).
-        scratch: 3 * vertices + 1 + 13 * triangles,
+        scratch: vertices
+            .saturating_mul(3)
+            .saturating_add(1)
+            .saturating_add(triangles.saturating_mul(13)),
         vertices: if corners < 65536 { corners } else { 65536 },
         triangles,
     }

@@ -1,17 +1,30 @@
 //! The vertex stage: 4 × 4 fixed-point matrices (OpenGL conventions: column vectors, the eye
 //! looking down −z), eye-space positions and normals, clip coordinates.
 //!
-//! Matrix entries are 16.16. Products are accumulated exactly in 64 bits per vertex (cheap on
-//! the M4, a library call on the M0, and done once per vertex, not per pixel) and rounded once.
+//! Matrix entries are 16.16. Products are accumulated exactly per vertex (64-bit products:
+//! cheap on the M4, built from 32-bit ones on the M0, and done once per vertex, not per pixel)
+//! and rounded once.
+//!
+//! Domain: every function here accepts every value of its argument types. Sums of products
+//! that could leave `i64` (a row times a vector when entries and coordinates both come near
+//! ±32768) are accumulated wider (`math::Wide`), so the exact value is always known; results
+//! in 16.16 are then rounded and saturated to the 16.16 range, and clip coordinates, which
+//! are `i64`, need no saturation at all.
 
 // `!(x > 0.0)` is meant: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 #[cfg(test)]
 use crate::math::mul_wide_split;
-use crate::math::{mul_wide, normalize, Scalar, Vec3, V3};
+use crate::math::{mul_wide, normalize, row_point, Scalar, Vec3, Wide, V3};
 
 /// A 4 × 4 matrix of 16.16 entries, `m[row][col]`, acting on column vectors.
+///
+/// Any entries are accepted (the whole `i32` range of each), by every operation. Products
+/// ([`Mat4::mul`], [`Mat4::transform_point`], [`Mat4::transform_direction`]) are computed
+/// exactly, then rounded to nearest 16.16 and **saturated**: an entry or component whose exact
+/// value lies beyond the 16.16 range (about ±32768) becomes `i32::MAX` or `i32::MIN` bits, so
+/// a chain of large scales ends at the range's edge rather than wrapping around.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Mat4 {
     /// Rows of 16.16 bit patterns (1.0 = 65536).
@@ -76,15 +89,16 @@ impl Mat4 {
         self.m.map(|r| r.map(|v| v as f32 / 65536.0))
     }
 
-    /// `self · o`, rounded to 16.16 and saturated.
+    /// `self · o`, exact, then rounded to 16.16 and saturated (see [`Mat4`]).
     pub fn mul(&self, o: &Mat4) -> Mat4 {
         let mut m = [[0i32; 4]; 4];
         for (i, row) in m.iter_mut().enumerate() {
             for (j, e) in row.iter_mut().enumerate() {
-                let s: i64 = (0..4)
-                    .map(|k| i64::from(self.m[i][k]) * i64::from(o.m[k][j]))
-                    .sum();
-                *e = round16(s);
+                let mut w = Wide::new(1 << 15);
+                for k in 0..4 {
+                    w = w.mac(self.m[i][k], o.m[k][j]);
+                }
+                *e = w.shr16_sat();
             }
         }
         Mat4 { m }
@@ -199,46 +213,33 @@ impl Mat4 {
         ])
     }
 
-    /// `M · (v, 1)`: the transformed point, rounded to 16.16 and saturated.
+    /// `M · (v, 1)`: the transformed point (the `w` row is ignored), exact, then rounded to
+    /// 16.16 and saturated.
     pub fn transform_point(&self, v: Vec3) -> Vec3 {
-        let r = self.point_q32(v.bits());
-        Vec3::from_bits(round16(r[0]), round16(r[1]), round16(r[2]))
+        let e = self.eye_point(v.bits());
+        Vec3::from_bits(e.x, e.y, e.z)
     }
 
-    /// `M · (v, 0)`: the transformed direction (upper 3 × 3 only), rounded and saturated.
+    /// `M · (v, 0)`: the transformed direction (upper 3 × 3 only), exact, then rounded to
+    /// 16.16 and saturated.
     pub fn transform_direction(&self, v: Vec3) -> Vec3 {
-        let (x, y, z) = (
-            i64::from(v.x.to_bits()),
-            i64::from(v.y.to_bits()),
-            i64::from(v.z.to_bits()),
-        );
-        let r = self
-            .m
-            .map(|r| i64::from(r[0]) * x + i64::from(r[1]) * y + i64::from(r[2]) * z);
-        Vec3::from_bits(round16(r[0]), round16(r[1]), round16(r[2]))
+        let v = v.bits();
+        let row = |r: &[i32; 4]| {
+            Wide::new(1 << 15)
+                .mac(r[0], v.x)
+                .mac(r[1], v.y)
+                .mac(r[2], v.z)
+                .shr16_sat()
+        };
+        Vec3::from_bits(row(&self.m[0]), row(&self.m[1]), row(&self.m[2]))
     }
 
-    /// The homogeneous product of `(v, 1)`, exact, with 32 fractional bits.
-    pub(crate) fn point_q32(&self, v: V3) -> [i64; 4] {
-        self.m.map(|r| {
-            mul_wide(r[0], v.x)
-                + mul_wide(r[1], v.y)
-                + mul_wide(r[2], v.z)
-                + (i64::from(r[3]) << 16)
-        })
-    }
-
-    /// `round16` of the first three rows of [`Mat4::point_q32`]: an eye-space position.
+    /// The eye-space position of a model-space point: the first three rows of `M · (v, 1)`,
+    /// rounded to 16.16 and saturated, as [`Mat4::transform_point`] (for any matrix and point;
+    /// points within ±16384, such as mesh vertices, take plain 64-bit sums).
     #[inline(always)]
     pub(crate) fn eye_point(&self, v: V3) -> V3 {
-        let row = |r: &[i32; 4]| {
-            round16(
-                mul_wide(r[0], v.x)
-                    + mul_wide(r[1], v.y)
-                    + mul_wide(r[2], v.z)
-                    + (i64::from(r[3]) << 16),
-            )
-        };
+        let row = |r: &[i32; 4]| sat32(row_point(r, v));
         V3::new(row(&self.m[0]), row(&self.m[1]), row(&self.m[2]))
     }
 
@@ -267,7 +268,8 @@ impl Mat4 {
 
     /// Clip coordinates of an eye-space point through a matrix for which
     /// [`Mat4::is_perspective`] holds: the general product's value with the zero terms left out
-    /// (`w = (−2^16·z + 2^15) >> 16 = −z` exactly).
+    /// (`w = (−2^16·z + 2^15) >> 16 = −z` exactly). One product per row cannot overflow:
+    /// at most 2⁶² + 2⁴⁷ + 2¹⁵ < 2⁶³ for any matrix and any `e`.
     #[inline(always)]
     pub(crate) fn perspective_clip(&self, e: V3) -> [i64; 4] {
         let m = &self.m;
@@ -394,9 +396,9 @@ impl NormalMatrix {
     }
 }
 
-/// Rounds a 32-fraction-bit value to 16.16, saturating.
-pub(crate) fn round16(v: i64) -> i32 {
-    ((v + (1 << 15)) >> 16).clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
+/// `v` saturated to `i32`.
+pub(crate) fn sat32(v: i64) -> i32 {
+    v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
 }
 
 /// `sqrt` for the few setup computations done in `f32` (a Newton-refined bit trick, relative
@@ -503,8 +505,8 @@ mod tests {
             t.m[3] = [any(&mut st), any(&mut st), any(&mut st), any(&mut st)];
             assert!(t.is_translation());
             let e = t.eye_point(v);
-            let q = t.point_q32(v);
-            assert_eq!(e, V3::new(round16(q[0]), round16(q[1]), round16(q[2])));
+            let q = t.transform_point(Vec3::from_bits(v.x, v.y, v.z)).bits();
+            assert_eq!(e, q);
             let want = [
                 v.x.saturating_add(t.m[0][3]),
                 v.y.saturating_add(t.m[1][3]),
