@@ -307,8 +307,11 @@ fn bad_inputs_are_errors() {
         &mut ot,
     )
     .unwrap();
-    assert_eq!(r.vertices, 1);
-    assert_eq!(on[0], Vec3::ZERO);
+    // Its corners stay distinct output vertices (one shared vertex would make the output a
+    // triangle that `Mesh::new` refuses).
+    assert_eq!(r.vertices, 3);
+    assert_eq!(on[..3], [Vec3::ZERO; 3]);
+    assert!(microshade::geometry::Mesh::new(&op[..3], &on[..3], &ot[..1]).is_ok());
 }
 
 #[test]
