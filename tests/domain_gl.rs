@@ -4,7 +4,6 @@
 //! debug profile checks overflow) and nothing is written outside the target.
 
 mod domain_support;
-#[allow(dead_code)]
 mod support;
 
 use domain_support::{exact_transform, Rng};

@@ -3,7 +3,6 @@
 //! profile an overflow anywhere panics; a write outside the target is counted.
 
 mod domain_support;
-#[allow(dead_code)]
 mod support;
 
 use domain_support::Rng;
