@@ -12,7 +12,7 @@ mod shading;
 use crate::clip::{clip_polygon, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES, MAX_POLY};
 use crate::geometry::Mesh;
 use crate::light::Lighting;
-use crate::math::{mul_wide, Vec3, V3};
+use crate::math::{row_point, Vec3, V3};
 use crate::raster::RasterCfg;
 use crate::target::{DepthBuffer, Target};
 use crate::transform::{Mat4, NormalMatrix, VertexPlan};
@@ -127,8 +127,11 @@ pub enum FlatNormal {
 /// Why drawing could not start.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RenderError {
-    /// `width · 2^subpixel_bits` or `height · 2^subpixel_bits` exceeds 2¹⁵, or a size is 0,
-    /// or the subpixel bits are outside 1..=8.
+    /// The image size and subpixel bits do not fit the rasterizer's 16-bit screen
+    /// coordinates: a size is 0, or `max(width, height) · 2^subpixel_bits` exceeds 2¹⁵, or the
+    /// subpixel bits are outside 1..=8. Sizes up to 2048 take 4 bits, up to 4096 3, up to 8192
+    /// 2 and up to 16384 1 ([`Renderer::new`] picks the most that fit); larger images must be
+    /// drawn as tiles of at most 16384 pixels a side (a projection per tile).
     Viewport,
     /// The configuration links only the directional lighting path
     /// ([`config::Directional`]) and the lighting is not such ([`Lighting::is_directional`]).
@@ -259,15 +262,10 @@ impl<C: Config> RasterCfg for RasterOf<C> {
     }
 }
 
+/// Clip coordinates (16.16 in `i64`) of an eye-space point: exact for any matrix and any
+/// point, below 2⁴⁸ in magnitude, which is the clipping stage's domain.
 fn clip_of(proj: &Mat4, eye: V3) -> [i64; 4] {
-    proj.m.map(|r| {
-        (mul_wide(r[0], eye.x)
-            + mul_wide(r[1], eye.y)
-            + mul_wide(r[2], eye.z)
-            + (i64::from(r[3]) << 16)
-            + (1 << 15))
-            >> 16
-    })
+    proj.m.map(|r| row_point(&r, eye))
 }
 
 /// Twice the signed area of three screen points (y down).
@@ -277,9 +275,11 @@ fn area2(a: (i32, i32), b: (i32, i32), c: (i32, i32)) -> i64 {
 }
 
 impl<'l, const L: usize, const K: usize> Renderer<'l, L, K, Dynamic> {
-    /// A renderer for a `width × height` image with 4 subpixel bits, identity matrices,
-    /// Gouraud shading, back-face culling, depth test on, face normals for flat shading, every
-    /// choice open at run time ([`Dynamic`]).
+    /// A renderer for a `width × height` image with the most subpixel bits (up to 4) that the
+    /// size allows (4 up to 2048 pixels a side, 3 up to 4096, 2 up to 8192, 1 up to 16384),
+    /// identity matrices, Gouraud shading, back-face culling, depth test on, face normals for
+    /// flat shading, every choice open at run time ([`Dynamic`]). `Err` for a zero size or a
+    /// side beyond 16384 (see [`RenderError::Viewport`]).
     pub fn new(lighting: &'l Lighting<L, K>, width: u16, height: u16) -> Result<Self, RenderError> {
         Self::with_config(lighting, width, height, Dynamic::default())
     }
@@ -303,7 +303,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K, Dynamic> {
 
 impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     /// A renderer with the configuration `config` (see [`Renderer::new`] for the other
-    /// settings). `Err(RenderError::Lighting)` if the configuration links only the directional
+    /// settings, the subpixel bits among them). `Err(RenderError::Lighting)` if the configuration links only the directional
     /// lighting path and `lighting` needs another.
     pub fn with_config(
         lighting: &'l Lighting<L, K>,
@@ -325,7 +325,11 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             front_face: FrontFace::Ccw,
             flat_normal: FlatNormal::Face,
         };
-        r.set_viewport(width, height, 4)?;
+        // The most bits, from 4 down, for which the larger side fits; where none does (a side
+        // beyond 16384) or the size is 0, set_viewport refuses it.
+        let side = u32::from(width.max(height));
+        let bits = (1..=4).rev().find(|b| side << b <= 1 << 15).unwrap_or(4);
+        r.set_viewport(width, height, bits)?;
         Ok(r)
     }
 
