@@ -207,8 +207,37 @@ fn uv_sphere_counts_match_formula() {
     }
 }
 
+/// S1's mesh as its definition's generator writes it (`bench-fw/ref/s1_mesh.py`, float64):
+/// positions, normals and 0-based triangles.
+fn s1_definition() -> (Vec<P>, Vec<P>, Vec<[usize; 3]>) {
+    let obj = include_str!("../bench-fw/ref/S1_sphere.obj");
+    let (mut v, mut vn, mut f) = (Vec::new(), Vec::new(), Vec::new());
+    for line in obj.lines() {
+        let mut w = line.split_whitespace();
+        let kind = w.next();
+        let rest: Vec<&str> = w.collect();
+        let xyz = || -> P { [0, 1, 2].map(|k| rest[k].parse::<f64>().expect("number")) };
+        match kind {
+            Some("v") => v.push(xyz()),
+            Some("vn") => vn.push(xyz()),
+            Some("f") => f.push([0, 1, 2].map(|k| {
+                let (i, n) = rest[k].split_once("//").expect("v//vn");
+                assert_eq!(i, n, "normal index = vertex index");
+                i.parse::<usize>().expect("index") - 1
+            })),
+            _ => {}
+        }
+    }
+    (v, vn, f)
+}
+
+/// The 16.16 grid point nearest to `x` (ties to even, as `fixed`'s `from_num` rounds).
+fn to_grid(x: f64) -> i32 {
+    (x * 65536.0).round_ties_even() as i32
+}
+
 #[test]
-fn uv_sphere_benchmark_layout() {
+fn uv_sphere_is_the_s1_mesh() {
     assert_eq!(
         uv_sphere_size(32, 16),
         Ok(ShapeSize {
@@ -219,19 +248,60 @@ fn uv_sphere_benchmark_layout() {
     let m = generate(uv_sphere_size(32, 16).unwrap(), |p, n, t| {
         uv_sphere(1.0, 32, 16, p, n, t)
     });
-    assert_eq!((m.positions.len(), m.triangles.len()), (482, 960));
+    let (v, vn, f) = s1_definition();
+    assert_eq!((v.len(), vn.len(), f.len()), (482, 482, 960));
+    // Triangle by triangle: the same indices in the same order.
+    for (i, (a, b)) in f.iter().zip(&m.triangles).enumerate() {
+        assert_eq!(a, b, "triangle {i}");
+    }
+    // Vertex by vertex: within one grid step of the float64 definition, normals too.
+    let mut exact = 0;
+    for (i, (d, got)) in v.iter().zip(&m.raw_positions).enumerate() {
+        let want = d.map(to_grid);
+        for k in 0..3 {
+            assert!(
+                (want[k] - got[k]).abs() <= 1,
+                "vertex {i}: {got:?} against {want:?} ({d:?})"
+            );
+        }
+        exact += usize::from(want == *got);
+    }
+    for (i, (d, got)) in vn.iter().zip(&m.normals).enumerate() {
+        for k in 0..3 {
+            assert!(
+                (to_grid(d[k]) - to_grid(got[k])).abs() <= 1,
+                "normal {i}: {got:?} against {d:?}"
+            );
+        }
+    }
+    // The comparison is not vacuous: most vertices land on the same grid point (all 482 of
+    // them when this was written).
+    assert!(exact > 400, "{exact} of 482 vertices exact");
     assert_eq!(m.raw_positions[0], [0, 65536, 0]);
     assert_eq!(m.raw_positions[481], [0, -65536, 0]);
-    // The same layout as the host reference the benchmark scene is built from.
-    let r = microshade_ref::mesh::uv_sphere(32, 16);
-    assert_eq!(r.positions.len(), m.positions.len());
-    assert_eq!(r.triangles, m.triangles);
-    for (a, b) in r.positions.iter().zip(&m.positions) {
-        assert!(length(sub(*a, *b)) < 2e-5, "{a:?} vs {b:?}");
+}
+
+#[test]
+fn uv_sphere_scales_the_unit_sphere() {
+    // Other radii are the unit sphere scaled, in the same layout.
+    let unit = generate(uv_sphere_size(24, 12).unwrap(), |p, n, t| {
+        uv_sphere(1.0, 24, 12, p, n, t)
+    });
+    let big = generate(uv_sphere_size(24, 12).unwrap(), |p, n, t| {
+        uv_sphere(250.0, 24, 12, p, n, t)
+    });
+    assert_eq!(unit.triangles, big.triangles);
+    assert_eq!(unit.normals, big.normals);
+    for (a, b) in unit.positions.iter().zip(&big.positions) {
+        assert!(
+            length(sub(scale_p(*a, 250.0), *b)) < 250.0 * 2e-5,
+            "{a:?} vs {b:?}"
+        );
     }
-    for (a, b) in r.normals.iter().zip(&m.normals) {
-        assert!(length(sub(*a, *b)) < 2e-5, "{a:?} vs {b:?}");
-    }
+}
+
+fn scale_p(a: P, s: f64) -> P {
+    a.map(|c| c * s)
 }
 
 #[test]
@@ -281,7 +351,8 @@ fn uv_sphere_bad_parameters() {
     let size = uv_sphere_size(65534, 2).unwrap();
     assert_eq!(size.vertices, 65536);
     let m = generate(size, |p, n, t| uv_sphere(1.0, 65534, 2, p, n, t));
-    assert_eq!(m.triangles.last().unwrap()[0], 65535);
+    // The last triangle (bottom cap) reaches the south pole, vertex 65535.
+    assert_eq!(m.triangles.last().unwrap()[1], 65535);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -128,19 +128,23 @@ pub fn uv_sphere_size(segments: u16, rings: u16) -> Result<ShapeSize, ShapeError
     size(quads + 2, 2 * quads)
 }
 
-/// A UV sphere of `radius` centred on the origin with its poles on the y axis, for smooth
-/// round test and demo objects.
+/// A UV sphere of `radius` centred on the origin with its poles on the y axis: the mesh of
+/// the benchmark scene S1 (`bench-fw/ref/S1.md`) for `(1.0, 32, 16)`, vertex for vertex and
+/// triangle for triangle, so that a renderer built on it measures S1 and nothing else.
 ///
 /// Vertices ([`uv_sphere_size`]: `segments·(rings − 1) + 2`): the north pole
 /// `(0, radius, 0)` (vertex 0), then `rings − 1` rings of `segments` vertices (ring `i` in
 /// `1..rings` at polar angle `θ = π·i/rings`, its vertex `j` at azimuth `φ = 2π·j/segments`,
-/// at `radius·(sin θ cos φ, cos θ, sin θ sin φ)`, index `1 + (i − 1)·segments + j`), then the
+/// at `radius·(sin θ cos φ, cos θ, −sin θ sin φ)`, index `1 + (i − 1)·segments + j`), then the
 /// south pole (last vertex). The normal is the unit position.
 ///
-/// Triangles (`2·segments·(rings − 1)`): the top cap fan (`segments`), `rings − 2` bands of
-/// two triangles per quad, the bottom cap fan (`segments`). `(32, 16)` gives 482 vertices and
-/// 960 triangles; this layout is the benchmark "sphere" scene's (the same as the host
-/// reference's `uv_sphere`), so keep it.
+/// Triangles (`2·segments·(rings − 1)`), with `v(i, j)` the vertex above and `j + 1` taken
+/// modulo `segments`: the top cap `(N, v(1, j), v(1, j + 1))` for each `j`; then for each band
+/// `i` in `1..rings − 1` and each `j` the quad `a = v(i, j)`, `b = v(i + 1, j)`,
+/// `c = v(i + 1, j + 1)`, `d = v(i, j + 1)` as `(a, b, c)`, `(a, c, d)`; then the bottom cap
+/// `(v(rings − 1, j), S, v(rings − 1, j + 1))`. `(32, 16)` gives 482 vertices and
+/// 960 triangles. Positions are within one 2⁻¹⁶ step of the `f64` values rounded to the grid
+/// (`tests/shapes.rs` checks S1 against the definition's generator).
 ///
 /// `BadParameters` for `segments < 3`, `rings < 2`, more than 65536 vertices, or `radius` not
 /// finite or not in (0, 16384]; `BufferTooSmall` if a buffer is too short.
@@ -169,7 +173,7 @@ pub fn uv_sphere(
         let (st, ct) = sin_cos(PI * i as f32 / rings as f32);
         for j in 0..segs {
             let (sp, cp) = turn(j, segs);
-            put((1 + (i - 1) * segs + j) as usize, [st * cp, ct, st * sp]);
+            put((1 + (i - 1) * segs + j) as usize, [st * cp, ct, -(st * sp)]);
         }
     }
     put(south, [0.0, -1.0, 0.0]);
@@ -182,18 +186,18 @@ pub fn uv_sphere(
         t += 1;
     };
     for j in 0..segs {
-        tri(0, ring(1, j + 1), ring(1, j));
+        tri(0, ring(1, j), ring(1, j + 1));
     }
     for i in 1..rings - 1 {
         for j in 0..segs {
-            let (a, b) = (ring(i, j), ring(i, j + 1));
-            let (c, d) = (ring(i + 1, j), ring(i + 1, j + 1));
-            tri(a, b, d);
-            tri(a, d, c);
+            let (a, b) = (ring(i, j), ring(i + 1, j));
+            let (c, d) = (ring(i + 1, j + 1), ring(i, j + 1));
+            tri(a, b, c);
+            tri(a, c, d);
         }
     }
     for j in 0..segs {
-        tri(south as u16, ring(rings - 1, j), ring(rings - 1, j + 1));
+        tri(ring(rings - 1, j), south as u16, ring(rings - 1, j + 1));
     }
     Ok(needed)
 }
