@@ -12,7 +12,12 @@
 //!
 //! S2 is S1 with Phong shading, S3 with flat shading, and [`Scene::S1Bands`] is S1 drawn in four
 //! bands of 60 rows (a 240 × 60 framebuffer and depth buffer; vertices processed once,
-//! `draw_processed` per band).
+//! `draw_processed` per band). [`Scene::S1Band8`] is S1 in 30 bands of 8 rows, the shape a
+//! 16 KiB part needs; [`Scene::CoarseBand4`] S1's scene with a 12 × 6 sphere in 60 bands of 4
+//! rows, which fits the `microbit` machine's 16 KiB today (the 32 × 16 sphere's vertex cache
+//! alone does not, and with 8-row bands the stack does not either).
+//!
+//! The mesh of S1 is S1.md's to the bit: [`spheres`] is baked from the definition's generator.
 //!
 //! [`VARIANTS`] are S1, S2 and S3 with one numeric setting changed from the library's default
 //! ([`Config::DEFAULT`]: 128-entry power tables, 4 subpixel bits, screen-linear
@@ -35,7 +40,7 @@ use microshade::pipeline::{
     CachedVertex, Cull, DrawStats, Interpolation, PhongEval, Renderer, Shading,
 };
 use microshade::target::{DepthBuffer, Framebuffer};
-use microshade::transform::{sin_cos, Mat4};
+use microshade::transform::Mat4;
 
 /// Sphere segments (around y).
 pub const SEGMENTS: usize = 32;
@@ -61,6 +66,17 @@ pub const FILL_POSITIONS: [Vec3; 4] = {
 };
 /// The filling quad's two triangles, counter-clockwise towards the viewer.
 pub const FILL_TRIANGLES: [[u16; 3]; 2] = [[0, 1, 2], [0, 2, 3]];
+
+/// The benchmark's spheres in S1's layout (`ref/S1.md`), baked by `ref/bake_s1.py` from the
+/// definition's own generator (`ref/s1_mesh.py`) so that the firmware reads them from flash:
+/// [`spheres::S1_POSITIONS`] and [`spheres::S1_TRIANGLES`] are S1 (the host tests compare them
+/// with `ref/S1_sphere.obj` and with `microshade::geometry::shapes::uv_sphere`);
+/// `COARSE_*` (12 × 6) is the small sphere of the 16 KiB `microbit` harness.
+#[allow(clippy::large_const_arrays)]
+pub mod spheres {
+    use microshade::math::Vec3;
+    include!("spheres.rs");
+}
 
 /// The baked demo meshes (`microshade bake`, crease 60°, from `assets/` of the library): the
 /// files the CLI's tests keep fresh (`cli/tests/bake.rs` bakes them anew and compares).
@@ -95,8 +111,18 @@ pub const HEIGHT: u16 = 240;
 pub const PIXELS: usize = WIDTH as usize * HEIGHT as usize;
 /// Rows per band in [`Scene::S1Bands`].
 pub const BAND_ROWS: u16 = 60;
-/// Pixels in one band.
+/// Pixels in one band of [`Scene::S1Bands`].
 pub const BAND_PIXELS: usize = WIDTH as usize * BAND_ROWS as usize;
+/// Rows per band in [`Scene::S1Band8`].
+pub const SMALL_BAND_ROWS: u16 = 8;
+/// Pixels in one band of 8 rows.
+pub const SMALL_BAND_PIXELS: usize = WIDTH as usize * SMALL_BAND_ROWS as usize;
+/// Rows per band in [`Scene::CoarseBand4`].
+pub const TINY_BAND_ROWS: u16 = 4;
+/// Pixels in one band of 4 rows.
+pub const TINY_BAND_PIXELS: usize = WIDTH as usize * TINY_BAND_ROWS as usize;
+/// Vertices of the coarse sphere ([`spheres::COARSE_POSITIONS`]).
+pub const COARSE_VERTICES: usize = spheres::COARSE_POSITIONS.len();
 
 /// The clear colour. Every lit pixel of the scenes differs from it (the ambient term alone
 /// gives red 5, green 4, blue 1 in RGB565), so covered pixels are the non-background ones.
@@ -117,6 +143,13 @@ pub enum Scene {
     S3,
     /// S1 in four bands of 60 rows.
     S1Bands,
+    /// S1 in 30 bands of 8 rows.
+    S1Band8,
+    /// S1's scene with the coarse 12 × 6 sphere, whole frame (the reference of
+    /// [`Scene::CoarseBand4`]).
+    Coarse,
+    /// The coarse sphere in 60 bands of 4 rows: the scene of the `microbit` harness.
+    CoarseBand4,
     /// A two-triangle quad filling the screen, flat (variants only): the span loop's cost per
     /// pixel, with the set-up spread over 57 600 pixels.
     FillFlat,
@@ -139,6 +172,10 @@ impl Scene {
     /// Every scene, in the order they are run.
     pub const ALL: [Scene; 4] = [Scene::S1, Scene::S2, Scene::S3, Scene::S1Bands];
 
+    /// Scenes the host renders besides [`Scene::ALL`]: the small-band scenes (the firmware
+    /// for 16 KiB parts runs them) and their whole-frame reference.
+    pub const SMALL: [Scene; 3] = [Scene::S1Band8, Scene::Coarse, Scene::CoarseBand4];
+
     /// The name printed in the results.
     pub const fn name(self) -> &'static str {
         match self {
@@ -146,6 +183,9 @@ impl Scene {
             Scene::S2 => "S2",
             Scene::S3 => "S3",
             Scene::S1Bands => "S1-bands",
+            Scene::S1Band8 => "S1-band8",
+            Scene::Coarse => "coarse",
+            Scene::CoarseBand4 => "coarse-band4",
             Scene::FillFlat => "fill-flat",
             Scene::FillGouraud => "fill-Gouraud",
             Scene::FillPhong => "fill-Phong",
@@ -158,7 +198,13 @@ impl Scene {
     /// The shading mode.
     pub const fn shading(self) -> Shading {
         match self {
-            Scene::S1 | Scene::S1Bands | Scene::FillGouraud | Scene::Bunny => Shading::Gouraud,
+            Scene::S1
+            | Scene::S1Bands
+            | Scene::S1Band8
+            | Scene::Coarse
+            | Scene::CoarseBand4
+            | Scene::FillGouraud
+            | Scene::Bunny => Shading::Gouraud,
             Scene::FillFlat => Shading::Flat,
             Scene::FillPhong | Scene::S4 | Scene::Teapot => Shading::Phong,
             Scene::S2 => Shading::Phong,
@@ -170,6 +216,26 @@ impl Scene {
     /// variants' settings.
     pub const fn is_s123(self) -> bool {
         matches!(self, Scene::S1 | Scene::S2 | Scene::S3)
+    }
+
+    /// Rows per band, for the scenes drawn in bands.
+    pub const fn band_rows(self) -> Option<u16> {
+        match self {
+            Scene::S1Bands => Some(BAND_ROWS),
+            Scene::S1Band8 => Some(SMALL_BAND_ROWS),
+            Scene::CoarseBand4 => Some(TINY_BAND_ROWS),
+            _ => None,
+        }
+    }
+
+    /// The sphere the scene draws: S1's, or the coarse one.
+    pub fn sphere(self) -> (&'static [Vec3], &'static [[u16; 3]]) {
+        match self {
+            Scene::Coarse | Scene::CoarseBand4 => {
+                (&spheres::COARSE_POSITIONS, &spheres::COARSE_TRIANGLES)
+            }
+            _ => (&spheres::S1_POSITIONS, &spheres::S1_TRIANGLES),
+        }
     }
 
     /// Whether this is one of the filling-quad scenes (drawn from [`FILL_POSITIONS`]).
@@ -303,49 +369,6 @@ pub const VARIANTS: [Variant; 39] = [
     variant("bunny", Scene::Bunny, Config::DEFAULT),
 ];
 
-/// Fills `positions` (which are also the normals) and `triangles` with the S1 sphere.
-///
-/// Generated in `f32` with the library's `sin_cos`: IEEE single-precision arithmetic rounds
-/// the same in hardware and in the soft-float routines, so every target gets the same bits
-/// (the checksums compare them).
-pub fn generate_sphere(positions: &mut [Vec3; VERTICES], triangles: &mut [[u16; 3]; TRIANGLES]) {
-    use core::f32::consts::PI;
-    positions[0] = Vec3::from_bits(0, 1 << 16, 0);
-    for i in 1..RINGS {
-        let theta = PI * i as f32 / RINGS as f32;
-        let (r, y) = sin_cos(theta);
-        for j in 0..SEGMENTS {
-            let phi = 2.0 * PI * j as f32 / SEGMENTS as f32;
-            let (s, c) = sin_cos(phi);
-            positions[1 + (i - 1) * SEGMENTS + j] =
-                Vec3::from_f32(r * c, y, r * s).unwrap_or(Vec3::ZERO);
-        }
-    }
-    positions[VERTICES - 1] = Vec3::from_bits(0, -(1 << 16), 0);
-
-    let ring = |i: usize, j: usize| (1 + (i - 1) * SEGMENTS + j % SEGMENTS) as u16;
-    let south = (VERTICES - 1) as u16;
-    let mut t = 0;
-    let mut push = |tri: [u16; 3]| {
-        triangles[t] = tri;
-        t += 1;
-    };
-    for j in 0..SEGMENTS {
-        push([0, ring(1, j + 1), ring(1, j)]);
-    }
-    for i in 1..RINGS - 1 {
-        for j in 0..SEGMENTS {
-            let (a, b) = (ring(i, j), ring(i, j + 1));
-            let (c, d) = (ring(i + 1, j), ring(i + 1, j + 1));
-            push([a, b, d]);
-            push([a, d, c]);
-        }
-    }
-    for j in 0..SEGMENTS {
-        push([south, ring(RINGS - 1, j), ring(RINGS - 1, j + 1)]);
-    }
-}
-
 /// The light model: OpenGL's (half vector, infinite viewer, global ambient 0.2).
 pub fn light_model() -> LightModel {
     LightModel::opengl()
@@ -398,6 +421,9 @@ pub struct Measure {
     pub checksum: u32,
     /// What `draw_processed` did (summed over the bands).
     pub stats: DrawStats,
+    /// Bytes of the frame's buffers that the scene used: colour and depth (one band's for a
+    /// banded scene) and the vertex cache entries of its mesh.
+    pub buffer_bytes: u32,
 }
 
 impl Measure {
@@ -446,29 +472,35 @@ pub enum BenchError {
     Draw,
 }
 
-/// Memory for one run: the full-size colour and depth buffers (the banded scene uses their
-/// first `BAND_PIXELS` elements) and the vertex cache.
+/// Memory for one run: the colour and depth buffers (a banded scene uses the first band's
+/// worth of elements, so band-sized buffers are enough for it) and the vertex cache.
 pub struct Buffers<'a> {
-    /// `PIXELS` colour pixels.
+    /// `PIXELS` colour pixels (one band's for banded scenes).
     pub color: &'a mut [Rgb565],
-    /// `PIXELS` depth values.
+    /// `PIXELS` depth values (one band's for banded scenes).
     pub depth: &'a mut [u16],
-    /// `VERTICES` cache entries.
+    /// At least the mesh's vertex count of cache entries.
     pub cache: &'a mut [CachedVertex],
 }
 
-/// Renders `scene` once from `positions` / `triangles` (the sphere) and measures it.
+/// The bytes of `pixels` colour and depth values and `vertices` cache entries.
+fn buffer_bytes(pixels: usize, vertices: usize) -> u32 {
+    let b = pixels * (core::mem::size_of::<Rgb565>() + core::mem::size_of::<u16>())
+        + vertices * core::mem::size_of::<CachedVertex>();
+    u32::try_from(b).unwrap_or(u32::MAX)
+}
+
+/// Renders `scene` once from its sphere ([`Scene::sphere`]) and measures it.
 ///
 /// Nothing is cached from an earlier call: the lighting is prepared, the renderer set up, the
 /// buffers cleared and the vertices processed anew.
 #[inline(never)]
 pub fn run<C: Clock>(
     scene: Scene,
-    positions: &[Vec3],
-    triangles: &[[u16; 3]],
     buf: &mut Buffers<'_>,
     clock: &mut C,
 ) -> Result<Measure, BenchError> {
+    let (positions, triangles) = scene.sphere();
     // The cost of reading the clock, subtracted from every region.
     let overhead = {
         let a = clock.now();
@@ -498,26 +530,30 @@ pub fn run<C: Clock>(
 
     let mut covered = 0u32;
     let mut hash = FNV_OFFSET;
-    if scene == Scene::S1Bands {
-        let color = buf.color.get_mut(..BAND_PIXELS).ok_or(BenchError::Buffer)?;
-        let depth = buf.depth.get_mut(..BAND_PIXELS).ok_or(BenchError::Buffer)?;
-        let mut fb =
-            Framebuffer::band(color, WIDTH, 0..BAND_ROWS).map_err(|_| BenchError::Buffer)?;
-        let mut zb =
-            DepthBuffer::new(depth, WIDTH, 0..BAND_ROWS).map_err(|_| BenchError::Buffer)?;
+    let cache = buf
+        .cache
+        .get_mut(..positions.len())
+        .ok_or(BenchError::Buffer)?;
+    if let Some(rows) = scene.band_rows() {
+        let pixels = usize::from(WIDTH) * usize::from(rows);
+        m.buffer_bytes = buffer_bytes(pixels, positions.len());
+        let color = buf.color.get_mut(..pixels).ok_or(BenchError::Buffer)?;
+        let depth = buf.depth.get_mut(..pixels).ok_or(BenchError::Buffer)?;
+        let mut fb = Framebuffer::band(color, WIDTH, 0..rows).map_err(|_| BenchError::Buffer)?;
+        let mut zb = DepthBuffer::new(depth, WIDTH, 0..rows).map_err(|_| BenchError::Buffer)?;
         let t0 = clock.now();
-        let done = r.process(&mesh, buf.cache);
+        let done = r.process(&mesh, cache);
         let t1 = clock.now();
         done.map_err(|_| BenchError::Draw)?;
         m.vertex = (t1 - t0).saturating_sub(overhead);
-        for band in 0..HEIGHT / BAND_ROWS {
-            fb.set_rows(band * BAND_ROWS);
-            zb.set_rows(band * BAND_ROWS);
+        for band in 0..HEIGHT / rows {
+            fb.set_rows(band * rows);
+            zb.set_rows(band * rows);
             let t0 = clock.now();
             fb.clear(BACKGROUND);
             zb.clear();
             let t1 = clock.now();
-            let stats = r.draw_processed(&mesh, buf.cache, &mut fb, &mut zb);
+            let stats = r.draw_processed(&mesh, cache, &mut fb, &mut zb);
             let t2 = clock.now();
             let stats = stats.map_err(|_| BenchError::Draw)?;
             m.clear += (t1 - t0).saturating_sub(overhead);
@@ -531,17 +567,18 @@ pub fn run<C: Clock>(
         }
         m.frame = m.clear + m.vertex + m.raster;
     } else {
-        let mut fb =
-            Framebuffer::new(&mut *buf.color, WIDTH, HEIGHT).map_err(|_| BenchError::Buffer)?;
-        let mut zb =
-            DepthBuffer::new(&mut *buf.depth, WIDTH, 0..HEIGHT).map_err(|_| BenchError::Buffer)?;
+        m.buffer_bytes = buffer_bytes(PIXELS, positions.len());
+        let color = buf.color.get_mut(..PIXELS).ok_or(BenchError::Buffer)?;
+        let depth = buf.depth.get_mut(..PIXELS).ok_or(BenchError::Buffer)?;
+        let mut fb = Framebuffer::new(color, WIDTH, HEIGHT).map_err(|_| BenchError::Buffer)?;
+        let mut zb = DepthBuffer::new(depth, WIDTH, 0..HEIGHT).map_err(|_| BenchError::Buffer)?;
         let t0 = clock.now();
         fb.clear(BACKGROUND);
         zb.clear();
         let t1 = clock.now();
-        let done = r.process(&mesh, buf.cache);
+        let done = r.process(&mesh, cache);
         let t2 = clock.now();
-        let stats = r.draw_processed(&mesh, buf.cache, &mut fb, &mut zb);
+        let stats = r.draw_processed(&mesh, cache, &mut fb, &mut zb);
         let t3 = clock.now();
         done.map_err(|_| BenchError::Draw)?;
         m.stats = stats.map_err(|_| BenchError::Draw)?;
@@ -641,7 +678,8 @@ fn fit(positions: &[Vec3], yaw: f32) -> Mat4 {
         .mul(&Mat4::translate(c))
 }
 
-fn staging<'a>(scene: Scene, positions: &'a [Vec3], triangles: &'a [[u16; 3]]) -> Staging<'a> {
+fn staging(scene: Scene) -> Staging<'static> {
+    let (positions, triangles) = scene.sphere();
     let sphere = Staging {
         positions,
         normals: positions,
@@ -715,18 +753,16 @@ fn staging<'a>(scene: Scene, positions: &'a [Vec3], triangles: &'a [[u16; 3]]) -
 #[inline(never)]
 pub fn run_variant<C: Clock>(
     variant: &Variant,
-    positions: &[Vec3],
-    triangles: &[[u16; 3]],
     buf: &mut Buffers<'_>,
     clock: &mut C,
 ) -> Result<Measure, BenchError> {
     let (s, c) = (variant.scene, variant.config);
     match c.pow_entries {
-        16 => frame::<C, 16>(s, c, positions, triangles, buf, clock),
-        32 => frame::<C, 32>(s, c, positions, triangles, buf, clock),
-        64 => frame::<C, 64>(s, c, positions, triangles, buf, clock),
-        128 => frame::<C, 128>(s, c, positions, triangles, buf, clock),
-        256 => frame::<C, 256>(s, c, positions, triangles, buf, clock),
+        16 => frame::<C, 16>(s, c, buf, clock),
+        32 => frame::<C, 32>(s, c, buf, clock),
+        64 => frame::<C, 64>(s, c, buf, clock),
+        128 => frame::<C, 128>(s, c, buf, clock),
+        256 => frame::<C, 256>(s, c, buf, clock),
         _ => Err(BenchError::Lighting),
     }
 }
@@ -737,15 +773,13 @@ pub fn run_variant<C: Clock>(
 fn frame<C: Clock, const K: usize>(
     scene: Scene,
     config: Config,
-    positions: &[Vec3],
-    triangles: &[[u16; 3]],
     buf: &mut Buffers<'_>,
     clock: &mut C,
 ) -> Result<Measure, BenchError> {
-    if scene == Scene::S1Bands {
+    if scene.band_rows().is_some() {
         return Err(BenchError::Buffer);
     }
-    let st = staging(scene, positions, triangles);
+    let st = staging(scene);
     let overhead = {
         let a = clock.now();
         let b = clock.now();
@@ -797,5 +831,6 @@ fn frame<C: Clock, const K: usize>(
     let mut covered = 0u32;
     m.checksum = hash_pixels(FNV_OFFSET, fb.data(), &mut covered);
     m.pixels = covered;
+    m.buffer_bytes = buffer_bytes(PIXELS, st.positions.len());
     Ok(m)
 }

@@ -15,6 +15,10 @@ use microshade_bench::{run, BenchError, Buffers, Clock, Measure, Scene};
 
 /// Vertex cache entries: the sphere's.
 #[cfg(target_os = "none")]
+/// Colour and depth values: a whole frame.
+const COLOR_PIXELS: usize = microshade_bench::PIXELS;
+
+#[cfg(target_os = "none")]
 const CACHE_VERTICES: usize = microshade_bench::VERTICES;
 
 /// This binary's scenes: the normative ones, [`Scene::ALL`].
@@ -33,12 +37,10 @@ const SUITE: [&str; Scene::ALL.len()] = {
 #[cfg(target_os = "none")]
 fn run_scene<C: Clock>(
     i: usize,
-    positions: &[microshade::math::Vec3],
-    triangles: &[[u16; 3]],
     buf: &mut Buffers<'_>,
     clock: &mut C,
 ) -> Result<Measure, BenchError> {
-    run(Scene::ALL[i], positions, triangles, buf, clock)
+    run(Scene::ALL[i], buf, clock)
 }
 
 #[cfg(not(target_os = "none"))]

@@ -19,6 +19,10 @@ use microshade_bench::{run_variant, BenchError, Buffers, Clock, Measure, VARIANT
 
 /// Vertex cache entries: enough for every variant's mesh.
 #[cfg(target_os = "none")]
+/// Colour and depth values: a whole frame.
+const COLOR_PIXELS: usize = microshade_bench::PIXELS;
+
+#[cfg(target_os = "none")]
 const CACHE_VERTICES: usize = microshade_bench::MAX_VERTICES;
 
 /// This binary's scenes: [`VARIANTS`].
@@ -37,12 +41,10 @@ const SUITE: [&str; VARIANTS.len()] = {
 #[cfg(target_os = "none")]
 fn run_scene<C: Clock>(
     i: usize,
-    positions: &[microshade::math::Vec3],
-    triangles: &[[u16; 3]],
     buf: &mut Buffers<'_>,
     clock: &mut C,
 ) -> Result<Measure, BenchError> {
-    run_variant(&VARIANTS[i], positions, triangles, buf, clock)
+    run_variant(&VARIANTS[i], buf, clock)
 }
 
 #[cfg(not(target_os = "none"))]

@@ -39,9 +39,7 @@ struct Sphere {
 
 impl Sphere {
     fn new() -> Sphere {
-        let mut p = Box::new([Vec3::ZERO; fw::VERTICES]);
-        let mut t = Box::new([[0u16; 3]; fw::TRIANGLES]);
-        fw::generate_sphere(&mut p, &mut t);
+        let (p, t) = (&fw::spheres::S1_POSITIONS, &fw::spheres::S1_TRIANGLES);
         Sphere {
             positions: p.to_vec(),
             triangles: t.to_vec(),

@@ -83,9 +83,7 @@ impl Config {
 /// camera, light, material and light model as the firmware (Gouraud S1, Phong S2 and flat S3
 /// are its three modes).
 pub fn s1_scene() -> Scene {
-    let mut p = Box::new([Vec3::ZERO; fw::VERTICES]);
-    let mut t = Box::new([[0u16; 3]; fw::TRIANGLES]);
-    fw::generate_sphere(&mut p, &mut t);
+    let (p, t) = (&fw::spheres::S1_POSITIONS, &fw::spheres::S1_TRIANGLES);
     let source = RefMesh {
         positions: p.iter().map(|&v| f(v)).collect(),
         normals: p.iter().map(|&v| f(v)).collect(),

@@ -3,7 +3,6 @@
 //! so the instruction counts joined into the table are those of the same frame.
 
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
-use microshade::math::Vec3;
 use microshade::pipeline::CachedVertex;
 use microshade_bench::cases;
 use microshade_bench::fw::{self, Buffers, Clock};
@@ -18,9 +17,6 @@ impl Clock for Zero {
 
 #[test]
 fn s1_cases_render_the_firmware_variants() {
-    let mut p = Box::new([Vec3::ZERO; fw::VERTICES]);
-    let mut t = Box::new([[0u16; 3]; fw::TRIANGLES]);
-    fw::generate_sphere(&mut p, &mut t);
     let mut color = vec![Rgb565::BLACK; fw::PIXELS];
     let mut depth = vec![0u16; fw::PIXELS];
     let mut cache = vec![CachedVertex::default(); fw::MAX_VERTICES];
@@ -33,7 +29,7 @@ fn s1_cases_render_the_firmware_variants() {
             depth: &mut depth,
             cache: &mut cache,
         };
-        let m = fw::run_variant(v, &p[..], &t[..], &mut buf, &mut Zero).expect("variant runs");
+        let m = fw::run_variant(v, &mut buf, &mut Zero).expect("variant runs");
         let frame = render::render(
             &scene,
             &case.config,
@@ -59,9 +55,6 @@ fn s1_cases_render_the_firmware_variants() {
 
 #[test]
 fn default_controls_are_the_normative_scenes() {
-    let mut p = Box::new([Vec3::ZERO; fw::VERTICES]);
-    let mut t = Box::new([[0u16; 3]; fw::TRIANGLES]);
-    fw::generate_sphere(&mut p, &mut t);
     let mut color = vec![Rgb565::BLACK; fw::PIXELS];
     let mut depth = vec![0u16; fw::PIXELS];
     let mut cache = vec![CachedVertex::default(); fw::MAX_VERTICES];
@@ -74,13 +67,13 @@ fn default_controls_are_the_normative_scenes() {
             depth: &mut depth,
             cache: &mut cache,
         };
-        let a = fw::run_variant(v, &p[..], &t[..], &mut buf, &mut Zero).expect("variant");
+        let a = fw::run_variant(v, &mut buf, &mut Zero).expect("variant");
         let mut buf = Buffers {
             color: &mut color,
             depth: &mut depth,
             cache: &mut cache,
         };
-        let b = fw::run(v.scene, &p[..], &t[..], &mut buf, &mut Zero).expect("scene");
+        let b = fw::run(v.scene, &mut buf, &mut Zero).expect("scene");
         assert_eq!((a.checksum, a.pixels), (b.checksum, b.pixels), "{}", v.name);
     }
 }

@@ -11,9 +11,9 @@ use std::time::Instant;
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
 use microshade::pipeline::CachedVertex;
 use microshade_bench::{
-    generate_sphere, run, run_variant, BenchError, Buffers, Clock, Measure, Scene, HEIGHT, PIXELS,
-    TRIANGLES, VARIANTS, VERTICES, WIDTH,
+    run, run_variant, BenchError, Buffers, Clock, Measure, Scene, HEIGHT, PIXELS, VARIANTS, WIDTH,
 };
+use microshade_bench_host::{compare, decode_565_png, MESA_S1_PNG};
 
 struct Nanos(Instant);
 
@@ -40,17 +40,17 @@ fn main() {
         .and_then(|i| args.get(i + 1))
         .map(std::path::PathBuf::from);
 
-    let mut positions = Box::new([microshade::math::Vec3::ZERO; VERTICES]);
-    let mut triangles = Box::new([[0u16; 3]; TRIANGLES]);
-    generate_sphere(&mut positions, &mut triangles);
     let mut color = vec![Rgb565::BLACK; PIXELS];
     let mut depth = vec![0u16; PIXELS];
     let mut cache = vec![CachedVertex::default(); microshade_bench::MAX_VERTICES];
     let mut clock = Nanos(Instant::now());
     let mut failed = false;
-    let mut jobs: Vec<(&str, bool)> = Scene::ALL
+    // The normative scenes, then the small-band ones (the 16 KiB firmware's), then the
+    // variants.
+    let scenes: Vec<Scene> = Scene::ALL.iter().chain(&Scene::SMALL).copied().collect();
+    let mut jobs: Vec<(&str, bool)> = scenes
         .iter()
-        .map(|s| (s.name(), *s != Scene::S1Bands))
+        .map(|s| (s.name(), s.band_rows().is_none()))
         .collect();
     if !args.iter().any(|a| a == "--no-variants") {
         jobs.extend(VARIANTS.iter().map(|v| (v.name, true)));
@@ -61,15 +61,9 @@ fn main() {
             depth: &mut depth,
             cache: &mut cache,
         };
-        let result: Result<Measure, BenchError> = match Scene::ALL.get(i) {
-            Some(&scene) => run(scene, &positions[..], &triangles[..], &mut buf, &mut clock),
-            None => run_variant(
-                &VARIANTS[i - Scene::ALL.len()],
-                &positions[..],
-                &triangles[..],
-                &mut buf,
-                &mut clock,
-            ),
+        let result: Result<Measure, BenchError> = match scenes.get(i) {
+            Some(&scene) => run(scene, &mut buf, &mut clock),
+            None => run_variant(&VARIANTS[i - scenes.len()], &mut buf, &mut clock),
         };
         match result {
             Ok(m) => {
@@ -80,10 +74,29 @@ fn main() {
                     pp / 100, pp % 100, m.checksum
                 );
                 println!(
-                    "# {} host-ns setup={} triangles={} rasterized={} culled={} rejected={} clipped={}",
-                    name, m.setup, m.stats.triangles, m.stats.rasterized,
+                    "# {} host-ns setup={} buffers={} triangles={} rasterized={} culled={} rejected={} clipped={}",
+                    name, m.setup, m.buffer_bytes, m.stats.triangles, m.stats.rasterized,
                     m.stats.culled, m.stats.rejected, m.stats.clipped
                 );
+                if name == Scene::S1.name() {
+                    // S1 against Mesa's image (S1.md's reference for RGB565).
+                    match decode_565_png(MESA_S1_PNG)
+                        .ok()
+                        .and_then(|(r, _, _)| compare(&color, &r))
+                    {
+                        Some(c) => {
+                            let bp = c.exact_basis_points();
+                            println!(
+                                "mesa {} host-ns exact={}.{:02} max_steps={} coverage_difference={} both={}",
+                                name, bp / 100, bp % 100, c.max_steps, c.coverage_difference, c.both
+                            );
+                        }
+                        None => {
+                            println!("{name} host-ns error=cannot compare with Mesa's image");
+                            failed = true;
+                        }
+                    }
+                }
                 if let (Some(dir), true) = (&ppm, whole) {
                     let _ = std::fs::create_dir_all(dir);
                     let path = dir.join(format!("{name}.ppm"));

@@ -2,12 +2,17 @@
 //! the whole frame; the configuration variants render what they say.
 
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+use microshade::geometry::shapes::{uv_sphere, uv_sphere_size};
 use microshade::math::Vec3;
 use microshade::pipeline::CachedVertex;
-use microshade::pipeline::Interpolation;
+use microshade::pipeline::{Interpolation, PhongEval};
 use microshade_bench::{
-    generate_sphere, run, run_variant, Buffers, Clock, Config, Measure, Scene, Variant, PIXELS,
-    POW_TABLE_SIZES, TRIANGLES, VARIANTS, VERTICES,
+    run, run_variant, spheres, Buffers, Clock, Config, Measure, Scene, Variant, PIXELS,
+    POW_TABLE_SIZES, VARIANTS, VERTICES,
+};
+use microshade_bench_host::{
+    compare, decode_565_png, MESA_S1_PNG, S1_MAX_COVERAGE_DIFFERENCE, S1_MAX_STEPS,
+    S1_MIN_EXACT_BASIS_POINTS,
 };
 
 struct Zero;
@@ -18,31 +23,120 @@ impl Clock for Zero {
 }
 
 fn sphere() -> (Vec<Vec3>, Vec<[u16; 3]>) {
-    let mut p = Box::new([Vec3::ZERO; VERTICES]);
-    let mut t = Box::new([[0u16; 3]; TRIANGLES]);
-    generate_sphere(&mut p, &mut t);
-    (p.to_vec(), t.to_vec())
+    (
+        spheres::S1_POSITIONS.to_vec(),
+        spheres::S1_TRIANGLES.to_vec(),
+    )
 }
 
-fn render_with(f: impl FnOnce(&[Vec3], &[[u16; 3]], &mut Buffers<'_>) -> Measure) -> Measure {
-    let (p, t) = sphere();
-    let mut color = vec![Rgb565::BLACK; PIXELS];
-    let mut depth = vec![0u16; PIXELS];
-    let mut cache = vec![CachedVertex::default(); VERTICES];
+/// Renders with buffers of `pixels` colour and depth values; the image too.
+fn render_with(
+    pixels: usize,
+    f: impl FnOnce(&mut Buffers<'_>) -> Measure,
+) -> (Measure, Vec<Rgb565>) {
+    let mut color = vec![Rgb565::BLACK; pixels];
+    let mut depth = vec![0u16; pixels];
+    let mut cache = vec![CachedVertex::default(); microshade_bench::MAX_VERTICES];
     let mut buf = Buffers {
         color: &mut color,
         depth: &mut depth,
         cache: &mut cache,
     };
-    f(&p, &t, &mut buf)
+    (f(&mut buf), color)
 }
 
 fn render(scene: Scene) -> Measure {
-    render_with(|p, t, buf| run(scene, p, t, buf, &mut Zero).expect("scene renders"))
+    render_with(PIXELS, |buf| {
+        run(scene, buf, &mut Zero).expect("scene renders")
+    })
+    .0
 }
 
 fn render_variant(v: &Variant) -> Measure {
-    render_with(|p, t, buf| run_variant(v, p, t, buf, &mut Zero).expect("variant renders"))
+    render_with(PIXELS, |buf| {
+        run_variant(v, buf, &mut Zero).expect("variant renders")
+    })
+    .0
+}
+
+/// S1's definition as its generator writes it (`ref/S1_sphere.obj`): positions rounded to
+/// the 16.16 grid (ties to even) and 0-based triangles.
+fn s1_definition() -> (Vec<[i32; 3]>, Vec<[u16; 3]>) {
+    let obj = include_str!("../../ref/S1_sphere.obj");
+    let (mut v, mut f) = (Vec::new(), Vec::new());
+    for line in obj.lines() {
+        let w: Vec<&str> = line.split_whitespace().collect();
+        match w.first() {
+            Some(&"v") => v.push([1, 2, 3].map(|k| {
+                (w[k].parse::<f64>().expect("number") * 65536.0).round_ties_even() as i32
+            })),
+            Some(&"f") => f.push([1, 2, 3].map(|k| {
+                let i = w[k].split("//").next().expect("index");
+                i.parse::<u16>().expect("index") - 1
+            })),
+            _ => {}
+        }
+    }
+    (v, f)
+}
+
+#[test]
+fn baked_sphere_is_s1_definition_and_uv_sphere() {
+    let (p, t) = sphere();
+    let bits: Vec<[i32; 3]> = p
+        .iter()
+        .map(|v| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()])
+        .collect();
+    let (dv, df) = s1_definition();
+    assert_eq!((dv.len(), df.len()), (VERTICES, 960));
+    for (i, (a, b)) in bits.iter().zip(&dv).enumerate() {
+        assert_eq!(a, b, "vertex {i}");
+    }
+    assert_eq!(t, df);
+    // The library's generator gives the same mesh (the firmware bakes it to keep it in flash
+    // and to keep the generator's code out of the firmware's size).
+    let size = uv_sphere_size(32, 16).expect("size");
+    let mut up = vec![Vec3::ZERO; size.vertices];
+    let mut un = vec![Vec3::ZERO; size.vertices];
+    let mut ut = vec![[0u16; 3]; size.triangles];
+    uv_sphere(1.0, 32, 16, &mut up, &mut un, &mut ut).expect("uv_sphere");
+    assert_eq!(ut, t);
+    for (i, (a, b)) in up.iter().zip(&p).enumerate() {
+        for (x, y) in [(a.x, b.x), (a.y, b.y), (a.z, b.z)] {
+            assert!(
+                (x.to_bits() - y.to_bits()).abs() <= 1,
+                "vertex {i}: {a:?} {b:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn s1_agrees_with_mesa() {
+    let (m, image) = render_with(PIXELS, |buf| run(Scene::S1, buf, &mut Zero).expect("S1"));
+    let (reference, w, h) = decode_565_png(MESA_S1_PNG).expect("reference PNG");
+    assert_eq!((w, h), (240, 240));
+    let c = compare(&image, &reference).expect("same size");
+    assert!(m.pixels >= c.both);
+    assert!(
+        c.exact_basis_points() >= S1_MIN_EXACT_BASIS_POINTS
+            && c.max_steps <= S1_MAX_STEPS
+            && c.coverage_difference <= S1_MAX_COVERAGE_DIFFERENCE,
+        "{c:?}"
+    );
+    // The comparison can fail: a frame one step off everywhere is rejected.
+    let off: Vec<Rgb565> = image
+        .iter()
+        .map(|p| {
+            if *p == Rgb565::BLACK {
+                *p
+            } else {
+                Rgb565::new(p.r() ^ 1, p.g(), p.b())
+            }
+        })
+        .collect();
+    let c = compare(&off, &reference).expect("same size");
+    assert!(c.exact_basis_points() < S1_MIN_EXACT_BASIS_POINTS, "{c:?}");
 }
 
 #[test]
@@ -82,10 +176,28 @@ fn sphere_is_the_normative_mesh() {
 #[test]
 fn bands_give_the_whole_frame() {
     let whole = render(Scene::S1);
-    let bands = render(Scene::S1Bands);
-    assert_eq!(bands.checksum, whole.checksum);
-    assert_eq!(bands.pixels, whole.pixels);
-    assert_eq!(bands.stats.triangles, 4 * whole.stats.triangles);
+    let coarse = render(Scene::Coarse);
+    for (scene, base) in [
+        (Scene::S1Bands, &whole),
+        (Scene::S1Band8, &whole),
+        (Scene::CoarseBand4, &coarse),
+    ] {
+        let rows = scene.band_rows().expect("banded");
+        let pixels = 240 * usize::from(rows);
+        // Band-sized buffers are enough, as on the 16 KiB firmware.
+        let (bands, _) = render_with(pixels, |buf| run(scene, buf, &mut Zero).expect("bands"));
+        assert_eq!(
+            (bands.checksum, bands.pixels),
+            (base.checksum, base.pixels),
+            "{scene:?}"
+        );
+        assert_eq!(
+            bands.stats.triangles,
+            u32::from(240 / rows) * base.stats.triangles,
+            "{scene:?}"
+        );
+    }
+    assert_ne!(coarse.checksum, whole.checksum);
 }
 
 #[test]
@@ -121,10 +233,27 @@ fn variants_are_distinct_and_named_after_their_setting() {
             "{}",
             v.name
         );
-        assert_ne!(v.scene, Scene::S1Bands);
+        assert!(v.scene.band_rows().is_none(), "{}", v.name);
         let d = Config::DEFAULT;
         let c = v.config;
-        let suffix = if c.pow_entries != d.pow_entries || c == d {
+        let quad = match c.phong {
+            PhongEval::Exact => None,
+            PhongEval::Quadratic { tolerance: 4 } => Some("quad".to_string()),
+            PhongEval::Quadratic { tolerance: u8::MAX } => Some("quad-unchecked".to_string()),
+            PhongEval::Quadratic { tolerance } => Some(format!("quad{tolerance}")),
+        };
+        if !v.scene.is_s123() {
+            // The further scenes are named after themselves, with "-quad" for the fitted Phong.
+            let want = match &quad {
+                None => v.scene.name().to_string(),
+                Some(_) => format!("{}-quad", v.scene.name()),
+            };
+            assert_eq!(v.name, want);
+            continue;
+        }
+        let suffix = if let Some(q) = quad {
+            q
+        } else if c.pow_entries != d.pow_entries || c == d {
             format!("K{}", c.pow_entries)
         } else if c.subpixel_bits != d.subpixel_bits {
             format!("sub{}", c.subpixel_bits)
@@ -137,7 +266,8 @@ fn variants_are_distinct_and_named_after_their_setting() {
         // One setting changed at a time.
         let changed = usize::from(c.pow_entries != d.pow_entries)
             + usize::from(c.subpixel_bits != d.subpixel_bits)
-            + usize::from(c.interpolation != d.interpolation);
+            + usize::from(c.interpolation != d.interpolation)
+            + usize::from(c.phong != d.phong);
         assert!(changed <= 1, "{}", v.name);
         assert_eq!(v.name, format!("{}-{suffix}", v.scene.name()));
     }
@@ -147,7 +277,7 @@ fn variants_are_distinct_and_named_after_their_setting() {
 fn variants_at_the_defaults_are_the_scenes() {
     let controls: Vec<&Variant> = VARIANTS
         .iter()
-        .filter(|v| v.config == Config::DEFAULT)
+        .filter(|v| v.config == Config::DEFAULT && v.scene.is_s123())
         .collect();
     assert_eq!(controls.len(), 3);
     for v in controls {
@@ -160,9 +290,18 @@ fn variants_at_the_defaults_are_the_scenes() {
 #[test]
 fn every_variant_changes_the_frame_it_should() {
     let base = [Scene::S1, Scene::S2, Scene::S3].map(|s| (s, render(s)));
-    for v in VARIANTS.iter().filter(|v| v.config != Config::DEFAULT) {
+    for v in VARIANTS
+        .iter()
+        .filter(|v| v.config != Config::DEFAULT && v.scene.is_s123())
+    {
         let m = render_variant(v);
         let b = &base.iter().find(|(s, _)| *s == v.scene).expect("base").1;
+        if v.config.phong == (PhongEval::Quadratic { tolerance: 0 }) {
+            // At tolerance 0 every triangle whose fit is off anywhere falls back to exact
+            // evaluation, so the frame may well be S2's: nothing to require.
+            assert_eq!(m.pixels, b.pixels, "{}", v.name);
+            continue;
+        }
         assert_ne!(
             m.checksum, b.checksum,
             "{}: same frame as {:?}",

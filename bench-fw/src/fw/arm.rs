@@ -46,7 +46,10 @@ pub fn init() {
     unsafe { *core::ptr::addr_of_mut!(STDOUT) = hio::hstdout().ok() };
 }
 
-/// SysTick ticks since `init`, extended by the wrap count.
+/// SysTick ticks since `init`, extended by the wrap count. With `-icount shift=6` an
+/// instruction takes 64 ns of virtual time; SysTick runs on the processor clock (25 MHz on
+/// mps2: 1.6 ticks per instruction; 16 MHz on the micro:bit: 1.024). The firmware calibrates
+/// the scale in every run rather than trusting these figures.
 #[inline(always)]
 pub fn raw() -> u64 {
     loop {
@@ -58,13 +61,6 @@ pub fn raw() -> u64 {
             return (u64::from(h) << 24) | u64::from(RELOAD - v);
         }
     }
-}
-
-/// Instructions: with `-icount shift=6` an instruction takes 64 ns of virtual time and the
-/// SysTick (processor clock, 25 MHz on mps2) ticks every 40 ns, so instructions = ticks · 5/8.
-#[inline(always)]
-pub fn now() -> u64 {
-    (raw() * 5) >> 3
 }
 
 /// Runs exactly `2·n` instructions (`subs` + `bne` per iteration).

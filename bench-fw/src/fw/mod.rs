@@ -1,16 +1,22 @@
 //! Target-independent firmware: static buffers, stack painting, the scene loop and printing.
 //!
-//! Shared by the two firmware binaries, which differ only in their suite: the crate root of
-//! each defines `SUITE` (the names of its scenes, in order) and `run_scene(i, ...)`.
+//! Shared by the firmware binaries, which differ only in their suite and buffer sizes: the
+//! crate root of each defines `SUITE` (the names of its scenes, in order), `run_scene(i, ...)`,
+//! `COLOR_PIXELS` (colour and depth values: a frame's, or a band's) and `CACHE_VERTICES`.
+//!
+//! The instruction counter is calibrated in every run, before any scene: the counter's ticks
+//! per instruction come from two loops of known length (their difference cancels the cost of
+//! the reads), as the simplest fraction that fits, and two further loops must then measure
+//! their own length. A counter that cannot be calibrated stops the firmware with a failure, so
+//! that no count of a wrong scale is ever printed.
 
 use core::fmt::{self, Write};
 use core::mem::MaybeUninit;
 use core::ptr::addr_of_mut;
 
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
-use microshade::math::Vec3;
 use microshade::pipeline::CachedVertex;
-use microshade_bench::{generate_sphere, Buffers, Clock, PIXELS, TRIANGLES, VERTICES};
+use microshade_bench::{Buffers, Clock};
 
 #[cfg(target_arch = "arm")]
 #[path = "arm.rs"]
@@ -21,12 +27,10 @@ mod plat;
 
 const TARGET: &str = env!("BENCH_TARGET");
 
-// The frame's memory, in .bss (counted as static RAM).
-static mut COLOR: [Rgb565; PIXELS] = [Rgb565::BLACK; PIXELS];
-static mut DEPTH: [u16; PIXELS] = [0; PIXELS];
+// The frame's memory, in .bss (counted as static RAM). The meshes are constants (flash).
+static mut COLOR: [Rgb565; crate::COLOR_PIXELS] = [Rgb565::BLACK; crate::COLOR_PIXELS];
+static mut DEPTH: [u16; crate::COLOR_PIXELS] = [0; crate::COLOR_PIXELS];
 static mut CACHE: MaybeUninit<[CachedVertex; crate::CACHE_VERTICES]> = MaybeUninit::uninit();
-static mut POSITIONS: [Vec3; VERTICES] = [Vec3::ZERO; VERTICES];
-static mut TRIANGLE_LIST: [[u16; 3]; TRIANGLES] = [[0; 3]; TRIANGLES];
 
 /// One output line, formatted into a buffer and sent in one semihosting call.
 pub(crate) struct Line {
@@ -66,15 +70,103 @@ macro_rules! say {
 }
 pub(crate) use say;
 
-struct Instructions;
+/// The calibrated counter: instructions = ticks · `mul` / 2³².
+struct Instructions {
+    mul: u64,
+}
+
+/// `raw · mul / 2³²` without overflow for `mul < 2³²` and any `raw`.
+#[inline(always)]
+fn scale(raw: u64, mul: u64) -> u64 {
+    (raw >> 32) * mul + (((raw & 0xFFFF_FFFF) * mul) >> 32)
+}
 
 impl Clock for Instructions {
     #[inline(always)]
     fn now(&mut self) -> u64 {
         #[cfg(feature = "profile")]
         bench_mark();
-        plat::now()
+        scale(plat::raw(), self.mul)
     }
+}
+
+/// Counter ticks across `count_down(n)`.
+#[inline(never)]
+fn ticks_for(n: u32) -> u64 {
+    let a = plat::raw();
+    plat::count_down(n);
+    let b = plat::raw();
+    b.wrapping_sub(a)
+}
+
+/// Ticks per instruction as the fraction `p/q` (`q ≤ 1000`) with the smallest `q` that fits the
+/// difference of two loops to 4 ticks, from up to three tries (a timer interrupt inside a loop
+/// spoils one); `None` if none fits or a tick is longer than an instruction.
+fn ticks_per_instruction() -> Option<(u64, u64)> {
+    const N1: u32 = 10_000;
+    const N2: u32 = 110_000;
+    let i = 2 * u64::from(N2 - N1);
+    for _ in 0..3 {
+        let d = ticks_for(N2).wrapping_sub(ticks_for(N1));
+        for q in 1..=1000u64 {
+            let p = (d * q + i / 2) / i;
+            if p >= q && (d * q).abs_diff(p * i) <= 4 * q {
+                return Some((p, q));
+            }
+        }
+    }
+    None
+}
+
+/// Loops of these lengths (instructions: `2·n`) must measure their own length to within
+/// [`CALIB_TOLERANCE`] once the counter is scaled.
+const CALIB_LOOPS: [u32; 2] = [1_000, 1_000_000];
+/// Instructions a calibration loop may be off by: its call and return.
+const CALIB_TOLERANCE: u64 = 16;
+
+/// Calibrates the counter (see the module's documentation), printing one `calib` line per check
+/// loop; stops the firmware with a failure if the counter does not calibrate.
+fn calibrate() -> Instructions {
+    let Some((p, q)) = ticks_per_instruction() else {
+        say!(
+            "calib {} error=no ticks-per-instruction fraction fits ({} ticks for 200000 instructions)",
+            TARGET,
+            ticks_for(110_000).wrapping_sub(ticks_for(10_000))
+        );
+        plat::exit(false)
+    };
+    // q/p·2³², rounded; below 2³² because p ≥ q.
+    let mut clock = Instructions {
+        mul: ((q << 32) + p / 2) / p,
+    };
+    let overhead = {
+        let a = clock.now();
+        let b = clock.now();
+        b - a
+    };
+    let mut ok = true;
+    for n in CALIB_LOOPS {
+        let a = clock.now();
+        plat::count_down(n);
+        let b = clock.now();
+        let measured = (b - a).saturating_sub(overhead);
+        let good = measured.abs_diff(2 * u64::from(n)) <= CALIB_TOLERANCE;
+        ok &= good;
+        say!(
+            "calib {} ticks_per_instruction={}/{} loop={} measured={} read_overhead={} ok={}",
+            TARGET,
+            p,
+            q,
+            2 * n,
+            measured,
+            overhead,
+            u8::from(good)
+        );
+    }
+    if !ok {
+        plat::exit(false)
+    }
+    clock
 }
 
 /// With the `profile` feature every clock read first calls this, so that an execution trace
@@ -145,42 +237,25 @@ fn deepest(lo: usize, top: usize) -> usize {
 pub fn bench_main() -> ! {
     plat::init();
     // SAFETY: the only references to these statics, taken once, single-threaded.
-    let (color, depth, cache, positions, triangles) = unsafe {
+    let (color, depth, cache) = unsafe {
         // Element by element: a whole-array temporary would sit on the stack (21 KiB).
         let first = addr_of_mut!(CACHE) as *mut CachedVertex;
         for i in 0..crate::CACHE_VERTICES {
             first.add(i).write(CachedVertex::default());
         }
         let cache = (*addr_of_mut!(CACHE)).assume_init_mut();
-        (
-            &mut *addr_of_mut!(COLOR),
-            &mut *addr_of_mut!(DEPTH),
-            cache,
-            &mut *addr_of_mut!(POSITIONS),
-            &mut *addr_of_mut!(TRIANGLE_LIST),
-        )
+        (&mut *addr_of_mut!(COLOR), &mut *addr_of_mut!(DEPTH), cache)
     };
-    generate_sphere(positions, triangles);
-
-    // Calibration: a loop of exactly 2·N instructions, against the counter.
-    let mut clock = Instructions;
-    let overhead = {
-        let a = clock.now();
-        let b = clock.now();
-        b - a
-    };
-    const N: u32 = 10_000;
-    let (r0, a) = (plat::raw(), clock.now());
-    plat::count_down(N);
-    let (b, r1) = (clock.now(), plat::raw());
-    say!(
-        "calib {} loop={} measured={} raw={} read_overhead={}",
-        TARGET,
-        2 * N,
-        (b - a).saturating_sub(overhead),
-        r1 - r0,
-        overhead
-    );
+    let mut clock = calibrate();
+    {
+        let mut l = Line::new();
+        let _ = write!(l, "suite {}", TARGET);
+        for name in crate::SUITE {
+            let _ = write!(l, " {}", name);
+        }
+        let _ = writeln!(l);
+        l.send();
+    }
 
     let (stack_end, stack_start) = plat::stack_bounds();
     let mut ok = true;
@@ -197,9 +272,21 @@ pub fn bench_main() -> ! {
             depth: &mut depth[..],
             cache: &mut cache[..],
         };
-        let result = crate::run_scene(i, &positions[..], &triangles[..], &mut buf, &mut clock);
+        let result = crate::run_scene(i, &mut buf, &mut clock);
         let low = deepest(lo, sp);
         let peak = stack_start - low;
+        // Paint gone down to the bottom: the stack may have run into the statics below it,
+        // so neither the frame nor the figure can be trusted.
+        if low < lo + 64 {
+            say!(
+                "{} {} error=stack overflow (peak {} bytes reached the paint's bottom)",
+                name,
+                TARGET,
+                peak
+            );
+            ok = false;
+            continue;
+        }
         match result {
             Ok(m) => {
                 let pp = m.per_pixel_x100();
@@ -218,12 +305,13 @@ pub fn bench_main() -> ! {
                     m.checksum
                 );
                 say!(
-                    "# {} {} setup={} stack_peak={} stack_at_call={} triangles={} rasterized={} culled={} rejected={} clipped={}",
+                    "# {} {} setup={} stack_peak={} stack_at_call={} buffers={} triangles={} rasterized={} culled={} rejected={} clipped={}",
                     name,
                     TARGET,
                     m.setup,
                     peak,
                     stack_start - sp,
+                    m.buffer_bytes,
                     m.stats.triangles,
                     m.stats.rasterized,
                     m.stats.culled,

@@ -86,7 +86,9 @@ pub fn init() {
     unsafe { *core::ptr::addr_of_mut!(STDOUT) = fd };
 }
 
-/// Retired instructions (`minstret`, 64 bits).
+/// `minstret`/`minstreth` (64 bits). Not retired instructions under QEMU 7.2's `-icount`: it
+/// follows the virtual clock there (64 per instruction at `shift=6`), which the firmware's
+/// calibration detects and scales.
 #[inline(always)]
 pub fn raw() -> u64 {
     loop {
@@ -100,11 +102,6 @@ pub fn raw() -> u64 {
             return (u64::from(hi) << 32) | u64::from(lo);
         }
     }
-}
-
-#[inline(always)]
-pub fn now() -> u64 {
-    raw()
 }
 
 /// Runs exactly `2·n` instructions (`addi` + `bnez` per iteration).
