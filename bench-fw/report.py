@@ -12,8 +12,15 @@ configuration variants of lib.rs, printed in a table of their own).
 target, frame, clear, vertex, raster, prepare, setup, pixels, checksum, and whether the target
 agrees with the host (ok, DIFF; "-" on the host's lines).
 
-Exit status 1 with --check if any target is missing a scene, reports an error, disagrees with
-the host on a pixel count or checksum, or fails its counter calibration.
+Exit status 1 with --check if the host did not render every normative scene (S1, S2, S3,
+S1-bands) or its S1 falls below the agreement with Mesa's image (host line "mesa S1 ..."; the
+thresholds below), or if any target: has no passing counter calibration (two "calib ... ok=1"
+lines, each loop measured to within 16 instructions), names no suite ("suite" line), misses a
+scene of its suite, reports an error, disagrees with the host on a pixel count or checksum, or
+(microbit) needs more RAM than the machine has.
+
+report.py --self-test runs the check on made-up outputs, broken in each of these ways, and
+fails unless every broken one fails and the good one passes.
 """
 import re
 import subprocess
@@ -24,11 +31,20 @@ BUDGETS = {"thumbv6m": 1_000_000, "thumbv7em": 750_000}
 MACHINES = {"thumbv6m": "Cortex-M0 code on mps2-an385", "thumbv7em": "Cortex-M4F, mps2-an386",
             "riscv32imc": "RV32IMC, virt"}
 LINE = re.compile(r"^(\S+) (\S+) (frame=.*)$")
+# The scenes the host must render and the normative firmware must run.
+NORMATIVE = ["S1", "S2", "S3", "S1-bands"]
+# S1 against Mesa's RGB565 image (host/src/lib.rs holds the same thresholds).
+MESA_MIN_EXACT, MESA_MAX_STEPS, MESA_MAX_COVERAGE = 88.50, 1, 16
+# Instructions a calibration loop may be off by (the firmware's own check uses the same).
+CALIB_TOLERANCE = 16
+# RAM of the machines with little of it.
+RAM_LIMIT = {"microbit": 16 * 1024}
 
 
 def parse(path):
     res, detail, calib, errors, elf, target = {}, {}, [], [], None, path
     velf, variants, in_variants = None, set(), False
+    suite, mesa = [], None
     for line in open(path, errors="replace"):
         line = line.rstrip("\n")
         if line.startswith("elf "):
@@ -37,7 +53,14 @@ def parse(path):
             _, _, velf = line.split(" ", 2)
             in_variants = True
         elif line.startswith("calib "):
-            calib.append(dict(kv.split("=") for kv in line.split()[2:]))
+            if " error=" in line:
+                errors.append(line)
+            else:
+                calib.append(dict(kv.split("=", 1) for kv in line.split()[2:]))
+        elif line.startswith("suite "):
+            suite += line.split()[2:]
+        elif line.startswith("mesa "):
+            mesa = dict(kv.split("=", 1) for kv in line.split()[3:])
         elif line.startswith("# "):
             f = line[2:].split()
             detail[f[0]] = dict(kv.split("=") for kv in f[2:])
@@ -49,7 +72,7 @@ def parse(path):
                 res[m.group(1)] = dict(kv.split("=") for kv in m.group(3).split())
                 if in_variants:
                     variants.add(m.group(1))
-    return res, detail, calib, errors, elf, target, velf, variants
+    return res, detail, calib, errors, elf, target, velf, variants, suite, mesa
 
 
 def sizes(elf):
@@ -90,8 +113,8 @@ def sizes(elf):
     return sec, groups, rodata_ms
 
 
-def main():
-    args = sys.argv[1:]
+def main(argv):
+    args = list(argv)
     check = "--check" in args
     args = [a for a in args if a != "--check"]
     results_path = None
@@ -99,28 +122,53 @@ def main():
         i = args.index("--results")
         results_path = args[i + 1]
         del args[i:i + 2]
-    host, hdetail, _, herr, _, _, _, _ = parse(args[0])
+    host, hdetail, _, herr, _, _, _, _, _, mesa = parse(args[0])
     failures = list(herr)
+    for scene in NORMATIVE:
+        if scene not in host:
+            failures.append(f"host: {scene} missing (did the host renderer run?)")
+    mesa_row = None
+    if mesa is None:
+        failures.append("host: no comparison of S1 with Mesa's image")
+    else:
+        exact, steps, cov = float(mesa["exact"]), int(mesa["max_steps"]), int(mesa["coverage_difference"])
+        mesa_row = [f"{exact:.2f} %", steps, cov]
+        if exact < MESA_MIN_EXACT or steps > MESA_MAX_STEPS or cov > MESA_MAX_COVERAGE:
+            failures.append(f"host: S1 against Mesa: {exact} % exact, {steps} steps, {cov} px coverage"
+                            f" (limits: >= {MESA_MIN_EXACT} %, <= {MESA_MAX_STEPS}, <= {MESA_MAX_COVERAGE})")
     rows, size_rows, budget_rows = [], [], []
     tsv = [[s, "host-ns", h["frame"], h["clear"], h["vertex"], h["raster"], h["prepare"],
             hdetail.get(s, {}).get("setup", ""), h["pixels"], h["checksum"], "-"]
            for s, h in host.items()]
     all_variants, by_target = set(), {}
     for path in args[1:]:
-        res, detail, calib, errors, elf, target, velf, variants = parse(path)
+        res, detail, calib, errors, elf, target, velf, variants, suite, _ = parse(path)
         all_variants |= variants
         by_target[target] = res
         failures += [f"{target}: {e}" for e in errors]
-        if not calib:
-            failures.append(f"{target}: no calibration line (did the firmware run?)")
+        # Two calibration lines per binary run.
+        runs = 1 + (velf is not None)
+        if len(calib) < 2 * runs:
+            failures.append(f"{target}: {len(calib)} calibration lines, expected {2 * runs}"
+                            " (did the firmware run?)")
         for c in calib:
             loop, meas = int(c["loop"]), int(c["measured"])
-            if abs(meas - loop) > 16:
-                failures.append(f"{target}: counter calibration {meas} for a {loop}-instruction loop")
-        for scene, h in host.items():
-            r = res.get(scene)
+            if c.get("ok") != "1" or abs(meas - loop) > CALIB_TOLERANCE:
+                failures.append(f"{target}: counter calibration {meas} for a {loop}-instruction loop"
+                                f" ({c.get('ticks_per_instruction', '?')} ticks per instruction)")
+        if not suite:
+            failures.append(f"{target}: no suite line (did the firmware run?)")
+        elif target not in RAM_LIMIT:
+            for scene in NORMATIVE:
+                if scene not in suite:
+                    failures.append(f"{target}: the normative scene {scene} is not in its suite")
+        for scene in suite:
+            r, h = res.get(scene), host.get(scene)
             if r is None:
                 failures.append(f"{target}: {scene} missing")
+                continue
+            if h is None:
+                failures.append(f"{target}: {scene}: the host did not render it")
                 continue
             same = r["checksum"] == h["checksum"] and r["pixels"] == h["pixels"]
             if not same:
@@ -144,6 +192,9 @@ def main():
             ram = sec.get(".data", 0) + sec.get(".bss", 0)
             peak = max((int(d.get("stack_peak", 0)) for s, d in detail.items() if scenes(s)),
                        default=0)
+            if target in RAM_LIMIT and ram + peak > RAM_LIMIT[target]:
+                failures.append(f"{target}: static RAM {ram} + peak stack {peak} bytes exceed"
+                                f" {RAM_LIMIT[target]}")
             size_rows.append([name, text, groups["microshade"], groups["runtime"], groups["core"],
                               groups["fixed"], groups["bench"] + groups["other"],
                               sec.get(".rodata", 0), rodata_ms, ram, peak])
@@ -163,7 +214,8 @@ def main():
            "per_px", "stack", "checksum", "host"], rows)
     print()
     if all_variants:
-        targets = list(by_target)
+        # The targets that ran the variants binary (not the microbit).
+        targets = [t for t, r in by_target.items() if any(v in r for v in all_variants)]
         vrows = []
         for scene, h in host.items():
             if scene not in all_variants:
@@ -196,6 +248,10 @@ def main():
     print("== code and memory (bytes; .text split by symbol names, inlined code counts where it lands)")
     table(["target", ".text", "microshade", "runtime", "core", "fixed", "bench+rt", ".rodata",
            "ms.rodata", "static RAM", "peak stack"], size_rows)
+    if mesa_row:
+        print()
+        print("== S1 against Mesa's RGB565 image (pixels covered in both; host render)")
+        table(["exact", "max steps", "coverage difference"], [mesa_row])
     if budget_rows:
         print()
         print("== S1 frame budgets")
@@ -215,8 +271,67 @@ def main():
         print()
         print("check: " + ("FAILED" if failures else
                            f"ok: {len(args) - 1} targets agree with the host on every scene"))
-        sys.exit(1 if failures else 0)
+        return 1 if failures else 0
+    return 0
+
+
+def self_test():
+    """The check on made-up outputs: the good one passes, each broken one fails."""
+    import contextlib
+    import io
+    import os
+    import tempfile
+
+    def scene_lines(target, scenes, checksum="0x00000001"):
+        out = []
+        for s in scenes:
+            out.append(f"{s} {target} frame=10 clear=1 vertex=2 raster=7 prepare=3 pixels=5"
+                       f" per_pixel=1.40 checksum={checksum}")
+            out.append(f"# {s} {target} setup=1 stack_peak=100 buffers=10")
+        return out
+
+    host = scene_lines("host-ns", NORMATIVE) + [
+        "mesa S1 host-ns exact=88.96 max_steps=1 coverage_difference=8 both=32712"]
+    calib = ["calib t ticks_per_instruction=8/5 loop=2000 measured=2009 read_overhead=6 ok=1",
+             "calib t ticks_per_instruction=8/5 loop=2000000 measured=2000006 read_overhead=6 ok=1"]
+    fw = calib + ["suite t " + " ".join(NORMATIVE)] + scene_lines("t", NORMATIVE) + ["done t"]
+    cases = {
+        "good": (host, fw, 0),
+        "host printed nothing": ([], fw, 1),
+        "host misses S2": ([l for l in host if not l.startswith(("S2 ", "# S2 "))], fw, 1),
+        "no Mesa comparison": (host[:-1], fw, 1),
+        "Mesa agreement too low": (
+            host[:-1] + ["mesa S1 host-ns exact=70.00 max_steps=3 coverage_difference=8"], fw, 1),
+        "firmware printed nothing": (host, [], 1),
+        "checksum differs": (host, fw[:3] + scene_lines("t", NORMATIVE, "0x00000002"), 1),
+        "scene missing": (host, fw[:3] + scene_lines("t", NORMATIVE[:-1]), 1),
+        "calibration 64x": (host, [calib[0], calib[1].replace("measured=2000006",
+                                                              "measured=128000384")] + fw[2:], 1),
+        "calibration failed": (host, ["calib t error=no ticks-per-instruction fraction fits"]
+                               + fw[2:], 1),
+        "no suite line": (host, calib + scene_lines("t", NORMATIVE), 1),
+        "firmware error": (host, fw + ["S1 t error=Draw"], 1),
+        "QEMU failed": (host, fw + ["t error=qemu exit status 124"], 1),
+        "stack overflow": (host, fw + ["S1 t error=stack overflow (peak 5904 bytes)"], 1),
+    }
+    bad = []
+    with tempfile.TemporaryDirectory() as d:
+        for name, (h, f, want) in cases.items():
+            hp, fp = os.path.join(d, "host.out"), os.path.join(d, "t.out")
+            with open(hp, "w") as o:
+                o.write("\n".join(h) + "\n")
+            with open(fp, "w") as o:
+                o.write("\n".join(f) + "\n")
+            with contextlib.redirect_stdout(io.StringIO()):
+                got = main(["--check", hp, fp])
+            print(f"  {'ok  ' if got == want else 'BAD '} {name}: exit {got}, expected {want}")
+            if got != want:
+                bad.append(name)
+    print("self-test: " + ("FAILED: " + ", ".join(bad) if bad else f"ok: {len(cases)} cases"))
+    return 1 if bad else 0
 
 
 if __name__ == "__main__":
-    main()
+    if sys.argv[1:] == ["--self-test"]:
+        sys.exit(self_test())
+    sys.exit(main(sys.argv[1:]))

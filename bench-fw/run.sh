@@ -5,7 +5,9 @@
 #                     scene and configuration variant under QEMU (-icount shift=6), print the
 #                     tables
 #   run.sh --check    the same, and exit non-zero if any target's pixel count or checksum
-#                     differs from the host's (or a run fails)
+#                     differs from the host's, a counter does not calibrate, a run fails, or S1
+#                     falls below its agreement with Mesa's image (report.py; its self-test
+#                     runs first)
 #   run.sh --profile [S1|S2|S3]
 #                     instruction profile of one scene per target from a QEMU execution trace
 #                     (firmware built with --features profile; see profile.py)
@@ -13,10 +15,14 @@
 # Every run also writes the results as tab-separated values (one line per scene and target,
 # host included) to target/results.tsv, or to BENCH_RESULTS.
 #
+# With thumbv6m among the targets, the 16 KiB firmware (bench-fw-microbit, --features microbit)
+# also runs on QEMU's microbit machine, as the target "microbit".
+#
 # Environment: BENCH_TIMEOUT (seconds per QEMU run, default 120), PROFILE_TOP (rows per profile
 # table, default 10), BENCH_TARGETS (a subset of
 # the targets, space-separated), BENCH_VARIANTS=0 (skip the configuration variants: only the
-# normative scenes S1-S3 and S1-bands), BENCH_RESULTS (where to write the results).
+# normative scenes S1-S3 and S1-bands), BENCH_MICROBIT=0 (skip the microbit run),
+# BENCH_RESULTS (where to write the results).
 set -euo pipefail
 cd "$(dirname "$0")"
 here=$(pwd)
@@ -31,13 +37,14 @@ case "${1:-}" in
   "") ;;
   --check) mode=check ;;
   --profile) mode=profile; scene=${2:-S1} ;;
-  -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+  -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
   *) echo "usage: $0 [--check | --profile [S1|S2|S3]]" >&2; exit 2 ;;
 esac
 case "$scene" in S1|S2|S3) ;; *) echo "profile: whole-frame scenes only (S1, S2, S3)" >&2; exit 2 ;; esac
 
 timeout_s=${BENCH_TIMEOUT:-120}
 variants=${BENCH_VARIANTS:-1}
+microbit=${BENCH_MICROBIT:-1}
 results=${BENCH_RESULTS:-$here/target/results.tsv}
 read -r -a targets <<< "${BENCH_TARGETS:-thumbv6m-none-eabi thumbv7em-none-eabihf riscv32imc-unknown-none-elf}"
 
@@ -94,6 +101,7 @@ machine_args() {
     thumbv6m-none-eabi) echo "qemu-system-arm -M mps2-an385" ;;      # Cortex-M3 runs v6-M code
     thumbv7em-none-eabihf) echo "qemu-system-arm -M mps2-an386" ;;   # Cortex-M4F
     riscv32imc-unknown-none-elf) echo "qemu-system-riscv32 -M virt -bios none" ;;
+    microbit) echo "qemu-system-arm -M microbit" ;;                   # nRF51: M0, 16 KiB RAM
     *) echo "unknown target $1" >&2; exit 2 ;;
   esac
 }
@@ -151,6 +159,13 @@ if [ "$variants" != 0 ]; then
   host_args=()
 fi
 cargo build --release -p microshade-bench-fw "${bins[@]}" "${target_flags[@]}"
+if [ "$microbit" != 0 ] && [[ " ${targets[*]} " == *" thumbv6m-none-eabi "* ]]; then
+  # Its own target folder: the feature changes the memory map of every binary it links.
+  cargo build --release -p microshade-bench-fw --bin bench-fw-microbit --features microbit \
+    --target thumbv6m-none-eabi --target-dir target/microbit
+else
+  microbit=0
+fi
 cargo build --release -p microshade-bench-host
 built=$(date +%s)
 
@@ -158,7 +173,8 @@ out=$(mktemp -d /tmp/bench-fw.XXXXXX)
 trap 'rm -rf "$out"' EXIT
 sel=
 echo "== run"
-./target/release/microshade-bench-host "${host_args[@]}" > "$out/host.out"
+./target/release/microshade-bench-host "${host_args[@]}" > "$out/host.out" ||
+  echo "host error=host renderer exit status $?" >> "$out/host.out"
 outs=()
 for t in "${targets[@]}"; do
   elf=target/$t/release/bench-fw
@@ -176,6 +192,15 @@ for t in "${targets[@]}"; do
   } > "$out/$short.out" &
   outs+=("$out/$short.out")
 done
+if [ "$microbit" != 0 ]; then
+  elf=target/microbit/thumbv6m-none-eabi/release/bench-fw-microbit
+  check_elf "$elf"
+  {
+    echo "elf microbit $here/$elf"
+    run_qemu microbit "$elf" -icount shift=6 || echo "microbit error=qemu exit status $?"
+  } > "$out/microbit.out" &
+  outs+=("$out/microbit.out")
+fi
 wait
 done_at=$(date +%s)
 
@@ -185,6 +210,7 @@ echo "library: microshade ${commit}${dirty:+ (src/ modified)}; $(qemu-system-arm
 echo
 rc=0
 if [ "$mode" = check ]; then
+  python3 report.py --self-test >/dev/null || { python3 report.py --self-test; exit 1; }
   python3 report.py --check --results "$results" "$out/host.out" "${outs[@]}" || rc=$?
 else
   python3 report.py --results "$results" "$out/host.out" "${outs[@]}" || rc=$?

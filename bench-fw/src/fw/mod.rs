@@ -247,14 +247,17 @@ pub fn bench_main() -> ! {
         (&mut *addr_of_mut!(COLOR), &mut *addr_of_mut!(DEPTH), cache)
     };
     let mut clock = calibrate();
-    {
-        let mut l = Line::new();
-        let _ = write!(l, "suite {}", TARGET);
-        for name in crate::SUITE {
-            let _ = write!(l, " {}", name);
+    // The scenes this binary runs, on as many `suite` lines as one line's buffer needs.
+    let mut l = Line::new();
+    for (i, name) in crate::SUITE.iter().enumerate() {
+        if i % 8 == 0 {
+            let _ = write!(l, "suite {}", TARGET);
         }
-        let _ = writeln!(l);
-        l.send();
+        let _ = write!(l, " {}", name);
+        if i % 8 == 7 || i + 1 == crate::SUITE.len() {
+            let _ = writeln!(l);
+            l.send();
+        }
     }
 
     let (stack_end, stack_start) = plat::stack_bounds();
