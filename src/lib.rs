@@ -17,7 +17,8 @@
 //!   integer multiplies, additions, shifts and small table look-ups. It never calls a 64-bit
 //!   multiply or any division routine; the CI checks the Cortex-M0 machine code for that. The
 //!   span loops step their values by 32-bit additions. The vertex transform and projection
-//!   use exact 64-bit products (built from 32-bit halves on the M0) and one reciprocal per
+//!   use exact 64-bit products (built from 32-bit halves on the M0), summed exactly in 64
+//!   bits for points within ±16384 and in a wider accumulator beyond, and one reciprocal per
 //!   vertex.
 //!
 //! The pipeline flows one way through the modules: [`math`] → [`light`] → [`geometry`] and
@@ -27,8 +28,15 @@
 //!
 //! - No heap: every buffer is a fixed-size array inside the value or borrowed from the caller.
 //! - No `unsafe`.
-//! - No panic on any input: out-of-range values are clamped, with the clamping documented at
-//!   each type, and conversions from `f32` return an `Err` for NaN or out-of-range values.
+//! - No panic and no arithmetic overflow on any input, and no write outside a target or a
+//!   buffer. Every public function either accepts every value of its argument types, with
+//!   clamping or saturation documented at the type (matrix products and eye positions
+//!   saturate to the 16.16 range, see [`transform::Mat4`]; the lighting clamps positions to
+//!   ±16384), or returns an `Err`: conversions from `f32` for NaN or out-of-range values,
+//!   [`geometry::Mesh::new`] for coordinates beyond ±16384 or bad indices,
+//!   [`pipeline::Renderer::new`] for sides of 0 or beyond 16384, [`gl::Context`] calls for
+//!   misuse. The README's "Guarantees" section gives each stage's domain and what happens
+//!   outside it; `tests/domain_*.rs` check it over the whole domain in the debug build.
 //! - Accuracy against the f64 reference of `docs/lighting-model.md`: within one 8-bit level per
 //!   channel (measured over the randomized suite in `tests/`, see the README for figures).
 //!

@@ -6,7 +6,7 @@ mod domain_support;
 
 use domain_support::Rng;
 use microshade::geometry::normals::{crease_normals, normals_size, NormalsError, Weighting};
-use microshade::geometry::Mesh;
+use microshade::geometry::{Mesh, MeshError};
 use microshade::math::Vec3;
 
 /// The sizes as exact integers: what the saturating ones must equal where they fit.
@@ -49,12 +49,13 @@ fn sizes_saturate_instead_of_wrapping() {
 }
 
 /// Any inputs: `Ok` with an output that `Mesh::new` accepts whenever the input positions are
-/// within its range, or an `Err` naming the problem. Never a panic.
+/// within its range (but for the documented welded-corner case), or an `Err` naming the
+/// problem. Never a panic.
 #[test]
 fn any_input_gives_a_mesh_or_an_error() {
     let mut rng = Rng::new(31);
     let mut ok = 0;
-    for case in 0..20_000 {
+    for case in 0..40_000 {
         let n = rng.below(12) as usize;
         let positions: Vec<Vec3> = (0..n)
             .map(|_| match rng.below(4) {
@@ -117,15 +118,22 @@ fn any_input_gives_a_mesh_or_an_error() {
                         .all(|c| c.to_bits().unsigned_abs() <= 16384 << 16)
                 });
                 // Repeated indices make degenerate faces, which Mesh::new refuses: the
-                // output keeps the input's triangles.
+                // output keeps the input's triangles. So do two corners at one position
+                // (welded), as `crease_normals` documents.
                 let distinct = triangles
                     .iter()
                     .all(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
+                let welded = triangles.iter().any(|t| {
+                    let p = t.map(|i| positions[usize::from(i)]);
+                    p[0] == p[1] || p[1] == p[2] || p[0] == p[2]
+                });
                 if in_range && distinct {
                     let v = out.vertices;
-                    Mesh::new(&op[..v], &on[..v], &ot)
-                        .unwrap_or_else(|e| panic!("case {case}: {e:?}"));
-                    ok += 1;
+                    match Mesh::new(&op[..v], &on[..v], &ot) {
+                        Ok(_) => ok += 1,
+                        Err(MeshError::DegenerateFace { .. }) if welded => {}
+                        Err(e) => panic!("case {case}: {e:?}"),
+                    }
                 }
             }
             Err(NormalsError::BufferTooSmall { .. }) => assert!(short, "case {case}"),

@@ -274,11 +274,17 @@ fn any_mesh_any_state_draws_without_panic_or_stray_writes() {
         } else {
             0..h
         };
+        // Now and then a target or depth buffer narrower or wider than the image.
+        let (tw, dw) = if rng.chance(1, 6) {
+            (1 + rng.below(48) as u16, 1 + rng.below(48) as u16)
+        } else {
+            (w, w)
+        };
         let mut frames = Vec::new();
         for _ in 0..2 {
-            let mut target = Counting::<Rgb565>::new(w, rows.clone());
-            let mut zs = vec![DepthBuffer::FAR; usize::from(w) * rows.len()];
-            let mut depth = DepthBuffer::new(&mut zs, w, rows.clone()).expect("depth");
+            let mut target = Counting::<Rgb565>::new(tw, rows.clone());
+            let mut zs = vec![DepthBuffer::FAR; usize::from(dw) * rows.len()];
+            let mut depth = DepthBuffer::new(&mut zs, dw, rows.clone()).expect("depth");
             depth.clear();
             let mut cache = vec![CachedVertex::default(); pos.len()];
             let stats = r

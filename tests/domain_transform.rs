@@ -130,14 +130,51 @@ fn normal_matrices_of_any_matrix_give_unit_or_zero_normals() {
     }
 }
 
-/// The constructors take any `f32` arguments (NaN and infinities included) without panicking,
-/// and give entries within 16.16 (saturated where the exact value is beyond).
+/// The constructors take any `f32` arguments (NaN and infinities included) without panicking:
+/// NaN entries become 0, others saturate to the 16.16 range, and degenerate arguments give the
+/// identity.
 #[test]
 fn constructors_take_any_arguments() {
     let mut rng = Rng::new(4);
-    for _ in 0..200_000 {
-        let m = rng.constructor();
-        let f = m.to_f32();
-        assert!(f.iter().flatten().all(|v| v.is_finite()), "{m:?}");
+    let limit = 2_147_483_520; // ±32767.998: the largest f32 multiple of 2^-16 below 2^15
+    for _ in 0..100_000 {
+        let a: [f32; 16] = [(); 16].map(|_| rng.f32());
+        let m = Mat4::from_f32([0, 1, 2, 3].map(|i| [0, 1, 2, 3].map(|j| a[4 * i + j])));
+        for (k, &e) in m.m.iter().flatten().enumerate() {
+            let want = if a[k].is_nan() {
+                0
+            } else {
+                let b = (f64::from(a[k]) * 65536.0).clamp(-f64::from(limit), f64::from(limit));
+                b.round() as i32
+            };
+            assert!((e - want).abs() <= 1, "{} -> {e}, want {want}", a[k]);
+        }
+        let (deg, axis) = (a[0], [a[1], a[2], a[3]]);
+        let len2 = axis
+            .iter()
+            .map(|&c| f64::from(c) * f64::from(c))
+            .sum::<f64>();
+        let r = Mat4::rotate(deg, axis);
+        if !deg.is_finite() || len2 == 0.0 || len2.is_nan() {
+            assert_eq!(r, Mat4::IDENTITY, "rotate({deg}, {axis:?})");
+        }
+        let (fovy, aspect, near, far) = (a[4], a[5], a[6], a[7]);
+        let proper = aspect > 0.0 && near > 0.0 && far > near;
+        if !proper {
+            assert_eq!(
+                Mat4::perspective(fovy, aspect, near, far),
+                Mat4::IDENTITY,
+                "perspective({fovy}, {aspect}, {near}, {far})"
+            );
+        }
+        let (l, rr, b, t, n, f) = (a[8], a[9], a[10], a[11], a[12], a[13]);
+        if l == rr || t == b || f == n {
+            assert_eq!(Mat4::ortho(l, rr, b, t, n, f), Mat4::IDENTITY);
+        }
+        let proper = n > 0.0 && f > n;
+        if l == rr || t == b || !proper {
+            assert_eq!(Mat4::frustum(l, rr, b, t, n, f), Mat4::IDENTITY);
+        }
+        let _ = rng.constructor();
     }
 }

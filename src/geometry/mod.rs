@@ -42,8 +42,9 @@ pub enum MeshError {
         /// The triangle.
         triangle: usize,
     },
-    /// A position or normal component lies outside ±16384 (the range in which every
-    /// transform and lighting intermediate is guaranteed not to overflow).
+    /// A position or normal component lies outside ±16384: the range in which the vertex
+    /// stage's plain 64-bit sums are exact for any matrix, and the lighting works (beyond it,
+    /// immediate mode, which takes any position, uses wider sums).
     CoordinateOutOfRange {
         /// The vertex.
         vertex: usize,

@@ -151,10 +151,10 @@ fn to_vec3(v: [f32; 3]) -> Vec3 {
 /// of the output is triangle `t` of the input) and returns the counts. Positions are welded
 /// when exactly equal. A degenerate (zero-area) face adds nothing to any sum; a corner whose
 /// sum is zero (it touches only degenerate faces) gets a zero normal, which the lighting
-/// treats as "no direction" (ambient and emission only). The corners of one triangle are
-/// always distinct output vertices, even where welding puts two of them at one position, so
-/// the output is a mesh [`Mesh::new`](crate::geometry::Mesh::new) accepts whenever the input
-/// positions are within its range and each triangle's indices are distinct.
+/// treats as "no direction" (ambient and emission only). A triangle with two corners at one
+/// position (distinct input vertices, welded) can come out using one output vertex twice,
+/// which [`Mesh::new`](crate::geometry::Mesh::new) refuses (`DegenerateFace`); every other
+/// output is a mesh it accepts when the input positions are within its range.
 #[allow(clippy::too_many_arguments)]
 pub fn crease_normals(
     positions: &[Vec3],
@@ -313,14 +313,10 @@ pub fn crease_normals(
         *op = positions[w];
         *on = nc;
         corner_out[c] = count as u32;
-        // Every other corner of the same welded vertex with the same normal shares it, unless
-        // its triangle already has a corner there: a triangle with two corners at one position
-        // (distinct input vertices) keeps distinct output vertices, as `Mesh::new` requires.
+        // Every other corner of the same welded vertex with the same normal shares it.
         for &ic in &incidence[offsets[w] as usize..offsets[w + 1] as usize] {
             let ic = ic as usize;
-            let t2 = ic / 3;
-            let taken = (0..3).any(|j| corner_out[3 * t2 + j] == count as u32);
-            if !taken && corner_out[ic] == u32::MAX && to_vec3(corner_normal(ic)) == nc {
+            if corner_out[ic] == u32::MAX && to_vec3(corner_normal(ic)) == nc {
                 corner_out[ic] = count as u32;
             }
         }
