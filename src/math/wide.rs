@@ -101,7 +101,7 @@ pub(crate) fn narrow(v: V3) -> bool {
 /// `(v, 1)`, rounded to nearest 16.16, exact for every input (below 2⁴⁸ in magnitude).
 ///
 /// Points within ±16384 (every mesh vertex, and every eye position of a sane scene) take
-/// the plain 64-bit sum; beyond, the [`Wide`] one. The test costs six instructions.
+/// the plain 64-bit sum; beyond, the [`Wide`] one. The test costs six to eight instructions.
 #[inline(always)]
 pub(crate) fn row_point(r: &[i32; 4], v: V3) -> i64 {
     let c = (i64::from(r[3]) << 16) + (1 << 15);
