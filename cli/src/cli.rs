@@ -1,224 +1,247 @@
-//! Command-line parsing and the two commands.
+//! Command-line parsing (clap) and the two commands.
 
+use std::ffi::OsString;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use crate::bake::{self, BakeOptions};
+use crate::image::RgbImage;
+use crate::render::{Format, Frame};
 use crate::scene::WeightingSpec;
 use crate::Error;
 
-/// The usage text.
-pub const USAGE: &str = "\
-microshade: render scene files with the microshade fixed-point rasterizer, bake meshes
+const EXIT_CODES: &str = "Exit codes: 0 success, 1 scene, mesh or file error, 2 usage error.";
 
-USAGE:
-    microshade render SCENE.toml [-o OUT.png]
-        Renders the scene (TOML keys mapping to OpenGL 1.x fixed-function state, see
-        cli/README.md) to an RGB8 PNG. OUT defaults to SCENE with the extension .png.
-
-    microshade bake MESH.obj --crease DEG [--name NAME] [-o OUT.rs]
-                    [--weighting unit|area|angle] [--normalize]
-        Writes the mesh as `const` Rust data (positions, normals, triangles) in the
-        library's formats, normals computed with the crease angle DEG. NAME defaults to the
-        file stem in upper case, OUT to standard output, the weighting to angle.
-
-    microshade help | --help | -h
-
-EXIT CODES:
-    0 success, 1 scene or file error, 2 usage error
-";
-
-/// Parsed command-line arguments: positionals and `--flag value` options.
-struct Args {
-    positional: Vec<String>,
-    options: Vec<(String, Option<String>)>,
+/// microshade: render scene files with the microshade fixed-point rasterizer, bake meshes.
+#[derive(Parser, Debug)]
+#[command(name = "microshade", version, after_help = EXIT_CODES, subcommand_required = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
 }
 
-/// Options that take a value.
-const VALUED: [&str; 5] = ["-o", "--output", "--crease", "--name", "--weighting"];
-/// Options that don't.
-const FLAGS: [&str; 1] = ["--normalize"];
-
-fn parse_args(args: &[String], allowed: &[&str]) -> Result<Args, Error> {
-    let mut a = Args {
-        positional: Vec::new(),
-        options: Vec::new(),
-    };
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        if arg.starts_with('-') && arg.len() > 1 {
-            let (flag, inline) = match arg.split_once('=') {
-                Some((f, v)) if f.starts_with("--") => (f.to_string(), Some(v.to_string())),
-                _ => (arg.clone(), None),
-            };
-            if !allowed.contains(&flag.as_str()) {
-                return Err(Error::usage(format!("unknown option `{flag}`")));
-            }
-            if a.options
-                .iter()
-                .any(|(f, _)| canonical(f) == canonical(&flag))
-            {
-                return Err(Error::usage(format!("option `{flag}` given twice")));
-            }
-            if VALUED.contains(&flag.as_str()) {
-                let v = match inline {
-                    Some(v) => v,
-                    None => it
-                        .next()
-                        .cloned()
-                        .ok_or_else(|| Error::usage(format!("option `{flag}` needs a value")))?,
-                };
-                a.options.push((flag, Some(v)));
-            } else if FLAGS.contains(&flag.as_str()) {
-                if inline.is_some() {
-                    return Err(Error::usage(format!("option `{flag}` takes no value")));
-                }
-                a.options.push((flag, None));
-            }
-        } else {
-            a.positional.push(arg.clone());
-        }
-    }
-    Ok(a)
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Render a scene file (TOML keys mapping to OpenGL 1.x fixed-function state, see
+    /// cli/README.md) to a PNG.
+    #[command(after_help = EXIT_CODES)]
+    Render(RenderArgs),
+    /// Write an OBJ mesh as `const` Rust data (positions, crease-angle normals, triangles) in
+    /// the library's formats, ready to `include!` in firmware.
+    #[command(after_help = EXIT_CODES)]
+    Bake(BakeArgs),
 }
 
-fn canonical(flag: &str) -> &str {
-    if flag == "--output" {
-        "-o"
+#[derive(Args, Debug)]
+struct RenderArgs {
+    /// The scene file.
+    #[arg(value_name = "SCENE.toml")]
+    scene: PathBuf,
+    /// The PNG to write [default: SCENE with the extension .png].
+    #[arg(short = 'o', long = "output", value_name = "OUT.png")]
+    output: Option<PathBuf>,
+    /// The framebuffer format: rgb888, or rgb565 as a display receives it (the PNG expanded
+    /// by bit replication, and OUT with the extension .bin: the raw pixels, 16-bit
+    /// little-endian, row-major from the top).
+    #[arg(long, value_enum, default_value_t = Format::Rgb888)]
+    format: Format,
+    /// Write an animated PNG of N frames turning the model once about its y axis
+    /// (360°/N per frame, after the scene's own transforms).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=720))]
+    turntable: Option<u16>,
+    /// Print triangles drawn, covered pixels (pixels that differ from the clear colour) and
+    /// the render time.
+    #[arg(long)]
+    stats: bool,
+}
+
+#[derive(Args, Debug)]
+struct BakeArgs {
+    /// The OBJ file.
+    #[arg(value_name = "MESH.obj")]
+    mesh: PathBuf,
+    /// The crease angle in degrees, 0..=180 (0 = faceted, 180 = all smooth).
+    #[arg(long, value_name = "DEG", value_parser = crease_angle)]
+    crease: f32,
+    /// The constants' prefix, an upper-case Rust identifier [default: the file stem in upper
+    /// case].
+    #[arg(long, value_name = "NAME", value_parser = constant_name)]
+    name: Option<String>,
+    /// The Rust file to write [default: standard output].
+    #[arg(short = 'o', long = "output", value_name = "OUT.rs")]
+    output: Option<PathBuf>,
+    /// How face normals are weighted in a vertex normal.
+    #[arg(long, value_enum, default_value_t = Weighting::Angle)]
+    weighting: Weighting,
+    /// Centre the bounding box and scale it into [-1, 1]³ first.
+    #[arg(long)]
+    normalize: bool,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Weighting {
+    Unit,
+    Area,
+    Angle,
+}
+
+fn crease_angle(s: &str) -> Result<f32, String> {
+    s.parse()
+        .ok()
+        .filter(|c: &f32| (0.0..=180.0).contains(c))
+        .ok_or_else(|| format!("takes an angle in 0..=180 degrees, got `{s}`"))
+}
+
+fn constant_name(s: &str) -> Result<String, String> {
+    if bake::valid_name(s) {
+        Ok(s.to_string())
     } else {
-        flag
-    }
-}
-
-impl Args {
-    fn get(&self, flag: &str) -> Option<&str> {
-        self.options
-            .iter()
-            .find(|(f, _)| canonical(f) == flag)
-            .and_then(|(_, v)| v.as_deref())
-    }
-
-    fn has(&self, flag: &str) -> bool {
-        self.options.iter().any(|(f, _)| f == flag)
-    }
-
-    fn one_input(&self, what: &str) -> Result<PathBuf, Error> {
-        match self.positional.as_slice() {
-            [p] => Ok(PathBuf::from(p)),
-            [] => Err(Error::usage(format!("missing the {what} argument"))),
-            [_, extra, ..] => Err(Error::usage(format!("unexpected argument `{extra}`"))),
-        }
+        Err(format!(
+            "`{s}` is not an upper-case Rust identifier (A-Z, 0-9, _)"
+        ))
     }
 }
 
 /// Runs the tool with `args` (without the program name).
-pub fn run(args: &[String]) -> Result<(), Error> {
-    let Some((cmd, rest)) = args.split_first() else {
-        return Err(Error::usage("missing command (render or bake)"));
-    };
-    match cmd.as_str() {
-        "render" => render(rest),
-        "bake" => bake_cmd(rest),
-        "help" | "--help" | "-h" => {
-            print!("{USAGE}");
-            Ok(())
+pub fn run<I, T>(args: I) -> Result<(), Error>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let argv =
+        std::iter::once(OsString::from("microshade")).chain(args.into_iter().map(Into::into));
+    let cli = match Cli::try_parse_from(argv) {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                print!("{e}");
+                return Ok(());
+            }
+            if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                return Err(Error::usage(
+                    "missing command: `render` or `bake` (see `microshade --help`)",
+                ));
+            }
+            let text = e.to_string();
+            let text = text.strip_prefix("error: ").unwrap_or(&text);
+            return Err(Error::usage(text.trim_end()));
         }
-        other => Err(Error::usage(format!(
-            "unknown command `{other}` (expected render or bake)"
-        ))),
+    };
+    match cli.command {
+        Command::Render(a) => render(a),
+        Command::Bake(a) => bake_cmd(a),
     }
 }
 
-fn render(args: &[String]) -> Result<(), Error> {
-    let a = parse_args(args, &["-o", "--output"])?;
-    let scene_path = a.one_input("SCENE.toml")?;
-    let out = match a.get("-o") {
-        Some(o) => PathBuf::from(o),
-        None => scene_path.with_extension("png"),
-    };
-    let (scene, mesh) = crate::load_scene(&scene_path)?;
-    let (image, stats) = crate::render::render(&scene, &mesh)
-        .map_err(|e| Error::input(format!("{}: {e}", scene_path.display())))?;
-    image.save_png(&out)?;
+fn render(a: RenderArgs) -> Result<(), Error> {
+    let out = a
+        .output
+        .clone()
+        .unwrap_or_else(|| a.scene.with_extension("png"));
+    let (scene, mesh) = crate::load_scene(&a.scene)?;
+    let started = Instant::now();
+    let frames: Vec<Frame> = match a.turntable {
+        None => vec![crate::render::render_frame(&scene, &mesh, a.format, 0.0)],
+        Some(n) => (0..n)
+            .map(|k| {
+                let degrees = 360.0 * f32::from(k) / f32::from(n);
+                crate::render::render_frame(&scene, &mesh, a.format, degrees)
+            })
+            .collect(),
+    }
+    .into_iter()
+    .collect::<Result<_, _>>()
+    .map_err(|e| Error::input(format!("{}: {e}", a.scene.display())))?;
+    let elapsed = started.elapsed();
+    let images: Vec<RgbImage> = frames.iter().map(|f| f.image.clone()).collect();
+    match a.turntable {
+        None => images[0].save_png(&out)?,
+        Some(_) => crate::image::save_apng(&images, &out)?,
+    }
+    if a.format == Format::Rgb565 {
+        let bin = out.with_extension("bin");
+        let bytes: Vec<u8> = frames
+            .iter()
+            .flat_map(|f| f.raw565.iter().flat_map(|p| p.to_le_bytes()))
+            .collect();
+        std::fs::write(&bin, bytes)
+            .map_err(|e| Error::input(format!("cannot write `{}`: {e}", bin.display())))?;
+    }
+    let first = &frames[0];
     println!(
-        "{}: {}×{}, {} triangles ({} rasterized, {} culled, {} clipped, {} outside)",
+        "{}: {}×{}{}, {} triangles",
         out.display(),
-        image.width,
-        image.height,
-        stats.triangles,
-        stats.rasterized,
-        stats.culled,
-        stats.clipped,
-        stats.rejected
+        first.image.width,
+        first.image.height,
+        match a.turntable {
+            Some(n) => format!(", {n} frames"),
+            None => String::new(),
+        },
+        first.stats.triangles,
     );
+    if a.stats {
+        print!("{}", stats_text(&frames, elapsed));
+    }
     Ok(())
 }
 
-fn bake_cmd(args: &[String]) -> Result<(), Error> {
-    let a = parse_args(
-        args,
-        &[
-            "-o",
-            "--output",
-            "--crease",
-            "--name",
-            "--weighting",
-            "--normalize",
-        ],
-    )?;
-    let path = a.one_input("MESH.obj")?;
-    let crease = a
-        .get("--crease")
-        .ok_or_else(|| Error::usage("bake needs --crease DEG (0 = faceted, 180 = all smooth)"))?;
-    let crease: f32 = crease
-        .parse()
-        .ok()
-        .filter(|c: &f32| (0.0..=180.0).contains(c))
-        .ok_or_else(|| {
-            Error::usage(format!(
-                "--crease takes an angle in 0..=180 degrees, got `{crease}`"
-            ))
-        })?;
-    let weighting = match a.get("--weighting") {
-        None | Some("angle") => WeightingSpec::Angle,
-        Some("unit") => WeightingSpec::Unit,
-        Some("area") => WeightingSpec::Area,
-        Some(w) => {
-            return Err(Error::usage(format!(
-                "--weighting takes unit, area or angle, got `{w}`"
-            )))
+/// What `--stats` prints: totals over all frames.
+fn stats_text(frames: &[Frame], elapsed: std::time::Duration) -> String {
+    let total = |f: fn(&Frame) -> u32| frames.iter().map(|x| u64::from(f(x))).sum::<u64>();
+    let submitted = total(|f| f.stats.triangles);
+    let culled = total(|f| f.stats.culled);
+    let outside = total(|f| f.stats.rejected);
+    let covered: u64 = frames.iter().map(|f| f.covered as u64).sum();
+    let pixels: u64 = frames
+        .iter()
+        .map(|f| u64::from(f.image.width) * u64::from(f.image.height))
+        .sum();
+    let n = frames.len();
+    let all = if n > 1 { " (all frames)" } else { "" };
+    let ms = elapsed.as_secs_f64() * 1e3;
+    format!(
+        "triangles drawn: {}{all} of {submitted} submitted ({culled} culled, {outside} outside \
+         the view, {} clipped, {} pieces rasterized)\n\
+         covered pixels: {covered}{all} of {pixels} (pixels that differ from the clear colour)\n\
+         time: {ms:.1} ms{all}, {:.2} ms per frame (host, {} build)\n",
+        submitted.saturating_sub(culled + outside),
+        total(|f| f.stats.clipped),
+        total(|f| f.stats.rasterized),
+        ms / n as f64,
+        if cfg!(debug_assertions) {
+            "debug"
+        } else {
+            "release"
         }
-    };
-    let file_name = path
-        .file_name()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let stem = Path::new(&file_name)
+    )
+}
+
+fn bake_cmd(a: BakeArgs) -> Result<(), Error> {
+    let file_name = a.mesh.file_name().unwrap_or_default();
+    let stem = Path::new(file_name)
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let name = match a.get("--name") {
-        Some(n) if bake::valid_name(n) => n.to_string(),
-        Some(n) => {
-            return Err(Error::usage(format!(
-                "--name `{n}` is not an upper-case Rust identifier (A-Z, 0-9, _)"
-            )))
-        }
-        None => bake::default_name(&stem),
-    };
     let opts = BakeOptions {
-        crease,
-        name,
-        weighting,
-        normalize: a.has("--normalize"),
+        crease: a.crease,
+        name: a.name.unwrap_or_else(|| bake::default_name(&stem)),
+        weighting: match a.weighting {
+            Weighting::Unit => WeightingSpec::Unit,
+            Weighting::Area => WeightingSpec::Area,
+            Weighting::Angle => WeightingSpec::Angle,
+        },
+        normalize: a.normalize,
     };
-    let obj = crate::meshdata::read_obj(&path).map_err(Error::input)?;
-    let text = bake::bake(&obj, &file_name, &opts)
-        .map_err(|e| Error::input(format!("{}: {e}", path.display())))?;
-    match a.get("-o") {
-        Some(o) => {
-            std::fs::write(o, text).map_err(|e| Error::input(format!("cannot write `{o}`: {e}")))?
-        }
+    let obj = crate::meshdata::read_obj(&a.mesh).map_err(Error::input)?;
+    let text = bake::bake(&obj, file_name.as_encoded_bytes(), &opts)
+        .map_err(|e| Error::input(format!("{}: {e}", a.mesh.display())))?;
+    match &a.output {
+        Some(o) => std::fs::write(o, text)
+            .map_err(|e| Error::input(format!("cannot write `{}`: {e}", o.display())))?,
         None => std::io::stdout()
             .write_all(text.as_bytes())
             .map_err(|e| Error::input(format!("cannot write to standard output: {e}")))?,

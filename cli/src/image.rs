@@ -51,7 +51,8 @@ impl RgbImage {
             .map_err(|e| Error::input(format!("cannot write `{}`: {e}", path.display())))
     }
 
-    /// Reads an 8-bit RGB or RGBA PNG file (alpha dropped).
+    /// Reads an 8-bit RGB or RGBA PNG file (alpha dropped; the first frame of an animated
+    /// one).
     pub fn load_png(path: &Path) -> Result<RgbImage, Error> {
         let bad = |e: String| Error::input(format!("`{}`: {e}", path.display()));
         let file = std::fs::File::open(path).map_err(|e| bad(e.to_string()))?;
@@ -81,4 +82,32 @@ impl RgbImage {
             pixels,
         })
     }
+}
+
+/// Writes `frames` (all of one size) as an animated RGB8 PNG (APNG) looping forever, 25
+/// frames per second; the first frame is also the still image viewers without APNG show.
+pub fn save_apng(frames: &[RgbImage], path: &Path) -> Result<(), Error> {
+    let fail = |e: String| Error::input(format!("cannot write `{}`: {e}", path.display()));
+    let first = frames.first().ok_or_else(|| fail("no frames".into()))?;
+    let count = u32::try_from(frames.len()).map_err(|_| fail("too many frames".into()))?;
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, u32::from(first.width), u32::from(first.height));
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.set_animated(count, 0)
+            .map_err(|e| fail(e.to_string()))?;
+        enc.set_frame_delay(1, 25)
+            .map_err(|e| fail(e.to_string()))?;
+        let mut w = enc.write_header().map_err(|e| fail(e.to_string()))?;
+        for f in frames {
+            if (f.width, f.height) != (first.width, first.height) {
+                return Err(fail("frames of different sizes".into()));
+            }
+            let data: Vec<u8> = f.pixels.iter().flatten().copied().collect();
+            w.write_image_data(&data).map_err(|e| fail(e.to_string()))?;
+        }
+        w.finish().map_err(|e| fail(e.to_string()))?;
+    }
+    std::fs::write(path, out).map_err(|e| fail(e.to_string()))
 }

@@ -1,14 +1,11 @@
 //! `microshade`: render scene files to PNG, bake OBJ meshes into Rust source.
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match microshade_cli::cli::run(&args) {
+    // OS strings: a file name need not be UTF-8.
+    match microshade_cli::cli::run(std::env::args_os().skip(1)) {
         Ok(()) => {}
         Err(e) => {
             eprintln!("microshade: error: {e}");
-            if matches!(e, microshade_cli::Error::Usage(_)) {
-                eprintln!("(run `microshade --help` for usage)");
-            }
             std::process::exit(e.exit_code());
         }
     }

@@ -373,6 +373,8 @@ pub enum CullFace {
     Back,
     /// `GL_FRONT`.
     Front,
+    /// `GL_FRONT_AND_BACK`: no triangle is drawn (the image is still cleared).
+    FrontAndBack,
 }
 
 /// `glFrontFace`.
@@ -628,7 +630,8 @@ pub struct MeshSpec {
     /// Where the geometry comes from.
     pub source: MeshSource,
     /// Crease angle in degrees for [`crease_normals`](microshade::geometry::normals); `None`
-    /// keeps a shape's own analytic normals.
+    /// keeps a shape's own analytic normals, and for an OBJ file means "not given" (the
+    /// file's normals, or 180).
     pub crease: Option<f32>,
     /// Face weighting for the crease normals.
     pub weighting: WeightingSpec,
@@ -643,6 +646,8 @@ pub enum MeshSource {
         path: PathBuf,
         /// Centre and scale into `[-1, 1]³`.
         normalize: bool,
+        /// Where the normals come from.
+        normals: ObjNormals,
     },
     /// A procedural shape of the library.
     Shape(Shape),
@@ -650,9 +655,26 @@ pub enum MeshSource {
     Triangles {
         /// The triangles.
         triangles: Vec<[f32; 9]>,
+        /// The 1-based line of each triangle in the scene file (filled in by
+        /// [`Scene::parse`]; empty for a scene built otherwise).
+        lines: Vec<usize>,
         /// Centre and scale into `[-1, 1]³`.
         normalize: bool,
     },
+}
+
+/// `normals` for an OBJ mesh.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObjNormals {
+    /// Not given: the file's `vn` normals if every face corner has one and no `crease` is
+    /// given, else crease normals.
+    #[default]
+    Auto,
+    /// The file's `vn` normals (an error if a corner has none).
+    File,
+    /// Crease-angle normals from the library (`crease`, default 180).
+    Crease,
 }
 
 /// A procedural shape with its parameters.
@@ -716,7 +738,8 @@ enum ShapeKind {
 struct RawMesh {
     obj: Option<PathBuf>,
     shape: Option<ShapeKind>,
-    triangles: Option<Vec<[f32; 9]>>,
+    triangles: Option<Vec<InlineTriangle>>,
+    normals: Option<ObjNormals>,
     crease: Option<f32>,
     weighting: Option<WeightingSpec>,
     normalize: Option<bool>,
@@ -770,6 +793,17 @@ impl TryFrom<RawMesh> for MeshSpec {
         }
         let given = r.params();
         let weighting = r.weighting.unwrap_or_default();
+        if r.normals.is_some() && r.obj.is_none() {
+            return Err("`normals` applies to `obj` meshes only".into());
+        }
+        let normals = r.normals.unwrap_or_default();
+        if normals == ObjNormals::File && (r.crease.is_some() || r.weighting.is_some()) {
+            return Err(
+                "`normals = \"file\"` takes the file's normals: `crease` and `weighting` \
+                 need `normals = \"crease\"`"
+                    .into(),
+            );
+        }
         let Some(kind) = r.shape else {
             if let Some(p) = given.first() {
                 return Err(format!(
@@ -778,31 +812,31 @@ impl TryFrom<RawMesh> for MeshSpec {
             }
             let normalize = r.normalize.unwrap_or(false);
             let source = if let Some(path) = r.obj {
-                MeshSource::Obj { path, normalize }
+                MeshSource::Obj {
+                    path,
+                    normalize,
+                    normals,
+                }
             } else {
                 let triangles = r.triangles.unwrap_or_default();
                 if triangles.is_empty() {
                     return Err("`triangles` is empty".into());
                 }
-                for (i, t) in triangles.iter().enumerate() {
-                    for k in 0..3 {
-                        let v = [t[3 * k], t[3 * k + 1], t[3 * k + 2]];
-                        check_vector(v).map_err(|e| format!("triangles[{i}]: {e}"))?;
-                    }
-                }
+                // Lines are known only with the text: `Scene::parse` fills them in.
                 MeshSource::Triangles {
-                    triangles,
+                    triangles: triangles.into_iter().map(|t| t.0).collect(),
+                    lines: Vec::new(),
                     normalize,
                 }
             };
-            let default_crease = if matches!(source, MeshSource::Obj { .. }) {
-                180.0
-            } else {
-                0.0
+            // An OBJ file's own normals, when they are taken, have no crease angle.
+            let crease = match source {
+                MeshSource::Obj { .. } => r.crease,
+                _ => Some(r.crease.unwrap_or(0.0)),
             };
             return Ok(MeshSpec {
                 source,
-                crease: Some(r.crease.unwrap_or(default_crease)),
+                crease,
                 weighting,
             });
         };
@@ -864,6 +898,21 @@ impl TryFrom<RawMesh> for MeshSpec {
             crease: r.crease,
             weighting,
         })
+    }
+}
+
+/// One inline triangle, checked while it is read so that an error has its line.
+#[derive(Clone, Debug, PartialEq)]
+struct InlineTriangle([f32; 9]);
+
+impl<'de> Deserialize<'de> for InlineTriangle {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let t = <[f32; 9]>::deserialize(d)?;
+        for k in 0..3 {
+            check_vector([t[3 * k], t[3 * k + 1], t[3 * k + 2]])
+                .map_err(|e| D::Error::custom(format!("corner {k}: {e}")))?;
+        }
+        Ok(InlineTriangle(t))
     }
 }
 
@@ -991,8 +1040,9 @@ pub struct SceneError {
     pub position: Option<(usize, usize)>,
     /// What is wrong.
     pub message: String,
-    /// The offending source line with a caret marker under the span, if known.
-    pub snippet: Option<String>,
+    /// The offending token, quoted and shortened (never the whole line: the file may be
+    /// anything the path leads to), if known.
+    pub token: Option<String>,
 }
 
 impl fmt::Display for SceneError {
@@ -1004,41 +1054,90 @@ impl fmt::Display for SceneError {
             write!(f, "key `{}`: ", self.key)?;
         }
         write!(f, "{}", self.message)?;
-        if let Some(s) = &self.snippet {
-            write!(f, "\n{s}")?;
+        if let Some(t) = &self.token {
+            write!(f, " (at {t})")?;
         }
         Ok(())
     }
 }
 
-fn snippet(text: &str, span: std::ops::Range<usize>) -> ((usize, usize), String) {
-    let start = span.start.min(text.len());
-    let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
-    let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
-    let line_no = text[..start].matches('\n').count() + 1;
-    let col = text[line_start..start].chars().count() + 1;
-    let source = text[line_start..line_end].trim_end_matches('\r');
-    let width = text[start..span.end.clamp(start, line_end)]
-        .chars()
-        .count()
-        .max(1);
-    let gutter = " ".repeat(line_no.to_string().len());
-    let s = format!(
-        "{gutter} |\n{line_no} | {source}\n{gutter} | {}{}",
-        " ".repeat(col - 1),
-        "^".repeat(width)
-    );
-    ((line_no, col), s)
+/// 1-based line and column of byte `at` in `text`.
+fn line_col(text: &str, at: usize) -> (usize, usize) {
+    let mut at = at.min(text.len());
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+    let line = text[..at].matches('\n').count() + 1;
+    (line, text[line_start..at].chars().count() + 1)
 }
+
+/// Where an error is, and the token there (on its line only).
+fn locate(text: &str, span: std::ops::Range<usize>) -> ((usize, usize), Option<String>) {
+    let pos = line_col(text, span.start);
+    let start = span.start.min(text.len());
+    let end = span.end.clamp(start, text.len());
+    let token = text
+        .get(start..end)
+        .and_then(|t| t.lines().next())
+        .map(str::trim)
+        .filter(|t| !t.is_empty())
+        .map(crate::obj::quote);
+    (pos, token)
+}
+
+/// The span of the value at `path` (serde's key path), from a second, spanned parse of the
+/// same text: serde reports an error inside an array element at the whole array.
+fn value_span(text: &str, path: &serde_path_to_error::Path) -> Option<std::ops::Range<usize>> {
+    use serde_path_to_error::Segment;
+    use toml::de::{DeTable, DeValue};
+    let doc = DeTable::parse(text).ok()?;
+    let mut span = doc.span();
+    let mut value = DeValue::Table(doc.into_inner());
+    for seg in path.iter() {
+        let next = match (seg, &value) {
+            (Segment::Map { key }, DeValue::Table(t)) => t
+                .iter()
+                .find(|(k, _)| k.get_ref().as_ref() == key.as_str())
+                .map(|(_, v)| v.clone()),
+            (Segment::Seq { index }, DeValue::Array(a)) => a.get(*index).cloned(),
+            _ => None,
+        }?;
+        span = next.span();
+        value = next.into_inner();
+    }
+    Some(span)
+}
+
+/// The byte offset of each element of `mesh.triangles`.
+fn triangle_offsets(text: &str) -> Option<Vec<usize>> {
+    use toml::de::{DeTable, DeValue};
+    fn get<'i>(t: &DeTable<'i>, key: &str) -> Option<DeValue<'i>> {
+        t.iter()
+            .find(|(k, _)| k.get_ref().as_ref() == key)
+            .map(|(_, v)| v.get_ref().clone())
+    }
+    let doc = DeTable::parse(text).ok()?;
+    let DeValue::Table(mesh) = get(doc.get_ref(), "mesh")? else {
+        return None;
+    };
+    let DeValue::Array(tris) = get(&mesh, "triangles")? else {
+        return None;
+    };
+    Some(tris.iter().map(|v| v.span().start).collect())
+}
+
+/// Most bytes a scene file may have: far more than 65536 inline vertices take.
+pub const MAX_SCENE_BYTES: u64 = 16 << 20;
 
 impl Scene {
     /// Parses scene text; relative mesh paths will resolve against `base_dir`.
     pub fn parse(text: &str, base_dir: &Path) -> Result<Scene, SceneError> {
         let de = toml::Deserializer::parse(text).map_err(|e| {
-            let (position, snippet) = match e.span() {
+            let (position, token) = match e.span() {
                 Some(s) => {
-                    let (p, sn) = snippet(text, s);
-                    (Some(p), Some(sn))
+                    let (p, t) = locate(text, s);
+                    (Some(p), t)
                 }
                 None => (None, None),
             };
@@ -1046,7 +1145,7 @@ impl Scene {
                 key: String::new(),
                 position,
                 message: e.message().trim().to_string(),
-                snippet,
+                token,
             }
         })?;
         let mut scene: Scene = serde_path_to_error::deserialize(de).map_err(|e| {
@@ -1055,11 +1154,17 @@ impl Scene {
             } else {
                 e.path().to_string()
             };
+            // The value the path leads to, where it lies within the place toml reports.
+            let deeper = e.inner().span().and_then(|outer| {
+                value_span(text, e.path()).filter(|s| {
+                    outer.start <= s.start && s.end <= outer.end && s.len() < outer.len()
+                })
+            });
             let inner = e.into_inner();
-            let (position, snippet) = match inner.span() {
+            let (position, token) = match deeper.or_else(|| inner.span()) {
                 Some(s) => {
-                    let (p, sn) = snippet(text, s);
-                    (Some(p), Some(sn))
+                    let (p, t) = locate(text, s);
+                    (Some(p), t)
                 }
                 None => (None, None),
             };
@@ -1067,18 +1172,26 @@ impl Scene {
                 key,
                 position,
                 message: inner.message().trim().to_string(),
-                snippet,
+                token,
             }
         })?;
+        if let MeshSource::Triangles {
+            lines, triangles, ..
+        } = &mut scene.mesh.source
+        {
+            *lines = triangle_offsets(text)
+                .filter(|o| o.len() == triangles.len())
+                .map(|o| o.iter().map(|&at| line_col(text, at).0).collect())
+                .unwrap_or_default();
+        }
         scene.base_dir = base_dir.to_path_buf();
         Ok(scene)
     }
 
-    /// Reads and parses a scene file.
+    /// Reads and parses a scene file (at most [`MAX_SCENE_BYTES`], UTF-8 as TOML requires).
     pub fn load(path: &Path) -> Result<Scene, crate::Error> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            crate::Error::input(format!("cannot read scene file `{}`: {e}", path.display()))
-        })?;
+        let text = read_text(path, MAX_SCENE_BYTES)
+            .map_err(|e| crate::Error::input(format!("{}{e}", path.display())))?;
         let base = path.parent().unwrap_or(Path::new("")).to_path_buf();
         Scene::parse(&text, &base)
             .map_err(|e| crate::Error::input(format!("{}:{e}", path.display())))
@@ -1088,4 +1201,37 @@ impl Scene {
     pub fn image_aspect(&self) -> f32 {
         f32::from(self.image.width) / f32::from(self.image.height)
     }
+}
+
+/// A text file of at most `max` bytes (read no further, whatever the path leads to), UTF-8.
+/// The error starts with `:` and the position, or `: ` and the reason, to follow the path.
+fn read_text(path: &Path, max: u64) -> Result<String, String> {
+    use std::io::Read as _;
+    let file = std::fs::File::open(path).map_err(|e| format!(": cannot read scene file: {e}"))?;
+    let mut bytes = Vec::new();
+    file.take(max + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!(": cannot read scene file: {e}"))?;
+    if bytes.len() as u64 > max {
+        return Err(format!(
+            ": the scene file is longer than {max} bytes (is it a scene file?)"
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let before = &bytes[..at];
+        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+        let col = at
+            - before
+                .iter()
+                .rposition(|&b| b == b'\n')
+                .map_or(0, |i| i + 1)
+            + 1;
+        format!(
+            ":{line}:{col}: byte 0x{:02x} is not UTF-8 (TOML files are UTF-8 text, \
+             comments too)",
+            bytes[at]
+        )
+    })
 }

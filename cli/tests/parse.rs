@@ -131,7 +131,10 @@ fn obj_errors_name_file_and_line() {
     std::fs::write(&obj, "v 0 0 0\nv 20000 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
     let (code, _, err) = run_text(&["render", scene.to_str().unwrap(), "-o", "/dev/null"]);
     assert_eq!(code, 1);
-    assert!(err.contains("vertex 2") && err.contains("16384"), "{err}");
+    assert!(
+        err.contains("bad.obj: the vertex at line 2 ") && err.contains("16384"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -256,14 +259,43 @@ fn usage_errors_exit_2() {
         &["bake", "a.obj", "--crease", "200"][..],
         &["bake", "a.obj", "--crease", "30", "--weighting", "mean"][..],
         &["bake", "a.obj", "--crease", "30", "--name", "lower"][..],
+        &["bake", "a.obj", "--crease", "30", "-o", "x", "-o", "y"][..],
+        &["render", "a.toml", "--format", "rgb444"][..],
+        &["render", "a.toml", "--turntable", "0"][..],
+        &["render", "a.toml", "--stats=yes"][..],
     ] {
         let (code, _, err) = run_text(args);
         assert_eq!(code, 2, "{args:?}: {err}");
         assert!(err.contains("microshade: error:"), "{args:?}: {err}");
     }
+    // Every subcommand has its help, on standard output, with exit code 0.
     let (code, out, _) = run_text(&["--help"]);
     assert_eq!(code, 0);
-    assert!(out.contains("microshade render SCENE.toml"));
+    assert!(out.contains("render") && out.contains("bake") && out.contains("Exit codes"));
+    for (cmd, options) in [
+        (
+            "render",
+            &["--output", "--format", "--turntable", "--stats"][..],
+        ),
+        (
+            "bake",
+            &[
+                "--crease",
+                "--name",
+                "--output",
+                "--weighting",
+                "--normalize",
+            ][..],
+        ),
+    ] {
+        for args in [&[cmd, "--help"][..], &["help", cmd][..], &[cmd, "-h"][..]] {
+            let (code, out, err) = run_text(args);
+            assert_eq!(code, 0, "{args:?}: {err}");
+            for o in options {
+                assert!(out.contains(o), "{args:?} documents {o}: {out}");
+            }
+        }
+    }
 }
 
 #[test]
@@ -443,9 +475,10 @@ weighting = "area"
         MeshSpec {
             source: MeshSource::Obj {
                 path: "x.obj".into(),
-                normalize: true
+                normalize: true,
+                normals: ObjNormals::Auto,
             },
-            crease: Some(180.0),
+            crease: None,
             weighting: WeightingSpec::Area,
         }
     );
