@@ -77,6 +77,35 @@ pub fn scene_file(tag: &str, text: &str) -> (TempDir, PathBuf) {
 /// the immediate context the CLI uses): the matrices multiplied with `Mat4`, the lights
 /// transformed by the view matrix by hand.
 pub fn render_with_renderer(scene: &Scene, mesh: &Mesh) -> RgbImage {
+    let c = microshade::math::Rgb::from_f32(
+        scene.image.clear[0],
+        scene.image.clear[1],
+        scene.image.clear[2],
+    )
+    .unwrap()
+    .to_rgb888();
+    let px = draw_with_renderer(scene, mesh, Rgb888::new(c[0], c[1], c[2]));
+    RgbImage {
+        width: scene.image.width,
+        height: scene.image.height,
+        pixels: px.iter().map(|p| [p.r(), p.g(), p.b()]).collect(),
+    }
+}
+
+/// [`render_with_renderer`] into an RGB565 framebuffer cleared to `clear`: the raw pixels.
+pub fn render_565_with_renderer(scene: &Scene, mesh: &Mesh, clear: u16) -> Vec<u16> {
+    use embedded_graphics_core::pixelcolor::raw::RawU16;
+    use embedded_graphics_core::pixelcolor::Rgb565;
+    use embedded_graphics_core::prelude::RawData;
+    let px = draw_with_renderer(scene, mesh, Rgb565::from(RawU16::new(clear)));
+    px.iter().map(|&p| RawU16::from(p).into_inner()).collect()
+}
+
+fn draw_with_renderer<P: microshade::target::Pixel>(
+    scene: &Scene,
+    mesh: &Mesh,
+    clear: P,
+) -> Vec<P> {
     let (w, h) = (scene.image.width, scene.image.height);
     let projection = match &scene.camera.projection {
         Projection::Identity => Mat4::IDENTITY,
@@ -140,14 +169,7 @@ pub fn render_with_renderer(scene: &Scene, mesh: &Mesh) -> RgbImage {
     r.depth_test = scene.image.depth;
     r.interpolation = microshade_cli::render::interpolation(scene);
     let n = usize::from(w) * usize::from(h);
-    let c = microshade::math::Rgb::from_f32(
-        scene.image.clear[0],
-        scene.image.clear[1],
-        scene.image.clear[2],
-    )
-    .unwrap()
-    .to_rgb888();
-    let mut px = vec![Rgb888::new(c[0], c[1], c[2]); n];
+    let mut px = vec![clear; n];
     let mut zb = vec![0u16; n];
     let mut cache = vec![CachedVertex::default(); mesh.positions().len()];
     {
@@ -156,11 +178,7 @@ pub fn render_with_renderer(scene: &Scene, mesh: &Mesh) -> RgbImage {
         depth.clear();
         r.draw_mesh(mesh, &mut cache, &mut fb, &mut depth).unwrap();
     }
-    RgbImage {
-        width: w,
-        height: h,
-        pixels: px.iter().map(|p| [p.r(), p.g(), p.b()]).collect(),
-    }
+    px
 }
 
 /// How many pixels differ between two images of the same size.
