@@ -8,7 +8,6 @@ use std::time::Instant;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use crate::bake::{self, BakeOptions};
-use crate::image::RgbImage;
 use crate::render::{Format, Frame};
 use crate::scene::WeightingSpec;
 use crate::Error;
@@ -137,87 +136,118 @@ where
     }
 }
 
+/// Totals over the frames rendered, for `--stats`.
+#[derive(Default)]
+struct Totals {
+    frames: u64,
+    submitted: u64,
+    culled: u64,
+    outside: u64,
+    clipped: u64,
+    rasterized: u64,
+    covered: u64,
+    pixels: u64,
+    rendering: std::time::Duration,
+}
+
+impl Totals {
+    fn add(&mut self, f: &Frame, took: std::time::Duration) {
+        let s = f.stats;
+        self.frames += 1;
+        self.submitted += u64::from(s.triangles);
+        self.culled += u64::from(s.culled);
+        self.outside += u64::from(s.rejected);
+        self.clipped += u64::from(s.clipped);
+        self.rasterized += u64::from(s.rasterized);
+        self.covered += f.covered as u64;
+        self.pixels += u64::from(f.image.width) * u64::from(f.image.height);
+        self.rendering += took;
+    }
+
+    /// What `--stats` prints.
+    fn text(&self) -> String {
+        let all = if self.frames > 1 { " (all frames)" } else { "" };
+        let ms = self.rendering.as_secs_f64() * 1e3;
+        format!(
+            "triangles drawn: {}{all} of {} submitted ({} culled, {} outside the view, {} \
+             clipped, {} pieces rasterized)\n\
+             covered pixels: {}{all} of {} (pixels that differ from the clear colour)\n\
+             time: {ms:.1} ms{all}, {:.2} ms per frame (host, {} build, rendering only)\n",
+            self.submitted.saturating_sub(self.culled + self.outside),
+            self.submitted,
+            self.culled,
+            self.outside,
+            self.clipped,
+            self.rasterized,
+            self.covered,
+            self.pixels,
+            ms / self.frames.max(1) as f64,
+            if cfg!(debug_assertions) {
+                "debug"
+            } else {
+                "release"
+            }
+        )
+    }
+}
+
 fn render(a: RenderArgs) -> Result<(), Error> {
     let out = a
         .output
         .clone()
         .unwrap_or_else(|| a.scene.with_extension("png"));
     let (scene, mesh) = crate::load_scene(&a.scene)?;
-    let started = Instant::now();
-    let frames: Vec<Frame> = match a.turntable {
-        None => vec![crate::render::render_frame(&scene, &mesh, a.format, 0.0)],
-        Some(n) => (0..n)
-            .map(|k| {
-                let degrees = 360.0 * f32::from(k) / f32::from(n);
-                crate::render::render_frame(&scene, &mesh, a.format, degrees)
-            })
-            .collect(),
+    let (w, h) = (scene.image.width, scene.image.height);
+    let bin_path = out.with_extension("bin");
+    let cannot =
+        |p: &Path, e: std::io::Error| Error::input(format!("cannot write `{}`: {e}", p.display()));
+    let mut bin = match a.format {
+        Format::Rgb565 => Some(std::io::BufWriter::new(
+            std::fs::File::create(&bin_path).map_err(|e| cannot(&bin_path, e))?,
+        )),
+        Format::Rgb888 => None,
+    };
+    let frames = a.turntable.unwrap_or(1);
+    let mut anim = match a.turntable {
+        Some(n) => Some(crate::image::Apng::create(&out, w, h, u32::from(n))?),
+        None => None,
+    };
+    let mut totals = Totals::default();
+    // One frame at a time: a long turntable of a large image holds one frame in memory.
+    for k in 0..frames {
+        let degrees = 360.0 * f32::from(k) / f32::from(frames);
+        let started = Instant::now();
+        let frame = crate::render::render_frame(&scene, &mesh, a.format, degrees)
+            .map_err(|e| Error::input(format!("{}: {e}", a.scene.display())))?;
+        totals.add(&frame, started.elapsed());
+        match anim.as_mut() {
+            Some(anim) => anim.add(&frame.image)?,
+            None => frame.image.save_png(&out)?,
+        }
+        if let Some(bin) = bin.as_mut() {
+            let bytes: Vec<u8> = frame.raw565.iter().flat_map(|p| p.to_le_bytes()).collect();
+            bin.write_all(&bytes).map_err(|e| cannot(&bin_path, e))?;
+        }
     }
-    .into_iter()
-    .collect::<Result<_, _>>()
-    .map_err(|e| Error::input(format!("{}: {e}", a.scene.display())))?;
-    let elapsed = started.elapsed();
-    let images: Vec<RgbImage> = frames.iter().map(|f| f.image.clone()).collect();
-    match a.turntable {
-        None => images[0].save_png(&out)?,
-        Some(_) => crate::image::save_apng(&images, &out)?,
+    if let Some(anim) = anim {
+        anim.finish()?;
     }
-    if a.format == Format::Rgb565 {
-        let bin = out.with_extension("bin");
-        let bytes: Vec<u8> = frames
-            .iter()
-            .flat_map(|f| f.raw565.iter().flat_map(|p| p.to_le_bytes()))
-            .collect();
-        std::fs::write(&bin, bytes)
-            .map_err(|e| Error::input(format!("cannot write `{}`: {e}", bin.display())))?;
+    if let Some(mut bin) = bin {
+        bin.flush().map_err(|e| cannot(&bin_path, e))?;
     }
-    let first = &frames[0];
     println!(
-        "{}: {}×{}{}, {} triangles",
+        "{}: {w}×{h}{}, {} triangles",
         out.display(),
-        first.image.width,
-        first.image.height,
         match a.turntable {
             Some(n) => format!(", {n} frames"),
             None => String::new(),
         },
-        first.stats.triangles,
+        totals.submitted / totals.frames.max(1),
     );
     if a.stats {
-        print!("{}", stats_text(&frames, elapsed));
+        print!("{}", totals.text());
     }
     Ok(())
-}
-
-/// What `--stats` prints: totals over all frames.
-fn stats_text(frames: &[Frame], elapsed: std::time::Duration) -> String {
-    let total = |f: fn(&Frame) -> u32| frames.iter().map(|x| u64::from(f(x))).sum::<u64>();
-    let submitted = total(|f| f.stats.triangles);
-    let culled = total(|f| f.stats.culled);
-    let outside = total(|f| f.stats.rejected);
-    let covered: u64 = frames.iter().map(|f| f.covered as u64).sum();
-    let pixels: u64 = frames
-        .iter()
-        .map(|f| u64::from(f.image.width) * u64::from(f.image.height))
-        .sum();
-    let n = frames.len();
-    let all = if n > 1 { " (all frames)" } else { "" };
-    let ms = elapsed.as_secs_f64() * 1e3;
-    format!(
-        "triangles drawn: {}{all} of {submitted} submitted ({culled} culled, {outside} outside \
-         the view, {} clipped, {} pieces rasterized)\n\
-         covered pixels: {covered}{all} of {pixels} (pixels that differ from the clear colour)\n\
-         time: {ms:.1} ms{all}, {:.2} ms per frame (host, {} build)\n",
-        submitted.saturating_sub(culled + outside),
-        total(|f| f.stats.clipped),
-        total(|f| f.stats.rasterized),
-        ms / n as f64,
-        if cfg!(debug_assertions) {
-            "debug"
-        } else {
-            "release"
-        }
-    )
 }
 
 fn bake_cmd(a: BakeArgs) -> Result<(), Error> {

@@ -84,30 +84,56 @@ impl RgbImage {
     }
 }
 
-/// Writes `frames` (all of one size) as an animated RGB8 PNG (APNG) looping forever, 25
-/// frames per second; the first frame is also the still image viewers without APNG show.
-pub fn save_apng(frames: &[RgbImage], path: &Path) -> Result<(), Error> {
-    let fail = |e: String| Error::input(format!("cannot write `{}`: {e}", path.display()));
-    let first = frames.first().ok_or_else(|| fail("no frames".into()))?;
-    let count = u32::try_from(frames.len()).map_err(|_| fail("too many frames".into()))?;
-    let mut out = Vec::new();
-    {
-        let mut enc = png::Encoder::new(&mut out, u32::from(first.width), u32::from(first.height));
+/// An animated RGB8 PNG (APNG, looping forever, 25 frames per second) written a frame at a
+/// time, so that a long turntable holds one frame in memory. The first frame is also the
+/// still image viewers without APNG show.
+pub struct Apng {
+    writer: png::Writer<std::io::BufWriter<std::fs::File>>,
+    size: (u16, u16),
+    path: std::path::PathBuf,
+}
+
+impl Apng {
+    fn fail(path: &Path, e: impl std::fmt::Display) -> Error {
+        Error::input(format!("cannot write `{}`: {e}", path.display()))
+    }
+
+    /// Starts the file for `frames` frames of `width × height`.
+    pub fn create(path: &Path, width: u16, height: u16, frames: u32) -> Result<Apng, Error> {
+        let file = std::fs::File::create(path).map_err(|e| Self::fail(path, e))?;
+        let mut enc = png::Encoder::new(
+            std::io::BufWriter::new(file),
+            u32::from(width),
+            u32::from(height),
+        );
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        enc.set_animated(count, 0)
-            .map_err(|e| fail(e.to_string()))?;
+        enc.set_animated(frames, 0)
+            .map_err(|e| Self::fail(path, e))?;
         enc.set_frame_delay(1, 25)
-            .map_err(|e| fail(e.to_string()))?;
-        let mut w = enc.write_header().map_err(|e| fail(e.to_string()))?;
-        for f in frames {
-            if (f.width, f.height) != (first.width, first.height) {
-                return Err(fail("frames of different sizes".into()));
-            }
-            let data: Vec<u8> = f.pixels.iter().flatten().copied().collect();
-            w.write_image_data(&data).map_err(|e| fail(e.to_string()))?;
-        }
-        w.finish().map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| Self::fail(path, e))?;
+        let writer = enc.write_header().map_err(|e| Self::fail(path, e))?;
+        Ok(Apng {
+            writer,
+            size: (width, height),
+            path: path.to_path_buf(),
+        })
     }
-    std::fs::write(path, out).map_err(|e| fail(e.to_string()))
+
+    /// Adds the next frame (of the size given to [`Apng::create`]).
+    pub fn add(&mut self, frame: &RgbImage) -> Result<(), Error> {
+        if (frame.width, frame.height) != self.size {
+            return Err(Self::fail(&self.path, "frames of different sizes"));
+        }
+        let data: Vec<u8> = frame.pixels.iter().flatten().copied().collect();
+        self.writer
+            .write_image_data(&data)
+            .map_err(|e| Self::fail(&self.path, e))
+    }
+
+    /// Ends the file (an error if fewer frames were added than announced).
+    pub fn finish(self) -> Result<(), Error> {
+        let path = self.path.clone();
+        self.writer.finish().map_err(|e| Self::fail(&path, e))
+    }
 }
