@@ -62,9 +62,15 @@ struct BakeArgs {
     /// The OBJ file.
     #[arg(value_name = "MESH.obj")]
     mesh: PathBuf,
-    /// The crease angle in degrees, 0..=180 (0 = faceted, 180 = all smooth).
-    #[arg(long, value_name = "DEG", value_parser = crease_angle)]
-    crease: f32,
+    /// The crease angle in degrees, 0..=180 (0 = faceted, 180 = all smooth), for normals
+    /// computed by the library.
+    #[arg(long, value_name = "DEG", value_parser = crease_angle,
+          required_unless_present = "normals", conflicts_with = "normals")]
+    crease: Option<f32>,
+    /// `file`: take the file's own `vn` normals (every face corner needs one) instead of
+    /// computing them with --crease.
+    #[arg(long, value_enum, value_name = "file")]
+    normals: Option<NormalsSource>,
     /// The constants' prefix, an upper-case Rust identifier [default: the file stem in upper
     /// case].
     #[arg(long, value_name = "NAME", value_parser = constant_name)]
@@ -72,12 +78,18 @@ struct BakeArgs {
     /// The Rust file to write [default: standard output].
     #[arg(short = 'o', long = "output", value_name = "OUT.rs")]
     output: Option<PathBuf>,
-    /// How face normals are weighted in a vertex normal.
-    #[arg(long, value_enum, default_value_t = Weighting::Angle)]
+    /// How face normals are weighted in a vertex normal (with --crease).
+    #[arg(long, value_enum, default_value_t = Weighting::Angle, conflicts_with = "normals")]
     weighting: Weighting,
     /// Centre the bounding box and scale it into [-1, 1]³ first.
     #[arg(long)]
     normalize: bool,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum NormalsSource {
+    /// The file's `vn` normals.
+    File,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]

@@ -141,3 +141,66 @@ fn bake_errors() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("bad.obj:line 3"), "{err}");
 }
+
+/// `--normals file` bakes the file's own `vn` normals: the data the renderer takes from the
+/// same file (`tests/data/s1.toml`), and a header whose command says so.
+#[test]
+fn bake_with_the_files_normals() {
+    let obj = root().join("cli/tests/data/s1_sphere.obj");
+    let o = run(&[
+        "bake",
+        obj.to_str().unwrap(),
+        "--normals",
+        "file",
+        "--name",
+        "S1",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.contains("//     microshade bake s1_sphere.obj --normals file --name S1\n"),
+        "{text}"
+    );
+    assert!(text.contains("482 OBJ vertices and 960 triangles; 482 vertices"));
+    let (_, mesh) = microshade_cli::load_scene(&root().join("cli/tests/data/s1.toml")).unwrap();
+    // The baked normals, read back from the text, are the renderer's.
+    let normals: Vec<[i32; 3]> = text
+        .split("pub const S1_NORMALS")
+        .nth(1)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .take_while(|l| l.starts_with("    microshade"))
+        .map(|l| {
+            let inner = l.split('(').nth(1).unwrap().trim_end_matches("),");
+            let v: Vec<i32> = inner.split(", ").map(|c| c.parse().unwrap()).collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect();
+    let want: Vec<[i32; 3]> = mesh
+        .normals
+        .iter()
+        .map(|n| [n.x.to_bits(), n.y.to_bits(), n.z.to_bits()])
+        .collect();
+    assert_eq!(normals, want);
+    // --normals and --crease (or --weighting) exclude each other; one of them is needed.
+    for args in [
+        &["--normals", "file", "--crease", "30"][..],
+        &["--normals", "file", "--weighting", "area"][..],
+        &["--normals", "crease"][..],
+        &[][..],
+    ] {
+        let mut all = vec!["bake", obj.to_str().unwrap()];
+        all.extend_from_slice(args);
+        let o = run(&all);
+        assert_eq!(o.status.code(), Some(2), "{all:?}");
+    }
+    // A file without normals on every face is refused, with the face's line.
+    let tmp = temp_dir("bake-normals");
+    let half = tmp.join("half.obj");
+    std::fs::write(&half, "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1 2 3\n").unwrap();
+    let o = run(&["bake", half.to_str().unwrap(), "--normals", "file"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("the face at line 5 gives no normals"), "{err}");
+}

@@ -319,7 +319,7 @@ fn bake_escapes_every_file_name() {
     // bytes: names with block-comment markers and doc-comment starts write the same code.
     let obj = microshade_cli::obj::parse(TRIANGLE_OBJ).unwrap();
     let opts = microshade_cli::bake::BakeOptions {
-        crease: 30.0,
+        crease: Some(30.0),
         name: "MESH".into(),
         weighting: microshade_cli::scene::WeightingSpec::Angle,
         normalize: false,
