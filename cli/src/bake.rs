@@ -9,11 +9,12 @@ use crate::scene::WeightingSpec;
 /// What to bake.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BakeOptions {
-    /// Crease angle in degrees, 0..=180.
-    pub crease: f32,
+    /// Crease angle in degrees, 0..=180, for the library's crease normals; `None` takes the
+    /// file's own `vn` normals.
+    pub crease: Option<f32>,
     /// The constants' prefix (`NAME_POSITIONS`, …): an upper-case Rust identifier.
     pub name: String,
-    /// Face weighting for the normals.
+    /// Face weighting for crease normals.
     pub weighting: WeightingSpec,
     /// Centre and scale into `[-1, 1]³` first.
     pub normalize: bool,
@@ -46,32 +47,97 @@ pub fn valid_name(name: &str) -> bool {
         && name != "_"
 }
 
-/// The mesh `bake` writes: the OBJ (optionally normalized) with crease normals.
-pub fn bake_mesh(obj: &Obj, opts: &BakeOptions) -> Result<MeshData, String> {
-    meshdata::from_obj(obj, opts.normalize, opts.crease, opts.weighting.to_lib())
+/// A file name as it may appear in a Rust comment: ASCII printable characters and letters or
+/// digits of any script as they are, everything else escaped as in a Rust string (`\n`,
+/// `\u{202e}`), bytes that are not UTF-8 as `\xff`. No line break, no bidirectional control
+/// (which rustc rejects in comments) and nothing the reader cannot see survives.
+pub fn comment_text(name: &[u8]) -> String {
+    let mut out = String::new();
+    for chunk in name.utf8_chunks() {
+        for c in chunk.valid().chars() {
+            if c == '\\' {
+                out.push_str("\\\\");
+            } else if (' '..='~').contains(&c) || c.is_alphanumeric() {
+                out.push(c);
+            } else {
+                out.extend(c.escape_default());
+            }
+        }
+        for b in chunk.invalid() {
+            out.push_str(&format!("\\x{b:02x}"));
+        }
+    }
+    out
 }
 
-/// The Rust source for `obj` (read from a file named `source_name`): deterministic, a function
-/// of the file's content, its name and the options only.
-pub fn bake(obj: &Obj, source_name: &str, opts: &BakeOptions) -> Result<String, String> {
+/// `word` quoted for a POSIX shell, on one line: bare if it needs no quoting, in single
+/// quotes if it is plain text, else in `$'…'` (POSIX.1-2024, bash, zsh, ksh) with every byte
+/// outside printable ASCII and letters written `\xHH`, so that the line can be pasted back.
+pub fn shell_quote(word: &[u8]) -> String {
+    let bare = |b: &u8| b.is_ascii_alphanumeric() || b"._-+,/:=@%".contains(b);
+    if !word.is_empty() && word.iter().all(bare) {
+        return String::from_utf8_lossy(word).into_owned();
+    }
+    let plain = std::str::from_utf8(word).ok().filter(|s| {
+        s.chars()
+            .all(|c| (' '..='~').contains(&c) || c.is_alphanumeric())
+    });
+    if let Some(s) = plain {
+        return format!("'{}'", s.replace('\'', "'\\''"));
+    }
+    let mut out = String::from("$'");
+    for chunk in word.utf8_chunks() {
+        for c in chunk.valid().chars() {
+            match c {
+                '\'' => out.push_str("\\'"),
+                '\\' => out.push_str("\\\\"),
+                c if (' '..='~').contains(&c) || c.is_alphanumeric() => out.push(c),
+                c => {
+                    let mut buf = [0u8; 4];
+                    for b in c.encode_utf8(&mut buf).bytes() {
+                        out.push_str(&format!("\\x{b:02x}"));
+                    }
+                }
+            }
+        }
+        for b in chunk.invalid() {
+            out.push_str(&format!("\\x{b:02x}"));
+        }
+    }
+    out.push('\'');
+    out
+}
+
+/// The mesh `bake` writes: the OBJ (optionally normalized) with crease normals, or with its
+/// own.
+pub fn bake_mesh(obj: &Obj, opts: &BakeOptions) -> Result<MeshData, String> {
+    match opts.crease {
+        Some(c) => meshdata::from_obj(obj, opts.normalize, c, opts.weighting.to_lib()),
+        None => meshdata::from_obj_normals(obj, opts.normalize),
+    }
+}
+
+/// The Rust source for `obj` (read from a file named `source_name`, any bytes): deterministic,
+/// a function of the file's content, its name and the options only. The name reaches the
+/// output only escaped ([`comment_text`], [`shell_quote`]); the other text is the tool's own.
+pub fn bake(obj: &Obj, source_name: &[u8], opts: &BakeOptions) -> Result<String, String> {
     if !valid_name(&opts.name) {
         return Err(format!(
             "--name `{}` is not an upper-case Rust identifier (A-Z, 0-9, _)",
             opts.name
         ));
     }
-    if !(0.0..=180.0).contains(&opts.crease) {
-        return Err(format!(
-            "--crease must be in 0..=180 degrees, got {}",
-            opts.crease
-        ));
+    if let Some(c) = opts.crease.filter(|c| !(0.0..=180.0).contains(c)) {
+        return Err(format!("--crease must be in 0..=180 degrees, got {c}"));
     }
     let m = bake_mesh(obj, opts)?;
     Ok(source(&m, obj, source_name, opts))
 }
 
-fn source(m: &MeshData, obj: &Obj, source_name: &str, opts: &BakeOptions) -> String {
+fn source(m: &MeshData, obj: &Obj, file_name: &[u8], opts: &BakeOptions) -> String {
     let name = &opts.name;
+    let source_name = comment_text(file_name);
+    let command_name = shell_quote(file_name);
     let (nv, nt) = (m.positions.len(), m.triangles.len());
     let normalize = if opts.normalize { " --normalize" } else { "" };
     let normalized = if opts.normalize {
@@ -79,17 +145,29 @@ fn source(m: &MeshData, obj: &Obj, source_name: &str, opts: &BakeOptions) -> Str
     } else {
         ""
     };
-    let what = format!(
-        "`{source_name}`{normalized}, crease {}°, {} weighting",
-        opts.crease,
-        opts.weighting.name()
-    );
+    // The crease form is unchanged from before file normals existed: baked files stay valid.
+    let (normals, options, split) = match opts.crease {
+        Some(c) => (
+            format!("crease {c}°, {} weighting", opts.weighting.name()),
+            format!(
+                "--crease {c} --name {name} --weighting {}",
+                opts.weighting.name()
+            ),
+            "after splitting at creases",
+        ),
+        None => (
+            "the file's own normals".to_string(),
+            format!("--normals file --name {name}"),
+            "(distinct position and normal pairs)",
+        ),
+    };
+    let what = format!("`{source_name}`{normalized}, {normals}");
     let mut s = String::new();
     let _ = writeln!(
         s,
         "// Generated by `microshade bake` from `{source_name}`: do not edit. Regenerate with\n\
-         //     microshade bake {source_name} --crease {} --name {name} --weighting {}{normalize}\n\
-         // {} OBJ vertices and {} triangles; {nv} vertices after splitting at creases.\n\
+         //     microshade bake {command_name} {options}{normalize}\n\
+         // {} OBJ vertices and {} triangles; {nv} vertices {split}.\n\
          //\n\
          // `include!` this file, then build the mesh (`Mesh::new` is a `const fn`):\n\
          //     const {name}: microshade::geometry::Mesh<'static> =\n\
@@ -97,8 +175,6 @@ fn source(m: &MeshData, obj: &Obj, source_name: &str, opts: &BakeOptions) -> Str
          //             Ok(m) => m,\n\
          //             Err(_) => panic!(\"invalid mesh\"),\n\
          //         }};\n",
-        opts.crease,
-        opts.weighting.name(),
         obj.positions.len(),
         obj.triangles.len(),
     );
@@ -157,5 +233,21 @@ mod tests {
         assert!(!valid_name("teapot"));
         assert!(!valid_name("2X"));
         assert!(!valid_name(""));
+    }
+
+    #[test]
+    fn names_in_comments_and_commands() {
+        assert_eq!(comment_text(b"teapot.obj"), "teapot.obj");
+        assert_eq!(
+            comment_text("t\u{e9}a pot.obj".as_bytes()),
+            "t\u{e9}a pot.obj"
+        );
+        assert_eq!(comment_text(b"a\nb\r\\\xff"), "a\\nb\\r\\\\\\xff");
+        assert_eq!(comment_text("x\u{202e}y".as_bytes()), "x\\u{202e}y");
+        assert_eq!(shell_quote(b"teapot.obj"), "teapot.obj");
+        assert_eq!(shell_quote(b"my mesh's.obj"), "'my mesh'\\''s.obj'");
+        assert_eq!(shell_quote(b"$(rm x).obj"), "'$(rm x).obj'");
+        assert_eq!(shell_quote(b"a\nb'\xff"), "$'a\\x0ab\\'\\xff'");
+        assert_eq!(shell_quote(b""), "''");
     }
 }

@@ -51,7 +51,8 @@ impl RgbImage {
             .map_err(|e| Error::input(format!("cannot write `{}`: {e}", path.display())))
     }
 
-    /// Reads an 8-bit RGB or RGBA PNG file (alpha dropped).
+    /// Reads an 8-bit RGB or RGBA PNG file (alpha dropped; the first frame of an animated
+    /// one).
     pub fn load_png(path: &Path) -> Result<RgbImage, Error> {
         let bad = |e: String| Error::input(format!("`{}`: {e}", path.display()));
         let file = std::fs::File::open(path).map_err(|e| bad(e.to_string()))?;
@@ -80,5 +81,59 @@ impl RgbImage {
             height,
             pixels,
         })
+    }
+}
+
+/// An animated RGB8 PNG (APNG, looping forever, 25 frames per second) written a frame at a
+/// time, so that a long turntable holds one frame in memory. The first frame is also the
+/// still image viewers without APNG show.
+pub struct Apng {
+    writer: png::Writer<std::io::BufWriter<std::fs::File>>,
+    size: (u16, u16),
+    path: std::path::PathBuf,
+}
+
+impl Apng {
+    fn fail(path: &Path, e: impl std::fmt::Display) -> Error {
+        Error::input(format!("cannot write `{}`: {e}", path.display()))
+    }
+
+    /// Starts the file for `frames` frames of `width × height`.
+    pub fn create(path: &Path, width: u16, height: u16, frames: u32) -> Result<Apng, Error> {
+        let file = std::fs::File::create(path).map_err(|e| Self::fail(path, e))?;
+        let mut enc = png::Encoder::new(
+            std::io::BufWriter::new(file),
+            u32::from(width),
+            u32::from(height),
+        );
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.set_animated(frames, 0)
+            .map_err(|e| Self::fail(path, e))?;
+        enc.set_frame_delay(1, 25)
+            .map_err(|e| Self::fail(path, e))?;
+        let writer = enc.write_header().map_err(|e| Self::fail(path, e))?;
+        Ok(Apng {
+            writer,
+            size: (width, height),
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// Adds the next frame (of the size given to [`Apng::create`]).
+    pub fn add(&mut self, frame: &RgbImage) -> Result<(), Error> {
+        if (frame.width, frame.height) != self.size {
+            return Err(Self::fail(&self.path, "frames of different sizes"));
+        }
+        let data: Vec<u8> = frame.pixels.iter().flatten().copied().collect();
+        self.writer
+            .write_image_data(&data)
+            .map_err(|e| Self::fail(&self.path, e))
+    }
+
+    /// Ends the file (an error if fewer frames were added than announced).
+    pub fn finish(self) -> Result<(), Error> {
+        let path = self.path.clone();
+        self.writer.finish().map_err(|e| Self::fail(&path, e))
     }
 }

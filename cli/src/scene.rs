@@ -7,10 +7,14 @@
 
 use serde::de::Error as _;
 use serde::{Deserialize, Deserializer};
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 use microshade::math::Vec3;
+
+mod text;
+
+use text::{line_col, locate, read_text, triangle_offsets, value_span};
+pub use text::{SceneError, MAX_SCENE_BYTES};
 
 /// Most lights a scene may have (GL_LIGHT0 … GL_LIGHT7).
 pub const MAX_LIGHTS: usize = 8;
@@ -373,6 +377,8 @@ pub enum CullFace {
     Back,
     /// `GL_FRONT`.
     Front,
+    /// `GL_FRONT_AND_BACK`: no triangle is drawn (the image is still cleared).
+    FrontAndBack,
 }
 
 /// `glFrontFace`.
@@ -628,7 +634,8 @@ pub struct MeshSpec {
     /// Where the geometry comes from.
     pub source: MeshSource,
     /// Crease angle in degrees for [`crease_normals`](microshade::geometry::normals); `None`
-    /// keeps a shape's own analytic normals.
+    /// keeps a shape's own analytic normals, and for an OBJ file means "not given" (the
+    /// file's normals, or 180).
     pub crease: Option<f32>,
     /// Face weighting for the crease normals.
     pub weighting: WeightingSpec,
@@ -643,6 +650,8 @@ pub enum MeshSource {
         path: PathBuf,
         /// Centre and scale into `[-1, 1]³`.
         normalize: bool,
+        /// Where the normals come from.
+        normals: ObjNormals,
     },
     /// A procedural shape of the library.
     Shape(Shape),
@@ -650,9 +659,26 @@ pub enum MeshSource {
     Triangles {
         /// The triangles.
         triangles: Vec<[f32; 9]>,
+        /// The 1-based line of each triangle in the scene file (filled in by
+        /// [`Scene::parse`]; empty for a scene built otherwise).
+        lines: Vec<usize>,
         /// Centre and scale into `[-1, 1]³`.
         normalize: bool,
     },
+}
+
+/// `normals` for an OBJ mesh.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObjNormals {
+    /// Not given: the file's `vn` normals if every face corner has one and no `crease` is
+    /// given, else crease normals.
+    #[default]
+    Auto,
+    /// The file's `vn` normals (an error if a corner has none).
+    File,
+    /// Crease-angle normals from the library (`crease`, default 180).
+    Crease,
 }
 
 /// A procedural shape with its parameters.
@@ -716,7 +742,8 @@ enum ShapeKind {
 struct RawMesh {
     obj: Option<PathBuf>,
     shape: Option<ShapeKind>,
-    triangles: Option<Vec<[f32; 9]>>,
+    triangles: Option<Vec<InlineTriangle>>,
+    normals: Option<ObjNormals>,
     crease: Option<f32>,
     weighting: Option<WeightingSpec>,
     normalize: Option<bool>,
@@ -770,6 +797,17 @@ impl TryFrom<RawMesh> for MeshSpec {
         }
         let given = r.params();
         let weighting = r.weighting.unwrap_or_default();
+        if r.normals.is_some() && r.obj.is_none() {
+            return Err("`normals` applies to `obj` meshes only".into());
+        }
+        let normals = r.normals.unwrap_or_default();
+        if normals == ObjNormals::File && (r.crease.is_some() || r.weighting.is_some()) {
+            return Err(
+                "`normals = \"file\"` takes the file's normals: `crease` and `weighting` \
+                 need `normals = \"crease\"`"
+                    .into(),
+            );
+        }
         let Some(kind) = r.shape else {
             if let Some(p) = given.first() {
                 return Err(format!(
@@ -778,31 +816,31 @@ impl TryFrom<RawMesh> for MeshSpec {
             }
             let normalize = r.normalize.unwrap_or(false);
             let source = if let Some(path) = r.obj {
-                MeshSource::Obj { path, normalize }
+                MeshSource::Obj {
+                    path,
+                    normalize,
+                    normals,
+                }
             } else {
                 let triangles = r.triangles.unwrap_or_default();
                 if triangles.is_empty() {
                     return Err("`triangles` is empty".into());
                 }
-                for (i, t) in triangles.iter().enumerate() {
-                    for k in 0..3 {
-                        let v = [t[3 * k], t[3 * k + 1], t[3 * k + 2]];
-                        check_vector(v).map_err(|e| format!("triangles[{i}]: {e}"))?;
-                    }
-                }
+                // Lines are known only with the text: `Scene::parse` fills them in.
                 MeshSource::Triangles {
-                    triangles,
+                    triangles: triangles.into_iter().map(|t| t.0).collect(),
+                    lines: Vec::new(),
                     normalize,
                 }
             };
-            let default_crease = if matches!(source, MeshSource::Obj { .. }) {
-                180.0
-            } else {
-                0.0
+            // An OBJ file's own normals, when they are taken, have no crease angle.
+            let crease = match source {
+                MeshSource::Obj { .. } => r.crease,
+                _ => Some(r.crease.unwrap_or(0.0)),
             };
             return Ok(MeshSpec {
                 source,
-                crease: Some(r.crease.unwrap_or(default_crease)),
+                crease,
                 weighting,
             });
         };
@@ -864,6 +902,21 @@ impl TryFrom<RawMesh> for MeshSpec {
             crease: r.crease,
             weighting,
         })
+    }
+}
+
+/// One inline triangle, checked while it is read so that an error has its line.
+#[derive(Clone, Debug, PartialEq)]
+struct InlineTriangle([f32; 9]);
+
+impl<'de> Deserialize<'de> for InlineTriangle {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let t = <[f32; 9]>::deserialize(d)?;
+        for k in 0..3 {
+            check_vector([t[3 * k], t[3 * k + 1], t[3 * k + 2]])
+                .map_err(|e| D::Error::custom(format!("corner {k}: {e}")))?;
+        }
+        Ok(InlineTriangle(t))
     }
 }
 
@@ -982,63 +1035,14 @@ mod de {
     }
 }
 
-/// A scene file that could not be read: where, and why.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct SceneError {
-    /// The key path (`light[1].spot_cutoff`), empty for syntax errors.
-    pub key: String,
-    /// 1-based line and column, if known.
-    pub position: Option<(usize, usize)>,
-    /// What is wrong.
-    pub message: String,
-    /// The offending source line with a caret marker under the span, if known.
-    pub snippet: Option<String>,
-}
-
-impl fmt::Display for SceneError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if let Some((l, c)) = self.position {
-            write!(f, "{l}:{c}: ")?;
-        }
-        if !self.key.is_empty() {
-            write!(f, "key `{}`: ", self.key)?;
-        }
-        write!(f, "{}", self.message)?;
-        if let Some(s) = &self.snippet {
-            write!(f, "\n{s}")?;
-        }
-        Ok(())
-    }
-}
-
-fn snippet(text: &str, span: std::ops::Range<usize>) -> ((usize, usize), String) {
-    let start = span.start.min(text.len());
-    let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
-    let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
-    let line_no = text[..start].matches('\n').count() + 1;
-    let col = text[line_start..start].chars().count() + 1;
-    let source = text[line_start..line_end].trim_end_matches('\r');
-    let width = text[start..span.end.clamp(start, line_end)]
-        .chars()
-        .count()
-        .max(1);
-    let gutter = " ".repeat(line_no.to_string().len());
-    let s = format!(
-        "{gutter} |\n{line_no} | {source}\n{gutter} | {}{}",
-        " ".repeat(col - 1),
-        "^".repeat(width)
-    );
-    ((line_no, col), s)
-}
-
 impl Scene {
     /// Parses scene text; relative mesh paths will resolve against `base_dir`.
     pub fn parse(text: &str, base_dir: &Path) -> Result<Scene, SceneError> {
         let de = toml::Deserializer::parse(text).map_err(|e| {
-            let (position, snippet) = match e.span() {
+            let (position, token) = match e.span() {
                 Some(s) => {
-                    let (p, sn) = snippet(text, s);
-                    (Some(p), Some(sn))
+                    let (p, t) = locate(text, s);
+                    (Some(p), t)
                 }
                 None => (None, None),
             };
@@ -1046,7 +1050,7 @@ impl Scene {
                 key: String::new(),
                 position,
                 message: e.message().trim().to_string(),
-                snippet,
+                token,
             }
         })?;
         let mut scene: Scene = serde_path_to_error::deserialize(de).map_err(|e| {
@@ -1055,11 +1059,17 @@ impl Scene {
             } else {
                 e.path().to_string()
             };
+            // The value the path leads to, where it lies within the place toml reports.
+            let deeper = e.inner().span().and_then(|outer| {
+                value_span(text, e.path()).filter(|s| {
+                    outer.start <= s.start && s.end <= outer.end && s.len() < outer.len()
+                })
+            });
             let inner = e.into_inner();
-            let (position, snippet) = match inner.span() {
+            let (position, token) = match deeper.or_else(|| inner.span()) {
                 Some(s) => {
-                    let (p, sn) = snippet(text, s);
-                    (Some(p), Some(sn))
+                    let (p, t) = locate(text, s);
+                    (Some(p), t)
                 }
                 None => (None, None),
             };
@@ -1067,18 +1077,26 @@ impl Scene {
                 key,
                 position,
                 message: inner.message().trim().to_string(),
-                snippet,
+                token,
             }
         })?;
+        if let MeshSource::Triangles {
+            lines, triangles, ..
+        } = &mut scene.mesh.source
+        {
+            *lines = triangle_offsets(text)
+                .filter(|o| o.len() == triangles.len())
+                .map(|o| o.iter().map(|&at| line_col(text, at).0).collect())
+                .unwrap_or_default();
+        }
         scene.base_dir = base_dir.to_path_buf();
         Ok(scene)
     }
 
-    /// Reads and parses a scene file.
+    /// Reads and parses a scene file (at most [`MAX_SCENE_BYTES`], UTF-8 as TOML requires).
     pub fn load(path: &Path) -> Result<Scene, crate::Error> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            crate::Error::input(format!("cannot read scene file `{}`: {e}", path.display()))
-        })?;
+        let text = read_text(path, MAX_SCENE_BYTES)
+            .map_err(|e| crate::Error::input(format!("{}{e}", path.display())))?;
         let base = path.parent().unwrap_or(Path::new("")).to_path_buf();
         Scene::parse(&text, &base)
             .map_err(|e| crate::Error::input(format!("{}:{e}", path.display())))
