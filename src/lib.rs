@@ -56,6 +56,7 @@ pub mod gl;
 pub mod light;
 pub mod math;
 pub mod pipeline;
+pub mod prelude;
 pub mod raster;
 pub mod target;
 pub mod transform;

@@ -5,6 +5,7 @@
 //! to it, so a frame can be drawn band by band with a small buffer and a small depth buffer.
 
 mod eg;
+mod raw;
 
 pub use eg::{DrawTargetSpans, FlushStats};
 
