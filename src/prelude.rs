@@ -12,4 +12,4 @@ pub use crate::pipeline::{
 };
 pub use crate::target::{DepthBuffer, DrawTargetSpans, Framebuffer, Pixel, Target};
 pub use crate::transform::Mat4;
-pub use embedded_graphics_core::pixelcolor::{BinaryColor, Gray8, Rgb565, Rgb888};
+pub use embedded_graphics_core::pixelcolor::{BinaryColor, Gray8, Rgb565, Rgb888, RgbColor};
