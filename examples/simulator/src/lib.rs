@@ -5,12 +5,14 @@
 //! The window (`--features window`) and the headless PNG writer share everything here; the
 //! tests check that what reaches the simulator equals the library's own framebuffer render.
 
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use embedded_graphics::mono_font::{ascii::FONT_6X10, MonoTextStyleBuilder};
 use embedded_graphics::pixelcolor::{Rgb565, RgbColor};
 use embedded_graphics::prelude::*;
 use embedded_graphics::text::{Baseline, Text};
+use embedded_graphics_simulator::{OutputSettings, SimulatorDisplay};
 use microshade::geometry::shapes::{torus, torus_size, uv_sphere, uv_sphere_size};
 use microshade::geometry::{Mesh, MeshError};
 use microshade::light::{Light, LightError, LightModel, LightPosition, Lighting, Material};
@@ -391,4 +393,34 @@ where
         let _ = Text::with_baseline(l, Point::new(2, 2 + 10 * i as i32), style, Baseline::Top)
             .draw(display);
     }
+}
+
+/// Renders `frames` frames (every model in every shading mode in turn, bands on every other
+/// frame, with the overlay) into a `SimulatorDisplay` and writes each with the simulator's
+/// output-image API as `out/frame-NN.png`; returns the paths.
+pub fn headless(frames: usize, out: &Path) -> Result<Vec<PathBuf>, String> {
+    const MODES: [Shading; 3] = [Shading::Flat, Shading::Gouraud, Shading::Phong];
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let models = models();
+    let mut state = State::default();
+    let mut display = SimulatorDisplay::<Rgb565>::new(Size::new(SIZE.into(), SIZE.into()));
+    let mut paths = Vec::new();
+    for i in 0..frames {
+        state.model = i % models.len();
+        state.shading = MODES[(i / models.len()) % MODES.len()];
+        state.bands = i % 2 == 1;
+        let model = &models[state.model];
+        let stats = render(model, &state, &mut display).map_err(|e| format!("{e:?}"))?;
+        if state.overlay {
+            overlay(&mut display, model, &state, &stats);
+        }
+        let path = out.join(format!("frame-{i:02}.png"));
+        display
+            .to_rgb_output_image(&OutputSettings::default())
+            .save_png(&path)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        paths.push(path);
+        state.advance();
+    }
+    Ok(paths)
 }

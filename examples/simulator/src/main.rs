@@ -9,44 +9,18 @@
 
 use std::path::PathBuf;
 
-use embedded_graphics::geometry::Size;
-use embedded_graphics::pixelcolor::Rgb565;
-use embedded_graphics_simulator::{OutputSettings, SimulatorDisplay};
-use microshade::pipeline::Shading;
-use microshade_simulator::{models, overlay, render, State, SIZE};
-
-const MODES: [Shading; 3] = [Shading::Flat, Shading::Gouraud, Shading::Phong];
-
-fn headless(frames: usize, out: PathBuf) -> Result<(), String> {
-    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let models = models();
-    let mut state = State::default();
-    let mut display = SimulatorDisplay::<Rgb565>::new(Size::new(SIZE.into(), SIZE.into()));
-    for i in 0..frames {
-        state.model = i % models.len();
-        state.shading = MODES[(i / models.len()) % MODES.len()];
-        state.bands = i % 2 == 1;
-        let model = &models[state.model];
-        let stats = render(model, &state, &mut display).map_err(|e| format!("{e:?}"))?;
-        if state.overlay {
-            overlay(&mut display, model, &state, &stats);
-        }
-        let path = out.join(format!("frame-{i:02}.png"));
-        display
-            .to_rgb_output_image(&OutputSettings::default())
-            .save_png(&path)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-        println!("{}", path.display());
-        state.advance();
-    }
-    Ok(())
-}
+use microshade_simulator::headless;
 
 #[cfg(feature = "window")]
 fn window() -> Result<(), String> {
+    use embedded_graphics::geometry::Size;
+    use embedded_graphics::pixelcolor::Rgb565;
     use embedded_graphics_simulator::sdl2::Keycode;
-    use embedded_graphics_simulator::{OutputSettingsBuilder, SimulatorEvent, Window};
-    use microshade_simulator::Action;
+    use embedded_graphics_simulator::{
+        OutputSettingsBuilder, SimulatorDisplay, SimulatorEvent, Window,
+    };
+    use microshade::pipeline::Shading;
+    use microshade_simulator::{models, overlay, render, Action, State, SIZE};
     use std::time::{Duration, Instant};
 
     let models = models();
@@ -129,7 +103,15 @@ fn main() {
             other => fail(&format!("unknown argument {other}")),
         }
     }
-    let r = if win { window() } else { headless(frames, out) };
+    let r = if win {
+        window()
+    } else {
+        headless(frames, &out).map(|paths| {
+            for p in paths {
+                println!("{}", p.display());
+            }
+        })
+    };
     if let Err(e) = r {
         fail(&e);
     }
