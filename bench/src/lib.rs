@@ -14,7 +14,8 @@
 //!   same source), for the S1 sphere, its light and material, and the variants' definitions.
 //!
 //! The `tradeoff` binary writes `docs/tradeoff.md` and `docs/tradeoff.svg`; the criterion
-//! benches are in `benches/pipeline.rs`.
+//! benches are the root package's `benches/pipeline.rs` (`cargo bench` at the root), which
+//! uses [`fw`] from here.
 
 // The emulator benchmark's scene file, compiled as a module: bench-fw is a Cargo workspace of
 // its own inside this one's directory, which Cargo cannot take as a path dependency. Its

@@ -1,19 +1,29 @@
 //! Criterion benches of the pipeline on the host, per stage and per scene.
 //!
-//! The scenes are the emulator benchmark's (`bench-fw`): the S1 sphere, 240 × 240, RGB565,
-//! one directional light (`Lighting<1>`, as the firmware), Gouraud (S1), Phong (S2) and flat
-//! (S3). Groups:
+//! The S1-based scenes are the emulator benchmark's (`bench-fw`): the S1 sphere, 240 × 240,
+//! RGB565, one directional light (`Lighting<1>`, as the firmware), Gouraud (S1), Phong (S2)
+//! and flat (S3). Groups:
 //!
 //! - `stage`: `Lighting::prepare`; one `Lighting::shade` per point (S1's light, and the
 //!   teapot scene's key light plus spot, a positional light with a cone); the vertex stage
 //!   `Renderer::process`; the rasterization `Renderer::draw_processed` (from a processed
 //!   cache into a cleared depth buffer: the clearing is set up outside the measurement);
 //!   clearing the colour and depth buffers.
+//! - `setup`: triangle set-up, as far as the public API isolates it: S1 drawn into a band of
+//!   one row, so that every visible triangle is set up and clipped while spans cover only
+//!   that row (about 240 pixels against S1's 32 712).
+//! - `spans`: the span loops per mode: the emulator's `fill` quad (two triangles covering all
+//!   57 600 pixels, so set-up is negligible) in flat, Gouraud, exact Phong and quadratic
+//!   (unchecked) Phong.
 //! - `frame`: S1, S2 and S3 whole frames as the firmware measures them: clear, `process`,
 //!   `draw_processed`.
+//! - `scene`: the demo scenes (`microshade-scenes`: sphere, torus, cube, teapot, bunny; their
+//!   lights and materials) in flat, Gouraud and Phong, whole frames at 240 × 240.
 //!
-//! `cargo bench -p microshade-bench` (the `bench` profile inherits the release profile: LTO,
-//! one codegen unit). Each bench warms up for 0.5 s and measures for 2 s.
+//! `cargo bench` at the repository root (the `bench` profile inherits the release profile:
+//! LTO, one codegen unit); `cargo bench -- spans` runs one group. Each bench warms up for
+//! 0.5 s and measures for 2 s. Host times are indicative: the instruction counts on the
+//! targets are `bench-fw`'s.
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -23,7 +33,7 @@ use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
 use microshade::geometry::Mesh;
 use microshade::light::{Facing, Lighting};
 use microshade::math::Vec3;
-use microshade::pipeline::{CachedVertex, Renderer, Shading};
+use microshade::pipeline::{CachedVertex, Cull, PhongEval, Renderer, Shading};
 use microshade::target::{DepthBuffer, Framebuffer};
 use microshade::transform::Mat4;
 use microshade_bench::fw;
@@ -184,6 +194,113 @@ fn frames(c: &mut Criterion) {
     g.finish();
 }
 
+fn setup(c: &mut Criterion) {
+    let sphere = Sphere::new();
+    let mesh = sphere.mesh();
+    let l = lighting();
+    let mut g = c.benchmark_group("setup");
+    g.throughput(Throughput::Elements(fw::TRIANGLES as u64));
+    for (name, shading) in MODES {
+        let r = renderer(&l, shading);
+        let mut cache = vec![CachedVertex::default(); fw::VERTICES];
+        r.process(&mesh, &mut cache).expect("process");
+        let mut color = vec![Rgb565::BLACK; usize::from(W)];
+        let mut depth = vec![u16::MAX; usize::from(W)];
+        g.bench_function(format!("one-row band {name}"), |b| {
+            b.iter(|| {
+                let mut fb = Framebuffer::band(&mut color, W, H / 2..H / 2 + 1).expect("band");
+                let mut zb = DepthBuffer::new(&mut depth, W, H / 2..H / 2 + 1).expect("depth");
+                zb.clear();
+                r.draw_processed(black_box(&mesh), &cache, &mut fb, &mut zb)
+                    .expect("draw")
+            })
+        });
+    }
+    g.finish();
+}
+
+fn spans(c: &mut Criterion) {
+    let mesh = Mesh::new(
+        &fw::FILL_POSITIONS,
+        &fw::FILL_POSITIONS,
+        &fw::FILL_TRIANGLES,
+    )
+    .expect("fill quad");
+    let l = lighting();
+    let mut g = c.benchmark_group("spans");
+    g.throughput(Throughput::Elements(N as u64));
+    let modes = [
+        ("flat", Shading::Flat, PhongEval::Exact),
+        ("Gouraud", Shading::Gouraud, PhongEval::Exact),
+        ("Phong exact", Shading::Phong, PhongEval::Exact),
+        (
+            "Phong quadratic unchecked",
+            Shading::Phong,
+            PhongEval::Quadratic { tolerance: u8::MAX },
+        ),
+    ];
+    for (name, shading, phong) in modes {
+        let mut r = renderer(&l, shading);
+        r.phong = phong;
+        r.cull = Cull::None;
+        let mut cache = vec![CachedVertex::default(); fw::FILL_POSITIONS.len()];
+        r.process(&mesh, &mut cache).expect("process");
+        let mut color = vec![Rgb565::BLACK; N];
+        g.bench_function(format!("fill {name}"), |b| {
+            b.iter_batched_ref(
+                || vec![u16::MAX; N],
+                |depth| {
+                    let mut fb = Framebuffer::new(&mut color, W, H).expect("framebuffer");
+                    let mut zb = DepthBuffer::new(depth, W, 0..H).expect("depth");
+                    let s = r
+                        .draw_processed(&mesh, &cache, &mut fb, &mut zb)
+                        .expect("draw");
+                    assert_eq!(s.rasterized, 2, "the quad is drawn");
+                    s
+                },
+                BatchSize::LargeInput,
+            )
+        });
+    }
+    g.finish();
+}
+
+fn scenes(c: &mut Criterion) {
+    let mut g = c.benchmark_group("scene");
+    g.throughput(Throughput::Elements(N as u64));
+    for name in microshade_scenes::SCENE_NAMES {
+        let Some(s) = microshade_scenes::scene(name) else {
+            eprintln!("{name}: mesh not found, skipped");
+            continue;
+        };
+        let lighting: Lighting =
+            Lighting::new(&s.model, &s.lights, &s.material).expect("scene lighting");
+        let mesh = s.mesh.mesh();
+        for (tag, shading) in [
+            ("flat", Shading::Flat),
+            ("Gouraud", Shading::Gouraud),
+            ("Phong", Shading::Phong),
+        ] {
+            let r = microshade_scenes::renderer(&s, &lighting, shading, W, H);
+            let mut cache = vec![CachedVertex::default(); s.mesh.positions.len()];
+            let mut color = vec![Rgb565::BLACK; N];
+            let mut depth = vec![0u16; N];
+            g.bench_function(format!("{name} {tag}"), |b| {
+                b.iter(|| {
+                    let mut fb = Framebuffer::new(&mut color, W, H).expect("framebuffer");
+                    let mut zb = DepthBuffer::new(&mut depth, W, 0..H).expect("depth");
+                    fb.clear(fw::BACKGROUND);
+                    zb.clear();
+                    r.process(black_box(&mesh), &mut cache).expect("process");
+                    r.draw_processed(&mesh, &cache, &mut fb, &mut zb)
+                        .expect("draw")
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
 fn config() -> Criterion {
     Criterion::default()
         .warm_up_time(Duration::from_millis(500))
@@ -194,6 +311,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = benches;
     config = config();
-    targets = stages, frames
+    targets = stages, setup, spans, frames, scenes
 }
 criterion_main!(benches);
