@@ -59,9 +59,9 @@ fn main() -> ! {
     .with_sck(p.GPIO6)
     .with_mosi(p.GPIO7);
     let cs = Output::new(p.GPIO10, Level::High, OutputConfig::default());
-    let dc = Output::new(p.GPIO2, Level::Low, OutputConfig::default());
-    let rst = Output::new(p.GPIO3, Level::High, OutputConfig::default());
-    let _backlight = Output::new(p.GPIO11, Level::High, OutputConfig::default());
+    let dc = Output::new(p.GPIO4, Level::Low, OutputConfig::default());
+    let rst = Output::new(p.GPIO5, Level::High, OutputConfig::default());
+    let _backlight = Output::new(p.GPIO3, Level::High, OutputConfig::default());
     let device = ExclusiveDevice::new_no_delay(spi, cs).expect("spi device");
     let mut scratch = [0u8; 512];
     let di = SpiInterface::new(device, dc, &mut scratch);

@@ -1,7 +1,7 @@
 //! The turning Utah teapot, Gouraud shaded, on a 240 × 240 ST7789 over SPI, from a Raspberry Pi
 //! Pico (RP2040, Cortex-M0+ at 125 MHz).
 //!
-//! The frame is rendered in six bands of 40 rows into one band framebuffer and depth buffer.
+//! The frame is rendered in four bands of 60 rows into one band framebuffer and depth buffer.
 //! Each finished band is converted to big-endian bytes into one of two transmit buffers and
 //! sent by DMA; the next band renders while it goes out, and the next frame's vertex stage runs
 //! while the last band goes out. `mipidsi` initialises the panel; the frame itself is one
@@ -40,7 +40,7 @@ const SPI_HZ: u32 = 62_500_000;
 
 const W: u16 = 240;
 const H: u16 = 240;
-const BAND_ROWS: u16 = 40;
+const BAND_ROWS: u16 = 60;
 const BANDS: u16 = H / BAND_ROWS;
 const BAND_PIXELS: usize = W as usize * BAND_ROWS as usize;
 const BAND_BYTES: usize = 2 * BAND_PIXELS;
