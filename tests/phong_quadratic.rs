@@ -155,7 +155,7 @@ fn two_sided_back_faces() {
         Light::directional(Vec3::from_f32(0.2, 0.3, 1.0).expect("v")),
         Light::directional(Vec3::from_f32(-0.6, 0.1, 0.5).expect("v")),
     ];
-    let lighting = Lighting::new(&model, &lights, &material).expect("lighting");
+    let lighting: Lighting = Lighting::new(&model, &lights, &material).expect("lighting");
     let p = [[-1.0, -1.0, 0.0], [1.0, -0.8, 0.0], [0.1, 1.0, 0.0]]
         .map(|[x, y, z]| Vec3::from_f32(x, y, z).expect("p"));
     let n = [[-0.3, -0.2, 1.0], [0.35, -0.1, 1.0], [0.0, 0.3, 1.0]]

@@ -83,21 +83,39 @@ pub struct Spot {
 impl Spot {
     /// A spot with its cutoff half-angle in degrees, clamped to [0, 90].
     ///
-    /// The cosine is computed in `f32` with `micromath` (absolute error about 0.002, an
-    /// approximation of the parameter only: the stored cosine is what the lighting uses). `Err`
-    /// for a NaN angle.
+    /// The stored cosine is the exact cosine of the given angle rounded to the nearest Q15
+    /// value (error at most half a step, 1.5·10⁻⁵), so the cone is GL's to within that: it is
+    /// computed once, in `f64` (a Taylor series), not per point. `Err` for a NaN angle.
     pub fn from_degrees(direction: Vec3, exponent: u8, cutoff: f32) -> Result<Self, NumError> {
         if cutoff.is_nan() {
             return Err(NumError::NotFinite);
         }
-        let rad = cutoff.clamp(0.0, 90.0) * (core::f32::consts::PI / 180.0);
-        let cos = micromath::F32(rad).cos().0.clamp(0.0, 1.0);
+        let rad = f64::from(cutoff.clamp(0.0, 90.0)) * (core::f64::consts::PI / 180.0);
+        let cos = cos_f64(rad).clamp(0.0, 1.0);
         Ok(Spot {
             direction,
             exponent,
             cos_cutoff: Unit::saturating_from_num(cos),
         })
     }
+}
+
+/// `cos x` for `x` in [0, π/2], to about 10⁻¹⁶ (`core` has no `cos`; set-up code only).
+///
+/// The Taylor series to `x²²/22!` (whose first omitted term is below 1.8·10⁻¹⁷ at π/2),
+/// evaluated by Horner's rule in `x²`. micromath's `cos` errs by up to 0.002, 65 Q15 steps:
+/// it put GL's cone edge 0.07° off at a 20° cutoff.
+pub(crate) fn cos_f64(x: f64) -> f64 {
+    let x2 = x * x;
+    // 1/(2k)! for k = 11 down to 1, each term folded into the next: 1 − x²/2·(1 − x²/12·(…)).
+    let mut acc = 1.0;
+    let mut k = 11;
+    while k > 0 {
+        let d = (2 * k - 1) as f64 * (2 * k) as f64;
+        acc = 1.0 - x2 / d * acc;
+        k -= 1;
+    }
+    acc
 }
 
 /// A light source with separate ambient, diffuse and specular colours.

@@ -10,6 +10,16 @@ use super::{Facing, Light, LightError, LightModel, LightPosition, Material, Spec
 use crate::math::{normalize, normalize_with_length, Fx, Rgb, Unit, Vec3, ONE, V3};
 use heapless::Vec;
 
+/// The specular gate `N·L > 0` on the Q30 dot product of two Q15 unit vectors.
+///
+/// Each vector's components are rounded to Q15, which moves the dot product by up to
+/// `|ΔN| + |ΔL| ≤ 2·(√3/2)` Q15 steps (2¹⁵·√3 ≈ 56 756 in Q30) from the value of the exact unit
+/// vectors. Gating at zero therefore opened the gate for exactly perpendicular inputs (with
+/// shininess 0 that added the whole specular colour where GL adds none); gating two Q15 steps
+/// above zero keeps every such case closed, and costs only points within 6·10⁻⁵ of the
+/// terminator, where the diffuse term is below one Q15 step.
+const GATE_Q30: i32 = 1 << 16;
+
 /// Positions are clamped to ±2¹⁴ (in 16.16 bits: ±2³⁰ − 1) so that differences fit 32 bits.
 const POS_LIMIT: i32 = (1 << 30) - 1;
 
@@ -138,8 +148,10 @@ fn coeff(c: crate::math::Coeff) -> Fx {
     Fx::new(c.to_bits(), -16)
 }
 
-impl Lighting {
-    /// Prepares up to 8 lights with 128-entry power tables. See [`Lighting::prepare`].
+impl<const L: usize, const K: usize> Lighting<L, K> {
+    /// Prepares up to `L` lights with `K`-entry power tables: `Lighting::<1>::new(…)` for one
+    /// light, or `let l: Lighting = Lighting::new(…)` for the default 8. Same as
+    /// [`Lighting::prepare`].
     pub fn new(
         model: &LightModel,
         lights: &[Light],
@@ -147,9 +159,7 @@ impl Lighting {
     ) -> Result<Self, LightError> {
         Self::prepare(model, lights, material)
     }
-}
 
-impl<const L: usize, const K: usize> Lighting<L, K> {
     /// Prepares `lights` (at most `L`) with `material` under `model`.
     ///
     /// Light positions and spot directions are taken as given in eye space. Uses 64-bit
@@ -431,8 +441,9 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             if w.m == 0 {
                 continue;
             }
-            let ndl = n.dot(l);
-            let (dif, spec) = if ndl > 0 {
+            let ndl30 = n.dot_q30(l);
+            let ndl = (ndl30 + (1 << 14)) >> 15;
+            let (dif, spec) = if ndl30 > GATE_Q30 {
                 let spec = if self.half_vector {
                     let h = match h {
                         Some(h) => h,
@@ -450,7 +461,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
                 };
                 (ndl.min(ONE) as u32, spec)
             } else {
-                (0, 0)
+                (ndl.clamp(0, ONE) as u32, 0)
             };
             for (i, acc) in sum.iter_mut().enumerate() {
                 // Each product ≤ 2^30: the sum fits u32, and so does its product with the
@@ -473,14 +484,15 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             let Source::Directional { l, h: Some(h) } = light.source else {
                 continue;
             };
-            let ndl = n.dot(l);
-            let (dif, spec) = if ndl > 0 {
+            let ndl30 = n.dot_q30(l);
+            let ndl = (ndl30 + (1 << 14)) >> 15;
+            let (dif, spec) = if ndl30 > GATE_Q30 {
                 (
                     ndl.min(ONE) as u32,
                     self.shine.eval(n.dot(h), || n.cross_sq(h)),
                 )
             } else {
-                (0, 0)
+                (ndl.clamp(0, ONE) as u32, 0)
             };
             for (i, acc) in sum.iter_mut().enumerate() {
                 let inner = (light.amb[i] << 15) + light.dif[i] * dif + light.spe[i] * spec;
@@ -500,6 +512,7 @@ fn quadratic_light<const K: usize>(shine: &PowTable<K>, ndl: i32, arg: i32) -> O
         return None;
     }
     let s = match shine.kind() {
+        _ if ndl <= GATE_Q30 >> 1 => 0,
         PowKind::One => ONE,
         PowKind::Linear => (arg >> 14).clamp(0, ONE),
         _ => shine.at_index(arg) as i32,
