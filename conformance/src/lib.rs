@@ -13,8 +13,8 @@ pub mod scenes;
 
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
 use microshade::geometry::Mesh;
-use microshade::light::{LightModel, LightPosition, Lighting, Material, Specular, Viewer};
 use microshade::light::Light;
+use microshade::light::{LightModel, LightPosition, Lighting, Material, Specular, Viewer};
 use microshade::math::{Rgb, Vec3};
 use microshade::pipeline::{
     CachedVertex, Cull, FlatNormal, FrontFace, Interpolation, Renderer, Shading,
@@ -119,11 +119,7 @@ impl Scene {
                     spot_direction,
                     spot_exponent,
                     spot_cutoff,
-                    attenuation: [
-                        a.constant.to_num(),
-                        a.linear.to_num(),
-                        a.quadratic.to_num(),
-                    ],
+                    attenuation: [a.constant.to_num(), a.linear.to_num(), a.quadratic.to_num()],
                 }
             })
             .collect();
@@ -215,7 +211,8 @@ impl Scene {
             .map_err(|e| format!("{e:?}"))?;
         let mesh = Mesh::new(&self.positions, &self.normals, &self.triangles)
             .map_err(|e| format!("{e:?}"))?;
-        let mut r = Renderer::new(&lighting, self.width, self.height).map_err(|e| format!("{e:?}"))?;
+        let mut r =
+            Renderer::new(&lighting, self.width, self.height).map_err(|e| format!("{e:?}"))?;
         r.set_modelview(self.modelview);
         r.projection = self.projection;
         r.shading = self.shading;
@@ -228,10 +225,10 @@ impl Scene {
         let mut pixels = vec![Rgb565::BLACK; w * h];
         let mut depth = vec![0u16; w * h];
         let mut cache = vec![CachedVertex::default(); self.positions.len()];
-        let mut fb = Framebuffer::new(&mut pixels, self.width, self.height)
+        let mut fb =
+            Framebuffer::new(&mut pixels, self.width, self.height).map_err(|e| format!("{e:?}"))?;
+        let mut zb = DepthBuffer::new(&mut depth, self.width, 0..self.height)
             .map_err(|e| format!("{e:?}"))?;
-        let mut zb =
-            DepthBuffer::new(&mut depth, self.width, 0..self.height).map_err(|e| format!("{e:?}"))?;
         zb.clear();
         r.draw_mesh(&mesh, &mut cache, &mut fb, &mut zb)
             .map_err(|e| format!("{e:?}"))?;

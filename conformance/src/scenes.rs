@@ -64,7 +64,12 @@ pub fn perspective_f64(fovy: f64, aspect: f64, near: f64, far: f64) -> [[f64; 4]
     [
         [f / aspect, 0.0, 0.0, 0.0],
         [0.0, f, 0.0, 0.0],
-        [0.0, 0.0, (far + near) / (near - far), 2.0 * far * near / (near - far)],
+        [
+            0.0,
+            0.0,
+            (far + near) / (near - far),
+            2.0 * far * near / (near - far),
+        ],
         [0.0, 0.0, -1.0, 0.0],
     ]
 }
@@ -275,7 +280,10 @@ pub fn all() -> Vec<Scene> {
             modelview: turned(-1.6, 70.0, 0.0),
             projection: mat(perspective_f64(50.0, 1.0, 1.3, 10.0)),
         },
-        vec![key(), point([0.0, 0.0, 0.0], [0.6, 0.6, 0.9], [1.0, 0.0, 0.0])],
+        vec![
+            key(),
+            point([0.0, 0.0, 0.0], [0.6, 0.6, 0.9], [1.0, 0.0, 0.0]),
+        ],
         plastic(0.75, 0.7, 0.65, 20),
     );
     s.model.two_sided = true;
@@ -304,7 +312,10 @@ pub fn all() -> Vec<Scene> {
             modelview: turned(-3.2, 30.0, 60.0),
             projection: persp(),
         },
-        vec![key(), point([0.0, 0.0, -3.2], [0.9, 0.9, 0.9], [1.0, 0.0, 0.5])],
+        vec![
+            key(),
+            point([0.0, 0.0, -3.2], [0.9, 0.9, 0.9], [1.0, 0.0, 0.5]),
+        ],
         plastic(0.4, 0.8, 0.6, 48),
     );
     s.cull = Cull::Front;

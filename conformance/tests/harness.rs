@@ -42,8 +42,18 @@ fn s1_reproduces_the_shared_mesa_image() {
         .collect();
     let got = mesa::render(&scenes::s1_gl_exact(), mesa::Format::Rgba8).expect("mesa");
     assert_eq!((info.width, info.height), (240, 240));
-    for (i, (a, b)) in got.rgb.iter().zip(&want).enumerate().filter(|(_, (a, b))| a != b) {
-        println!("  ({}, {}): harness {a:?}, S1_mesa.png {b:?}", i % 240, i / 240);
+    for (i, (a, b)) in got
+        .rgb
+        .iter()
+        .zip(&want)
+        .enumerate()
+        .filter(|(_, (a, b))| a != b)
+    {
+        println!(
+            "  ({}, {}): harness {a:?}, S1_mesa.png {b:?}",
+            i % 240,
+            i / 240
+        );
     }
     let diff = got.rgb.iter().zip(&want).filter(|(a, b)| a != b).count();
     let covered = got.covered.iter().filter(|&&c| c).count();
@@ -63,5 +73,8 @@ fn s1_reproduces_the_shared_mesa_image() {
         .max()
         .unwrap_or(0);
     assert_eq!(coverage_diff, 0);
-    assert!(diff <= 3 && max <= 1, "{diff} pixels differ, max {max} levels");
+    assert!(
+        diff <= 3 && max <= 1,
+        "{diff} pixels differ, max {max} levels"
+    );
 }
