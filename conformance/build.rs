@@ -21,6 +21,10 @@ fn main() {
         ]
         .map(std::path::PathBuf::from),
     );
+    // A directory's time stamp changes when a library is installed into it.
+    for d in dirs.iter().filter(|d| d.is_dir()) {
+        println!("cargo:rerun-if-changed={}", d.display());
+    }
     if let Some(dir) = dirs.iter().find(|d| d.join("libOSMesa.so").exists()) {
         println!("cargo:rustc-link-search=native={}", dir.display());
         println!("cargo:rustc-link-lib=dylib=OSMesa");

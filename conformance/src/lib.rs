@@ -201,8 +201,10 @@ impl Scene {
     }
 
     /// Renders with microshade: perspective-correct interpolation exact at every pixel (what
-    /// Mesa does), the provoking vertex's normal for flat shading.
-    pub fn render_microshade(&self) -> Result<Frame, String> {
+    /// Mesa does), the provoking vertex's normal for flat shading, vertices snapped to
+    /// `subpixel_bits` (llvmpipe snaps to 8; [`Scene::max_subpixel_bits`] is the closest this
+    /// image size allows, `Renderer::new`'s default is 4).
+    pub fn render_microshade(&self, subpixel_bits: u32) -> Result<Frame, String> {
         let m = &self.model;
         if m.specular != Specular::HalfVector || m.clamp_attenuation || !m.spot_on_directional {
             return Err(format!("{}: not OpenGL's light model", self.name));
@@ -213,6 +215,8 @@ impl Scene {
             .map_err(|e| format!("{e:?}"))?;
         let mut r =
             Renderer::new(&lighting, self.width, self.height).map_err(|e| format!("{e:?}"))?;
+        r.set_viewport(self.width, self.height, subpixel_bits)
+            .map_err(|e| format!("{e:?}"))?;
         r.set_modelview(self.modelview);
         r.projection = self.projection;
         r.shading = self.shading;
@@ -238,6 +242,15 @@ impl Scene {
             levels: pixels.iter().map(|p| [p.r(), p.g(), p.b()]).collect(),
             covered: depth.iter().map(|&d| d != DepthBuffer::FAR).collect(),
         })
+    }
+}
+
+impl Scene {
+    /// The most subpixel bits (up to llvmpipe's 8) that `Renderer::set_viewport` accepts for
+    /// this image size.
+    pub fn max_subpixel_bits(&self) -> u32 {
+        let size = u32::from(self.width.max(self.height)).max(1);
+        (1..=8).rev().find(|b| size << b <= 1 << 15).unwrap_or(1)
     }
 }
 
