@@ -94,6 +94,20 @@ fn f_q30(kind: PowKind, n: u32, a: u64) -> u64 {
 }
 
 impl<const K: usize> PowTable<K> {
+    /// `x^0`: no entries needed (a `const` start for [`crate::light::Lighting::empty`]).
+    pub(crate) const fn one() -> Self {
+        PowTable {
+            kind: PowKind::One,
+            end: 0,
+            pre: 0,
+            mult: 0,
+            post: 0,
+            imul: 0,
+            ishift: 0,
+            entries: [0; K],
+        }
+    }
+
     /// The table for integer exponent `n` (values above 128 are treated as 128).
     ///
     /// `K` must be at least 2; smaller tables fall back to exact zero beyond the peak, which

@@ -163,12 +163,45 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     /// Prepares `lights` (at most `L`) with `material` under `model`.
     ///
     /// Light positions and spot directions are taken as given in eye space. Uses 64-bit
-    /// arithmetic and divisions, once.
+    /// arithmetic and divisions, once. The result is built on the stack and moved out (about
+    /// `size_of::<Self>()` several times over, 3.4 KB each for the defaults): where stack is
+    /// scarce, keep one `Lighting` and use [`Lighting::prepare_into`].
     pub fn prepare(
         model: &LightModel,
         lights: &[Light],
         material: &Material,
     ) -> Result<Self, LightError> {
+        let mut out = Self::empty();
+        out.prepare_into(model, lights, material)?;
+        Ok(out)
+    }
+
+    /// No lights, shininess 0, OpenGL's switches off: shades every point black. A `const fn`,
+    /// so that a `Lighting` can live in a `static` or be made once and re-prepared in place with
+    /// [`Lighting::prepare_into`].
+    pub const fn empty() -> Self {
+        Lighting {
+            base: [0; 3],
+            lights: Vec::new(),
+            shine: PowTable::one(),
+            local_viewer: false,
+            two_sided: false,
+            half_vector: false,
+            uses_position: false,
+            normal_only: true,
+            directional: true,
+        }
+    }
+
+    /// [`Lighting::prepare`] into `self`, building each light's tables in place: the stack
+    /// holds one prepared light at a time (about 400 bytes for `K = 128`), not the whole
+    /// `Lighting`. On `Err`, `self` is left unchanged.
+    pub fn prepare_into(
+        &mut self,
+        model: &LightModel,
+        lights: &[Light],
+        material: &Material,
+    ) -> Result<(), LightError> {
         if K < 2 {
             return Err(LightError::TableTooSmall);
         }
@@ -182,7 +215,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
         let ke = material.emission.q15();
         let local_viewer = model.viewer == Viewer::Local;
         let half_vector = model.specular == Specular::HalfVector;
-        let mut out = Vec::new();
+        self.lights.clear();
         for light in lights {
             let (source, directional) = match light.position {
                 LightPosition::Directional(d) => {
@@ -227,26 +260,24 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
                 spot,
             };
             // Capacity was checked above.
-            let _ = out.push(prepared);
+            let _ = self.lights.push(prepared);
         }
         // Directional sources carry their half vector exactly when the viewer is infinite.
-        let normal_only = out.iter().all(|l| {
+        let normal_only = self.lights.iter().all(|l| {
             l.spot.is_none() && matches!(l.source, Source::Directional { h: Some(_), .. })
         });
-        Ok(Lighting {
-            normal_only,
-            directional: normal_only && half_vector,
-            base: [0, 1, 2].map(|i| ke[i] + ga_ka[i]),
-            lights: out,
-            shine: PowTable::new(material.shininess),
-            local_viewer,
-            two_sided: model.two_sided,
-            half_vector,
-            uses_position: local_viewer
-                || lights
-                    .iter()
-                    .any(|l| matches!(l.position, LightPosition::Positional(_))),
-        })
+        self.normal_only = normal_only;
+        self.directional = normal_only && half_vector;
+        self.base = [0, 1, 2].map(|i| ke[i] + ga_ka[i]);
+        self.shine = PowTable::new(material.shininess);
+        self.local_viewer = local_viewer;
+        self.two_sided = model.two_sided;
+        self.half_vector = half_vector;
+        self.uses_position = local_viewer
+            || lights
+                .iter()
+                .any(|l| matches!(l.position, LightPosition::Positional(_)));
+        Ok(())
     }
 
     /// Whether back faces are lit with the reversed normal.
