@@ -56,7 +56,7 @@ fn same<C: Config, P: Pixel + Default + PartialEq + core::fmt::Debug>(
     s: &Scene,
     config: C,
 ) -> usize {
-    let lighting = Lighting::new(&s.model, &s.lights, &s.material).expect("lighting");
+    let lighting: Lighting = Lighting::new(&s.model, &s.lights, &s.material).expect("lighting");
     let mut covered = 0;
     for flat_normal in [FlatNormal::Face, FlatNormal::Provoking] {
         let (fp, fz, fs) = render::<C, P>(s, &lighting, config, flat_normal);
@@ -111,7 +111,7 @@ fn fixed_equals_dynamic_for_directional_lights() {
     let mut drawn = 0;
     for name in microshade_scenes::SCENE_NAMES {
         let s = directional_scene(name).expect("scene");
-        let lighting = Lighting::new(&s.model, &s.lights, &s.material).expect("lighting");
+        let lighting: Lighting = Lighting::new(&s.model, &s.lights, &s.material).expect("lighting");
         // Some demo scenes use the classical reflection-vector specular term: not the
         // directional path's.
         if !lighting.is_directional() {
@@ -154,7 +154,7 @@ fn directional_only_refuses_other_lightings() {
     for name in ["teapot", "sphere"] {
         // Both use OpenGL's light model, so their directional versions qualify.
         let s = scene(name).expect("scene");
-        let lighting = Lighting::new(&s.model, &s.lights, &s.material).expect("lighting");
+        let lighting: Lighting = Lighting::new(&s.model, &s.lights, &s.material).expect("lighting");
         assert!(!lighting.is_directional());
         let r = Renderer::with_config(
             &lighting,
@@ -166,7 +166,7 @@ fn directional_only_refuses_other_lightings() {
         // Any lights: accepted.
         assert!(Renderer::with_config(&lighting, W, W, Fixed::<Gouraud>::NEW).is_ok());
         let d = directional_scene(name).expect("scene");
-        let lighting = Lighting::new(&d.model, &d.lights, &d.material).expect("lighting");
+        let lighting: Lighting = Lighting::new(&d.model, &d.lights, &d.material).expect("lighting");
         assert!(lighting.is_directional());
         assert!(Renderer::with_config(
             &lighting,
@@ -194,7 +194,7 @@ fn no_clip_drops_only_what_needs_clipping() {
     let mut near = scene("teapot").expect("scene");
     near.modelview =
         Mat4::translate(Vec3::from_f32(0.0, 0.0, 2.0).expect("in range")).mul(&s.modelview);
-    let lighting = Lighting::new(&near.model, &near.lights, &near.material).expect("lighting");
+    let lighting: Lighting = Lighting::new(&near.model, &near.lights, &near.material).expect("lighting");
     let (np, _, ns) = render::<G, Rgb565>(&near, &lighting, Fixed::NEW, FlatNormal::Face);
     let (cp, _, cs) =
         render::<Fixed<Gouraud>, Rgb565>(&near, &lighting, Fixed::NEW, FlatNormal::Face);

@@ -10,6 +10,16 @@ use super::{Facing, Light, LightError, LightModel, LightPosition, Material, Spec
 use crate::math::{normalize, normalize_with_length, Fx, Rgb, Unit, Vec3, ONE, V3};
 use heapless::Vec;
 
+/// The specular gate `N·L > 0` on the Q30 dot product of two Q15 unit vectors.
+///
+/// Each vector's components are rounded to Q15, which moves the dot product by up to
+/// `|ΔN| + |ΔL| ≤ 2·(√3/2)` Q15 steps (2¹⁵·√3 ≈ 56 756 in Q30) from the value of the exact unit
+/// vectors. Gating at zero therefore opened the gate for exactly perpendicular inputs (with
+/// shininess 0 that added the whole specular colour where GL adds none); gating two Q15 steps
+/// above zero keeps every such case closed, and costs only points within 6·10⁻⁵ of the
+/// terminator, where the diffuse term is below one Q15 step.
+const GATE_Q30: i32 = 1 << 16;
+
 /// Positions are clamped to ±2¹⁴ (in 16.16 bits: ±2³⁰ − 1) so that differences fit 32 bits.
 const POS_LIMIT: i32 = (1 << 30) - 1;
 
@@ -138,8 +148,10 @@ fn coeff(c: crate::math::Coeff) -> Fx {
     Fx::new(c.to_bits(), -16)
 }
 
-impl Lighting {
-    /// Prepares up to 8 lights with 128-entry power tables. See [`Lighting::prepare`].
+impl<const L: usize, const K: usize> Lighting<L, K> {
+    /// Prepares up to `L` lights with `K`-entry power tables: `Lighting::<1>::new(…)` for one
+    /// light, or `let l: Lighting = Lighting::new(…)` for the default 8. Same as
+    /// [`Lighting::prepare`].
     pub fn new(
         model: &LightModel,
         lights: &[Light],
@@ -147,18 +159,49 @@ impl Lighting {
     ) -> Result<Self, LightError> {
         Self::prepare(model, lights, material)
     }
-}
 
-impl<const L: usize, const K: usize> Lighting<L, K> {
     /// Prepares `lights` (at most `L`) with `material` under `model`.
     ///
     /// Light positions and spot directions are taken as given in eye space. Uses 64-bit
-    /// arithmetic and divisions, once.
+    /// arithmetic and divisions, once. The result is built on the stack and moved out (about
+    /// `size_of::<Self>()` several times over, 3.4 KB each for the defaults): where stack is
+    /// scarce, keep one `Lighting` and use [`Lighting::prepare_into`].
     pub fn prepare(
         model: &LightModel,
         lights: &[Light],
         material: &Material,
     ) -> Result<Self, LightError> {
+        let mut out = Self::empty();
+        out.prepare_into(model, lights, material)?;
+        Ok(out)
+    }
+
+    /// No lights, shininess 0, OpenGL's switches off: shades every point black. A `const fn`,
+    /// so that a `Lighting` can live in a `static` or be made once and re-prepared in place with
+    /// [`Lighting::prepare_into`].
+    pub const fn empty() -> Self {
+        Lighting {
+            base: [0; 3],
+            lights: Vec::new(),
+            shine: PowTable::one(),
+            local_viewer: false,
+            two_sided: false,
+            half_vector: false,
+            uses_position: false,
+            normal_only: true,
+            directional: true,
+        }
+    }
+
+    /// [`Lighting::prepare`] into `self`, building each light's tables in place: the stack
+    /// holds one prepared light at a time (about 400 bytes for `K = 128`), not the whole
+    /// `Lighting`. On `Err`, `self` is left unchanged.
+    pub fn prepare_into(
+        &mut self,
+        model: &LightModel,
+        lights: &[Light],
+        material: &Material,
+    ) -> Result<(), LightError> {
         if K < 2 {
             return Err(LightError::TableTooSmall);
         }
@@ -172,7 +215,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
         let ke = material.emission.q15();
         let local_viewer = model.viewer == Viewer::Local;
         let half_vector = model.specular == Specular::HalfVector;
-        let mut out = Vec::new();
+        self.lights.clear();
         for light in lights {
             let (source, directional) = match light.position {
                 LightPosition::Directional(d) => {
@@ -217,26 +260,24 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
                 spot,
             };
             // Capacity was checked above.
-            let _ = out.push(prepared);
+            let _ = self.lights.push(prepared);
         }
         // Directional sources carry their half vector exactly when the viewer is infinite.
-        let normal_only = out.iter().all(|l| {
+        let normal_only = self.lights.iter().all(|l| {
             l.spot.is_none() && matches!(l.source, Source::Directional { h: Some(_), .. })
         });
-        Ok(Lighting {
-            normal_only,
-            directional: normal_only && half_vector,
-            base: [0, 1, 2].map(|i| ke[i] + ga_ka[i]),
-            lights: out,
-            shine: PowTable::new(material.shininess),
-            local_viewer,
-            two_sided: model.two_sided,
-            half_vector,
-            uses_position: local_viewer
-                || lights
-                    .iter()
-                    .any(|l| matches!(l.position, LightPosition::Positional(_))),
-        })
+        self.normal_only = normal_only;
+        self.directional = normal_only && half_vector;
+        self.base = [0, 1, 2].map(|i| ke[i] + ga_ka[i]);
+        self.shine = PowTable::new(material.shininess);
+        self.local_viewer = local_viewer;
+        self.two_sided = model.two_sided;
+        self.half_vector = half_vector;
+        self.uses_position = local_viewer
+            || lights
+                .iter()
+                .any(|l| matches!(l.position, LightPosition::Positional(_)));
+        Ok(())
     }
 
     /// Whether back faces are lit with the reversed normal.
@@ -431,8 +472,9 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             if w.m == 0 {
                 continue;
             }
-            let ndl = n.dot(l);
-            let (dif, spec) = if ndl > 0 {
+            let ndl30 = n.dot_q30(l);
+            let ndl = (ndl30 + (1 << 14)) >> 15;
+            let (dif, spec) = if ndl30 > GATE_Q30 {
                 let spec = if self.half_vector {
                     let h = match h {
                         Some(h) => h,
@@ -450,7 +492,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
                 };
                 (ndl.min(ONE) as u32, spec)
             } else {
-                (0, 0)
+                (ndl.clamp(0, ONE) as u32, 0)
             };
             for (i, acc) in sum.iter_mut().enumerate() {
                 // Each product ≤ 2^30: the sum fits u32, and so does its product with the
@@ -488,14 +530,15 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             let Source::Directional { l, h: Some(h) } = light.source else {
                 continue;
             };
-            let ndl = n.dot(l);
-            let (dif, spec) = if ndl > 0 {
+            let ndl30 = n.dot_q30(l);
+            let ndl = (ndl30 + (1 << 14)) >> 15;
+            let (dif, spec) = if ndl30 > GATE_Q30 {
                 (
                     ndl.min(ONE) as u32,
                     self.shine.eval(n.dot(h), || n.cross_sq(h)),
                 )
             } else {
-                (0, 0)
+                (ndl.clamp(0, ONE) as u32, 0)
             };
             for (i, acc) in sum.iter_mut().enumerate() {
                 let inner = (light.amb[i] << 15) + light.dif[i] * dif + light.spe[i] * spec;
@@ -515,6 +558,7 @@ fn quadratic_light<const K: usize>(shine: &PowTable<K>, ndl: i32, arg: i32) -> O
         return None;
     }
     let s = match shine.kind() {
+        _ if ndl <= GATE_Q30 >> 1 => 0,
         PowKind::One => ONE,
         PowKind::Linear => (arg >> 14).clamp(0, ONE),
         _ => shine.at_index(arg) as i32,
