@@ -30,7 +30,7 @@ fn check(n: usize, seed: u64, run: fn(&[u8]) -> gl_calls::Report) {
 /// scalings, the camera loaded), every other call and value over its whole domain.
 #[test]
 fn gl_call_sequences_bounded_matrices() {
-    check(8_000, 0x5EED_0062, gl_calls::run_bounded);
+    check(40_000, 0x5EED_0062, gl_calls::run_bounded);
 }
 
 /// Every call with any arguments.
@@ -38,5 +38,5 @@ fn gl_call_sequences_bounded_matrices() {
 #[ignore = "overflows in Mat4::mul, transform_point, eye_point and clip_of (issue 10 §1) until \
             the arith branch is merged"]
 fn gl_call_sequences_whole_domain() {
-    check(8_000, 0x5EED_0061, gl_calls::run);
+    check(40_000, 0x5EED_0061, gl_calls::run);
 }

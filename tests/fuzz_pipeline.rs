@@ -27,12 +27,12 @@ fn check(n: usize, seed: u64, run: fn(&[u8]) -> pipeline::Report) {
 /// Matrices whose products stay within 64 bits, everything else over its whole domain.
 #[test]
 fn pipeline_properties_bounded_matrices() {
-    check(30_000, 0x5EED_0002, pipeline::run_bounded);
+    check(120_000, 0x5EED_0002, pipeline::run_bounded);
 }
 
 /// Matrices with any entries: raw 16.16 bits over the whole `i32` range, composed.
 #[test]
 #[ignore = "overflows in Mat4::mul and clip_of (issue 10 §1) until the arith branch is merged"]
 fn pipeline_properties_whole_domain() {
-    check(30_000, 0x5EED_0001, pipeline::run);
+    check(120_000, 0x5EED_0001, pipeline::run);
 }
