@@ -194,7 +194,8 @@ fn no_clip_drops_only_what_needs_clipping() {
     let mut near = scene("teapot").expect("scene");
     near.modelview =
         Mat4::translate(Vec3::from_f32(0.0, 0.0, 2.0).expect("in range")).mul(&s.modelview);
-    let lighting: Lighting = Lighting::new(&near.model, &near.lights, &near.material).expect("lighting");
+    let lighting: Lighting =
+        Lighting::new(&near.model, &near.lights, &near.material).expect("lighting");
     let (np, _, ns) = render::<G, Rgb565>(&near, &lighting, Fixed::NEW, FlatNormal::Face);
     let (cp, _, cs) =
         render::<Fixed<Gouraud>, Rgb565>(&near, &lighting, Fixed::NEW, FlatNormal::Face);
