@@ -119,7 +119,7 @@ pub(crate) fn triangle<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::P
                 let a = order.map(|i| i64::from(v[i].attrs[k]));
                 Plane::new(p, a, &recip, cfg.sub_bits())
             });
-            let mut st = Linear::new(&planes, row_lo as i32);
+            let mut st = Linear::new(&planes);
             rows_loop(
                 cfg, row_lo, width, &halves, &zplane, &mut st, target, depth, shade,
             );

@@ -54,10 +54,9 @@ impl Plane {
 
 /// Attribute values along the rows and spans of a triangle.
 pub(super) trait Stepper<const N: usize> {
-    /// Moves to the start of row `y` at `x`, `dx` pixels right of the previous row's start.
-    /// A stepper starts on the row above the triangle's first at `x = 0`, so that the first
-    /// row steps like every other.
-    fn row(&mut self, x: i32, y: i32, dx: i32);
+    /// Moves to the start of row `y` at `x`, `dx` pixels right of the previous row's start
+    /// (`first` for the triangle's first row).
+    fn row(&mut self, x: i32, y: i32, dx: i32, first: bool);
     /// Starts a span at the current row start, `len` pixels long.
     fn begin_span(&mut self, len: i32);
     fn current(&self) -> &[i32; N];
@@ -83,47 +82,48 @@ pub(super) struct Track {
 }
 
 impl Track {
-    /// The plane on the row above `row_lo`, at `x = 0`: the first row's step then lands on
-    /// its value exactly (the plane is linear, and exact modulo 2³²).
-    pub(super) fn new(p: &Plane, row_lo: i32) -> Track {
+    pub(super) fn new(p: &Plane) -> Track {
         Track {
-            row: p.at_wrapping(0, row_lo.wrapping_sub(1)),
+            row: 0,
             gx: p.gx_exact as i32,
             gy: p.gy as i32,
         }
     }
 
-    /// To the next row, `dx` pixels right of the previous row's start.
     #[inline(always)]
-    pub(super) fn row(&mut self, dx: i32) {
-        self.row = self
-            .row
-            .wrapping_add(self.gy)
-            .wrapping_add(self.gx.wrapping_mul(dx));
+    pub(super) fn row(&mut self, p: &Plane, x: i32, y: i32, dx: i32, first: bool) {
+        self.row = if first {
+            p.at_wrapping(x, y)
+        } else {
+            self.row
+                .wrapping_add(self.gy)
+                .wrapping_add(self.gx.wrapping_mul(dx))
+        };
     }
 }
 
 /// Screen-space linear: plane equations stepped by their gradients.
-pub(super) struct Linear<const N: usize> {
+pub(super) struct Linear<'a, const N: usize> {
+    planes: &'a [Plane; N],
     t: [Track; N],
     a: [i32; N],
 }
 
-impl<const N: usize> Linear<N> {
-    /// For a triangle whose first row is `row_lo`.
-    pub(super) fn new(planes: &[Plane; N], row_lo: i32) -> Self {
+impl<'a, const N: usize> Linear<'a, N> {
+    pub(super) fn new(planes: &'a [Plane; N]) -> Self {
         Linear {
-            t: planes.map(|p| Track::new(&p, row_lo)),
+            planes,
+            t: planes.map(|p| Track::new(&p)),
             a: [0; N],
         }
     }
 }
 
-impl<const N: usize> Stepper<N> for Linear<N> {
+impl<const N: usize> Stepper<N> for Linear<'_, N> {
     #[inline(always)]
-    fn row(&mut self, _x: i32, _y: i32, dx: i32) {
+    fn row(&mut self, x: i32, y: i32, dx: i32, first: bool) {
         for k in 0..N {
-            self.t[k].row(dx);
+            self.t[k].row(&self.planes[k], x, y, dx, first);
         }
     }
     #[inline(always)]
@@ -234,7 +234,7 @@ impl<const N: usize> Perspective<N> {
 }
 
 impl<const N: usize> Stepper<N> for Perspective<N> {
-    fn row(&mut self, x: i32, y: i32, _dx: i32) {
+    fn row(&mut self, x: i32, y: i32, _dx: i32, _first: bool) {
         self.x = x;
         self.y = y;
     }

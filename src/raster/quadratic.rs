@@ -132,7 +132,8 @@ impl Quad {
 pub(super) struct Quadratic<const N: usize> {
     pub(super) q: [Quad; N],
     xr: i32,
-    /// Per row `w` (rows from the reference pixel): `β = b·w + d` (the linear coefficient in `u`), `γ = c·w² + e·w + g`
+    yr: i32,
+    /// Per row `w`: `β = b·w + d` (the linear coefficient in `u`), `γ = c·w² + e·w + g`
     /// and its next difference.
     beta: [i32; N],
     gamma: [i32; N],
@@ -143,18 +144,14 @@ pub(super) struct Quadratic<const N: usize> {
 }
 
 impl<const N: usize> Quadratic<N> {
-    /// For a triangle whose first row is `row_lo`: the row values start on the row above it,
-    /// so that the first row steps like every other (forward differences of a quadratic are
-    /// exact modulo 2³²).
-    pub(super) fn new(q: [Quad; N], b: &Bary, row_lo: i32) -> Self {
-        let m = i32::wrapping_mul;
-        let w = row_lo.wrapping_sub(1).wrapping_sub(b.yr);
+    pub(super) fn new(q: [Quad; N], b: &Bary) -> Self {
         Quadratic {
             q,
             xr: b.xr,
-            beta: q.map(|q| m(q.b, w).wrapping_add(q.d)),
-            gamma: q.map(|q| m(m(q.c, w).wrapping_add(q.e), w).wrapping_add(q.g)),
-            dgamma: q.map(|q| m(q.c, w.wrapping_mul(2).wrapping_add(1)).wrapping_add(q.e)),
+            yr: b.yr,
+            beta: [0; N],
+            gamma: [0; N],
+            dgamma: [0; N],
             x: 0,
             cur: [0; N],
             dif: [0; N],
@@ -164,12 +161,23 @@ impl<const N: usize> Quadratic<N> {
 
 impl<const N: usize> Stepper<N> for Quadratic<N> {
     #[inline(always)]
-    fn row(&mut self, x: i32, _y: i32, _dx: i32) {
-        for k in 0..N {
-            let q = &self.q[k];
-            self.beta[k] = self.beta[k].wrapping_add(q.b);
-            self.gamma[k] = self.gamma[k].wrapping_add(self.dgamma[k]);
-            self.dgamma[k] = self.dgamma[k].wrapping_add(q.c.wrapping_mul(2));
+    fn row(&mut self, x: i32, y: i32, _dx: i32, first: bool) {
+        let m = i32::wrapping_mul;
+        if first {
+            let w = y.wrapping_sub(self.yr);
+            for k in 0..N {
+                let q = &self.q[k];
+                self.beta[k] = m(q.b, w).wrapping_add(q.d);
+                self.gamma[k] = m(m(q.c, w).wrapping_add(q.e), w).wrapping_add(q.g);
+                self.dgamma[k] = m(q.c, w.wrapping_mul(2).wrapping_add(1)).wrapping_add(q.e);
+            }
+        } else {
+            for k in 0..N {
+                let q = &self.q[k];
+                self.beta[k] = self.beta[k].wrapping_add(q.b);
+                self.gamma[k] = self.gamma[k].wrapping_add(self.dgamma[k]);
+                self.dgamma[k] = self.dgamma[k].wrapping_add(q.c.wrapping_mul(2));
+            }
         }
         self.x = x;
     }
@@ -239,7 +247,7 @@ pub(crate) fn triangle_quadratic<R: RasterCfg, const N: usize, T: Target, S: Sha
         };
         *qk = fit;
     }
-    let mut st = Quadratic::new(q, &bary, su.row_lo as i32);
+    let mut st = Quadratic::new(q, &bary);
     rows_loop(
         cfg, su.row_lo, su.width, &su.halves, &su.zplane, &mut st, target, depth, shade,
     );
@@ -283,12 +291,12 @@ mod tests {
                 xr: rng.range(-50, 300) as i32,
                 yr: rng.range(-50, 300) as i32,
             };
+            let mut st = Quadratic::new([q], &bary);
             let y0 = rng.range(0, 200) as i32;
-            let mut st = Quadratic::new([q], &bary, y0);
-            for y in y0..y0 + 40 {
+            for (i, y) in (y0..y0 + 40).enumerate() {
                 let x = rng.range(0, 240) as i32;
                 let len = rng.range(1, 60) as i32;
-                st.row(x, y, 0);
+                st.row(x, y, 0, i == 0);
                 st.begin_span(len);
                 for px in x..x + len {
                     let want = q.at(px - bary.xr, y - bary.yr);

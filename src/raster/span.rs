@@ -26,7 +26,7 @@ pub(super) fn rows_loop<
     depth: &mut DepthBuffer,
     shade: &S,
 ) {
-    let mut zt = Track::new(zplane, row_lo as i32);
+    let mut zt = Track::new(zplane);
     let mut prev = 0i32;
     let (mut cur_l, mut cur_r) = (None, None);
     for &(from, to, left, right) in halves {
@@ -37,9 +37,11 @@ pub(super) fn rows_loop<
         };
         for py in from..to {
             let (lo, hi) = (l.q.max(0), r.q.min(width));
+            let y = py as i32;
+            let first = py == row_lo;
             let dx = lo.wrapping_sub(prev);
-            zt.row(dx);
-            st.row(lo, py as i32, dx);
+            zt.row(zplane, lo, y, dx, first);
+            st.row(lo, y, dx, first);
             prev = lo;
             if lo < hi {
                 st.begin_span(hi - lo);
