@@ -1,7 +1,12 @@
 //! The S1 frame (../shared/bench/S1.md) through one configuration, for the flash probes.
 #![no_std]
 
-mod s1;
+/// S1's mesh as bench-fw bakes it from the definition's generator (and CI checks it fresh).
+#[allow(clippy::large_const_arrays)]
+pub mod s1 {
+    use microshade::math::Vec3;
+    include!("../../bench-fw/src/spheres.rs");
+}
 
 use embedded_graphics_core::pixelcolor::Rgb565;
 use microshade::geometry::Mesh;
@@ -13,10 +18,12 @@ use microshade::target::{DepthBuffer, Framebuffer, Pixel};
 use microshade::transform::Mat4;
 
 /// The S1 mesh.
-pub const MESH: Mesh<'static> = match Mesh::new(&s1::POSITIONS, &s1::NORMALS, &s1::TRIANGLES) {
-    Ok(m) => m,
-    Err(_) => panic!("invalid mesh"),
-};
+// S1's normals are its positions.
+pub const MESH: Mesh<'static> =
+    match Mesh::new(&s1::S1_POSITIONS, &s1::S1_POSITIONS, &s1::S1_TRIANGLES) {
+        Ok(m) => m,
+        Err(_) => panic!("invalid mesh"),
+    };
 
 /// Image size.
 pub const SIZE: u16 = 240;
