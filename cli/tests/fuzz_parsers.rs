@@ -105,14 +105,21 @@ fn obj_text(p: &mut Pick) -> String {
         for _ in 0..nv {
             s += &format!("v {} {} {}\n", p.num(), p.num(), p.num());
         }
+        // The corners below name normals 2 and 3 (`/1/2`, `//3`): the reader checks that they
+        // exist, as it honours the file's normals.
+        for _ in 0..3 {
+            s += &format!("vn {} {} {}\n", p.num(), p.num(), p.num());
+        }
         for _ in 0..1 + p.n(12) {
             s += "f";
             // Distinct corners: a face may not use a vertex twice.
             let (first, step) = (p.n(nv), 1 + p.n(nv / 4));
+            // One corner form a face: a face gives normals for all its corners or for none.
+            let form = p.of(&["", "/1", "/1/2", "//3"]);
             for k in 0..3 + p.n(2) {
                 let i = 1 + ((first + k * step) % nv) as i64;
                 let i = if p.chance(4) { i - 1 - nv as i64 } else { i };
-                s += &format!(" {i}{}", p.of(&["", "/1", "/1/2", "//3"]));
+                s += &format!(" {i}{form}");
             }
             s += p.of(&["\n", "\r\n", " # c\n"]);
         }
