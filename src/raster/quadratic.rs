@@ -258,16 +258,7 @@ pub(crate) fn triangle_quadratic<R: RasterCfg, const N: usize, T: Target, S: Sha
 mod tests {
     use super::*;
 
-    struct Rng(u64);
-
-    impl Rng {
-        fn next(&mut self) -> u64 {
-            crate::math::test_rng::next(&mut self.0)
-        }
-        fn range(&mut self, lo: i64, hi: i64) -> i64 {
-            lo + (self.next() % (hi - lo) as u64) as i64
-        }
-    }
+    use crate::math::test_rng::Rng;
 
     /// Rows and spans as the rasterizer walks them: the stepped values equal the quadratic's
     /// direct evaluation at every pixel, for any coefficients (modulo 2³², exactly).

@@ -274,16 +274,7 @@ pub(super) fn setup<R: RasterCfg, const N: usize, T: Target>(
 mod tests {
     use super::*;
 
-    struct Rng(u64);
-
-    impl Rng {
-        fn next(&mut self) -> u64 {
-            crate::math::test_rng::next(&mut self.0)
-        }
-        fn range(&mut self, lo: i64, hi: i64) -> i64 {
-            lo + (self.next() % (hi - lo) as u64) as i64
-        }
-    }
+    use crate::math::test_rng::Rng;
 
     /// The reciprocal without a 64-bit division is the one with it, bit for bit.
     #[test]
