@@ -81,7 +81,6 @@ pub(super) fn span<
     let Some(zrow) = depth.span_mut(y, x0, x1) else {
         return;
     };
-    let zshift = Z_FRAC + F;
     let row = if T::HAS_MEMORY {
         target.span_mut(y, x0, x1)
     } else {
@@ -104,7 +103,7 @@ pub(super) fn span<
     if let Some(row) = row {
         if cfg.depth_test() {
             for (x, (px, zd)) in (x0..).zip(row.iter_mut().zip(zrow.iter_mut())) {
-                let zz = (z.max(0) >> zshift) as u16;
+                let zz = depth_of(z);
                 if zz < *zd {
                     *zd = zz;
                     *px = shade.pixel(a.current(), x, y);
