@@ -15,12 +15,14 @@
 
 //!
 //! Besides the lighting model, the crate holds the reference for the rest of the pipeline:
-//! [`raster`] (the renderer of `docs/raster-model.md`), [`transform`] (OpenGL-style f64
+//! [`pipeline`] (transform, near/far clipping, projection, snapping and culling from a scene's
+//! inputs), [`raster`] (the renderer of `docs/raster-model.md`), [`transform`] (OpenGL-style f64
 //! matrices and the window transform) and [`mesh`] (test-scene meshes and an OBJ reader).
 
 #![deny(missing_docs)]
 
 pub mod mesh;
+pub mod pipeline;
 pub mod raster;
 pub mod transform;
 
