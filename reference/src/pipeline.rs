@@ -68,7 +68,7 @@ pub struct ClipVertex {
     pub normal: Vec3,
 }
 
-/// A mesh triangle after clipping, projection and snapping, not culled.
+/// A mesh triangle after clipping, projection and snapping.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Polygon {
     /// Index of the mesh triangle.
@@ -81,6 +81,9 @@ pub struct Polygon {
     pub tie: bool,
     /// Whether it is back-facing.
     pub back_facing: bool,
+    /// Whether culling (or a zero snapped area) discards it: it covers nothing, but its
+    /// ideal edges still bound where a snapping that kept it may draw.
+    pub culled: bool,
     /// The fan `0, i, i+1` of the snapped polygon, each piece for the raster reference.
     pub triangles: Vec<RefTriangle>,
 }
@@ -158,8 +161,9 @@ fn back_facing(a: i128, front: FrontFace) -> bool {
 }
 
 /// The triangles of a mesh (`positions`, `normals` per vertex, `triangles` of indices) under
-/// `view`, in mesh order: clipped, projected, snapped, culled. Triangles wholly outside the
-/// near/far slab, with a clipped corner at `w ≤ 0`, or of zero snapped area are left out.
+/// `view`, in mesh order: clipped, projected, snapped, and marked culled where culling or a
+/// zero snapped area discards them. Triangles wholly outside the near/far slab or with a
+/// clipped corner at `w ≤ 0` are left out.
 pub fn polygons(
     view: &View,
     positions: &[Vec3],
@@ -212,18 +216,13 @@ pub fn polygons(
             });
         }
         let area = polygon_area(&snapped);
-        if area == 0 {
-            continue;
-        }
         let back = back_facing(area, view.front_face);
-        let culled = match view.cull {
-            Cull::None => false,
-            Cull::Back => back,
-            Cull::Front => !back,
-        };
-        if culled {
-            continue;
-        }
+        let culled = area == 0
+            || match view.cull {
+                Cull::None => false,
+                Cull::Back => back,
+                Cull::Front => !back,
+            };
         // Flat shading: the face normal of the eye-space triangle at the provoking (last)
         // vertex, as the scenes configure the library (`FlatNormal::Face`).
         let (e0, e1, e2) = (corners[0].eye, corners[1].eye, corners[2].eye);
@@ -246,6 +245,7 @@ pub fn polygons(
             snapped,
             tie,
             back_facing: back,
+            culled,
             triangles,
         });
     }
@@ -265,14 +265,16 @@ fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     (qx * qx + qy * qy).sqrt()
 }
 
-/// Coverage of `polys` per pixel of the view's image (how many cover each pixel, row-major),
-/// and for each pixel whether its centre lies within `band` subpixels of some polygon's ideal
-/// (unsnapped) edge: where snappings that each move a corner by at most `band` may disagree.
-pub fn coverage(view: &View, polys: &[Polygon], band: f64) -> (Vec<u32>, Vec<bool>) {
+/// Coverage of `polys` per pixel of the view's image (how many of those not culled cover each
+/// pixel, row-major), and per pixel the distance in subpixels from its centre to the nearest
+/// ideal (unsnapped) edge of any polygon, culled ones included, for the pixels within `reach` of some polygon's bounding box (infinity
+/// elsewhere): where two snappings, each moving a corner by less than that distance, may
+/// disagree.
+pub fn coverage(view: &View, polys: &[Polygon], reach: f64) -> (Vec<u32>, Vec<f64>) {
     let s = 1i64 << view.subpixel_bits;
     let (w, h) = (view.width, view.height);
     let mut counts = vec![0u32; w * h];
-    let mut near = vec![false; w * h];
+    let mut dist = vec![f64::INFINITY; w * h];
     // Pixels whose centre `S·p + S/2` can lie in `lo..=hi` (subpixels), within the image.
     let pixel_range = |lo: f64, hi: f64, n: usize| {
         let first = (lo / s as f64 - 0.5).floor().max(0.0) as i64;
@@ -281,29 +283,33 @@ pub fn coverage(view: &View, polys: &[Polygon], band: f64) -> (Vec<u32>, Vec<boo
     };
     for p in polys {
         let min = |k: usize| p.ideal.iter().map(|c| c[k]).fold(f64::INFINITY, f64::min);
-        let max = |k: usize| p.ideal.iter().map(|c| c[k]).fold(f64::NEG_INFINITY, f64::max);
+        let max = |k: usize| {
+            p.ideal
+                .iter()
+                .map(|c| c[k])
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
         // The snapped corners lie within a subpixel of the ideal ones.
-        let xr = pixel_range(min(0) - band - 1.0, max(0) + band + 1.0, w);
-        for py in pixel_range(min(1) - band - 1.0, max(1) + band + 1.0, h) {
+        let xr = pixel_range(min(0) - reach - 1.0, max(0) + reach + 1.0, w);
+        for py in pixel_range(min(1) - reach - 1.0, max(1) + reach + 1.0, h) {
             for px in xr.clone() {
-                let (px, py) = (px as usize, py as usize);
-                let i = py * w + px;
-                let c = [(px as i64 * s + s / 2) as f64, (py as i64 * s + s / 2) as f64];
-                for t in &p.triangles {
+                let i = py as usize * w + px as usize;
+                for t in p.triangles.iter().filter(|_| !p.culled) {
                     let v = t.v.map(|v| (v.sx, v.sy));
-                    if crate::raster::covers(&v, px as i64, py as i64, s) {
+                    if crate::raster::covers(&v, px, py, s) {
                         counts[i] += 1;
                     }
                 }
-                if !near[i] {
-                    let n = p.ideal.len();
-                    near[i] = (0..n)
-                        .any(|k| segment_distance(c, p.ideal[k], p.ideal[(k + 1) % n]) <= band);
+                let c = [(px * s + s / 2) as f64, (py * s + s / 2) as f64];
+                let n = p.ideal.len();
+                for k in 0..n {
+                    let d = segment_distance(c, p.ideal[k], p.ideal[(k + 1) % n]);
+                    dist[i] = dist[i].min(d);
                 }
             }
         }
     }
-    (counts, near)
+    (counts, dist)
 }
 
 #[cfg(test)]

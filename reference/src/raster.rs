@@ -273,6 +273,19 @@ pub fn render(
     material: &Material,
     tris: &[RefTriangle],
 ) -> Image {
+    render_biased(params, model, lights, material, tris, 0.0)
+}
+
+/// [`render`] with [`shade`]'s `bias`: the spot cutoff and the specular gate shifted by
+/// `bias`, so that a caller can accept either side of the two discontinuities.
+pub fn render_biased(
+    params: &Params,
+    model: &Model,
+    lights: &[Light],
+    material: &Material,
+    tris: &[RefTriangle],
+    bias: f64,
+) -> Image {
     assert!(params.subpixel > 0, "subpixel must be positive");
     let s = params.subpixel;
     let mut image = Image::empty(params.width, params.height);
@@ -299,7 +312,7 @@ pub fn render(
                 tri.flat.0,
                 tri.flat.1,
                 tri.back_facing,
-                0.0,
+                bias,
             ),
             _ => [0.0; 3],
         };
@@ -312,7 +325,7 @@ pub fn render(
                     v.eye,
                     v.normal,
                     tri.back_facing,
-                    0.0,
+                    bias,
                 ))
             }),
             _ => [[0.0; 3]; 3],
@@ -362,7 +375,7 @@ pub fn render(
                     Mode::Phong => {
                         let eye = blend(weights, vs.map(|v| v.eye));
                         let normal = blend(weights, vs.map(|v| v.normal));
-                        shade(model, lights, material, eye, normal, tri.back_facing, 0.0)
+                        shade(model, lights, material, eye, normal, tri.back_facing, bias)
                     }
                 };
                 image.fragments[py * params.width + px].push(Fragment {

@@ -10,7 +10,7 @@ use microshade::geometry::Mesh;
 use microshade::light::{Attenuation, Light, LightModel, LightPosition, Lighting, Material, Spot};
 use microshade::math::{Rgb, Vec3};
 use microshade::pipeline::{
-    CachedVertex, Cull, FlatNormal, Interpolation, PhongEval, Renderer, Shading,
+    CachedVertex, Cull, FlatNormal, FrontFace, Interpolation, PhongEval, Renderer, Shading,
 };
 use microshade::target::{DepthBuffer, Framebuffer};
 use microshade::transform::Mat4;
@@ -534,6 +534,108 @@ pub fn render_reference_from<const L: usize, const K: usize>(
         perspective,
     };
     rr::render(&params, &model, &lights, &material, &tris)
+}
+
+/// The exact f64 value of a 16.16 matrix (what the library holds, not the `f32` it was made
+/// from).
+pub fn mat_exact(m: &Mat4) -> reference::transform::Mat4 {
+    m.m.map(|r| r.map(|x| f64::from(x) / 65536.0))
+}
+
+/// The f64 reference's view of a library configuration: the matrices' exact values, the
+/// viewport, culling and winding.
+pub fn ref_view(
+    modelview: &Mat4,
+    projection: &Mat4,
+    cull: Cull,
+    front_face: FrontFace,
+    (w, h, subpixel_bits): (u16, u16, u32),
+) -> reference::pipeline::View {
+    use reference::pipeline as rp;
+    rp::View {
+        modelview: mat_exact(modelview),
+        projection: mat_exact(projection),
+        width: usize::from(w),
+        height: usize::from(h),
+        subpixel_bits,
+        cull: match cull {
+            Cull::None => rp::Cull::None,
+            Cull::Back => rp::Cull::Back,
+            Cull::Front => rp::Cull::Front,
+        },
+        front_face: match front_face {
+            FrontFace::Ccw => rp::FrontFace::Ccw,
+            FrontFace::Cw => rp::FrontFace::Cw,
+        },
+    }
+}
+
+/// The f64 reference's clipped, snapped, culled polygons of a library mesh under `view`,
+/// from the mesh's exact 16.16 positions and normals.
+pub fn ref_polygons(
+    view: &reference::pipeline::View,
+    mesh: &Mesh<'_>,
+) -> Vec<reference::pipeline::Polygon> {
+    let positions: Vec<[f64; 3]> = mesh.positions().iter().map(|&p| f(p)).collect();
+    let normals: Vec<[f64; 3]> = mesh.normals().iter().map(|&n| f(n)).collect();
+    let triangles: Vec<[usize; 3]> = mesh
+        .triangles()
+        .iter()
+        .map(|t| t.map(usize::from))
+        .collect();
+    reference::pipeline::polygons(view, &positions, &normals, &triangles)
+}
+
+/// Renders `scene` with the f64 reference from the scene's inputs alone (its own transform,
+/// clipping, projection, snapping to `subpixel_bits`, culling; `reference::pipeline`), not
+/// from the library's triangles.
+pub fn render_reference_independent(
+    scene: &Scene,
+    shading: Shading,
+    perspective: bool,
+    subpixel_bits: u32,
+    w: u16,
+    h: u16,
+) -> rr::Image {
+    render_reference_independent_biased(scene, shading, perspective, subpixel_bits, w, h, 0.0)
+}
+
+/// [`render_reference_independent`] with the spot cutoff and the specular gate shifted by
+/// `bias` in cosine (`microshade_ref::shade`'s bias).
+pub fn render_reference_independent_biased(
+    scene: &Scene,
+    shading: Shading,
+    perspective: bool,
+    subpixel_bits: u32,
+    w: u16,
+    h: u16,
+    bias: f64,
+) -> rr::Image {
+    let view = ref_view(
+        &scene.modelview,
+        &scene.projection,
+        scene.cull,
+        FrontFace::Ccw,
+        (w, h, subpixel_bits),
+    );
+    let tris: Vec<rr::RefTriangle> = ref_polygons(&view, &scene.mesh.mesh())
+        .into_iter()
+        .filter(|p| !p.culled)
+        .flat_map(|p| p.triangles)
+        .collect();
+    let (model, lights, material) = ref_lighting(scene);
+    let params = rr::Params {
+        width: usize::from(w),
+        height: usize::from(h),
+        subpixel: 1 << subpixel_bits,
+        mode: match shading {
+            Shading::Flat => rr::Mode::Flat,
+            Shading::Gouraud => rr::Mode::Gouraud,
+            Shading::Phong => rr::Mode::Phong,
+        },
+        perspective,
+    };
+    rr::render_biased(&params, &model, &lights, &material, &tris, bias)
 }
 
 /// Per-pixel comparison of a library image with the reference.

@@ -14,8 +14,11 @@ fn pixel_view(w: usize, h: usize, cull: Cull) -> View {
     }
 }
 
+/// The polygons of one triangle that are not culled.
 fn one(view: &View, tri: [Vec3; 3]) -> Vec<Polygon> {
-    polygons(view, &tri, &[[0.0, 0.0, 1.0]; 3], &[[0, 1, 2]])
+    let mut p = polygons(view, &tri, &[[0.0, 0.0, 1.0]; 3], &[[0, 1, 2]]);
+    p.retain(|p| !p.culled);
+    p
 }
 
 #[test]
@@ -69,16 +72,31 @@ fn clips_to_the_near_and_far_planes() {
     assert_eq!(p.len(), 1);
     assert_eq!(p[0].snapped.len(), 4);
     assert_eq!(p[0].triangles.len(), 2);
-    let zs: Vec<f64> = p[0].triangles.iter().flat_map(|t| t.v.map(|v| v.z)).collect();
+    let zs: Vec<f64> = p[0]
+        .triangles
+        .iter()
+        .flat_map(|t| t.v.map(|v| v.z))
+        .collect();
     assert!(zs.iter().any(|z| z.abs() < 1e-12), "{zs:?}");
     assert!(zs.iter().all(|&z| (-1e-12..=1.0).contains(&z)));
     // Wholly behind the far plane, wholly behind the eye: nothing.
-    assert!(one(&v, [[0.0, 0.0, -11.0], [1.0, 0.0, -12.0], [0.0, 1.0, -11.0]]).is_empty());
+    assert!(one(
+        &v,
+        [[0.0, 0.0, -11.0], [1.0, 0.0, -12.0], [0.0, 1.0, -11.0]]
+    )
+    .is_empty());
     assert!(one(&v, [[0.0, 0.0, 1.0], [1.0, 0.0, 2.0], [0.0, 1.0, 1.0]]).is_empty());
     // Crossing both planes: cut twice.
-    let both = one(&v, [[0.0, -0.2, -0.5], [0.2, 0.0, -20.0], [-0.2, 0.2, -20.0]]);
+    let both = one(
+        &v,
+        [[0.0, -0.2, -0.5], [0.2, 0.0, -20.0], [-0.2, 0.2, -20.0]],
+    );
     assert_eq!(both[0].snapped.len(), 4);
-    let zs: Vec<f64> = both[0].triangles.iter().flat_map(|t| t.v.map(|v| v.z)).collect();
+    let zs: Vec<f64> = both[0]
+        .triangles
+        .iter()
+        .flat_map(|t| t.v.map(|v| v.z))
+        .collect();
     assert!(zs.iter().any(|z| (z - 1.0).abs() < 1e-12), "{zs:?}");
 }
 
@@ -96,7 +114,11 @@ fn attributes_are_interpolated_linearly_in_clip_space() {
     // Corner 2 sits at eye z = −1 + 1 = 0, behind the near plane at −1: the cut points are
     // where eye z = −1, halfway from corners 0/1 (eye z = −2).
     let p = one(&v, [[-0.5, 0.0, -1.0], [0.5, 0.0, -1.0], [0.0, 1.0, 1.0]]);
-    let eyes: Vec<Vec3> = p[0].triangles.iter().flat_map(|t| t.v.map(|v| v.eye)).collect();
+    let eyes: Vec<Vec3> = p[0]
+        .triangles
+        .iter()
+        .flat_map(|t| t.v.map(|v| v.eye))
+        .collect();
     assert!(eyes
         .iter()
         .any(|e| (e[1] - 0.5).abs() < 1e-12 && (e[2] + 1.0).abs() < 1e-12));
@@ -113,7 +135,8 @@ fn coverage_counts_pixels_and_marks_the_band_at_the_ideal_edges() {
         [1.0, 5.0, 0.0],
     ];
     let polys = polygons(&v, &pos, &[[0.0, 0.0, 1.0]; 4], &[[0, 1, 2], [0, 2, 3]]);
-    let (counts, near) = coverage(&v, &polys, 1.0);
+    let (counts, dist) = coverage(&v, &polys, 1.0);
+    let near: Vec<bool> = dist.iter().map(|&d| d <= 1.0).collect();
     for py in 0..8 {
         for px in 0..8 {
             let inside = (1..5).contains(&px) && (1..5).contains(&py);
@@ -126,7 +149,8 @@ fn coverage_counts_pixels_and_marks_the_band_at_the_ideal_edges() {
     // Moved so that the right edge passes through the centres of column 4.
     let pos2 = pos.map(|p| [if p[0] > 2.0 { 4.5 } else { p[0] }, p[1], 0.0]);
     let polys = polygons(&v, &pos2, &[[0.0, 0.0, 1.0]; 4], &[[0, 1, 2], [0, 2, 3]]);
-    let (_, near) = coverage(&v, &polys, 1.0);
+    let (_, dist) = coverage(&v, &polys, 1.0);
+    let near: Vec<bool> = dist.iter().map(|&d| d <= 1.0).collect();
     assert!(near[3 * 8 + 4]);
     assert!(!near[2 * 8 + 3]);
 }
