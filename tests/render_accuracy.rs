@@ -4,7 +4,9 @@
 //! every covered pixel; Phong within 2 levels everywhere with a mean error under 0.25 level.
 
 use microshade::pipeline::Shading;
-use microshade_scenes::{compare, render_fixed, render_reference, scene, SCENE_NAMES};
+use microshade_scenes::{
+    compare, render_fixed, render_reference, render_reference_captured, scene, SCENE_NAMES,
+};
 
 const SIZE: u16 = 160;
 
@@ -13,7 +15,13 @@ fn check(mode: Shading, max: u8, mean: f64) {
     for name in SCENE_NAMES {
         let s = scene(name).expect("scene");
         let img = render_fixed(&s, mode, SIZE, SIZE, [0, 0, 0]);
-        let reference = render_reference(&s, mode, SIZE, SIZE);
+        // The independent reference (its own transform, clipping and snapping), except for
+        // flat shading: its colour steps at every internal edge, where the two snappings
+        // may give a pixel to different triangles (tests/raster_independent.rs bounds that).
+        let reference = match mode {
+            Shading::Flat => render_reference_captured(&s, mode, false, SIZE, SIZE),
+            _ => render_reference(&s, mode, SIZE, SIZE),
+        };
         let c = compare(&img, &reference);
         rows.push(format!(
             "{mode:?} {name}: covered {} mismatched {} max {} mean {:.4} exact {:.2}% ties {}",

@@ -14,7 +14,7 @@
 //! comparison can tell a pixel whose centre lies within a stated distance of the ideal edge
 //! (where two correct snappings may disagree) from one that no snapping explains.
 
-use crate::raster::{signed_area, RefTriangle, RefVertex};
+use crate::raster::{signed_area, ClippedCorners, RefTriangle, RefVertex};
 use crate::transform::{mul_vec, normal_matrix, Mat4};
 use crate::{normalize, sub, Vec3};
 
@@ -66,6 +66,8 @@ pub struct ClipVertex {
     pub eye: Vec3,
     /// Eye-space normal (interpolated, not renormalized).
     pub normal: Vec3,
+    /// Weights of the mesh triangle's three corners (a corner has a unit weight).
+    pub weights: [f64; 3],
 }
 
 /// A mesh triangle after clipping, projection and snapping.
@@ -104,6 +106,7 @@ fn lerp(a: &ClipVertex, b: &ClipVertex, t: f64) -> ClipVertex {
         clip: core::array::from_fn(|i| l(a.clip[i], b.clip[i])),
         eye: core::array::from_fn(|i| l(a.eye[i], b.eye[i])),
         normal: core::array::from_fn(|i| l(a.normal[i], b.normal[i])),
+        weights: core::array::from_fn(|i| l(a.weights[i], b.weights[i])),
     }
 }
 
@@ -184,12 +187,16 @@ pub fn polygons(
             clip: mul_vec(&view.projection, e),
             eye,
             normal,
+            weights: [0.0; 3],
         }
     };
     let (w, h) = (view.width as f64, view.height as f64);
     let mut out = Vec::new();
     for (source, t) in triangles.iter().enumerate() {
-        let corners = t.map(vertex);
+        let mut corners = t.map(vertex);
+        for (k, c) in corners.iter_mut().enumerate() {
+            c.weights[k] = 1.0;
+        }
         let poly = clip_near_far(corners);
         if poly.len() < 3 || poly.iter().any(|v| v.clip[3] <= 0.0) {
             continue;
@@ -198,6 +205,7 @@ pub fn polygons(
         let mut snapped = Vec::with_capacity(poly.len());
         let mut tie = false;
         let mut verts = Vec::with_capacity(poly.len());
+        let mut weights = Vec::with_capacity(poly.len());
         for v in &poly {
             let [x, y, z, cw] = v.clip;
             let wx = (x / cw + 1.0) * w / 2.0 * s;
@@ -205,6 +213,7 @@ pub fn polygons(
             let ((sx, tx), (sy, ty)) = (snap(wx), snap(wy));
             tie |= tx || ty;
             ideal.push([wx, wy]);
+            weights.push(v.weights);
             snapped.push((sx, sy));
             verts.push(RefVertex {
                 sx,
@@ -237,6 +246,10 @@ pub fn polygons(
                 v: [verts[0], verts[i], verts[i + 1]],
                 flat: (e2, face),
                 back_facing: back,
+                gouraud: Some(ClippedCorners {
+                    corners: corners.map(|c| (c.eye, c.normal)),
+                    weights: [weights[0], weights[i], weights[i + 1]],
+                }),
             })
             .collect();
         out.push(Polygon {
@@ -310,6 +323,37 @@ pub fn coverage(view: &View, polys: &[Polygon], reach: f64) -> (Vec<u32>, Vec<f6
         }
     }
     (counts, dist)
+}
+
+/// Per pixel of the view's image, the indices (into `polys`) of the polygons with an ideal
+/// edge within `band` subpixels of its centre: the polygons whose coverage of that pixel two
+/// correct snappings may decide differently.
+pub fn near_edges(view: &View, polys: &[Polygon], band: f64) -> Vec<Vec<usize>> {
+    let s = f64::from(1u32 << view.subpixel_bits);
+    let (w, h) = (view.width, view.height);
+    let mut out = vec![Vec::new(); w * h];
+    let pixel_range = |lo: f64, hi: f64, n: usize| {
+        let first = (lo / s - 0.5).floor().max(0.0) as i64;
+        let last = (hi / s - 0.5).ceil().min(n as f64 - 1.0) as i64;
+        first..=last
+    };
+    for (k, p) in polys.iter().enumerate() {
+        let n = p.ideal.len();
+        for e in 0..n {
+            let (a, b) = (p.ideal[e], p.ideal[(e + 1) % n]);
+            let xr = pixel_range(a[0].min(b[0]) - band, a[0].max(b[0]) + band, w);
+            for py in pixel_range(a[1].min(b[1]) - band, a[1].max(b[1]) + band, h) {
+                for px in xr.clone() {
+                    let c = [px as f64 * s + s / 2.0, py as f64 * s + s / 2.0];
+                    let i = py as usize * w + px as usize;
+                    if segment_distance(c, a, b) <= band && out[i].last() != Some(&k) {
+                        out[i].push(k);
+                    }
+                }
+            }
+        }
+    }
+    out
 }
 
 #[cfg(test)]

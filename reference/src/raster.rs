@@ -34,6 +34,21 @@ pub struct RefTriangle {
     pub flat: (Vec3, Vec3),
     /// Facing flag passed to [`shade`] (two-sided lighting).
     pub back_facing: bool,
+    /// For a piece of a clipped triangle: where Gouraud shading lights it. `None` lights
+    /// each vertex at its own eye position and normal.
+    pub gouraud: Option<ClippedCorners>,
+}
+
+/// The lit corners of the mesh triangle a clipped piece comes from: Gouraud shading lights
+/// the mesh triangle's corners and a vertex made by clipping takes the mix of their clamped
+/// colours (as OpenGL interpolates colours when it clips), not the lighting at its own
+/// interpolated position and normal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClippedCorners {
+    /// Eye position and normal of each corner of the mesh triangle.
+    pub corners: [(Vec3, Vec3); 3],
+    /// Per vertex of the piece, its weights of those corners (summing to 1).
+    pub weights: [[f64; 3]; 3],
 }
 
 /// Shading mode.
@@ -316,18 +331,23 @@ pub fn render_biased(
             ),
             _ => [0.0; 3],
         };
-        let vertex_colors = match params.mode {
-            Mode::Gouraud => vs.map(|v| {
-                clamp01(shade(
-                    model,
-                    lights,
-                    material,
-                    v.eye,
-                    v.normal,
-                    tri.back_facing,
-                    bias,
-                ))
-            }),
+        let lit = |(eye, normal): (Vec3, Vec3)| {
+            clamp01(shade(
+                model,
+                lights,
+                material,
+                eye,
+                normal,
+                tri.back_facing,
+                bias,
+            ))
+        };
+        let vertex_colors = match (params.mode, tri.gouraud) {
+            (Mode::Gouraud, None) => vs.map(|v| lit((v.eye, v.normal))),
+            (Mode::Gouraud, Some(g)) => {
+                let c = g.corners.map(lit);
+                order.map(|i| blend(g.weights[i], c))
+            }
             _ => [[0.0; 3]; 3],
         };
 
@@ -389,6 +409,77 @@ pub fn render_biased(
     image
 }
 
+/// The fragment `tri` would give pixel `(px, py)` if it covered it: the barycentric weights
+/// of the pixel centre extrapolated past the triangle's edges, then depth and colour as in
+/// [`render_biased`]. Also returns the smallest weight (negative outside). None for a
+/// degenerate triangle.
+///
+/// For comparisons at the edges where two snappings of the same triangle disagree on
+/// coverage: the colour a snapping that covers the pixel would give it.
+#[allow(clippy::too_many_arguments)]
+pub fn extrapolate(
+    params: &Params,
+    model: &Model,
+    lights: &[Light],
+    material: &Material,
+    tri: &RefTriangle,
+    (px, py): (i64, i64),
+    bias: f64,
+) -> Option<(f64, Fragment)> {
+    let pos = tri.v.map(|v| (v.sx, v.sy));
+    let order = coverage_order(&pos)?;
+    let w = order.map(|i| pos[i]);
+    let vs = order.map(|i| tri.v[i]);
+    let a = area2(&w) as f64;
+    let p = centre(px, py, params.subpixel);
+    let e = [
+        edge(w[1], w[2], p),
+        edge(w[2], w[0], p),
+        edge(w[0], w[1], p),
+    ];
+    let lambda = e.map(|x| x as f64 / a);
+    let z = (0..3).map(|i| lambda[i] * vs[i].z).sum();
+    let weights = if params.perspective {
+        let q: [f64; 3] = core::array::from_fn(|i| lambda[i] * vs[i].inv_w);
+        let sum = q[0] + q[1] + q[2];
+        q.map(|x| x / sum)
+    } else {
+        lambda
+    };
+    let lit = |(eye, normal): (Vec3, Vec3)| {
+        clamp01(shade(
+            model,
+            lights,
+            material,
+            eye,
+            normal,
+            tri.back_facing,
+            bias,
+        ))
+    };
+    let color = match (params.mode, tri.gouraud) {
+        (Mode::Flat, _) => lit(tri.flat),
+        (Mode::Gouraud, None) => blend(weights, vs.map(|v| lit((v.eye, v.normal)))),
+        (Mode::Gouraud, Some(g)) => {
+            let c = g.corners.map(lit);
+            blend(weights, order.map(|i| blend(g.weights[i], c)))
+        }
+        (Mode::Phong, _) => lit((
+            blend(weights, vs.map(|v| v.eye)),
+            blend(weights, vs.map(|v| v.normal)),
+        )),
+    };
+    let min = lambda.iter().copied().fold(f64::INFINITY, f64::min);
+    Some((
+        min,
+        Fragment {
+            tri: usize::MAX,
+            z,
+            color: clamp01(color),
+        },
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -430,6 +521,7 @@ mod tests {
             v,
             flat: ([0.0, 0.0, -1.0], [0.0, 0.0, 1.0]),
             back_facing: false,
+            gouraud: None,
         }
     }
 

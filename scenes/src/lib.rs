@@ -1,10 +1,11 @@
 //! Host-only scenes for microshade: the demo and test meshes, cameras and lights; rendering a
 //! scene with the library and with the f64 reference; comparing the two; writing PNG files.
 //!
-//! The reference image is rendered from the triangles the library's rasterizer receives
-//! (after its clipping and subpixel snapping, reported by `Renderer::capture`), so coverage can
-//! be compared exactly; everything else (eye-space positions and normals, lighting,
-//! interpolation) the reference computes itself in f64.
+//! The reference image is rendered from the scene's inputs alone ([`render_reference`],
+//! [`render_reference_independent`]: `microshade_ref::pipeline` transforms, clips, snaps and
+//! culls in f64). [`render_reference_from`] still renders from the triangles the library's
+//! rasterizer receives (`Renderer::capture`) for the comparisons that need its exact
+//! coverage.
 
 use microshade::geometry::Mesh;
 use microshade::light::{Attenuation, Light, LightModel, LightPosition, Lighting, Material, Spot};
@@ -428,13 +429,28 @@ pub fn ref_lighting(
     )
 }
 
-/// Renders `scene` with the f64 reference, from the triangles the library rasterizes.
+/// Renders `scene` with the f64 reference from the scene's inputs alone (4 subpixel bits, the
+/// library's default; [`render_reference_independent`]).
 pub fn render_reference(scene: &Scene, shading: Shading, w: u16, h: u16) -> rr::Image {
     render_reference_with(scene, shading, false, w, h)
 }
 
 /// [`render_reference`], screen-linear or perspective-correct.
 pub fn render_reference_with(
+    scene: &Scene,
+    shading: Shading,
+    perspective: bool,
+    w: u16,
+    h: u16,
+) -> rr::Image {
+    render_reference_independent(scene, shading, perspective, 4, w, h)
+}
+
+/// Renders `scene` with the f64 reference from the triangles the library rasterizes (its
+/// captured, clipped, snapped triangles, 4 subpixel bits). For flat shading, whose colour
+/// changes across every internal edge: the independent reference's snapping may give a
+/// pixel within a subpixel of such an edge to the neighbouring triangle.
+pub fn render_reference_captured(
     scene: &Scene,
     shading: Shading,
     perspective: bool,
@@ -519,6 +535,10 @@ pub fn render_reference_from<const L: usize, const K: usize>(
             v: t.corners.map(|c| corner(&c)),
             flat: (e2, face),
             back_facing: t.back_facing,
+            gouraud: Some(rr::ClippedCorners {
+                corners: idx.map(|i| (eye[i], normals[i])),
+                weights: t.corners.map(|c| c.weights.map(|w| f64::from(w) / 65536.0)),
+            }),
         });
     });
     let (model, lights, material) = ref_lighting(scene);
