@@ -30,3 +30,4 @@ pub mod metrics;
 pub mod pareto;
 pub mod render;
 pub mod report;
+pub mod worst;
