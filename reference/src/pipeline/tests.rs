@@ -122,6 +122,18 @@ fn attributes_are_interpolated_linearly_in_clip_space() {
     assert!(eyes
         .iter()
         .any(|e| (e[1] - 0.5).abs() < 1e-12 && (e[2] + 1.0).abs() < 1e-12));
+    // Gouraud lights the mesh corners and mixes: the cut point between corners 0 and 2 has
+    // the weights (½, 0, ½).
+    let g: Vec<[f64; 3]> = p[0]
+        .triangles
+        .iter()
+        .flat_map(|t| t.gouraud.expect("corners").weights)
+        .collect();
+    assert!(g
+        .iter()
+        .all(|w| (w.iter().sum::<f64>() - 1.0).abs() < 1e-12));
+    let half = |w: &[f64; 3]| (w[0] - 0.5).abs() < 1e-12 && w[1].abs() < 1e-12;
+    assert!(g.iter().any(half), "{g:?}");
 }
 
 #[test]
