@@ -329,13 +329,7 @@ fn lerp<const N: usize>(a: &ClipVertex<N>, b: &ClipVertex<N>, da: i64, db: i64) 
     // t = da / (da − db) in (0, 1]; computed from the inside vertex `a` so that an edge shared
     // by two triangles is cut at the same point in both.
     let den = da - db;
-    let t = |va: i64, vb: i64| -> i64 {
-        // va + (vb − va)·da/den, exact rounding of the quotient; the product fits i64 because
-        // clip coordinates are at most 2^47 and da/den ≤ 1 is applied by division.
-        let d = vb - va;
-        let (q, r) = (d / den, d % den);
-        va + q * da + (r as i128 * da as i128 / den as i128) as i64
-    };
+    let t = |va: i64, vb: i64| lerp_value(va, vb, da, den);
     let mut out = ClipVertex {
         clip: [0; 4],
         attrs: [0; N],
@@ -347,6 +341,17 @@ fn lerp<const N: usize>(a: &ClipVertex<N>, b: &ClipVertex<N>, da: i64, db: i64) 
         out.attrs[i] = t(i64::from(a.attrs[i]), i64::from(b.attrs[i])) as i32;
     }
     out
+}
+
+/// `va + (vb − va)·da/den`, the quotient exactly rounded; the product fits i64 because clip
+/// coordinates are at most 2^47 and da/den ≤ 1 is applied by division. Out of line: inlined
+/// for each of a vertex's values it was most of the clipper's flash (2 KB of the 4 a Gouraud
+/// firmware spent on clipping), for a call per value on the rare clipped triangle.
+#[inline(never)]
+fn lerp_value(va: i64, vb: i64, da: i64, den: i64) -> i64 {
+    let d = vb - va;
+    let (q, r) = (d / den, d % den);
+    va + q * da + (r as i128 * da as i128 / den as i128) as i64
 }
 
 /// Clips the triangle against the planes in `planes` (outcode bits); returns the polygon.

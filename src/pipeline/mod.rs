@@ -565,7 +565,6 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                 a.code | b.code | c.code,
                 target,
                 depth,
-                |_| {},
             );
             stats.rasterized += drawn;
             stats.culled += culled;
@@ -588,8 +587,8 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         }
     }
 
-    /// Clips a triangle (clip coordinates and cached attributes) and draws the pieces. The
-    /// attributes are extended with barycentric weights (Q16) so that `capture` can report them.
+    /// Clips a triangle (clip coordinates and cached attributes) and draws the pieces. Only
+    /// the six attributes that shading reads are interpolated (`capture` adds the weights).
     #[allow(clippy::too_many_arguments)]
     fn draw_clipped<T: Target>(
         &self,
@@ -599,20 +598,14 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         codes: u8,
         target: &mut T,
         depth: &mut DepthBuffer,
-        mut capture: impl FnMut(&[ScreenVertex<9>; 3]),
     ) -> (u32, u32, u32) {
-        let mut tri = [ClipVertex {
-            clip: [0; 4],
-            attrs: [0i32; 9],
-        }; 3];
-        for k in 0..3 {
-            tri[k].clip = clips[k];
-            tri[k].attrs[..6].copy_from_slice(&attrs[k]);
-            tri[k].attrs[6 + k] = 1 << 16;
-        }
-        let mut poly = heapless::Vec::<ClipVertex<9>, MAX_POLY>::new();
+        let tri: [ClipVertex<6>; 3] = core::array::from_fn(|k| ClipVertex {
+            clip: clips[k],
+            attrs: attrs[k],
+        });
+        let mut poly = heapless::Vec::<ClipVertex<6>, MAX_POLY>::new();
         clip_polygon(&self.viewport, tri, codes & CLIP_PLANES, &mut poly);
-        let mut s = heapless::Vec::<ScreenVertex<9>, MAX_POLY>::new();
+        let mut s = heapless::Vec::<ScreenVertex<6>, MAX_POLY>::new();
         for v in &poly {
             match self.viewport.project(v) {
                 Some(p) => {
@@ -635,7 +628,6 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         let (mut drawn, mut quadratic) = (0, 0);
         for i in 1..s.len() - 1 {
             let t = [s[0], s[i], s[i + 1]];
-            capture(&t);
             let sv = t.map(|v| ScreenVertex::<0> {
                 x: v.x,
                 y: v.y,
@@ -643,11 +635,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                 w: v.w,
                 attrs: [],
             });
-            let at = t.map(|v| {
-                let mut a = [0i32; 6];
-                a.copy_from_slice(&v.attrs[..6]);
-                a
-            });
+            let at = t.map(|v| v.attrs);
             quadratic += u32::from(self.draw_one(&sv, &at, source, back, target, depth));
             drawn += 1;
         }
