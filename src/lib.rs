@@ -34,7 +34,7 @@
 //!   saturate to the 16.16 range, see [`transform::Mat4`]; the lighting clamps positions to
 //!   ±16384), or returns an `Err`: conversions from `f32` for NaN or out-of-range values,
 //!   [`geometry::Mesh::new`] for coordinates beyond ±16384 or bad indices,
-//!   [`pipeline::Renderer::new`] for sides of 0 or beyond 16384, [`gl::Context`] calls for
+//!   [`pipeline::Renderer::new`] for sides of 0 or beyond 16384, `gl::Context` calls for
 //!   misuse. The README's "Guarantees" section gives each stage's domain and what happens
 //!   outside it; `tests/domain_*.rs` check it over the whole domain in the debug build.
 //! - Accuracy against the f64 reference of `docs/lighting-model.md`: within one 8-bit level per
@@ -54,12 +54,26 @@
 //! in 32 bits, so that every product of two of them fits a 32-bit register. Lengths and
 //! attenuation factors, whose range is wide, use a small mantissa-and-exponent form
 //! (16-bit mantissa) so that no distance or coefficient overflows.
+//!
+//! ## Cargo features
+//!
+//! Whole subsystems can be left out of a firmware; all are on by default and each is additive.
+//! A configuration that asks for one left out gets a fallback, never a panic:
+//!
+//! | feature | what it links | without it |
+//! |---|---|---|
+//! | `phong` | per-pixel (Phong) shading | Phong shading draws flat |
+//! | `quadratic` | quadratic Phong (implies `phong`) | quadratic Phong is exact Phong |
+//! | `perspective` | perspective-correct interpolation | interpolation is screen-linear |
+//! | `clip` | the clipper (near, far, guard band) | triangles needing it are dropped, as with `NoClip` |
+//! | `gl` | the immediate-mode context, `gl::Context` | no `gl` module |
 #![no_std]
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 
 pub mod clip;
 pub mod geometry;
+#[cfg(feature = "gl")]
 pub mod gl;
 pub mod light;
 pub mod math;

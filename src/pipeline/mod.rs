@@ -256,6 +256,7 @@ impl<C: Config> RasterCfg for RasterOf<C> {
     #[inline(always)]
     fn perspective(&self) -> Option<u32> {
         match self.config.interpolation() {
+            _ if !cfg!(feature = "perspective") => None,
             Interpolation::Linear => None,
             Interpolation::Perspective { log2_step } => Some(u32::from(log2_step.min(8))),
         }
@@ -396,6 +397,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     }
 
     /// The vertex stage for one vertex with a given colour (used when lighting is off).
+    #[cfg_attr(not(feature = "gl"), allow(dead_code))]
     pub(crate) fn vertex_colored(&self, p: Vec3, n: Vec3, color: crate::math::Rgb) -> CachedVertex {
         let plan = VertexPlan::GENERAL;
         if !self.config.unlit() {
@@ -553,7 +555,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             stats.quadratic += u32::from(self.draw_one(&s, &attrs, source, back, target, depth));
         } else {
             stats.clipped += 1;
-            if !self.config.clipping() {
+            if !self.config.clipping() || !cfg!(feature = "clip") {
                 stats.dropped += 1;
                 return;
             }

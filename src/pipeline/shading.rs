@@ -121,6 +121,8 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                 return false;
             }
             _ if self.config.unlit() => Shading::Gouraud,
+            // Without the feature Phong draws flat: its vertices carry what flat shading reads.
+            Shading::Phong if !cfg!(feature = "phong") => Shading::Flat,
             m => m,
         };
         let flip = flip && !self.config.unlit();
@@ -162,7 +164,8 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             }
             Shading::Phong => {
                 let sign = if flip { -1 } else { 1 };
-                if let PhongEval::Quadratic { tolerance } = self.config.phong() {
+                let quadratic = cfg!(feature = "quadratic").then(|| self.config.phong());
+                if let Some(PhongEval::Quadratic { tolerance }) = quadratic {
                     let tol = if tolerance == u8::MAX {
                         None
                     } else {
@@ -170,10 +173,12 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                         Some((u32::from(tolerance) * 4096 + 127) / 255)
                     };
                     let q = (s, attrs, sign, &cfg, tol);
+                    // A lighting of `L` lights has at most `L`: the larger fits of a small `L`
+                    // are never instantiated (each is a triangle loop per pixel format).
                     let done = match self.lighting.quadratic_lights() {
                         Some(1) => self.phong_quadratic::<2, 1, T>(q, target, depth),
-                        Some(2) => self.phong_quadratic::<4, 2, T>(q, target, depth),
-                        Some(3 | 4) => self.phong_quadratic::<8, 4, T>(q, target, depth),
+                        Some(2) if L >= 2 => self.phong_quadratic::<4, 2, T>(q, target, depth),
+                        Some(3 | 4) if L >= 3 => self.phong_quadratic::<8, 4, T>(q, target, depth),
                         _ => false,
                     };
                     if done {
