@@ -153,21 +153,31 @@ impl<const K: usize> PowTable<K> {
             _ => u64::from(end),
         };
         let steps = (K - 1) as u64;
-        let at = |i: u64| f_q30(kind, n, end_q30 * i / steps) as i64;
-        for (i, e) in t.entries.iter_mut().enumerate() {
-            let i = i as u64;
-            // Both functions are convex, so a chord lies above the curve by up to h²f''/8.
-            // Lowering each node by h²f''/16 (from the second difference) centres the
-            // interpolation error and halves its maximum.
-            // The peak stays exact, so that a mirror direction gives exactly 1.
-            let d2 = if steps >= 2 && i > 0 {
-                let c = i.min(steps - 1);
-                at(c - 1) - 2 * at(c) + at(c + 1)
+        // Node j is evaluated once (it was four times, for the second differences), and
+        // entry j − 1 written from it and the two before it.
+        let (mut before, mut at) = (0i64, 0i64);
+        let mut d2 = 0;
+        for j in 0..=steps + 1 {
+            let after = if j <= steps {
+                f_q30(kind, n, end_q30 * j / steps) as i64
             } else {
                 0
             };
-            let v = (at(i) - d2 / 16).clamp(0, 1 << 30);
-            *e = ((v + (1 << 14)) >> 15) as u16;
+            if let Some(e) = j.checked_sub(1).and_then(|i| {
+                // Both functions are convex, so a chord lies above the curve by up to
+                // h²f''/8. Lowering each node by h²f''/16 (from the second difference)
+                // centres the interpolation error and halves its maximum; the last node
+                // takes its neighbour's. The peak stays exact, so that a mirror direction
+                // gives exactly 1.
+                if i > 0 && i < steps {
+                    d2 = before - 2 * at + after;
+                }
+                t.entries.get_mut(i as usize)
+            }) {
+                let v = (at - d2 / 16).clamp(0, 1 << 30);
+                *e = ((v + (1 << 14)) >> 15) as u16;
+            }
+            (before, at) = (at, after);
         }
         // pos (Q15 index) = ((a >> pre) · mult) >> post, with (a >> pre) < 2^16 and
         // mult < 2^15 so that the product fits in 32 bits.
@@ -347,6 +357,43 @@ mod tests {
             assert!(t.entries[127] <= 1 && t16.entries[15] <= 1, "n = {n}");
             assert_eq!(t.at_index(i32::MAX), u32::from(t.entries[127]));
             assert_eq!(t.at_index(-5), u32::from(t.entries[0]));
+        }
+    }
+
+    /// The stepped nodes against each node's own division (the tables' former form), entry
+    /// for entry, for every exponent and a few table sizes.
+    #[test]
+    fn stepped_nodes_equal_divided_nodes() {
+        fn direct<const K: usize>(n: u8) -> [u16; K] {
+            let t = PowTable::<K>::new(n);
+            let mut e = [0u16; K];
+            if !matches!(t.kind, PowKind::Dot | PowKind::Cross) {
+                return e;
+            }
+            let n = u32::from(n.min(128));
+            let end_q30 = match t.kind {
+                PowKind::Dot => u64::from(t.end) << 15,
+                _ => u64::from(t.end),
+            };
+            let steps = (K - 1) as u64;
+            let at = |i: u64| f_q30(t.kind, n, end_q30 * i / steps) as i64;
+            for (i, e) in e.iter_mut().enumerate() {
+                let i = i as u64;
+                let d2 = if steps >= 2 && i > 0 {
+                    let c = i.min(steps - 1);
+                    at(c - 1) - 2 * at(c) + at(c + 1)
+                } else {
+                    0
+                };
+                *e = (((at(i) - d2 / 16).clamp(0, 1 << 30) + (1 << 14)) >> 15) as u16;
+            }
+            e
+        }
+        for n in 0..=130u8 {
+            assert_eq!(PowTable::<128>::new(n).entries, direct::<128>(n), "{n}");
+            assert_eq!(PowTable::<2>::new(n).entries, direct::<2>(n), "{n}");
+            assert_eq!(PowTable::<3>::new(n).entries, direct::<3>(n), "{n}");
+            assert_eq!(PowTable::<33>::new(n).entries, direct::<33>(n), "{n}");
         }
     }
 
