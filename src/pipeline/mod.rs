@@ -434,17 +434,23 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         let attrs = match self.config.shading() {
             _ if self.config.unlit() => [0; 6],
             Shading::Gouraud => {
-                let f = if self.config.directional_only() {
-                    self.lighting.shade_directional(n)
-                } else {
-                    self.lighting.shade_unit_inline(eye, n)
-                };
-                let b = if self.lighting.two_sided() {
-                    self.shade_point(eye, n.neg())
-                } else {
-                    f
-                };
-                [f[0], f[1], f[2], b[0], b[1], b[2]].map(|c| c as i32)
+                // Front, then (two-sided) back: one loop, so that the inlined lighting is
+                // linked once, not a second time or as a call to a second routine.
+                let mut c = [0; 6];
+                let sides = if self.lighting.two_sided() { 2 } else { 1 };
+                for side in 0..sides {
+                    let n = if side == 0 { n } else { n.neg() };
+                    let f = if self.config.directional_only() {
+                        self.lighting.shade_directional(n)
+                    } else {
+                        self.lighting.shade_unit_inline(eye, n)
+                    };
+                    c[3 * side..3 * side + 3].copy_from_slice(&f.map(|c| c as i32));
+                }
+                if sides == 1 {
+                    c.copy_within(0..3, 3);
+                }
+                c
             }
             _ => [eye.x, eye.y, eye.z, n.x, n.y, n.z],
         };
