@@ -6,6 +6,9 @@ to the crate that its demangled name starts with (`<a::B as c::D>::f` counts for
     python3 sizes/measure.py [--target thumbv6m-none-eabi] [--profile release]
                              [--limit PROBE=BYTES ...] [--markdown]
 
+Probes in LEAN are built a second time with `--no-default-features` (the library without its
+optional subsystems) and reported as PROBE_lean.
+
 With --limit, exits 1 if microshade's .text in a probe exceeds its limit (CI's size check).
 Compiler builtins (`__aeabi_*`, `compiler_builtins`) are counted apart from the library.
 """
@@ -16,7 +19,11 @@ import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-PROBES = ["gouraud", "gouraud_noclip", "flat", "flat_noclip", "all"]
+PROBES = ["gouraud", "gouraud_noclip", "flat", "flat_noclip", "dynamic565", "all"]
+# Built a second time without the library's optional features (`--no-default-features`), and
+# reported with this suffix.
+LEAN = ["dynamic565"]
+LEAN_SUFFIX = "_lean"
 # Library code inlined into a probe's entry point counts as the library's, less the entry
 # point of `null`, which draws nothing.
 BASELINE = "null"
@@ -62,15 +69,24 @@ def main():
     target_dir = os.environ.get("CARGO_TARGET_DIR", os.path.join(HERE, "target"))
     env = dict(os.environ)
     env.pop("RUSTFLAGS", None)
-    subprocess.run(["cargo", "build", "-q", "--profile", a.profile, "--target", a.target,
-                    "--manifest-path", os.path.join(HERE, "Cargo.toml")], check=True, env=env)
+    build = ["cargo", "build", "-q", "--profile", a.profile, "--target", a.target,
+             "--manifest-path", os.path.join(HERE, "Cargo.toml")]
+    subprocess.run(build, check=True, env=env)
+    lean_dir = os.path.join(target_dir, "lean")
+    lean_bins = [x for p in LEAN for x in ("--bin", p)]
+    subprocess.run(build + ["--no-default-features", "--target-dir", lean_dir] + lean_bins,
+                   check=True, env=env)
     prof_dir = "release" if a.profile == "release" else a.profile
     limits = dict((k, int(v)) for k, v in (l.split("=") for l in a.limit))
     failed = False
     rows = []
-    elf = lambda p: os.path.join(target_dir, a.target, prof_dir, p)
+    def elf(p):
+        if p.endswith(LEAN_SUFFIX):
+            return os.path.join(lean_dir, a.target, prof_dir, p[: -len(LEAN_SUFFIX)])
+        return os.path.join(target_dir, a.target, prof_dir, p)
     base = sizes(elf(BASELINE)).get("(firmware)", {"text": 0})["text"]
-    for p in PROBES:
+    probes = PROBES + [p + LEAN_SUFFIX for p in LEAN]
+    for p in probes:
         per = sizes(elf(p))
         inlined = max(per.pop("(firmware)", {"text": 0})["text"] - base, 0)
         lib = per.get("microshade", {"text": 0, "rodata": 0})
