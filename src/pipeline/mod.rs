@@ -256,6 +256,7 @@ impl<C: Config> RasterCfg for RasterOf<C> {
     #[inline(always)]
     fn perspective(&self) -> Option<u32> {
         match self.config.interpolation() {
+            _ if !cfg!(feature = "perspective") => None,
             Interpolation::Linear => None,
             Interpolation::Perspective { log2_step } => Some(u32::from(log2_step.min(8))),
         }
@@ -396,6 +397,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     }
 
     /// The vertex stage for one vertex with a given colour (used when lighting is off).
+    #[cfg_attr(not(feature = "gl"), allow(dead_code))]
     pub(crate) fn vertex_colored(&self, p: Vec3, n: Vec3, color: crate::math::Rgb) -> CachedVertex {
         let plan = VertexPlan::GENERAL;
         if !self.config.unlit() {
@@ -432,17 +434,23 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         let attrs = match self.config.shading() {
             _ if self.config.unlit() => [0; 6],
             Shading::Gouraud => {
-                let f = if self.config.directional_only() {
-                    self.lighting.shade_directional(n)
-                } else {
-                    self.lighting.shade_unit_inline(eye, n)
-                };
-                let b = if self.lighting.two_sided() {
-                    self.shade_point(eye, n.neg())
-                } else {
-                    f
-                };
-                [f[0], f[1], f[2], b[0], b[1], b[2]].map(|c| c as i32)
+                // Front, then (two-sided) back: one loop, so that the inlined lighting is
+                // linked once, not a second time or as a call to a second routine.
+                let mut c = [0; 6];
+                let sides = if self.lighting.two_sided() { 2 } else { 1 };
+                for side in 0..sides {
+                    let n = if side == 0 { n } else { n.neg() };
+                    let f = if self.config.directional_only() {
+                        self.lighting.shade_directional(n)
+                    } else {
+                        self.lighting.shade_unit_inline(eye, n)
+                    };
+                    c[3 * side..3 * side + 3].copy_from_slice(&f.map(|c| c as i32));
+                }
+                if sides == 1 {
+                    c.copy_within(0..3, 3);
+                }
+                c
             }
             _ => [eye.x, eye.y, eye.z, n.x, n.y, n.z],
         };
@@ -553,7 +561,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             stats.quadratic += u32::from(self.draw_one(&s, &attrs, source, back, target, depth));
         } else {
             stats.clipped += 1;
-            if !self.config.clipping() {
+            if !self.config.clipping() || !cfg!(feature = "clip") {
                 stats.dropped += 1;
                 return;
             }
@@ -565,7 +573,6 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                 a.code | b.code | c.code,
                 target,
                 depth,
-                |_| {},
             );
             stats.rasterized += drawn;
             stats.culled += culled;
@@ -588,8 +595,8 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         }
     }
 
-    /// Clips a triangle (clip coordinates and cached attributes) and draws the pieces. The
-    /// attributes are extended with barycentric weights (Q16) so that `capture` can report them.
+    /// Clips a triangle (clip coordinates and cached attributes) and draws the pieces. Only
+    /// the six attributes that shading reads are interpolated (`capture` adds the weights).
     #[allow(clippy::too_many_arguments)]
     fn draw_clipped<T: Target>(
         &self,
@@ -599,20 +606,14 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         codes: u8,
         target: &mut T,
         depth: &mut DepthBuffer,
-        mut capture: impl FnMut(&[ScreenVertex<9>; 3]),
     ) -> (u32, u32, u32) {
-        let mut tri = [ClipVertex {
-            clip: [0; 4],
-            attrs: [0i32; 9],
-        }; 3];
-        for k in 0..3 {
-            tri[k].clip = clips[k];
-            tri[k].attrs[..6].copy_from_slice(&attrs[k]);
-            tri[k].attrs[6 + k] = 1 << 16;
-        }
-        let mut poly = heapless::Vec::<ClipVertex<9>, MAX_POLY>::new();
+        let tri: [ClipVertex<6>; 3] = core::array::from_fn(|k| ClipVertex {
+            clip: clips[k],
+            attrs: attrs[k],
+        });
+        let mut poly = heapless::Vec::<ClipVertex<6>, MAX_POLY>::new();
         clip_polygon(&self.viewport, tri, codes & CLIP_PLANES, &mut poly);
-        let mut s = heapless::Vec::<ScreenVertex<9>, MAX_POLY>::new();
+        let mut s = heapless::Vec::<ScreenVertex<6>, MAX_POLY>::new();
         for v in &poly {
             match self.viewport.project(v) {
                 Some(p) => {
@@ -635,7 +636,6 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         let (mut drawn, mut quadratic) = (0, 0);
         for i in 1..s.len() - 1 {
             let t = [s[0], s[i], s[i + 1]];
-            capture(&t);
             let sv = t.map(|v| ScreenVertex::<0> {
                 x: v.x,
                 y: v.y,
@@ -643,11 +643,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                 w: v.w,
                 attrs: [],
             });
-            let at = t.map(|v| {
-                let mut a = [0i32; 6];
-                a.copy_from_slice(&v.attrs[..6]);
-                a
-            });
+            let at = t.map(|v| v.attrs);
             quadratic += u32::from(self.draw_one(&sv, &at, source, back, target, depth));
             drawn += 1;
         }
