@@ -1,7 +1,7 @@
 //! Plane equations over pixels and the steppers that follow attributes along rows and spans:
 //! screen-linear (additions only) and perspective-correct (exact every `2^k` pixels).
 
-use super::setup::Recip;
+use super::setup::{mul64, Recip};
 use super::F;
 
 /// A plane equation `V(px, py) = C + Gx·px + Gy·py` over pixel indices, values with `F` extra
@@ -24,11 +24,11 @@ impl Plane {
         let (da1, da2) = (a[1] - a[0], a[2] - a[0]);
         // Per subpixel: ∂a/∂x = (da1·dy2 − da2·dy1)/A, ∂a/∂y = (da2·dx1 − da1·dx2)/A; per
         // pixel times S, with F extra bits. Rounded to nearest.
-        let gx = recip.scaled(da1 * dy2 - da2 * dy1, F + sub_bits);
-        let gy = recip.scaled(da2 * dx1 - da1 * dx2, F + sub_bits);
+        let gx = recip.scaled(mul64(da1, dy2) - mul64(da2, dy1), F + sub_bits);
+        let gy = recip.scaled(mul64(da2, dx1) - mul64(da1, dx2), F + sub_bits);
         let half = 1i64 << (sub_bits - 1);
         // V at the centre of pixel (0, 0): a0 + (gx·(S/2 − x0) + gy·(S/2 − y0))/S.
-        let c = (a[0] << F) + ((gx * (half - x0) + gy * (half - y0)) >> sub_bits);
+        let c = (a[0] << F) + ((mul64(gx, half - x0) + mul64(gy, half - y0)) >> sub_bits);
         Plane {
             c,
             gx_exact: gx,
@@ -38,11 +38,10 @@ impl Plane {
 
     /// The value at a pixel modulo 2³² (see [`Track`]).
     fn at_wrapping(&self, px: i32, py: i32) -> i32 {
-        let v = self
-            .c
-            .wrapping_add(self.gx_exact.wrapping_mul(i64::from(px)))
-            .wrapping_add(self.gy.wrapping_mul(i64::from(py)));
-        v as i32
+        // The low words of the coefficients give the low word of the value.
+        (self.c as i32)
+            .wrapping_add((self.gx_exact as i32).wrapping_mul(px))
+            .wrapping_add((self.gy as i32).wrapping_mul(py))
     }
 
     #[inline(always)]

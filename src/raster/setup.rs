@@ -4,6 +4,7 @@
 use super::plane::Plane;
 use super::RasterCfg;
 use crate::clip::ScreenVertex;
+use crate::math::{mul_wide, to_i32, SLOW_MUL64};
 use crate::target::{DepthBuffer, Target};
 
 /// One edge walked scanline by scanline: `q` is the first pixel at or right of the edge
@@ -15,6 +16,25 @@ pub(super) struct Edge {
     den: i32,
     step_q: i32,
     step_r: i32,
+}
+
+/// `a · b` (within i64). Where 64-bit products are library calls (about 40 instructions each,
+/// some fifty per triangle), factors that fit 32 bits, as set-up's nearly always do, take the
+/// inline product of halves instead.
+#[inline(always)]
+pub(super) fn mul64(a: i64, b: i64) -> i64 {
+    if SLOW_MUL64 {
+        if let (Some(x), Some(y)) = (to_i32(a), to_i32(b)) {
+            return mul_wide(x, y);
+        }
+    }
+    a * b
+}
+
+/// Whether `|v| < 2^k` (for `k` below 62).
+#[inline(always)]
+fn within(v: i64, k: u32) -> bool {
+    (v + ((1 << k) - 1)) as u64 <= (2 << k) - 2
 }
 
 /// `ceil(n / 2^k)`.
@@ -29,25 +49,36 @@ pub(super) fn ceil_div(n: i64, d: i64) -> (i64, i64) {
 }
 
 impl Edge {
-    /// The edge `a → b` (non-horizontal) at the scanline centre `yc`.
-    pub(super) fn new(a: (i32, i32), b: (i32, i32), yc: i64, sub: i64) -> Edge {
+    /// The edge `a → b` (non-horizontal) at the scanline centre `yc`, for subpixels of
+    /// `sub = 2^sub_bits`.
+    pub(super) fn new(a: (i32, i32), b: (i32, i32), yc: i64, sub_bits: u32) -> Edge {
+        let sub = 1i64 << sub_bits;
         let (dx, dy) = (
             i64::from(b.0) - i64::from(a.0),
             i64::from(b.1) - i64::from(a.1),
         );
+        // The bound at a scanline is a property of the line, not of the end it is measured
+        // from: from the upper end, `t = yc − y_top` is at least 0 (every edge is first met
+        // at or below its upper end) and, unless a band cut the triangle, below one subpixel
+        // scale, which spares a division (see `small`).
+        let (top, sdx, d) = if dy > 0 { (a, dx, dy) } else { (b, -dx, -dy) };
+        let t = yc - i64::from(top.1);
+        if sub_bits <= 15 && within(sdx, 14) && d < 1 << 14 && (0..1 << 15).contains(&t) {
+            return Edge::small(top.0, sdx as i32, d as i32, t as i32, sub_bits);
+        }
+        let t = yc - i64::from(a.1);
         // Translating by whole pixels leaves coverage unchanged: measure from the pixel corner
         // at or left of `a`, so that edges up to 1024 pixels long fit 32-bit arithmetic (one
         // hardware division on the M4, a short library call rather than a 64-bit one on the M0).
         // `sub` is a power of two: a mask floors to the pixel corner.
         let ox = i64::from(a.0) & !(sub - 1);
-        let (ax, ay) = (i64::from(a.0) - ox, i64::from(a.1));
-        let sigma = if dy > 0 { 1 } else { -1 };
-        let d = dy.abs();
-        let den = sub * d;
+        let ax = i64::from(a.0) - ox;
+        let (sdx, d) = if dy > 0 { (dx, dy) } else { (-dx, -dy) };
+        let den = d << sub_bits;
         // num = σ·dx·(yc − ay) + D·(ax − S/2); bound = ceil(num / (S·D)).
-        let num = sigma * dx * (yc - ay) + d * (ax - sub / 2);
+        let num = mul64(sdx, t) + mul64(d, ax - sub / 2);
         // Per scanline num grows by σ·dx·S = a·den + b with b in [0, den).
-        let inc = sigma * dx * sub;
+        let inc = mul64(sdx, sub);
         let small = |v: i64| v.unsigned_abs() < 1 << 30;
         let (q, r, a, b) = if small(num) && small(den) && small(inc) {
             let (num, den, inc) = (num as i32, den as i32, inc as i32);
@@ -66,11 +97,51 @@ impl Edge {
             (q, r, a, inc - a * den)
         };
         Edge {
-            q: (q + ox / sub).clamp(-(1 << 30), 1 << 30) as i32,
+            q: (q + (ox >> sub_bits)).clamp(-(1 << 30), 1 << 30) as i32,
             r: r as i32,
             den: den as i32,
             step_q: a as i32,
             step_r: b as i32,
+        }
+    }
+
+    /// [`Edge::new`] from the upper end `(x, y_top)` of an edge `dx` subpixels wide and `d`
+    /// high, at `t = yc − y_top`, for `|dx|, d < 2^14`, `t` in `[0, 2^15)`, `sub_bits ≤ 15`, in
+    /// 32 bits and one division. With `dx = a·D + b` (b in [0, D)) and `M = a·t + ax − S/2 =
+    /// Mh·S + Ml` (Ml in [0, S)), the numerator of `new` is `num = dx·t + D·(ax − S/2) =
+    /// den·Mh + R` with `R = D·Ml + b·t` in `[0, D·(S + t))`: for `t < S`, `R < 2·den` and
+    /// `ceil(R / den)` is 0, 1 or 2. Every term stays below 2^30.
+    #[inline(always)]
+    fn small(x: i32, dx: i32, d: i32, t: i32, sub_bits: u32) -> Edge {
+        let sub = 1i32 << sub_bits;
+        let ox = x & !(sub - 1);
+        let ax = x.wrapping_sub(ox);
+        let den = d << sub_bits;
+        let a = dx.div_euclid(d);
+        let b = dx - a * d;
+        let m = a * t + ax - sub / 2;
+        let rr = d * (m & (sub - 1)) + b * t;
+        let (c, r) = if t < sub {
+            if rr == 0 {
+                (0, 0)
+            } else if rr <= den {
+                (1, den - rr)
+            } else {
+                (2, 2 * den - rr)
+            }
+        } else {
+            let fl = rr / den;
+            let c = fl + i32::from(fl * den != rr);
+            (c, c * den - rr)
+        };
+        // |q| < 2^30 / S and |ox / S| ≤ 2^31 / S: the sum fits i64 and is clamped as in `new`.
+        let q = i64::from((m >> sub_bits) + c) + i64::from(ox >> sub_bits);
+        Edge {
+            q: q.clamp(-(1 << 30), 1 << 30) as i32,
+            r,
+            den,
+            step_q: a,
+            step_r: b << sub_bits,
         }
     }
 
@@ -157,8 +228,15 @@ impl Recip {
             return 0;
         }
         let an = n.unsigned_abs();
-        let sn = (64 - an.leading_zeros()).saturating_sub(31);
-        let prod = (an >> sn) as i64 * self.m;
+        // Most numerators have 31 bits or fewer: no count of leading zeros (a library call on
+        // the M0) for them.
+        let sn = if an < 1 << 31 {
+            0
+        } else {
+            (64 - an.leading_zeros()) - 31
+        };
+        // Both factors are below 2^31.
+        let prod = mul_wide((an >> sn) as i32, self.m as i32);
         let sh = self.e - sn as i32 - k as i32;
         let v = if sh > 0 {
             (prod + (1 << (sh - 1))) >> sh
@@ -200,7 +278,8 @@ pub(super) fn setup<R: RasterCfg, const N: usize, T: Target>(
 ) -> Option<Setup> {
     let pt = |v: &ScreenVertex<N>| (i64::from(v.x), i64::from(v.y));
     let (mut p, mut order) = ([pt(v[0]), pt(v[1]), pt(v[2])], [0usize, 1, 2]);
-    let mut area = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[2].0 - p[0].0) * (p[1].1 - p[0].1);
+    let mut area =
+        mul64(p[1].0 - p[0].0, p[2].1 - p[0].1) - mul64(p[2].0 - p[0].0, p[1].1 - p[0].1);
     if area == 0 {
         return None;
     }
@@ -246,10 +325,20 @@ pub(super) fn setup<R: RasterCfg, const N: usize, T: Target>(
         let ends = ((a.0 as i32, a.1 as i32), (b.0 as i32, b.1 as i32));
         if lo == y_top {
             if row_lo < row_mid || hi == y_bot {
-                upper[side] = Some(Edge::new(ends.0, ends.1, row_lo * sub + half, sub));
+                upper[side] = Some(Edge::new(
+                    ends.0,
+                    ends.1,
+                    row_lo * sub + half,
+                    cfg.sub_bits(),
+                ));
             }
         } else if hi == y_bot && row_mid < row_hi {
-            lower[side] = Some(Edge::new(ends.0, ends.1, row_mid * sub + half, sub));
+            lower[side] = Some(Edge::new(
+                ends.0,
+                ends.1,
+                row_mid * sub + half,
+                cfg.sub_bits(),
+            ));
         }
     }
     let halves = [
@@ -275,6 +364,57 @@ mod tests {
     use super::*;
 
     use crate::math::test_rng::Rng;
+
+    /// Edges against the definition in 128-bit arithmetic, from either end, in and beyond the
+    /// 32-bit path's bounds: `q` the first pixel whose centre is at or right of the edge, `r`
+    /// its distance from it in units of `1/(S·D)`, and the same after each of a few rows.
+    #[test]
+    fn edges_equal_the_definition() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        for i in 0..200_000u32 {
+            let sub_bits = [4, 4, 1, 2, 6, 8, 15][i as usize % 7];
+            let sub = 1i128 << sub_bits;
+            let reach = [1i64 << 8, 1 << 13, 1 << 14, 1 << 15, 1 << 17][i as usize / 7 % 5];
+            let c = |rng: &mut Rng| rng.range(-reach, reach + 1) as i32;
+            let (a, b) = ((c(&mut rng), c(&mut rng)), (c(&mut rng), c(&mut rng)));
+            if a.1 == b.1 {
+                continue;
+            }
+            let (ylo, yhi) = (a.1.min(b.1) as i64, a.1.max(b.1) as i64);
+            // Rows from the upper end on, mostly the first one, sometimes far below it.
+            let first = ceil_shr(ylo - (1 << sub_bits) / 2, sub_bits);
+            let last = ceil_shr(yhi - (1 << sub_bits) / 2, sub_bits);
+            let row = if i % 4 == 0 && last > first {
+                rng.range(first, last)
+            } else {
+                first
+            };
+            let yc = (row << sub_bits) + (1 << sub_bits) / 2;
+            let mut e = Edge::new(a, b, yc, sub_bits);
+            let (dx, dy) = (
+                i128::from(b.0) - i128::from(a.0),
+                i128::from(b.1) - i128::from(a.1),
+            );
+            let (sdx, d) = if dy > 0 { (dx, dy) } else { (-dx, -dy) };
+            let den = sub * d;
+            // The edge keeps `S·D` in 32 bits; the guard band keeps real ones far inside.
+            if den >= 1 << 31 {
+                continue;
+            }
+            for k in 0..3i128 {
+                let y = i128::from(yc) + k * sub;
+                let num = sdx * (y - i128::from(a.1)) + d * (i128::from(a.0) - sub / 2);
+                let q = num.div_euclid(den) + i128::from(num.rem_euclid(den) != 0);
+                let want = (q.clamp(-(1 << 30), 1 << 30) as i32, (q * den - num) as i32);
+                assert_eq!(
+                    (e.q, e.r),
+                    want,
+                    "{a:?} {b:?} yc {yc} sub {sub_bits} row +{k}"
+                );
+                e.step();
+            }
+        }
+    }
 
     /// The reciprocal without a 64-bit division is the one with it, bit for bit.
     #[test]
