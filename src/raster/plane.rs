@@ -1,7 +1,7 @@
 //! Plane equations over pixels and the steppers that follow attributes along rows and spans:
 //! screen-linear (additions only) and perspective-correct (exact every `2^k` pixels).
 
-use super::setup::{mul64, Recip};
+use super::setup::{mul64, sar64, Recip};
 use super::F;
 
 /// A plane equation `V(px, py) = C + Gx·px + Gy·py` over pixel indices, values with `F` extra
@@ -26,9 +26,9 @@ impl Plane {
         // pixel times S, with F extra bits. Rounded to nearest.
         let gx = recip.scaled(mul64(da1, dy2) - mul64(da2, dy1), F + sub_bits);
         let gy = recip.scaled(mul64(da2, dx1) - mul64(da1, dx2), F + sub_bits);
-        let half = 1i64 << (sub_bits - 1);
+        let half = i64::from(1i32 << (sub_bits - 1));
         // V at the centre of pixel (0, 0): a0 + (gx·(S/2 − x0) + gy·(S/2 − y0))/S.
-        let c = (a[0] << F) + ((mul64(gx, half - x0) + mul64(gy, half - y0)) >> sub_bits);
+        let c = (a[0] << F) + sar64(mul64(gx, half - x0) + mul64(gy, half - y0), sub_bits);
         Plane {
             c,
             gx_exact: gx,

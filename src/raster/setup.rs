@@ -4,7 +4,7 @@
 use super::plane::Plane;
 use super::RasterCfg;
 use crate::clip::ScreenVertex;
-use crate::math::{mul_wide, to_i32, SLOW_MUL64};
+use crate::math::{mul_wide, to_i32, ARMV6M, SLOW_MUL64};
 use crate::target::{DepthBuffer, Target};
 
 /// One edge walked scanline by scanline: `q` is the first pixel at or right of the edge
@@ -31,6 +31,50 @@ pub(super) fn mul64(a: i64, b: i64) -> i64 {
     a * b
 }
 
+/// `v >> s` (arithmetic) for `s` in `0..64`. ARMv6-M has no 64-bit shifts: a variable one is
+/// a library call there, and set-up makes a dozen per triangle; from the halves, it is a few
+/// 32-bit shifts inline.
+#[inline(always)]
+pub(super) fn sar64(v: i64, s: u32) -> i64 {
+    if ARMV6M {
+        sar64_split(v, s)
+    } else {
+        v >> s
+    }
+}
+
+/// [`sar64`] in 32-bit shifts.
+#[inline(always)]
+fn sar64_split(v: i64, s: u32) -> i64 {
+    let (lo, hi) = (v as u32, (v >> 32) as i32);
+    if s == 0 {
+        v
+    } else if s < 32 {
+        let lo = (lo >> s) | ((hi as u32) << (32 - s));
+        (i64::from(hi >> s) << 32) | i64::from(lo)
+    } else {
+        i64::from(hi >> (s - 32))
+    }
+}
+
+/// `a · b`, exact, for unsigned factors: [`mul_wide`]'s halves where 64-bit products are calls.
+#[inline(always)]
+fn mul_u32(a: u32, b: u32) -> u64 {
+    if SLOW_MUL64 {
+        mul_u32_split(a, b)
+    } else {
+        u64::from(a) * u64::from(b)
+    }
+}
+
+/// [`mul_u32`] from 16-bit halves.
+#[inline(always)]
+fn mul_u32_split(a: u32, b: u32) -> u64 {
+    let (ah, al, bh, bl) = (a >> 16, a & 0xFFFF, b >> 16, b & 0xFFFF);
+    let mid = u64::from(ah * bl) + u64::from(al * bh);
+    (u64::from(ah * bh) << 32) + (mid << 16) + u64::from(al * bl)
+}
+
 /// Whether `|v| < 2^k` (for `k` below 62).
 #[inline(always)]
 fn within(v: i64, k: u32) -> bool {
@@ -52,7 +96,6 @@ impl Edge {
     /// The edge `a → b` (non-horizontal) at the scanline centre `yc`, for subpixels of
     /// `sub = 2^sub_bits`.
     pub(super) fn new(a: (i32, i32), b: (i32, i32), yc: i64, sub_bits: u32) -> Edge {
-        let sub = 1i64 << sub_bits;
         let (dx, dy) = (
             i64::from(b.0) - i64::from(a.0),
             i64::from(b.1) - i64::from(a.1),
@@ -67,6 +110,7 @@ impl Edge {
             return Edge::small(top.0, sdx as i32, d as i32, t as i32, sub_bits);
         }
         let t = yc - i64::from(a.1);
+        let sub = 1i64 << sub_bits;
         // Translating by whole pixels leaves coverage unchanged: measure from the pixel corner
         // at or left of `a`, so that edges up to 1024 pixels long fit 32-bit arithmetic (one
         // hardware division on the M4, a short library call rather than a 64-bit one on the M0).
@@ -176,11 +220,19 @@ pub(super) fn div_2_62(a: u32) -> u32 {
     let t = u32::MAX / ((a >> 16) + 1);
     let a64 = u64::from(a);
     let q0 = u64::from(t) << 14;
-    // 2⁶² − q0·a ≥ 0 and below 2⁴⁹; times 2⁴⁸/a over 2⁴⁸ is the missing part of q.
-    let r = (1u64 << 62) - q0 * a64;
-    let mut q = q0 + (((r >> 16) * u64::from(t)) >> 32);
-    // q·a < 2⁶³: the remainder fits i64.
-    let mut rem = (1i64 << 62) - (q * a64) as i64;
+    // 2⁶² − q0·a ≥ 0 and below 2⁴⁹; times 2⁴⁸/a over 2⁴⁸ is the missing part of q. t < 2¹⁷
+    // and r >> 16 < 2³³: its top bit times t is added on its own.
+    let r = (1u64 << 62) - (mul_u32(t, a) << 14);
+    let r16 = r >> 16;
+    let rt = mul_u32(r16 as u32, t)
+        + if r16 >> 32 != 0 {
+            u64::from(t) << 32
+        } else {
+            0
+        };
+    let mut q = q0 + (rt >> 32);
+    // q·a < 2⁶³: the remainder fits i64 (q < 2³²).
+    let mut rem = (1i64 << 62) - mul_u32(q as u32, a) as i64;
     while rem < 0 {
         q -= 1;
         rem += a64 as i64;
@@ -236,10 +288,11 @@ impl Recip {
             (64 - an.leading_zeros()) - 31
         };
         // Both factors are below 2^31.
-        let prod = mul_wide((an >> sn) as i32, self.m as i32);
+        let prod = mul_wide(sar64(an as i64, sn) as i32, self.m as i32);
         let sh = self.e - sn as i32 - k as i32;
         let v = if sh > 0 {
-            (prod + (1 << (sh - 1))) >> sh
+            // floor((p + 2^(s−1)) / 2^s) = floor((floor(p / 2^(s−1)) + 1) / 2).
+            (sar64(prod, sh as u32 - 1) + 1) >> 1
         } else if sh > -18 && prod < (G >> -sh) {
             prod << -sh
         } else {
@@ -364,6 +417,57 @@ mod tests {
     use super::*;
 
     use crate::math::test_rng::Rng;
+
+    /// The M0 forms of the shift and the product, which the host does not otherwise run.
+    #[test]
+    fn split_forms_are_exact() {
+        let mut rng = Rng(0x51_7cc1_b727_220a);
+        for i in 0..100_000u32 {
+            let v = rng.range(i64::MIN / 2, i64::MAX / 2) >> (i % 63);
+            let s = i % 64;
+            assert_eq!(sar64_split(v, s), v >> s, "{v} >> {s}");
+            let (a, b) = (
+                rng.range(0, 1 << 32) as u32,
+                rng.range(0, 1 << 32) as u32 >> (i % 32),
+            );
+            assert_eq!(mul_u32_split(a, b), u64::from(a) * u64::from(b), "{a} {b}");
+        }
+        assert_eq!(
+            mul_u32_split(u32::MAX, u32::MAX),
+            u64::from(u32::MAX).pow(2)
+        );
+        assert_eq!(sar64_split(i64::MIN, 63), -1);
+    }
+
+    /// `scaled` against its definition in 128 bits: both factors cut to 31 significant bits,
+    /// the product rounded to nearest at 2^(e − k), clamped to ±G.
+    #[test]
+    fn scaled_equals_its_definition() {
+        let mut rng = Rng(0x2f2d_1c0b_9a8e_7d6c);
+        for i in 0..100_000u32 {
+            let area = rng.range(1, 1i64 << (1 + i % 40));
+            let n = rng.range(-(1i64 << 50), 1i64 << 50) >> (i % 50);
+            let k = 8 + i % 10;
+            let r = Recip::new(area);
+            let an = i128::from(n.unsigned_abs());
+            let bits = 128 - an.leading_zeros() as i32;
+            let sn = (bits - 31).max(0);
+            let prod = (an >> sn) * i128::from(r.m);
+            let sh = r.e - sn - k as i32;
+            let g = i128::from(G);
+            let v = if n == 0 {
+                0
+            } else if sh > 0 {
+                ((prod + (1 << (sh - 1))) >> sh).min(g)
+            } else if sh > -18 && prod < g >> -sh {
+                prod << -sh
+            } else {
+                g
+            };
+            let want = if n < 0 { -v } else { v };
+            assert_eq!(i128::from(r.scaled(n, k)), want, "{n} {area} {k}");
+        }
+    }
 
     /// Edges against the definition in 128-bit arithmetic, from either end, in and beyond the
     /// 32-bit path's bounds: `q` the first pixel whose centre is at or right of the edge, `r`
