@@ -27,6 +27,12 @@ pub(super) fn rows_loop<
     shade: &S,
 ) {
     let mut zt = Track::new(zplane);
+    // Rows lie within the target's (u16) rows: i32 throughout, no 64-bit counter. Every row
+    // steps the planes from the previous row's start, the first from x = 0 one row up, so
+    // that the loop has no first-row case.
+    let y0 = row_lo as i32;
+    zt.row(zplane, 0, y0 - 1, 0, true);
+    st.row(0, y0 - 1, 0, true);
     let mut prev = 0i32;
     let (mut cur_l, mut cur_r) = (None, None);
     for &(from, to, left, right) in halves {
@@ -35,18 +41,16 @@ pub(super) fn rows_loop<
         let (Some(l), Some(r)) = (cur_l.as_mut(), cur_r.as_mut()) else {
             continue;
         };
-        for py in from..to {
+        for y in from as i32..to as i32 {
             let (lo, hi) = (l.q.max(0), r.q.min(width));
-            let y = py as i32;
-            let first = py == row_lo;
             let dx = lo.wrapping_sub(prev);
-            zt.row(zplane, lo, y, dx, first);
-            st.row(lo, y, dx, first);
+            zt.row(zplane, lo, y, dx, false);
+            st.row(lo, y, dx, false);
             prev = lo;
             if lo < hi {
                 st.begin_span(hi - lo);
                 span(
-                    cfg, py as u16, lo as u16, hi as u16, zt.row, zt.gx, st, target, depth, shade,
+                    cfg, y as u16, lo as u16, hi as u16, zt.row, zt.gx, st, target, depth, shade,
                 );
             }
             l.step();
