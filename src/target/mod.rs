@@ -296,7 +296,8 @@ impl<'a> DepthBuffer<'a> {
 }
 
 /// Elements `x0..x1` of row `y` of a `width`-wide buffer holding `rows`: one index and one
-/// bounds check.
+/// bounds check. A row above the band wraps, as an offset from its first row, beyond its
+/// height: one comparison tells both ends.
 #[inline(always)]
 fn span_of<'s, T>(
     data: &'s mut [T],
@@ -306,10 +307,11 @@ fn span_of<'s, T>(
     x0: u16,
     x1: u16,
 ) -> Option<&'s mut [T]> {
-    if !rows.contains(&y) || x1 > width || x0 > x1 {
+    let r = y.wrapping_sub(rows.start);
+    if r >= rows.end.wrapping_sub(rows.start) || x1 > width || x0 > x1 {
         return None;
     }
-    let i = usize::from(y - rows.start) * usize::from(width) + usize::from(x0);
+    let i = usize::from(r) * usize::from(width) + usize::from(x0);
     data.get_mut(i..i + usize::from(x1 - x0))
 }
 
