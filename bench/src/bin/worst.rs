@@ -91,8 +91,12 @@ fn markdown(rows: &[Summary], args: &Args) -> String {
         "| group | mode | max | max away | > 1 (pixels, share) | images > 1 | mean | coverage differs | time | front | worst case (max away) |\n\
          |---|---|--:|--:|--:|--:|--:|--:|--:|---|---|\n",
     );
-    let mut groups: Vec<&str> = rows.iter().map(|r| group(&r.name)).collect();
-    groups.dedup();
+    let mut groups: Vec<&str> = Vec::new();
+    for r in rows {
+        if !groups.contains(&group(&r.name)) {
+            groups.push(group(&r.name));
+        }
+    }
     for g in groups {
         let members: Vec<&Summary> = rows.iter().filter(|r| group(&r.name) == g).collect();
         let base = members[0].seconds.max(1e-9);
