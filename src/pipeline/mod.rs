@@ -6,8 +6,13 @@
 //! vertex is transformed and lit once ([`Renderer::process`]), then the triangles are drawn
 //! from the cache ([`Renderer::draw_processed`]) as often as there are bands.
 
+mod bands;
 pub mod config;
 mod shading;
+
+pub use bands::{
+    ActiveTriangle, BandWalker, Frame, FrameVertex, GouraudVertex, GouraudVertexNoDepth,
+};
 
 use crate::clip::{clip_polygon, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES, MAX_POLY};
 use crate::geometry::Mesh;
@@ -140,6 +145,26 @@ pub enum RenderError {
     CacheTooSmall {
         /// Entries needed.
         needed: usize,
+        /// Entries given.
+        given: usize,
+    },
+    /// The bins of a prepared frame ([`Renderer::prepare_frame`]) are too short: one entry
+    /// per visible triangle and two per band, plus one.
+    BinsTooSmall {
+        /// Entries needed.
+        needed: usize,
+        /// Entries given.
+        given: usize,
+    },
+    /// The vertex form of a prepared frame does not hold what the renderer draws
+    /// ([`FrameVertex::holds`]).
+    VertexForm,
+    /// A band that the frame does not have, a target or depth buffer that does not hold its
+    /// rows, no depth buffer for the depth test, no band rows, or a mesh of more than 32 767
+    /// triangles for a prepared frame.
+    Band,
+    /// More triangles continue below a band than the [`BandWalker`] holds.
+    ActiveFull {
         /// Entries given.
         given: usize,
     },

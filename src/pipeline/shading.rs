@@ -97,6 +97,30 @@ impl<P: Pixel, const L: usize, const K: usize> Shade<6, P> for PhongPos<'_, L, K
     }
 }
 
+/// The corners of a Gouraud-shaded triangle with their colours as levels of `P`: the front
+/// colours (`attrs[k][0..3]`), or the back ones (`3..6`) if `flip`.
+#[inline(always)]
+pub(super) fn gouraud_vertices<P: Pixel>(
+    s: &[ScreenVertex<0>; 3],
+    attrs: &[[i32; 6]; 3],
+    flip: bool,
+) -> [ScreenVertex<3>; 3] {
+    let off = if flip { 3 } else { 0 };
+    core::array::from_fn::<ScreenVertex<3>, 3, _>(|k| {
+        let lv = |i: usize| {
+            // Q15 colour × scale = levels in Q15; to LEVEL_FRAC bits.
+            ((attrs[k][off + i] as u32 * P::SCALE[i]) >> (15 - LEVEL_FRAC)) as i32 + LEVEL_BIAS
+        };
+        ScreenVertex {
+            x: s[k].x,
+            y: s[k].y,
+            z: s[k].z,
+            w: s[k].w,
+            attrs: [lv(0), lv(1), lv(2)],
+        }
+    })
+}
+
 impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
     /// Shades and rasterizes one screen triangle with corner attributes `attrs`; `source` are
     /// the attributes of the unclipped triangle, from which a flat colour is computed. Returns
@@ -114,9 +138,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         let flip = back && self.lighting.two_sided();
         let shading = match self.config.shading() {
             Shading::Flat if self.config.unlit() => {
-                let c = source[2];
-                let l = |i: usize| (c[i] as u32 * T::Pixel::SCALE[i] + (1 << 14)) >> 15;
-                let sh = Flat([l(0), l(1), l(2)]);
+                let sh = self.flat_shade::<T::Pixel>(source, back);
                 raster::triangle(&cfg, [&s[0], &s[1], &s[2]], target, depth, &sh);
                 return false;
             }
@@ -126,38 +148,11 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         let flip = flip && !self.config.unlit();
         match shading {
             Shading::Flat => {
-                // Lighting at the provoking (last) vertex with the chosen normal.
-                let a = source[2];
-                let eye = V3::new(a[0], a[1], a[2]);
-                let mut n = match self.flat_normal {
-                    FlatNormal::Provoking => V3::new(a[3], a[4], a[5]),
-                    FlatNormal::Face => self.face_normal(source),
-                };
-                if flip {
-                    n = n.neg();
-                }
-                let c = self.shade_point(eye, n);
-                let l = |i: usize| (c[i] * T::Pixel::SCALE[i] + (1 << 14)) >> 15;
-                let sh = Flat([l(0), l(1), l(2)]);
+                let sh = self.flat_shade::<T::Pixel>(source, back);
                 raster::triangle(&cfg, [&s[0], &s[1], &s[2]], target, depth, &sh);
             }
             Shading::Gouraud => {
-                let off = if flip { 3 } else { 0 };
-                let v = core::array::from_fn::<ScreenVertex<3>, 3, _>(|k| {
-                    let lv = |i: usize| {
-                        // Q15 colour × scale = levels in Q15; to LEVEL_FRAC bits.
-                        ((attrs[k][off + i] as u32 * T::Pixel::SCALE[i]) >> (15 - LEVEL_FRAC))
-                            as i32
-                            + LEVEL_BIAS
-                    };
-                    ScreenVertex {
-                        x: s[k].x,
-                        y: s[k].y,
-                        z: s[k].z,
-                        w: s[k].w,
-                        attrs: [lv(0), lv(1), lv(2)],
-                    }
-                });
+                let v = gouraud_vertices::<T::Pixel>(s, attrs, flip);
                 raster::triangle(&cfg, [&v[0], &v[1], &v[2]], target, depth, &Gouraud);
             }
             Shading::Phong => {
@@ -233,6 +228,31 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             }
         }
         false
+    }
+
+    /// The colour of a flat-shaded (or unlit flat) triangle from the attributes of its
+    /// unclipped corners, as levels of `P`.
+    #[inline(always)]
+    pub(super) fn flat_shade<P: Pixel>(&self, source: [&[i32; 6]; 3], back: bool) -> Flat {
+        if self.config.unlit() {
+            let c = source[2];
+            let l = |i: usize| (c[i] as u32 * P::SCALE[i] + (1 << 14)) >> 15;
+            return Flat([l(0), l(1), l(2)]);
+        }
+        let flip = back && self.lighting.two_sided();
+        // Lighting at the provoking (last) vertex with the chosen normal.
+        let a = source[2];
+        let eye = V3::new(a[0], a[1], a[2]);
+        let mut n = match self.flat_normal {
+            FlatNormal::Provoking => V3::new(a[3], a[4], a[5]),
+            FlatNormal::Face => self.face_normal(source),
+        };
+        if flip {
+            n = n.neg();
+        }
+        let c = self.shade_point(eye, n);
+        let l = |i: usize| (c[i] * P::SCALE[i] + (1 << 14)) >> 15;
+        Flat([l(0), l(1), l(2)])
     }
 
     /// Quadratic Phong for one screen triangle (`N` = 2 × lights, padded with zero terms):

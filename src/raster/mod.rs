@@ -14,10 +14,12 @@
 
 mod plane;
 mod quadratic;
+mod resume;
 mod setup;
 mod span;
 
 pub(crate) use quadratic::triangle_quadratic;
+pub(crate) use resume::{setup_walk, Walk};
 pub(crate) use span::{plain_linear_span, Flat, Gouraud, LinearSpan, LEVEL_BIAS, LEVEL_FRAC};
 
 use crate::clip::ScreenVertex;

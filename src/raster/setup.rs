@@ -198,6 +198,25 @@ pub(super) fn setup<R: RasterCfg, const N: usize, T: Target>(
     target: &T,
     depth: &DepthBuffer,
 ) -> Option<Setup> {
+    let rows = target.rows();
+    let band = depth.rows();
+    let rows = (
+        i64::from(rows.start.max(band.start)),
+        i64::from(rows.end.min(band.end)),
+    );
+    let width = i32::from(target.width().min(depth.width()));
+    setup_in(cfg, v, rows, width)
+}
+
+/// [`setup`] within the rows `rows.0..rows.1` of a target `width` pixels wide: the coverage
+/// set-up of a triangle drawn in pieces ([`super::resume`]) spans the whole image.
+#[inline(always)]
+pub(super) fn setup_in<R: RasterCfg, const N: usize>(
+    cfg: &R,
+    v: [&ScreenVertex<N>; 3],
+    rows: (i64, i64),
+    width: i32,
+) -> Option<Setup> {
     let pt = |v: &ScreenVertex<N>| (i64::from(v.x), i64::from(v.y));
     let (mut p, mut order) = ([pt(v[0]), pt(v[1]), pt(v[2])], [0usize, 1, 2]);
     let mut area = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[2].0 - p[0].0) * (p[1].1 - p[0].1);
@@ -214,14 +233,11 @@ pub(super) fn setup<R: RasterCfg, const N: usize, T: Target>(
     // Rows whose centre lies in [ymin, ymax), clipped to the target's band.
     let ymin = p.iter().map(|q| q.1).min().unwrap_or(0);
     let ymax = p.iter().map(|q| q.1).max().unwrap_or(0);
-    let rows = target.rows();
-    let band = depth.rows();
-    let row_lo = ceil_shr(ymin - half, cfg.sub_bits()).max(i64::from(rows.start.max(band.start)));
-    let row_hi = ceil_shr(ymax - half, cfg.sub_bits()).min(i64::from(rows.end.min(band.end)));
+    let row_lo = ceil_shr(ymin - half, cfg.sub_bits()).max(rows.0);
+    let row_hi = ceil_shr(ymax - half, cfg.sub_bits()).min(rows.1);
     if row_lo >= row_hi {
         return None;
     }
-    let width = i32::from(target.width().min(depth.width()));
 
     // Split at the middle vertex: above it and below it each side is one edge, so a row
     // costs two edge steps. (For a convex triangle, the edge spanning a row is the one that

@@ -78,13 +78,17 @@ pub(super) fn span<
     depth: &mut DepthBuffer,
     shade: &S,
 ) {
-    let Some(zrow) = depth.span_mut(y, x0, x1) else {
-        return;
-    };
     let row = if T::HAS_MEMORY {
         target.span_mut(y, x0, x1)
     } else {
         None
+    };
+    // Without the depth test a span into memory reads no depth: a band drawn without a
+    // depth buffer passes an empty one.
+    let zrow = match depth.span_mut(y, x0, x1) {
+        Some(z) => z,
+        None if !cfg.depth_test() && row.is_some() => &mut [],
+        None => return,
     };
     if let Some(d) = a.linear_step() {
         let (v, d) = shade.pack(*a.current(), d);

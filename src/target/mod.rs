@@ -256,6 +256,16 @@ impl<'a> DepthBuffer<'a> {
         Ok(DepthBuffer { data, width, rows })
     }
 
+    /// A depth buffer with no memory for rows `rows`: for drawing without the depth test,
+    /// which reads none.
+    pub(crate) fn empty(width: u16, rows: Range<u16>) -> DepthBuffer<'static> {
+        DepthBuffer {
+            data: &mut [],
+            width,
+            rows,
+        }
+    }
+
     /// Clears to the far value.
     pub fn clear(&mut self) {
         let n = usize::from(self.width) * usize::from(self.rows.end - self.rows.start);

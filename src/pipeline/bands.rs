@@ -1,0 +1,763 @@
+//! Frames drawn in bands, each visible triangle culled and set up once per frame.
+//!
+//! [`Renderer::prepare_frame`] runs the vertex stage into a cache of [`FrameVertex`] values
+//! (compact for Gouraud shading: [`GouraudVertex`], [`GouraudVertexNoDepth`]), culls every
+//! triangle once and bins the visible ones by the band of their first row into a
+//! caller-provided `&mut [u16]`. The [`Frame`] it returns is read-only: bands are drawn from
+//! it by [`Renderer::draw_band`] through a [`BandWalker`], which holds the triangles that
+//! continue into the next band in a caller-provided buffer of [`ActiveTriangle`]s. Each
+//! walker draws its bands in increasing order; two walkers (two cores) may draw alternate bands
+//! of one frame, each stepping the other's rows without drawing them.
+//!
+//! A band visits only the triangles that touch it: those binned to it, set up there, and those
+//! still active from above, which resume where the previous band left them. A triangle drawn in
+//! flat or Gouraud shading with screen-linear interpolation is set up once per frame. Phong
+//! shading, perspective-correct interpolation and triangles that must be clipped fall back to
+//! the whole-frame path in every band they touch (set-up per band, clipped to it).
+//!
+//! Within a band the triangles are drawn in mesh order, the order of
+//! [`Renderer::draw_processed`], so that the bands put together are the whole frame bit for
+//! bit, with the depth test or without.
+
+use super::config::Config;
+use super::shading::gouraud_vertices;
+use super::{area2, CachedVertex, DrawStats, Interpolation, RenderError, Renderer, Shading};
+use crate::clip::{ScreenVertex, CLIP_PLANES};
+use crate::geometry::Mesh;
+use crate::raster::{setup_walk, Flat, Gouraud, Walk};
+use crate::target::{DepthBuffer, Target};
+use crate::transform::VertexPlan;
+
+/// Per-vertex data of a prepared [`Frame`], made from the vertex stage's [`CachedVertex`].
+pub trait FrameVertex: Copy + Default {
+    /// Whether this form holds what a renderer with `config` draws (`two_sided`: the
+    /// lighting lights back faces with their own colours).
+    fn holds<C: Config>(config: &C, two_sided: bool) -> bool;
+    /// The compact form of a vertex.
+    fn pack(v: &CachedVertex) -> Self;
+    /// Its subpixel screen position, or `None` if the triangles using it must go through the
+    /// whole-frame path (it needs clipping, or does not fit the form).
+    fn corner(&self) -> Option<(i32, i32)>;
+    /// Back to the vertex stage's form (what the form does not hold is zero).
+    fn unpack(&self) -> CachedVertex;
+}
+
+impl FrameVertex for CachedVertex {
+    fn holds<C: Config>(_: &C, _: bool) -> bool {
+        true
+    }
+    #[inline(always)]
+    fn pack(v: &CachedVertex) -> Self {
+        *v
+    }
+    #[inline(always)]
+    fn corner(&self) -> Option<(i32, i32)> {
+        (self.code & CLIP_PLANES == 0).then_some((self.screen.x, self.screen.y))
+    }
+    #[inline(always)]
+    fn unpack(&self) -> CachedVertex {
+        *self
+    }
+}
+
+/// A Gouraud vertex in 14 bytes: screen position (16 bits each), depth (22 bits) and the
+/// front colour (Q15, 16 bits a channel), for one-sided lighting and screen-linear
+/// interpolation. Exact colours take 3 × 16 bits (a Q15 channel has 32 769 values) and the
+/// depth its 22, so 12 bytes would not hold them with the position: without the depth test,
+/// [`GouraudVertexNoDepth`] does in 10.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct GouraudVertex {
+    x: i16,
+    y: i16,
+    z_lo: u16,
+    /// Bits 0–5: depth bits 16–21; bit 15: not held (see [`FrameVertex::corner`]).
+    z_hi: u16,
+    c: [u16; 3],
+}
+
+/// [`GouraudVertex`] without the depth, for drawing without the depth test: 10 bytes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct GouraudVertexNoDepth {
+    /// `i16::MIN`: not held.
+    x: i16,
+    y: i16,
+    c: [u16; 3],
+}
+
+/// The position of a vertex in 16 bits a coordinate, if it needs no clipping and fits.
+fn corner16(v: &CachedVertex) -> Option<(i16, i16)> {
+    if v.code & CLIP_PLANES != 0 {
+        return None;
+    }
+    let (x, y) = (
+        i16::try_from(v.screen.x).ok()?,
+        i16::try_from(v.screen.y).ok()?,
+    );
+    (x != i16::MIN).then_some((x, y))
+}
+
+/// The front colour in 16 bits a channel (Q15 colours lie in `0..=2¹⁵`).
+fn colour16(v: &CachedVertex) -> [u16; 3] {
+    [0, 1, 2].map(|i| v.attrs[i].clamp(0, 1 << 15) as u16)
+}
+
+/// A vertex with `(x, y, z)` on screen and front colour `c`, lit one-sided.
+fn gouraud_cached(x: i16, y: i16, z: i32, c: [u16; 3]) -> CachedVertex {
+    let c = c.map(i32::from);
+    CachedVertex {
+        screen: ScreenVertex {
+            x: i32::from(x),
+            y: i32::from(y),
+            z,
+            w: 0,
+            attrs: [],
+        },
+        code: 0,
+        attrs: [c[0], c[1], c[2], c[0], c[1], c[2]],
+    }
+}
+
+/// Whether a compact Gouraud form holds `config`'s draws.
+fn gouraud_holds<C: Config>(config: &C, two_sided: bool) -> bool {
+    let gouraud = config.unlit() || config.shading() == Shading::Gouraud;
+    gouraud && !two_sided && config.interpolation() == Interpolation::Linear
+}
+
+impl FrameVertex for GouraudVertex {
+    fn holds<C: Config>(config: &C, two_sided: bool) -> bool {
+        gouraud_holds(config, two_sided)
+    }
+    #[inline(always)]
+    fn pack(v: &CachedVertex) -> Self {
+        let z = v.screen.z;
+        match corner16(v) {
+            Some((x, y)) if (0..1 << 22).contains(&z) => GouraudVertex {
+                x,
+                y,
+                z_lo: z as u16,
+                z_hi: (z >> 16) as u16,
+                c: colour16(v),
+            },
+            _ => GouraudVertex {
+                z_hi: 1 << 15,
+                ..GouraudVertex::default()
+            },
+        }
+    }
+    #[inline(always)]
+    fn corner(&self) -> Option<(i32, i32)> {
+        (self.z_hi & 1 << 15 == 0).then_some((i32::from(self.x), i32::from(self.y)))
+    }
+    #[inline(always)]
+    fn unpack(&self) -> CachedVertex {
+        let z = i32::from(self.z_hi & 63) << 16 | i32::from(self.z_lo);
+        gouraud_cached(self.x, self.y, z, self.c)
+    }
+}
+
+impl FrameVertex for GouraudVertexNoDepth {
+    fn holds<C: Config>(config: &C, two_sided: bool) -> bool {
+        gouraud_holds(config, two_sided) && !config.depth_test()
+    }
+    #[inline(always)]
+    fn pack(v: &CachedVertex) -> Self {
+        match corner16(v) {
+            Some((x, y)) => GouraudVertexNoDepth {
+                x,
+                y,
+                c: colour16(v),
+            },
+            None => GouraudVertexNoDepth {
+                x: i16::MIN,
+                ..GouraudVertexNoDepth::default()
+            },
+        }
+    }
+    #[inline(always)]
+    fn corner(&self) -> Option<(i32, i32)> {
+        (self.x != i16::MIN).then_some((i32::from(self.x), i32::from(self.y)))
+    }
+    #[inline(always)]
+    fn unpack(&self) -> CachedVertex {
+        gouraud_cached(self.x, self.y, 0, self.c)
+    }
+}
+
+/// A frame after the vertex stage, culling and binning: what every band is drawn from.
+/// Read-only, so it may be shared by `&` between the cores that draw its bands.
+#[derive(Clone, Copy, Debug)]
+pub struct Frame<'f, V> {
+    mesh: Mesh<'f>,
+    verts: &'f [V],
+    /// `bands + 1` offsets into `entries` (band `b`'s triangles are
+    /// `entries[starts[b]..starts[b + 1]]`), then the entries: triangle indices in mesh order
+    /// within each band, bit 15 set for a back face.
+    bins: &'f [u16],
+    bands: u16,
+    band_rows: u16,
+    height: u16,
+    stats: DrawStats,
+}
+
+/// Bit 15 of a bin entry: the triangle is back-facing.
+const BACK: u16 = 1 << 15;
+
+impl<V> Frame<'_, V> {
+    /// The number of bands.
+    pub fn bands(&self) -> u16 {
+        self.bands
+    }
+
+    /// Rows per band (the last band may have fewer).
+    pub fn band_rows(&self) -> u16 {
+        self.band_rows
+    }
+
+    /// The rows of band `band`.
+    pub fn rows(&self, band: u16) -> core::ops::Range<u16> {
+        let start = band.saturating_mul(self.band_rows).min(self.height);
+        start..start.saturating_add(self.band_rows).min(self.height)
+    }
+
+    /// What culling did: triangles submitted, rejected, culled, and binned (`rasterized`,
+    /// counting a triangle that must be clipped once, in `clipped`, as well).
+    pub fn stats(&self) -> DrawStats {
+        self.stats
+    }
+
+    /// The triangles binned to band `band` (their first row is in it).
+    fn binned(&self, band: u16) -> &[u16] {
+        let b = usize::from(band);
+        let n = usize::from(self.bands) + 1;
+        let (Some(&s), Some(&e)) = (self.bins.get(b), self.bins.get(b + 1)) else {
+            return &[];
+        };
+        self.bins
+            .get(n + usize::from(s)..n + usize::from(e))
+            .unwrap_or(&[])
+    }
+}
+
+/// One triangle carried from band to band by a [`BandWalker`].
+#[derive(Clone, Copy, Debug)]
+pub struct ActiveTriangle {
+    tri: u16,
+    next: u16,
+    kind: Kind,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Kind {
+    /// Gouraud shading, set up once.
+    Gouraud(Walk<3>),
+    /// Flat shading, set up once, with its colour in levels.
+    Flat(Walk<0>, [u8; 3]),
+    /// Drawn by the whole-frame path in every band up to row `end` (`clip`: from the mesh,
+    /// through clipping).
+    Redo { end: u16, clip: bool },
+}
+
+impl ActiveTriangle {
+    /// An unused entry, to fill a walker's buffer with.
+    pub const EMPTY: ActiveTriangle = ActiveTriangle {
+        tri: 0,
+        next: NIL,
+        kind: Kind::Redo {
+            end: 0,
+            clip: false,
+        },
+    };
+}
+
+/// No entry.
+const NIL: u16 = u16::MAX;
+
+/// The state of one core drawing bands of a [`Frame`]: the triangles that continue below the
+/// band last drawn, in mesh order, in a caller-provided buffer (at most 65 535 entries).
+pub struct BandWalker<'s> {
+    slots: &'s mut [ActiveTriangle],
+    head: u16,
+    free: u16,
+    used: u16,
+    peak: u16,
+    next_band: u16,
+}
+
+impl<'s> BandWalker<'s> {
+    /// A walker holding up to `slots.len()` triangles at a time between bands.
+    pub fn new(slots: &'s mut [ActiveTriangle]) -> Self {
+        let n = slots.len().min(usize::from(NIL));
+        let slots = &mut slots[..n];
+        let mut w = BandWalker {
+            slots,
+            head: NIL,
+            free: NIL,
+            used: 0,
+            peak: 0,
+            next_band: 0,
+        };
+        w.reset();
+        w
+    }
+
+    /// Forgets every triangle: the next band is walked from the frame's first.
+    pub fn reset(&mut self) {
+        let n = self.slots.len();
+        for (i, s) in self.slots.iter_mut().enumerate() {
+            s.next = if i + 1 < n { (i + 1) as u16 } else { NIL };
+        }
+        self.free = if n > 0 { 0 } else { NIL };
+        self.head = NIL;
+        self.used = 0;
+        self.next_band = 0;
+    }
+
+    /// The most triangles held at once since the walker was made: the buffer a frame needs.
+    pub fn peak(&self) -> usize {
+        usize::from(self.peak)
+    }
+
+    fn slot(&mut self, i: u16) -> Option<&mut ActiveTriangle> {
+        self.slots.get_mut(usize::from(i))
+    }
+
+    fn next_of(&self, i: u16) -> u16 {
+        self.slots.get(usize::from(i)).map_or(NIL, |s| s.next)
+    }
+
+    fn set_next(&mut self, i: u16, next: u16) {
+        if i == NIL {
+            self.head = next;
+        } else if let Some(s) = self.slot(i) {
+            s.next = next;
+        }
+    }
+}
+
+/// Where a band's pass draws: the target, the depth (`None`: the pass only steps) and the
+/// rows drawn.
+struct Out<'a, 'd, T> {
+    target: &'a mut T,
+    depth: &'a mut DepthBuffer<'d>,
+    width: i32,
+    draw: bool,
+}
+
+impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
+    /// Prepares `mesh` to be drawn in bands of `band_rows` rows: the vertex stage into
+    /// `cache`, culling, and the binning of the visible triangles into `bins`, which needs
+    /// one entry per visible triangle and two per band, plus one. `Err` if `cache` or `bins`
+    /// is too short (saying how long they must be), if `V` does not hold this renderer's
+    /// draws ([`FrameVertex::holds`]: [`RenderError::VertexForm`]), or if `band_rows` is 0 or
+    /// the mesh has more than 32 767 triangles ([`RenderError::Band`]).
+    pub fn prepare_frame<'f, V: FrameVertex>(
+        &self,
+        mesh: Mesh<'f>,
+        band_rows: u16,
+        cache: &'f mut [V],
+        bins: &'f mut [u16],
+    ) -> Result<Frame<'f, V>, RenderError> {
+        if !V::holds(&self.config, self.lighting.two_sided()) {
+            return Err(RenderError::VertexForm);
+        }
+        let height = self.viewport.height;
+        if band_rows == 0 || mesh.triangles().len() >= usize::from(BACK) {
+            return Err(RenderError::Band);
+        }
+        let bands = height.div_ceil(band_rows);
+        let n = mesh.positions().len();
+        let given = cache.len();
+        let Some(cache) = cache.get_mut(..n) else {
+            return Err(RenderError::CacheTooSmall { needed: n, given });
+        };
+        let plan = VertexPlan::new(&self.modelview, &self.projection);
+        for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
+            *c = V::pack(&self.vertex(p, nr, plan));
+        }
+        let verts: &'f [V] = cache;
+
+        // Culling, and a count per band.
+        let nb = usize::from(bands) + 1;
+        let given = bins.len();
+        let (starts, entries) = bins.split_at_mut(nb.min(given));
+        starts.fill(0);
+        let mut stats = DrawStats::default();
+        let mut count = 0usize;
+        for (t, tri) in mesh.triangles().iter().enumerate() {
+            stats.triangles += 1;
+            let Some((band, back)) = self.classify(verts, *tri, band_rows, &mut stats) else {
+                continue;
+            };
+            if let Some(e) = entries.get_mut(count) {
+                *e = t as u16 | if back { BACK } else { 0 };
+            }
+            if let Some(s) = starts.get_mut(usize::from(band)) {
+                *s += 1;
+            }
+            count += 1;
+        }
+        let needed = count + 2 * nb - 1;
+        if needed > given {
+            return Err(RenderError::BinsTooSmall { needed, given });
+        }
+        // Counts to offsets (`starts[b]`: the first entry of band `b`).
+        let mut sum = 0u16;
+        for s in starts.iter_mut() {
+            let c = *s;
+            *s = sum;
+            sum += c;
+        }
+        // An in-place distribution by band (each entry moved once), then each band in mesh
+        // order; `next[b]`: where band `b`'s next entry goes.
+        let (entries, next) = entries.split_at_mut(count);
+        next.get_mut(..nb - 1)
+            .unwrap_or(&mut [])
+            .copy_from_slice(&starts[..nb - 1]);
+        let band_of = |e: u16| {
+            let tri = mesh.triangles()[usize::from(e & !BACK)];
+            self.band_of(verts, tri, band_rows)
+        };
+        for b in 0..nb - 1 {
+            let end = usize::from(starts[b + 1]);
+            let mut i = usize::from(next[b]);
+            while i < end {
+                let e = entries[i];
+                let k = usize::from(band_of(e));
+                if k == b {
+                    i += 1;
+                } else {
+                    let j = usize::from(next[k]);
+                    entries[i] = entries[j];
+                    entries[j] = e;
+                    next[k] += 1;
+                }
+            }
+            next[b] = end as u16;
+            entries[usize::from(starts[b])..end].sort_unstable_by_key(|e| e & !BACK);
+        }
+        let bins: &'f [u16] = bins;
+        Ok(Frame {
+            mesh,
+            verts,
+            bins: &bins[..count + nb],
+            bands,
+            band_rows,
+            height,
+            stats,
+        })
+    }
+
+    /// Culls one triangle of a prepared frame: its band and whether it is back-facing, or
+    /// `None` if nothing of it is drawn (counted in `stats`).
+    #[inline(always)]
+    fn classify<V: FrameVertex>(
+        &self,
+        verts: &[V],
+        tri: [u16; 3],
+        band_rows: u16,
+        stats: &mut DrawStats,
+    ) -> Option<(u16, bool)> {
+        let corner = |i: u16| verts.get(usize::from(i)).map(|v| v.corner());
+        let (Some(a), Some(b), Some(c)) = (corner(tri[0]), corner(tri[1]), corner(tri[2])) else {
+            return None;
+        };
+        let (Some(a), Some(b), Some(c)) = (a, b, c) else {
+            // Clipped (or rejected) by the whole-frame path, in every band.
+            stats.clipped += 1;
+            stats.rasterized += 1;
+            return Some((0, false));
+        };
+        let Some(back) = self.facing(area2(a, b, c)) else {
+            stats.culled += 1;
+            return None;
+        };
+        let (lo, hi) = self.row_span(a, b, c);
+        let sub = self.viewport.sub_bits;
+        let right = i32::from(self.viewport.width) << sub;
+        let off_x = a.0.max(b.0).max(c.0) < 0 || a.0.min(b.0).min(c.0) > right;
+        if lo >= hi || off_x {
+            stats.rejected += 1;
+            return None;
+        }
+        stats.rasterized += 1;
+        Some(((lo / i32::from(band_rows)) as u16, back))
+    }
+
+    /// The band of a binned triangle (as [`Renderer::classify`] found it).
+    #[inline(always)]
+    fn band_of<V: FrameVertex>(&self, verts: &[V], tri: [u16; 3], band_rows: u16) -> u16 {
+        let corner = |i: u16| verts.get(usize::from(i)).and_then(|v| v.corner());
+        match (corner(tri[0]), corner(tri[1]), corner(tri[2])) {
+            (Some(a), Some(b), Some(c)) => {
+                (self.row_span(a, b, c).0.max(0) / i32::from(band_rows)) as u16
+            }
+            _ => 0,
+        }
+    }
+
+    /// The rows a triangle's pixel centres lie in, within the image.
+    fn row_span(&self, a: (i32, i32), b: (i32, i32), c: (i32, i32)) -> (i32, i32) {
+        let sub = self.viewport.sub_bits;
+        let half = 1i32 << (sub - 1);
+        let rows = |y: i32| -((half - y) >> sub);
+        let lo = rows(a.1.min(b.1).min(c.1)).max(0);
+        let hi = rows(a.1.max(b.1).max(c.1)).min(i32::from(self.viewport.height));
+        (lo, hi)
+    }
+
+    /// Draws band `band` of `frame` into `target` (and `depth`, which the depth test needs:
+    /// `None` draws without a depth buffer), continuing the triangles `walker` carries from
+    /// the bands above. Both must hold the band's rows ([`Frame::rows`]), and every band must
+    /// be drawn with the same renderer state and pixel format. A walker draws bands in
+    /// increasing order, stepping the rows of any it skips; a band above the last one drawn
+    /// starts the walk again from the top. `Err(RenderError::ActiveFull)` if more triangles
+    /// continue below a band than the walker holds (the band is then incomplete).
+    pub fn draw_band<V: FrameVertex, T: Target>(
+        &self,
+        frame: &Frame<'_, V>,
+        walker: &mut BandWalker<'_>,
+        band: u16,
+        target: &mut T,
+        depth: Option<&mut DepthBuffer>,
+    ) -> Result<(), RenderError> {
+        if band >= frame.bands {
+            return Err(RenderError::Band);
+        }
+        let rows = frame.rows(band);
+        let holds = |r: core::ops::Range<u16>| r.start <= rows.start && rows.end <= r.end;
+        let mut none = DepthBuffer::empty(target.width(), rows.clone());
+        let depth = match depth {
+            Some(d) if holds(d.rows()) => d,
+            None if !self.config.depth_test() => &mut none,
+            _ => return Err(RenderError::Band),
+        };
+        if !holds(target.rows()) {
+            return Err(RenderError::Band);
+        }
+        if band < walker.next_band {
+            walker.reset();
+        }
+        let width = i32::from(target.width().min(self.viewport.width));
+        let mut out = Out {
+            target,
+            depth,
+            width,
+            draw: false,
+        };
+        for b in walker.next_band..=band {
+            out.draw = b == band;
+            self.band_pass(frame, walker, b, &mut out)?;
+        }
+        walker.next_band = band + 1;
+        Ok(())
+    }
+
+    /// One band: the active triangles and the band's own, merged in mesh order.
+    fn band_pass<V: FrameVertex, T: Target>(
+        &self,
+        frame: &Frame<'_, V>,
+        w: &mut BandWalker<'_>,
+        band: u16,
+        out: &mut Out<'_, '_, T>,
+    ) -> Result<(), RenderError> {
+        let rows = frame.rows(band);
+        let rows = (i32::from(rows.start), i32::from(rows.end));
+        let mut new = frame.binned(band).iter().copied().peekable();
+        let (mut prev, mut cur) = (NIL, w.head);
+        loop {
+            let cur_tri = w.slots.get(usize::from(cur)).map(|s| s.tri);
+            let take_new = match (new.peek(), cur_tri) {
+                (Some(&e), Some(t)) => e & !BACK < t,
+                (Some(_), None) => true,
+                (None, Some(_)) => false,
+                (None, None) => break,
+            };
+            if take_new {
+                let Some(e) = new.next() else { break };
+                let Some(mut a) = self.start(frame, e, out) else {
+                    continue;
+                };
+                if self.resume(frame, &mut a, rows, out) {
+                    continue;
+                }
+                // It continues below the band: into a free slot, before `cur`.
+                let s = w.free;
+                let next_free = w.next_of(s);
+                let Some(slot) = w.slot(s) else {
+                    return Err(RenderError::ActiveFull {
+                        given: w.slots.len(),
+                    });
+                };
+                a.next = cur;
+                *slot = a;
+                w.free = next_free;
+                w.set_next(prev, s);
+                prev = s;
+                w.used += 1;
+                w.peak = w.peak.max(w.used);
+            } else {
+                let next = w.next_of(cur);
+                let Some(mut a) = w.slot(cur).map(|s| *s) else {
+                    break;
+                };
+                if self.resume(frame, &mut a, rows, out) {
+                    w.set_next(prev, next);
+                    let free = w.free;
+                    if let Some(s) = w.slot(cur) {
+                        s.next = free;
+                    }
+                    w.free = cur;
+                    w.used -= 1;
+                } else {
+                    if let Some(s) = w.slot(cur) {
+                        s.kind = a.kind;
+                    }
+                    prev = cur;
+                }
+                cur = next;
+            }
+        }
+        Ok(())
+    }
+
+    /// Sets up a binned triangle (`e`: its bin entry), or `None` if it covers no row.
+    fn start<V: FrameVertex, T: Target>(
+        &self,
+        frame: &Frame<'_, V>,
+        e: u16,
+        out: &Out<'_, '_, T>,
+    ) -> Option<ActiveTriangle> {
+        let t = e & !BACK;
+        let back = e & BACK != 0;
+        let tri = frame.mesh.triangles().get(usize::from(t))?;
+        let v = tri.map(|i| frame.verts.get(usize::from(i)).map(|v| v.unpack()));
+        let (Some(a), Some(b), Some(c)) = (v[0], v[1], v[2]) else {
+            return None;
+        };
+        let active = |kind| {
+            Some(ActiveTriangle {
+                tri: t,
+                next: NIL,
+                kind,
+            })
+        };
+        let held = tri.map(|i| {
+            frame
+                .verts
+                .get(usize::from(i))
+                .is_some_and(|v| v.corner().is_some())
+        });
+        if held.contains(&false) {
+            return active(Kind::Redo {
+                end: frame.height,
+                clip: true,
+            });
+        }
+        let xy = |v: &CachedVertex| (v.screen.x, v.screen.y);
+        let end = self.row_span(xy(&a), xy(&b), xy(&c)).1 as u16;
+        let linear = self.config.interpolation() == Interpolation::Linear;
+        let shading = if self.config.unlit() && self.config.shading() != Shading::Flat {
+            Shading::Gouraud
+        } else {
+            self.config.shading()
+        };
+        let cfg = self.raster_cfg();
+        let rows = (0, i64::from(frame.height));
+        let s = [a.screen, b.screen, c.screen];
+        match shading {
+            Shading::Flat if linear => {
+                let sh = self.flat_shade::<T::Pixel>([&a.attrs, &b.attrs, &c.attrs], back);
+                let walk = setup_walk(&cfg, [&s[0], &s[1], &s[2]], rows, out.width)?;
+                active(Kind::Flat(walk, sh.0.map(|l| l.min(255) as u8)))
+            }
+            Shading::Gouraud if linear => {
+                let flip = back && self.lighting.two_sided() && !self.config.unlit();
+                let v = gouraud_vertices::<T::Pixel>(&s, &[a.attrs, b.attrs, c.attrs], flip);
+                let walk = setup_walk(&cfg, [&v[0], &v[1], &v[2]], rows, out.width)?;
+                active(Kind::Gouraud(walk))
+            }
+            _ => active(Kind::Redo { end, clip: false }),
+        }
+    }
+
+    /// Walks a triangle over the rows `rows` (drawing them if `out.draw`); whether it is done.
+    fn resume<V: FrameVertex, T: Target>(
+        &self,
+        frame: &Frame<'_, V>,
+        a: &mut ActiveTriangle,
+        rows: (i32, i32),
+        out: &mut Out<'_, '_, T>,
+    ) -> bool {
+        let cfg = self.raster_cfg();
+        let from = if out.draw { rows.0 } else { rows.1 };
+        match &mut a.kind {
+            Kind::Gouraud(walk) => walk.walk(
+                &cfg,
+                (from, rows.1),
+                out.width,
+                out.target,
+                out.depth,
+                &Gouraud,
+            ),
+            Kind::Flat(walk, lv) => {
+                let sh = Flat(lv.map(u32::from));
+                walk.walk(&cfg, (from, rows.1), out.width, out.target, out.depth, &sh)
+            }
+            Kind::Redo { end, clip } => {
+                if out.draw {
+                    self.redo(frame, a.tri, *clip, out);
+                }
+                i32::from(*end) <= rows.1
+            }
+        }
+    }
+
+    /// Draws a triangle by the whole-frame path, clipped to the band (`clip`: its vertices
+    /// again from the mesh, since the frame's form does not hold them).
+    fn redo<V: FrameVertex, T: Target>(
+        &self,
+        frame: &Frame<'_, V>,
+        t: u16,
+        clip: bool,
+        out: &mut Out<'_, '_, T>,
+    ) {
+        let Some(tri) = frame.mesh.triangles().get(usize::from(t)) else {
+            return;
+        };
+        let idx = tri.map(usize::from);
+        let p = frame.mesh.positions();
+        let n = frame.mesh.normals();
+        let (Some(pos), Some(nor)) = (
+            idx.iter()
+                .map(|&i| p.get(i))
+                .collect::<Option<heapless::Vec<_, 3>>>(),
+            idx.iter()
+                .map(|&i| n.get(i))
+                .collect::<Option<heapless::Vec<_, 3>>>(),
+        ) else {
+            return;
+        };
+        let v: [CachedVertex; 3] = if clip {
+            let plan = VertexPlan::new(&self.modelview, &self.projection);
+            core::array::from_fn(|k| self.vertex(*pos[k], *nor[k], plan))
+        } else {
+            let mut v = [CachedVertex::default(); 3];
+            for k in 0..3 {
+                match frame.verts.get(idx[k]) {
+                    Some(c) => v[k] = c.unpack(),
+                    None => return,
+                }
+            }
+            v
+        };
+        let mut stats = DrawStats::default();
+        self.draw_cached(
+            [&v[0], &v[1], &v[2]],
+            [pos[0], pos[1], pos[2]],
+            [&v[0].attrs, &v[1].attrs, &v[2].attrs],
+            out.target,
+            out.depth,
+            &mut stats,
+        );
+    }
+}
