@@ -11,11 +11,14 @@
 //! culling, 16-bit depth test, RGB565 output.
 //!
 //! S2 is S1 with Phong shading, S3 with flat shading, and [`Scene::S1Bands`] is S1 drawn in four
-//! bands of 60 rows (a 240 × 60 framebuffer and depth buffer; vertices processed once,
-//! `draw_processed` per band). [`Scene::S1Band8`] is S1 in 30 bands of 8 rows, the shape a
-//! 16 KiB part needs; [`Scene::CoarseBand4`] S1's scene with a 12 × 6 sphere in 60 bands of 4
-//! rows, which fits the `microbit` machine's 16 KiB today (the 32 × 16 sphere's vertex cache
-//! alone does not, and with 8-row bands the stack does not either).
+//! bands of 60 rows from a prepared frame (`Renderer::prepare_frame` once into a 14-byte
+//! `GouraudVertex` cache, `draw_band` per band into a 240 × 60 framebuffer and depth buffer).
+//! [`Scene::S1Band8`] is the same in 30 bands of 8 rows, the shape a 16 KiB part needs, and
+//! [`Scene::S1Band8NoDepth`] that without the depth buffer (S1's sphere is closed and convex
+//! and its back faces are culled, so the depth test decides nothing: the checksum must be S1's;
+//! 10-byte `GouraudVertexNoDepth` cache): the scene of the `microbit` harness.
+//! [`Scene::CoarseBand4`] is S1's scene with a 12 × 6 sphere in 60 bands of 4 rows through
+//! `draw_processed` per band (which re-culls every triangle in every band).
 //!
 //! The mesh of S1 is S1.md's to the bit: [`spheres`] is baked from the definition's generator.
 //!
@@ -37,7 +40,8 @@ use microshade::geometry::Mesh;
 use microshade::light::{Attenuation, Light, LightModel, Lighting, Material, Spot};
 use microshade::math::{Rgb, Vec3};
 use microshade::pipeline::{
-    CachedVertex, Cull, DrawStats, Interpolation, PhongEval, Renderer, Shading,
+    ActiveTriangle, BandWalker, CachedVertex, Cull, DrawStats, FrameVertex, GouraudVertex,
+    GouraudVertexNoDepth, Interpolation, PhongEval, Renderer, Shading,
 };
 use microshade::target::{DepthBuffer, Framebuffer};
 use microshade::transform::Mat4;
@@ -145,6 +149,8 @@ pub enum Scene {
     S1Bands,
     /// S1 in 30 bands of 8 rows.
     S1Band8,
+    /// S1 in 30 bands of 8 rows without a depth buffer.
+    S1Band8NoDepth,
     /// S1's scene with the coarse 12 × 6 sphere, whole frame (the reference of
     /// [`Scene::CoarseBand4`]).
     Coarse,
@@ -170,11 +176,18 @@ pub enum Scene {
 
 impl Scene {
     /// Every scene, in the order they are run.
-    pub const ALL: [Scene; 4] = [Scene::S1, Scene::S2, Scene::S3, Scene::S1Bands];
+    pub const ALL: [Scene; 6] = [
+        Scene::S1,
+        Scene::S2,
+        Scene::S3,
+        Scene::S1Bands,
+        Scene::S1Band8,
+        Scene::S1Band8NoDepth,
+    ];
 
-    /// Scenes the host renders besides [`Scene::ALL`]: the small-band scenes (the firmware
-    /// for 16 KiB parts runs them) and their whole-frame reference.
-    pub const SMALL: [Scene; 3] = [Scene::S1Band8, Scene::Coarse, Scene::CoarseBand4];
+    /// Scenes the host renders besides [`Scene::ALL`]: the coarse sphere whole and in 4-row
+    /// bands through `draw_processed`.
+    pub const SMALL: [Scene; 2] = [Scene::Coarse, Scene::CoarseBand4];
 
     /// The name printed in the results.
     pub const fn name(self) -> &'static str {
@@ -184,6 +197,7 @@ impl Scene {
             Scene::S3 => "S3",
             Scene::S1Bands => "S1-bands",
             Scene::S1Band8 => "S1-band8",
+            Scene::S1Band8NoDepth => "S1-band8-nodepth",
             Scene::Coarse => "coarse",
             Scene::CoarseBand4 => "coarse-band4",
             Scene::FillFlat => "fill-flat",
@@ -201,6 +215,7 @@ impl Scene {
             Scene::S1
             | Scene::S1Bands
             | Scene::S1Band8
+            | Scene::S1Band8NoDepth
             | Scene::Coarse
             | Scene::CoarseBand4
             | Scene::FillGouraud
@@ -222,8 +237,18 @@ impl Scene {
     pub const fn band_rows(self) -> Option<u16> {
         match self {
             Scene::S1Bands => Some(BAND_ROWS),
-            Scene::S1Band8 => Some(SMALL_BAND_ROWS),
+            Scene::S1Band8 | Scene::S1Band8NoDepth => Some(SMALL_BAND_ROWS),
             Scene::CoarseBand4 => Some(TINY_BAND_ROWS),
+            _ => None,
+        }
+    }
+
+    /// Whether the scene is drawn from a prepared frame (`prepare_frame`, `draw_band`), and
+    /// with a depth buffer.
+    pub const fn prepared(self) -> Option<bool> {
+        match self {
+            Scene::S1Bands | Scene::S1Band8 => Some(true),
+            Scene::S1Band8NoDepth => Some(false),
             _ => None,
         }
     }
@@ -422,8 +447,11 @@ pub struct Measure {
     /// What `draw_processed` did (summed over the bands).
     pub stats: DrawStats,
     /// Bytes of the frame's buffers that the scene used: colour and depth (one band's for a
-    /// banded scene) and the vertex cache entries of its mesh.
+    /// banded scene) and the vertex cache entries of its mesh; for a prepared frame also its
+    /// bins and the active triangles it needed (`active` × their size).
     pub buffer_bytes: u32,
+    /// Prepared frames: the most triangles carried across a band boundary at once.
+    pub active: u32,
 }
 
 impl Measure {
@@ -481,7 +509,25 @@ pub struct Buffers<'a> {
     pub depth: &'a mut [u16],
     /// At least the mesh's vertex count of cache entries.
     pub cache: &'a mut [CachedVertex],
+    /// The prepared frames' caches (with and without depth): the sphere's vertex count, for
+    /// the scenes that use them.
+    pub frame_cache: &'a mut [GouraudVertex],
+    /// See `frame_cache`.
+    pub frame_cache_nodepth: &'a mut [GouraudVertexNoDepth],
+    /// The prepared frames' bins: [`S1_BIN_ENTRIES`] for 8-row bands.
+    pub bins: &'a mut [u16],
+    /// The triangles a band walker carries: [`S1_ACTIVE`] for 8-row bands.
+    pub active: &'a mut [ActiveTriangle],
 }
+
+/// S1's triangles after culling (each binned once in a prepared frame).
+pub const S1_VISIBLE: usize = 264;
+
+/// Bin entries of S1 prepared for 8-row bands: one per visible triangle, two per band, one.
+pub const S1_BIN_ENTRIES: usize = S1_VISIBLE + 2 * (HEIGHT as usize).div_ceil(8) + 1;
+
+/// The most triangles S1 carries across an 8-row band boundary (60-row bands: 23).
+pub const S1_ACTIVE: usize = 26;
 
 /// The bytes of `pixels` colour and depth values and `vertices` cache entries.
 fn buffer_bytes(pixels: usize, vertices: usize) -> u32 {
@@ -530,6 +576,29 @@ pub fn run<C: Clock>(
 
     let mut covered = 0u32;
     let mut hash = FNV_OFFSET;
+    if let Some(with_depth) = scene.prepared() {
+        let mut r = r;
+        r.depth_test = with_depth;
+        let rows = scene.band_rows().unwrap_or(HEIGHT);
+        let n = positions.len();
+        let b = Band {
+            color: &mut *buf.color,
+            depth: &mut *buf.depth,
+            bins: &mut *buf.bins,
+            active: &mut *buf.active,
+        };
+        let m = if with_depth {
+            let cache = buf.frame_cache.get_mut(..n).ok_or(BenchError::Buffer)?;
+            banded(&r, mesh, rows, cache, b, clock, overhead, m)?
+        } else {
+            let cache = buf
+                .frame_cache_nodepth
+                .get_mut(..n)
+                .ok_or(BenchError::Buffer)?;
+            banded(&r, mesh, rows, cache, b, clock, overhead, m)?
+        };
+        return Ok(m);
+    }
     let cache = buf
         .cache
         .get_mut(..positions.len())
@@ -588,6 +657,79 @@ pub fn run<C: Clock>(
         m.frame = (t3 - t0).saturating_sub(overhead);
         hash = hash_pixels(hash, fb.data(), &mut covered);
     }
+    m.pixels = covered;
+    m.checksum = hash;
+    Ok(m)
+}
+
+/// The buffers of a banded frame besides its vertex cache.
+struct Band<'a> {
+    color: &'a mut [Rgb565],
+    depth: &'a mut [u16],
+    bins: &'a mut [u16],
+    active: &'a mut [ActiveTriangle],
+}
+
+/// Draws a prepared frame in bands of `rows` through a vertex cache of `V`, each band sent
+/// to the checksum as a display driver would receive it; with a depth band if the renderer's
+/// depth test is on.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn banded<V: FrameVertex, C: Clock>(
+    r: &Renderer<'_, LIGHTS>,
+    mesh: Mesh<'_>,
+    rows: u16,
+    cache: &mut [V],
+    buf: Band<'_>,
+    clock: &mut C,
+    overhead: u64,
+    mut m: Measure,
+) -> Result<Measure, BenchError> {
+    let pixels = usize::from(WIDTH) * usize::from(rows);
+    let color = buf.color.get_mut(..pixels).ok_or(BenchError::Buffer)?;
+    let mut fb = Framebuffer::band(color, WIDTH, 0..rows).map_err(|_| BenchError::Buffer)?;
+    let mut zb = if r.depth_test {
+        let depth = buf.depth.get_mut(..pixels).ok_or(BenchError::Buffer)?;
+        Some(DepthBuffer::new(depth, WIDTH, 0..rows).map_err(|_| BenchError::Buffer)?)
+    } else {
+        None
+    };
+    let cache_bytes = core::mem::size_of_val(cache);
+    let t0 = clock.now();
+    let frame = r.prepare_frame(mesh, rows, cache, buf.bins);
+    let t1 = clock.now();
+    let frame = frame.map_err(|_| BenchError::Draw)?;
+    m.vertex = (t1 - t0).saturating_sub(overhead);
+    let mut walker = BandWalker::new(buf.active);
+    let (mut covered, mut hash) = (0u32, FNV_OFFSET);
+    for band in 0..frame.bands() {
+        let start = frame.rows(band).start;
+        fb.set_rows(start);
+        let t0 = clock.now();
+        fb.clear(BACKGROUND);
+        if let Some(zb) = zb.as_mut() {
+            zb.set_rows(start);
+            zb.clear();
+        }
+        let t1 = clock.now();
+        let done = r.draw_band(&frame, &mut walker, band, &mut fb, zb.as_mut());
+        let t2 = clock.now();
+        done.map_err(|_| BenchError::Draw)?;
+        m.clear += (t1 - t0).saturating_sub(overhead);
+        m.raster += (t2 - t1).saturating_sub(overhead);
+        // The sink: the band's pixels as they would go to the display, into the checksum.
+        hash = hash_pixels(hash, fb.data(), &mut covered);
+    }
+    m.frame = m.clear + m.vertex + m.raster;
+    m.stats = frame.stats();
+    m.active = walker.peak() as u32;
+    let depth_bytes = if r.depth_test { pixels * 2 } else { 0 };
+    let bytes = pixels * core::mem::size_of::<Rgb565>()
+        + depth_bytes
+        + cache_bytes
+        + (m.stats.rasterized as usize + 2 * usize::from(frame.bands()) + 1) * 2
+        + walker.peak() * core::mem::size_of::<ActiveTriangle>();
+    m.buffer_bytes = u32::try_from(bytes).unwrap_or(u32::MAX);
     m.pixels = covered;
     m.checksum = hash;
     Ok(m)

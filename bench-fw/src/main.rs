@@ -21,6 +21,24 @@ const COLOR_PIXELS: usize = microshade_bench::PIXELS;
 #[cfg(target_os = "none")]
 const CACHE_VERTICES: usize = microshade_bench::VERTICES;
 
+/// The prepared frames' vertex caches: the sphere's.
+#[cfg(target_os = "none")]
+const FRAME_VERTICES: usize = microshade_bench::VERTICES;
+#[cfg(target_os = "none")]
+const FRAME_VERTICES_NODEPTH: usize = microshade_bench::VERTICES;
+
+/// Bins: S1 in 8-row bands (more than 4 bands of 60 rows need).
+#[cfg(target_os = "none")]
+const BIN_ENTRIES: usize = microshade_bench::S1_BIN_ENTRIES;
+
+/// Active triangles: S1's most in 8-row bands.
+#[cfg(target_os = "none")]
+const ACTIVE_SLOTS: usize = microshade_bench::S1_ACTIVE;
+
+/// Depth values: as many as colour values.
+#[cfg(target_os = "none")]
+const DEPTH_PIXELS: usize = COLOR_PIXELS;
+
 /// This binary's scenes: the normative ones, [`Scene::ALL`].
 #[cfg(target_os = "none")]
 const SUITE: [&str; Scene::ALL.len()] = {

@@ -1,14 +1,13 @@
-//! The 16 KiB firmware: a banded scene with band-sized colour and depth buffers, for QEMU's `microbit` machine (nRF51, Cortex-M0, 256 KiB flash, 16 KiB RAM). Build
-//! with `--features microbit` (its memory map, `memory-microbit.x`) for thumbv6m-none-eabi;
-//! `run.sh` does.
+//! The 16 KiB firmware: S1 in 30 bands of 8 rows from a prepared frame, for QEMU's `microbit`
+//! machine (nRF51, Cortex-M0, 256 KiB flash, 16 KiB RAM). Build with `--features microbit`
+//! (its memory map, `memory-microbit.x`) for thumbv6m-none-eabi; `run.sh` does.
 //!
-//! Today it runs [`Scene::CoarseBand4`] (S1's scene with a 12 × 6 sphere in 4-row bands): the
-//! 32 × 16 sphere's vertex cache (44 bytes per vertex, 21 KiB) does not fit, and with 8-row
-//! bands (7.5 KiB of band buffers) the 7 KiB of peak stack did not either. When the pipeline's
-//! per-vertex data and stack are compact enough, set [`SCENE`] to [`Scene::S1Band8`],
-//! [`COLOR_PIXELS`] to [`microshade_bench::SMALL_BAND_PIXELS`] and [`CACHE_VERTICES`] to
-//! [`microshade_bench::VERTICES`]: the host already renders that scene for the checksum, and
-//! the firmware fails if its stack reaches the statics.
+//! It runs [`Scene::S1Band8NoDepth`]: a 240 × 8 colour band (3 840 bytes), S1's vertices in
+//! the 10-byte `GouraudVertexNoDepth` (4 820), the bins ([`microshade_bench::S1_BIN_ENTRIES`])
+//! and the triangles carried across band boundaries ([`microshade_bench::S1_ACTIVE`]). With
+//! the depth band (3 840 bytes more) and the 14-byte `GouraudVertex` (1 928 more) S1 in 8-row
+//! bands does not fit 16 KiB ([`Scene::S1Band8`] runs on mps2; its figures are in the
+//! results). The firmware fails if its stack reaches the statics.
 #![cfg_attr(target_os = "none", no_std)]
 #![cfg_attr(target_os = "none", no_main)]
 
@@ -20,15 +19,35 @@ use microshade_bench::{run, BenchError, Buffers, Clock, Measure, Scene};
 
 /// The scene this firmware renders.
 #[cfg(target_os = "none")]
-const SCENE: Scene = Scene::CoarseBand4;
+const SCENE: Scene = Scene::S1Band8NoDepth;
 
 /// Colour and depth values: one band of [`SCENE`].
 #[cfg(target_os = "none")]
-const COLOR_PIXELS: usize = microshade_bench::TINY_BAND_PIXELS;
+const COLOR_PIXELS: usize = microshade_bench::SMALL_BAND_PIXELS;
 
-/// Vertex cache entries: the coarse sphere's.
+/// No depth band.
 #[cfg(target_os = "none")]
-const CACHE_VERTICES: usize = microshade_bench::COARSE_VERTICES;
+const DEPTH_PIXELS: usize = 0;
+
+/// No general vertex cache: the prepared frame has its own.
+#[cfg(target_os = "none")]
+const CACHE_VERTICES: usize = 0;
+
+/// No depth-band vertex cache.
+#[cfg(target_os = "none")]
+const FRAME_VERTICES: usize = 0;
+
+/// S1's vertices without depth.
+#[cfg(target_os = "none")]
+const FRAME_VERTICES_NODEPTH: usize = microshade_bench::VERTICES;
+
+/// S1's bins for 8-row bands.
+#[cfg(target_os = "none")]
+const BIN_ENTRIES: usize = microshade_bench::S1_BIN_ENTRIES;
+
+/// S1's most active triangles in 8-row bands.
+#[cfg(target_os = "none")]
+const ACTIVE_SLOTS: usize = microshade_bench::S1_ACTIVE;
 
 /// This binary's one scene.
 #[cfg(target_os = "none")]

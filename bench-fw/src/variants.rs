@@ -25,6 +25,20 @@ const COLOR_PIXELS: usize = microshade_bench::PIXELS;
 #[cfg(target_os = "none")]
 const CACHE_VERTICES: usize = microshade_bench::MAX_VERTICES;
 
+/// No prepared frame in this binary.
+#[cfg(target_os = "none")]
+const FRAME_VERTICES: usize = 0;
+#[cfg(target_os = "none")]
+const FRAME_VERTICES_NODEPTH: usize = 0;
+#[cfg(target_os = "none")]
+const BIN_ENTRIES: usize = 0;
+#[cfg(target_os = "none")]
+const ACTIVE_SLOTS: usize = 0;
+
+/// Depth values: as many as colour values.
+#[cfg(target_os = "none")]
+const DEPTH_PIXELS: usize = COLOR_PIXELS;
+
 /// This binary's scenes: [`VARIANTS`].
 #[cfg(target_os = "none")]
 const SUITE: [&str; VARIANTS.len()] = {

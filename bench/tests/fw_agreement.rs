@@ -28,6 +28,10 @@ fn s1_cases_render_the_firmware_variants() {
             color: &mut color,
             depth: &mut depth,
             cache: &mut cache,
+            frame_cache: &mut [],
+            frame_cache_nodepth: &mut [],
+            bins: &mut [],
+            active: &mut [],
         };
         let m = fw::run_variant(v, &mut buf, &mut Zero).expect("variant runs");
         let frame = render::render(
@@ -66,12 +70,20 @@ fn default_controls_are_the_normative_scenes() {
             color: &mut color,
             depth: &mut depth,
             cache: &mut cache,
+            frame_cache: &mut [],
+            frame_cache_nodepth: &mut [],
+            bins: &mut [],
+            active: &mut [],
         };
         let a = fw::run_variant(v, &mut buf, &mut Zero).expect("variant");
         let mut buf = Buffers {
             color: &mut color,
             depth: &mut depth,
             cache: &mut cache,
+            frame_cache: &mut [],
+            frame_cache_nodepth: &mut [],
+            bins: &mut [],
+            active: &mut [],
         };
         let b = fw::run(v.scene, &mut buf, &mut Zero).expect("scene");
         assert_eq!((a.checksum, a.pixels), (b.checksum, b.pixels), "{}", v.name);

@@ -84,6 +84,26 @@ pub struct GouraudVertexNoDepth {
     c: [u16; 3],
 }
 
+impl GouraudVertex {
+    /// All zero (for filling a static cache).
+    pub const ZERO: GouraudVertex = GouraudVertex {
+        x: 0,
+        y: 0,
+        z_lo: 0,
+        z_hi: 0,
+        c: [0; 3],
+    };
+}
+
+impl GouraudVertexNoDepth {
+    /// All zero (for filling a static cache).
+    pub const ZERO: GouraudVertexNoDepth = GouraudVertexNoDepth {
+        x: 0,
+        y: 0,
+        c: [0; 3],
+    };
+}
+
 /// The position of a vertex in 16 bits a coordinate, if it needs no clipping and fits.
 fn corner16(v: &CachedVertex) -> Option<(i16, i16)> {
     if v.code & CLIP_PLANES != 0 {
@@ -597,10 +617,10 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                 w.peak = w.peak.max(w.used);
             } else {
                 let next = w.next_of(cur);
-                let Some(mut a) = w.slot(cur).map(|s| *s) else {
+                let Some(a) = w.slots.get_mut(usize::from(cur)) else {
                     break;
                 };
-                if self.resume(frame, &mut a, rows, out) {
+                if self.resume(frame, a, rows, out) {
                     w.set_next(prev, next);
                     let free = w.free;
                     if let Some(s) = w.slot(cur) {
@@ -609,9 +629,6 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                     w.free = cur;
                     w.used -= 1;
                 } else {
-                    if let Some(s) = w.slot(cur) {
-                        s.kind = a.kind;
-                    }
                     prev = cur;
                 }
                 cur = next;
@@ -621,6 +638,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
     }
 
     /// Sets up a binned triangle (`e`: its bin entry), or `None` if it covers no row.
+    #[inline(never)]
     fn start<V: FrameVertex, T: Target>(
         &self,
         frame: &Frame<'_, V>,
@@ -666,9 +684,9 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         let s = [a.screen, b.screen, c.screen];
         match shading {
             Shading::Flat if linear => {
-                let sh = self.flat_shade::<T::Pixel>([&a.attrs, &b.attrs, &c.attrs], back);
+                let sh = self.flat_levels::<T::Pixel>([&a.attrs, &b.attrs, &c.attrs], back);
                 let walk = setup_walk(&cfg, [&s[0], &s[1], &s[2]], rows, out.width)?;
-                active(Kind::Flat(walk, sh.0.map(|l| l.min(255) as u8)))
+                active(Kind::Flat(walk, sh))
             }
             Shading::Gouraud if linear => {
                 let flip = back && self.lighting.two_sided() && !self.config.unlit();
@@ -678,6 +696,15 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             }
             _ => active(Kind::Redo { end, clip: false }),
         }
+    }
+
+    /// A flat triangle's colour in levels.
+    // Out of line: the lighting's stack is then not taken by the other set-ups.
+    #[inline(never)]
+    fn flat_levels<P: crate::target::Pixel>(&self, attrs: [&[i32; 6]; 3], back: bool) -> [u8; 3] {
+        self.flat_shade::<P>(attrs, back)
+            .0
+            .map(|l| l.min(255) as u8)
     }
 
     /// Walks a triangle over the rows `rows` (drawing them if `out.draw`); whether it is done.
@@ -714,6 +741,9 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
 
     /// Draws a triangle by the whole-frame path, clipped to the band (`clip`: its vertices
     /// again from the mesh, since the frame's form does not hold them).
+    // Out of line: its clipping stage's stack is then taken only by the triangles that need
+    // it, not by every band.
+    #[inline(never)]
     fn redo<V: FrameVertex, T: Target>(
         &self,
         frame: &Frame<'_, V>,

@@ -29,14 +29,21 @@ pub(crate) struct Walk<const N: usize> {
     prev: i32,
     /// Whether the tracks stand at row `py` already (the first row, set up by [`setup_walk`]).
     fresh: bool,
-    /// Whether the lower half's edge replaces the left edge (else the right one).
-    lower_left: bool,
-    l: Option<Edge>,
-    r: Option<Edge>,
-    lower: Option<Edge>,
+    /// Which edges are set: [`LEFT`], [`RIGHT`], [`LOWER`] (the lower half's new edge) and
+    /// [`LOWER_LEFT`] (it replaces the left edge, else the right one). Flags rather than
+    /// `Option`s: 12 bytes less per triangle carried between bands.
+    has: u8,
+    l: Edge,
+    r: Edge,
+    lower: Edge,
     zt: Track,
     t: [Track; N],
 }
+
+const LEFT: u8 = 1;
+const RIGHT: u8 = 2;
+const LOWER: u8 = 4;
+const LOWER_LEFT: u8 = 8;
 
 /// Sets up a triangle of screen vertices (any winding) over the rows `rows` of an image
 /// `width` pixels wide, for a walk in pieces; `None` if it covers no row there (or has no
@@ -59,20 +66,22 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
     } = setup_in(cfg, v, rows, width)?;
     let [(_, row_mid, ul, ur), (_, row_hi, ll, lr)] = halves;
     // At most the edge from the middle vertex down starts below it (see `setup`).
-    let (lower, lower_left) = match (ll, lr) {
+    let (lower, lower_has) = match (ll, lr) {
         (Some(_), Some(_)) => return None,
-        (Some(e), None) => (Some(e), true),
-        (None, e) => (e, false),
+        (Some(e), None) => (e, LOWER | LOWER_LEFT),
+        (None, Some(e)) => (e, LOWER),
+        (None, None) => (Edge::default(), 0),
     };
+    let flag = |e: &Option<Edge>, f: u8| if e.is_some() { f } else { 0 };
     let mut w = Walk {
         py: row_lo as i32,
         mid: row_mid as i32,
         hi: row_hi as i32,
         prev: 0,
         fresh: true,
-        lower_left,
-        l: ul,
-        r: ur,
+        has: flag(&ul, LEFT) | flag(&ur, RIGHT) | lower_has,
+        l: ul.unwrap_or_default(),
+        r: ur.unwrap_or_default(),
         lower,
         zt: Track::new(&zplane),
         t: [Track::default(); N],
@@ -82,7 +91,7 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
     }
     // The first row's values from the planes, as `rows_loop` takes them; the planes are not
     // kept.
-    let lo = w.l.map_or(0, |e| e.q.max(0));
+    let lo = if w.has & LEFT != 0 { w.l.q.max(0) } else { 0 };
     let y = w.py;
     w.zt.row(&zplane, lo, y, 0, true);
     for k in 0..N {
@@ -98,11 +107,13 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
 impl<const N: usize> Walk<N> {
     /// Enters the lower half: its new edge replaces its side's (the other edge runs on).
     fn descend(&mut self) {
-        if self.lower.is_some() {
-            if self.lower_left {
+        if self.has & LOWER != 0 {
+            if self.has & LOWER_LEFT != 0 {
                 self.l = self.lower;
+                self.has |= LEFT;
             } else {
                 self.r = self.lower;
+                self.has |= RIGHT;
             }
         }
     }
@@ -127,7 +138,7 @@ impl<const N: usize> Walk<N> {
             a: [0; N],
         };
         while self.py < stop {
-            let (Some(l), Some(r)) = (self.l.as_mut(), self.r.as_mut()) else {
+            if self.has & (LEFT | RIGHT) != LEFT | RIGHT {
                 // A half without both edges draws nothing (as in `rows_loop`).
                 self.py = if self.py < self.mid {
                     self.mid
@@ -138,8 +149,8 @@ impl<const N: usize> Walk<N> {
                     self.descend();
                 }
                 continue;
-            };
-            let (lo, hi) = (l.q.max(0), r.q.min(width));
+            }
+            let (lo, hi) = (self.l.q.max(0), self.r.q.min(width));
             let y = self.py;
             let first = self.fresh;
             self.fresh = false;
@@ -164,8 +175,8 @@ impl<const N: usize> Walk<N> {
                     shade,
                 );
             }
-            l.step();
-            r.step();
+            self.l.step();
+            self.r.step();
             self.py += 1;
             if self.py == self.mid {
                 self.descend();

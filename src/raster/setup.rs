@@ -8,7 +8,7 @@ use crate::target::{DepthBuffer, Target};
 
 /// One edge walked scanline by scanline: `q` is the first pixel at or right of the edge
 /// (left edges: first covered; right edges: first uncovered).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub(super) struct Edge {
     pub(super) q: i32,
     r: i32,

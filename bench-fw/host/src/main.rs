@@ -9,7 +9,7 @@
 use std::time::Instant;
 
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
-use microshade::pipeline::CachedVertex;
+use microshade::pipeline::{ActiveTriangle, CachedVertex, GouraudVertex, GouraudVertexNoDepth};
 use microshade_bench::{
     run, run_variant, BenchError, Buffers, Clock, Measure, Scene, HEIGHT, PIXELS, VARIANTS, WIDTH,
 };
@@ -43,6 +43,10 @@ fn main() {
     let mut color = vec![Rgb565::BLACK; PIXELS];
     let mut depth = vec![0u16; PIXELS];
     let mut cache = vec![CachedVertex::default(); microshade_bench::MAX_VERTICES];
+    let mut frame_cache = vec![GouraudVertex::default(); microshade_bench::VERTICES];
+    let mut frame_cache_nodepth = vec![GouraudVertexNoDepth::default(); microshade_bench::VERTICES];
+    let mut bins = vec![0u16; microshade_bench::S1_BIN_ENTRIES];
+    let mut active = vec![ActiveTriangle::EMPTY; microshade_bench::S1_ACTIVE];
     let mut clock = Nanos(Instant::now());
     let mut failed = false;
     // The normative scenes, then the small-band ones (the 16 KiB firmware's), then the
@@ -60,6 +64,10 @@ fn main() {
             color: &mut color,
             depth: &mut depth,
             cache: &mut cache,
+            frame_cache: &mut frame_cache,
+            frame_cache_nodepth: &mut frame_cache_nodepth,
+            bins: &mut bins,
+            active: &mut active,
         };
         let result: Result<Measure, BenchError> = match scenes.get(i) {
             Some(&scene) => run(scene, &mut buf, &mut clock),

@@ -4,7 +4,7 @@
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
 use microshade::geometry::shapes::{uv_sphere, uv_sphere_size};
 use microshade::math::Vec3;
-use microshade::pipeline::CachedVertex;
+use microshade::pipeline::{ActiveTriangle, CachedVertex, GouraudVertex, GouraudVertexNoDepth};
 use microshade::pipeline::{Interpolation, PhongEval};
 use microshade_bench::{
     run, run_variant, spheres, Buffers, Clock, Config, Measure, Scene, Variant, PIXELS,
@@ -37,10 +37,18 @@ fn render_with(
     let mut color = vec![Rgb565::BLACK; pixels];
     let mut depth = vec![0u16; pixels];
     let mut cache = vec![CachedVertex::default(); microshade_bench::MAX_VERTICES];
+    let mut frame_cache = vec![GouraudVertex::default(); microshade_bench::VERTICES];
+    let mut frame_cache_nodepth = vec![GouraudVertexNoDepth::default(); microshade_bench::VERTICES];
+    let mut bins = vec![0u16; microshade_bench::S1_BIN_ENTRIES];
+    let mut active = vec![ActiveTriangle::EMPTY; microshade_bench::S1_ACTIVE];
     let mut buf = Buffers {
         color: &mut color,
         depth: &mut depth,
         cache: &mut cache,
+        frame_cache: &mut frame_cache,
+        frame_cache_nodepth: &mut frame_cache_nodepth,
+        bins: &mut bins,
+        active: &mut active,
     };
     (f(&mut buf), color)
 }
@@ -180,6 +188,7 @@ fn bands_give_the_whole_frame() {
     for (scene, base) in [
         (Scene::S1Bands, &whole),
         (Scene::S1Band8, &whole),
+        (Scene::S1Band8NoDepth, &whole),
         (Scene::CoarseBand4, &coarse),
     ] {
         let rows = scene.band_rows().expect("banded");
@@ -191,11 +200,24 @@ fn bands_give_the_whole_frame() {
             (base.checksum, base.pixels),
             "{scene:?}"
         );
-        assert_eq!(
-            bands.stats.triangles,
-            u32::from(240 / rows) * base.stats.triangles,
-            "{scene:?}"
-        );
+        if scene.prepared().is_some() {
+            // Culled once: the whole frame's counts, each visible triangle binned once.
+            assert_eq!(bands.stats.triangles, base.stats.triangles, "{scene:?}");
+            assert_eq!(bands.stats.rasterized, base.stats.rasterized, "{scene:?}");
+            assert_eq!(
+                bands.stats.rasterized as usize,
+                microshade_bench::S1_VISIBLE,
+                "{scene:?}"
+            );
+            assert!(bands.active as usize <= microshade_bench::S1_ACTIVE);
+            assert!(bands.active > 0);
+        } else {
+            assert_eq!(
+                bands.stats.triangles,
+                u32::from(240 / rows) * base.stats.triangles,
+                "{scene:?}"
+            );
+        }
     }
     assert_ne!(coarse.checksum, whole.checksum);
 }

@@ -2,7 +2,9 @@
 //!
 //! Shared by the firmware binaries, which differ only in their suite and buffer sizes: the
 //! crate root of each defines `SUITE` (the names of its scenes, in order), `run_scene(i, ...)`,
-//! `COLOR_PIXELS` (colour and depth values: a frame's, or a band's) and `CACHE_VERTICES`.
+//! `COLOR_PIXELS` and `DEPTH_PIXELS` (colour and depth values: a frame's, or a band's),
+//! `CACHE_VERTICES`, and the prepared frames' `FRAME_VERTICES`, `FRAME_VERTICES_NODEPTH`,
+//! `BIN_ENTRIES` and `ACTIVE_SLOTS`.
 //!
 //! The instruction counter is calibrated in every run, before any scene: the counter's ticks
 //! per instruction come from two loops of known length (their difference cancels the cost of
@@ -15,7 +17,7 @@ use core::mem::MaybeUninit;
 use core::ptr::addr_of_mut;
 
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
-use microshade::pipeline::CachedVertex;
+use microshade::pipeline::{ActiveTriangle, CachedVertex, GouraudVertex, GouraudVertexNoDepth};
 use microshade_bench::{Buffers, Clock};
 
 #[cfg(target_arch = "arm")]
@@ -29,8 +31,16 @@ const TARGET: &str = env!("BENCH_TARGET");
 
 // The frame's memory, in .bss (counted as static RAM). The meshes are constants (flash).
 static mut COLOR: [Rgb565; crate::COLOR_PIXELS] = [Rgb565::BLACK; crate::COLOR_PIXELS];
-static mut DEPTH: [u16; crate::COLOR_PIXELS] = [0; crate::COLOR_PIXELS];
+static mut DEPTH: [u16; crate::DEPTH_PIXELS] = [0; crate::DEPTH_PIXELS];
 static mut CACHE: MaybeUninit<[CachedVertex; crate::CACHE_VERTICES]> = MaybeUninit::uninit();
+// The prepared frames' memory (sizes 0 in the binaries that draw none).
+static mut FRAME_CACHE: [GouraudVertex; crate::FRAME_VERTICES] =
+    [GouraudVertex::ZERO; crate::FRAME_VERTICES];
+static mut FRAME_CACHE_NODEPTH: [GouraudVertexNoDepth; crate::FRAME_VERTICES_NODEPTH] =
+    [GouraudVertexNoDepth::ZERO; crate::FRAME_VERTICES_NODEPTH];
+static mut BINS: [u16; crate::BIN_ENTRIES] = [0; crate::BIN_ENTRIES];
+static mut ACTIVE: [ActiveTriangle; crate::ACTIVE_SLOTS] =
+    [ActiveTriangle::EMPTY; crate::ACTIVE_SLOTS];
 
 /// One output line, formatted into a buffer and sent in one semihosting call.
 pub(crate) struct Line {
@@ -246,6 +256,15 @@ pub fn bench_main() -> ! {
         let cache = (*addr_of_mut!(CACHE)).assume_init_mut();
         (&mut *addr_of_mut!(COLOR), &mut *addr_of_mut!(DEPTH), cache)
     };
+    // SAFETY: as above.
+    let (frame_cache, frame_cache_nodepth, bins, active) = unsafe {
+        (
+            &mut *addr_of_mut!(FRAME_CACHE),
+            &mut *addr_of_mut!(FRAME_CACHE_NODEPTH),
+            &mut *addr_of_mut!(BINS),
+            &mut *addr_of_mut!(ACTIVE),
+        )
+    };
     let mut clock = calibrate();
     // The scenes this binary runs, on as many `suite` lines as one line's buffer needs.
     let mut l = Line::new();
@@ -274,6 +293,10 @@ pub fn bench_main() -> ! {
             color: &mut color[..],
             depth: &mut depth[..],
             cache: &mut cache[..],
+            frame_cache: &mut frame_cache[..],
+            frame_cache_nodepth: &mut frame_cache_nodepth[..],
+            bins: &mut bins[..],
+            active: &mut active[..],
         };
         let result = crate::run_scene(i, &mut buf, &mut clock);
         let low = deepest(lo, sp);
@@ -308,13 +331,14 @@ pub fn bench_main() -> ! {
                     m.checksum
                 );
                 say!(
-                    "# {} {} setup={} stack_peak={} stack_at_call={} buffers={} triangles={} rasterized={} culled={} rejected={} clipped={}",
+                    "# {} {} setup={} stack_peak={} stack_at_call={} buffers={} active={} triangles={} rasterized={} culled={} rejected={} clipped={}",
                     name,
                     TARGET,
                     m.setup,
                     peak,
                     stack_start - sp,
                     m.buffer_bytes,
+                    m.active,
                     m.stats.triangles,
                     m.stats.rasterized,
                     m.stats.culled,
