@@ -9,7 +9,7 @@ use crate::target::{DepthBuffer, Target};
 
 /// One edge walked scanline by scanline: `q` is the first pixel at or right of the edge
 /// (left edges: first covered; right edges: first uncovered).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub(super) struct Edge {
     pub(super) q: i32,
     r: i32,
@@ -329,6 +329,25 @@ pub(super) fn setup<R: RasterCfg, const N: usize, T: Target>(
     target: &T,
     depth: &DepthBuffer,
 ) -> Option<Setup> {
+    let rows = target.rows();
+    let band = depth.rows();
+    let rows = (
+        i64::from(rows.start.max(band.start)),
+        i64::from(rows.end.min(band.end)),
+    );
+    let width = i32::from(target.width().min(depth.width()));
+    setup_in(cfg, v, rows, width)
+}
+
+/// [`setup`] within the rows `rows.0..rows.1` of a target `width` pixels wide: the coverage
+/// set-up of a triangle drawn in pieces ([`super::resume`]) spans the whole image.
+#[inline(always)]
+pub(super) fn setup_in<R: RasterCfg, const N: usize>(
+    cfg: &R,
+    v: [&ScreenVertex<N>; 3],
+    rows: (i64, i64),
+    width: i32,
+) -> Option<Setup> {
     let pt = |v: &ScreenVertex<N>| (i64::from(v.x), i64::from(v.y));
     let (mut p, mut order) = ([pt(v[0]), pt(v[1]), pt(v[2])], [0usize, 1, 2]);
     let mut area =
@@ -346,14 +365,11 @@ pub(super) fn setup<R: RasterCfg, const N: usize, T: Target>(
     // Rows whose centre lies in [ymin, ymax), clipped to the target's band.
     let ymin = p.iter().map(|q| q.1).min().unwrap_or(0);
     let ymax = p.iter().map(|q| q.1).max().unwrap_or(0);
-    let rows = target.rows();
-    let band = depth.rows();
-    let row_lo = ceil_shr(ymin - half, cfg.sub_bits()).max(i64::from(rows.start.max(band.start)));
-    let row_hi = ceil_shr(ymax - half, cfg.sub_bits()).min(i64::from(rows.end.min(band.end)));
+    let row_lo = ceil_shr(ymin - half, cfg.sub_bits()).max(rows.0);
+    let row_hi = ceil_shr(ymax - half, cfg.sub_bits()).min(rows.1);
     if row_lo >= row_hi {
         return None;
     }
-    let width = i32::from(target.width().min(depth.width()));
 
     // Split at the middle vertex: above it and below it each side is one edge, so a row
     // costs two edge steps. (For a convex triangle, the edge spanning a row is the one that
