@@ -242,29 +242,11 @@ pub(crate) fn plain_linear_span<const N: usize, P: Pixel, S: Shade<N, P>, const 
     zrow: &mut [u16],
     sp: &LinearSpan<N>,
 ) {
-    let LinearSpan {
-        mut z,
-        dz,
-        mut v,
-        d,
-        x0,
-        y,
-    } = *sp;
-    let mut x = x0;
+    let y = sp.y;
     if DEPTH {
-        for_each_pixel(N == 0, row, zrow, |p, zd| {
-            let zz = depth_of(z);
-            if zz < *zd {
-                *zd = zz;
-                *p = shade.pixel_packed(&v, x, y);
-            }
-            z = z.wrapping_add(dz);
-            for k in 0..N {
-                v[k] = v[k].wrapping_add(d[k]);
-            }
-            x = x.wrapping_add(1);
-        });
+        depth_span(row, zrow, sp, |v, x| shade.pixel_packed(v, x, y));
     } else {
+        let (mut v, d, mut x) = (sp.v, sp.d, sp.x0);
         for px in row.iter_mut() {
             *px = shade.pixel_packed(&v, x, y);
             for k in 0..N {
@@ -275,34 +257,101 @@ pub(crate) fn plain_linear_span<const N: usize, P: Pixel, S: Shade<N, P>, const 
     }
 }
 
-/// Calls `f` on the pixels of a span and their depths, in order, in the loop shape that suits
-/// the target (measured): on ARMv6-M, and for spans that step no attribute (`few_values`), a
-/// plain loop, which LLVM unrolls four times; elsewhere a
-/// loop stepped by a value LLVM cannot see, so that it cannot count the turns and does not
-/// unroll (unrolled, a Gouraud span on the M4F held more values than there are registers and
-/// spilled them: 35 instructions a pixel against 24).
+/// A depth-tested span of linear values (`sp`): `px(values, x)` at every pixel that passes,
+/// written with its depth.
+///
+/// The loop runs from the last pixel to the first, every value stepped back by one
+/// subtraction from its value there (`v + k·d` in wrapping arithmetic: the very value `k`
+/// forward steps give, so the pixels are those of a forward walk). Counting down, one index
+/// addresses both rows and ends the loop (measured on the M4F: two instructions a pixel
+/// fewer than a forward walk's pointers and counter).
+///
+/// Where the depth is non-negative at both ends of the span it is at every pixel between
+/// (it is linear), and the loop drops the clamp ([`depth_of`]); otherwise (a triangle
+/// touching the near plane, where gradient rounding may take the plane a few units below 0)
+/// the loop keeps it.
 #[inline(always)]
-fn for_each_pixel<P>(
-    few_values: bool,
+pub(crate) fn depth_span<P, const N: usize>(
     row: &mut [P],
     zrow: &mut [u16],
-    mut f: impl FnMut(&mut P, &mut u16),
+    sp: &LinearSpan<N>,
+    mut px: impl FnMut(&[i32; N], u16) -> P,
 ) {
-    if crate::math::ARMV6M || few_values {
+    if crate::math::ARMV6M && N > 0 {
+        // Forward and clamped on ARMv6-M: there the back walk's set-up (a multiply per value
+        // and span) outweighed its gain per pixel on S1's short spans (measured: S1 +1.6%).
+        let (mut z, mut v, mut x) = (sp.z, sp.v, sp.x0);
         for (p, zd) in row.iter_mut().zip(zrow.iter_mut()) {
-            f(p, zd);
+            let zz = depth_of(z);
+            if zz < *zd {
+                *zd = zz;
+                *p = px(&v, x);
+            }
+            z = z.wrapping_add(sp.dz);
+            for (v, d) in v.iter_mut().zip(sp.d) {
+                *v = v.wrapping_add(d);
+            }
+            x = x.wrapping_add(1);
         }
         return;
     }
     let n = row.len().min(zrow.len());
     let (row, zrow) = (&mut row[..n], &mut zrow[..n]);
-    let one = core::hint::black_box(1);
-    let mut i = 0;
-    while i < n {
-        f(&mut row[i], &mut zrow[i]);
-        i += one;
+    let Some(k) = n.checked_sub(1) else {
+        return;
+    };
+    // Spans are at most `u16::MAX` pixels long.
+    let k = k as i32;
+    let z = sp.z.wrapping_add(sp.dz.wrapping_mul(k));
+    let v = core::array::from_fn(|j| sp.v[j].wrapping_add(sp.d[j].wrapping_mul(k)));
+    let at = (z, sp.dz, v, sp.d, sp.x0);
+    if sp.z >= 0 && z >= 0 {
+        depth_loop::<P, N, false>(row, zrow, at, px);
+    } else {
+        depth_loop::<P, N, true>(row, zrow, at, px);
     }
 }
+
+/// [`depth_span`]'s loop, from the values `(z, dz, v, d, x0)` at the last pixel; `CLAMP`:
+/// the depth may be negative. `row` and `zrow` have the same length.
+#[inline(always)]
+fn depth_loop<P, const N: usize, const CLAMP: bool>(
+    row: &mut [P],
+    zrow: &mut [u16],
+    (mut z, dz, mut v, d, x0): (i32, i32, [i32; N], [i32; N], u16),
+    mut px: impl FnMut(&[i32; N], u16) -> P,
+) {
+    let mut i = row.len().min(zrow.len());
+    while i > 0 {
+        i -= 1;
+        // In 32 bits, compared unshortened: a shifted compare on ARM, and beyond the 16-bit
+        // range (which a covered pixel never reaches) the test fails rather than wraps.
+        let zz = if CLAMP { z.max(0) } else { z } as u32 >> (Z_FRAC + F);
+        if zz < u32::from(zrow[i]) {
+            zrow[i] = zz as u16;
+            row[i] = px(&v, x0.wrapping_add(i as u16));
+        } else {
+            // Laid out aside, so that a drawn pixel runs straight through (one branch fewer).
+            cold();
+        }
+        if !crate::math::ARMV6M {
+            // Not unrolled: unrolled, LLVM kept a copy of every step per lane and spilled
+            // them (measured on the M4F, Gouraud: 35 instructions a pixel against 24). An
+            // empty asm statement costs no instruction and, being a call, keeps LLVM's
+            // ARM unroller off the loop.
+            core::hint::black_box(());
+        }
+        z = z.wrapping_sub(dz);
+        for k in 0..N {
+            v[k] = v[k].wrapping_sub(d[k]);
+        }
+    }
+}
+
+/// Marks the branch that calls it as the unlikely one (a stable `core::hint::cold_path`).
+#[cold]
+#[inline(always)]
+fn cold() {}
 
 /// Depth at a pixel from its stepped value: the plane's value may fall a few units below 0
 /// through gradient rounding.
@@ -336,6 +385,25 @@ impl<P: Pixel> Shade<0, P> for Flat {
     }
     fn constant(&self) -> Option<P> {
         (!P::DITHERED).then(|| P::from_levels(self.0[0], self.0[1], self.0[2], 0, 0))
+    }
+
+    /// The colour made once, outside the loop, unless the format dithers: the loop then
+    /// only tests depths and stores. Out of line but on ARMv6-M, as for Gouraud (measured on
+    /// the M4F: inlined into the row loop, 14.1 instructions a pixel; out of line, 10.2).
+    #[cfg_attr(
+        all(target_arch = "arm", not(target_has_atomic = "32")),
+        inline(always)
+    )]
+    #[cfg_attr(
+        not(all(target_arch = "arm", not(target_has_atomic = "32"))),
+        inline(never)
+    )]
+    fn linear_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<0>) {
+        match self.constant() {
+            Some(c) if DEPTH => depth_span(row, zrow, sp, |_, _| c),
+            Some(c) => row.fill(c),
+            None => plain_linear_span::<0, P, Self, DEPTH>(self, row, zrow, sp),
+        }
     }
 }
 
@@ -394,7 +462,7 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
             return (v, d);
         }
         let (fr, fb) = (half_frac(P::SCALE[0]), half_frac(P::SCALE[2]));
-        let pack = |r: i32, b: i32| (r << 16).wrapping_add(b);
+        let pack = |r: i32, b: i32| (b << 16).wrapping_add(r);
         let rb = pack(v[0] >> (GOURAUD_FRAC - fr), v[2] >> (GOURAUD_FRAC - fb));
         let drb = pack(to_frac(d[0], fr), to_frac(d[2], fb));
         ([rb, v[1], 0], [drb, d[1], 0])
@@ -405,14 +473,21 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
         if !packs::<P>() {
             return self.pixel(a, x, y);
         }
-        let (fr, fb) = (half_frac(P::SCALE[0]), half_frac(P::SCALE[2]));
         let (rb, g) = (a[0] as u32, a[1] as u32);
-        let bmask = (1u32 << (16 - fb)) - 1;
-        P::from_levels(rb >> (16 + fr), g >> GOURAUD_FRAC, (rb >> fb) & bmask, x, y)
+        if P::SCALE[0] == 31 && P::SCALE[1] == 63 && P::SCALE[2] == 31 {
+            // Red's integer part already sits in bits 15–11 of the word, blue's in 31–27:
+            // two operations and green's field make the RGB565 word.
+            let bits = (rb & 0xF800) | (rb >> 27) | (((g >> GOURAUD_FRAC) & 0x3F) << 5);
+            return P::from_rgb565(bits, x, y);
+        }
+        let (fr, fb) = (half_frac(P::SCALE[0]), half_frac(P::SCALE[2]));
+        let rmask = (1u32 << (16 - fr)) - 1;
+        P::from_levels((rb >> fr) & rmask, g >> GOURAUD_FRAC, rb >> (16 + fb), x, y)
     }
 
     /// Linear spans into formats with 5-bit red and blue ([`packs`]) step them in one word
-    /// ([`Shade::pack`]), each in a 16-bit half with 11 fractional bits, by one addition: the word is the integer `r·2¹⁶ + b`, exact, and since both stay within
+    /// ([`Shade::pack`]), each in a 16-bit half with 11 fractional bits, by one addition:
+    /// the word is the integer `b·2¹⁶ + r`, exact, and since both stay within
     /// `[0, 2¹⁶)` at covered pixels (the half-level bias keeps them above 0, clamped colours
     /// below the top) each half is its channel. Green keeps its own word at full precision.
     /// The span starts from the exact values, truncated (which keeps their integer parts);
@@ -431,30 +506,81 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
         if !packs::<P>() {
             return plain_linear_span::<3, P, Self, DEPTH>(self, row, zrow, sp);
         }
-        let (mut rb, drb) = (sp.v[0], sp.d[0]);
-        let (mut g, dg) = (sp.v[1], sp.d[1]);
-        let (mut z, dz, y) = (sp.z, sp.dz, sp.y);
-        let mut x = sp.x0;
-        let px = |rb: i32, g: i32, x: u16| self.pixel_packed(&[rb, g, 0], x, y);
         if DEPTH {
-            for_each_pixel(false, row, zrow, |p, zd| {
+            let sp2 = LinearSpan {
+                z: sp.z,
+                dz: sp.dz,
+                v: [sp.v[0], sp.v[1]],
+                d: [sp.d[0], sp.d[1]],
+                x0: sp.x0,
+                y: sp.y,
+            };
+            depth_span(row, zrow, &sp2, |v, x| {
+                self.pixel_packed(&[v[0], v[1], 0], x, sp.y)
+            });
+        } else {
+            plain_linear_span::<3, P, Self, DEPTH>(self, row, zrow, sp);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::test_rng::Rng;
+
+    /// The back walk of [`depth_span`] draws what a forward walk with the clamped depth of
+    /// every pixel draws, including spans whose depth dips below 0 at one end.
+    #[test]
+    fn back_walk_equals_forward_walk() {
+        let mut rng = Rng(11);
+        for case in 0..8000 {
+            let n = rng.range(0, 300) as usize;
+            // Depths a covered pixel takes: 0..=65535 and a few units beyond from gradient
+            // rounding; a third of the spans start or end just below 0.
+            let unit = 1i64 << (Z_FRAC + F);
+            let mut depth = || match rng.range(0, 3) {
+                0 => rng.range(-40, 40),
+                _ => rng.range(0, 65536 * unit),
+            };
+            let (z, end) = (depth(), depth());
+            let dz = ((end - z) / (n as i64 - 1).max(1)) as i32;
+            let z = z as i32;
+            let v = [rng.range(-1 << 30, 1 << 30) as i32, rng.next() as i32];
+            let d = [rng.range(-1 << 20, 1 << 20) as i32, rng.next() as i32 >> 8];
+            let sp = LinearSpan {
+                z,
+                dz,
+                v,
+                d,
+                x0: rng.range(0, 100) as u16,
+                y: 3,
+            };
+            let mut zinit = [0u16; 300];
+            for zi in zinit.iter_mut() {
+                *zi = rng.range(0, 65536) as u16;
+            }
+            let px = |v: &[i32; 2], x: u16| (v[0] ^ v[1].rotate_left(7) ^ i32::from(x)) as u32;
+            let (mut row, mut zrow) = ([0u32; 300], zinit);
+            depth_span(&mut row[..n], &mut zrow[..n], &sp, px);
+            let (mut want, mut wz) = ([0u32; 300], zinit);
+            let (mut z, mut v) = (sp.z, sp.v);
+            for (i, (w, zd)) in want.iter_mut().zip(wz.iter_mut()).take(n).enumerate() {
                 let zz = depth_of(z);
                 if zz < *zd {
                     *zd = zz;
-                    *p = px(rb, g, x);
+                    *w = px(&v, sp.x0 + i as u16);
                 }
                 z = z.wrapping_add(dz);
-                rb = rb.wrapping_add(drb);
-                g = g.wrapping_add(dg);
-                x = x.wrapping_add(1);
-            });
-        } else {
-            for p in row.iter_mut() {
-                *p = px(rb, g, x);
-                rb = rb.wrapping_add(drb);
-                g = g.wrapping_add(dg);
-                x = x.wrapping_add(1);
+                for (v, d) in v.iter_mut().zip(d) {
+                    *v = v.wrapping_add(d);
+                }
             }
+            assert!(
+                row == want && zrow == wz,
+                "case {case}: {n} pixels from z {}",
+                sp.z
+            );
         }
     }
 }

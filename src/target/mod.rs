@@ -10,6 +10,7 @@ mod raw;
 pub use eg::{DrawTargetSpans, FlushStats};
 
 use core::ops::Range;
+use embedded_graphics_core::pixelcolor::raw::RawU16;
 use embedded_graphics_core::pixelcolor::{BinaryColor, Gray8, Rgb565, Rgb888};
 use embedded_graphics_core::prelude::{GrayColor, RgbColor};
 
@@ -25,6 +26,14 @@ pub trait Pixel: Copy {
     /// The pixel from levels (each within `SCALE`), at screen position `(x, y)` (for
     /// formats that dither).
     fn from_levels(r: u32, g: u32, b: u32, x: u16, y: u16) -> Self;
+    /// The pixel from an RGB565 word in the low 16 bits of `bits` (red in bits 15–11, green
+    /// 10–5, blue 4–0; higher bits are ignored), for formats with `SCALE == [31, 63, 31]`:
+    /// Gouraud spans into such formats assemble the word directly. The default takes the
+    /// three fields to [`Pixel::from_levels`].
+    #[inline(always)]
+    fn from_rgb565(bits: u32, x: u16, y: u16) -> Self {
+        Self::from_levels((bits >> 11) & 0x1F, (bits >> 5) & 0x3F, bits & 0x1F, x, y)
+    }
 }
 
 impl Pixel for Rgb565 {
@@ -32,6 +41,10 @@ impl Pixel for Rgb565 {
     #[inline(always)]
     fn from_levels(r: u32, g: u32, b: u32, _: u16, _: u16) -> Self {
         Rgb565::new(r as u8, g as u8, b as u8)
+    }
+    #[inline(always)]
+    fn from_rgb565(bits: u32, _: u16, _: u16) -> Self {
+        Rgb565::from(RawU16::new(bits as u16))
     }
 }
 
