@@ -549,6 +549,70 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     }
 }
 
+/// One directional light under [`Lighting::is_directional`] lighting, its values copied out
+/// of the light list for per-pixel evaluation (see [`Lighting::directional_one`]).
+#[derive(Clone, Copy)]
+pub(crate) struct DirectionalOne<'a, const K: usize> {
+    l: V3,
+    h: V3,
+    /// `ke + ga·ka + la·ka` in Q15: the terms that do not depend on the normal.
+    base: [u32; 3],
+    dif: [u32; 3],
+    spe: [u32; 3],
+    shine: &'a PowTable<K>,
+}
+
+impl<const L: usize, const K: usize> Lighting<L, K> {
+    /// The lighting as one directional light, if it [`Lighting::is_directional`] with exactly
+    /// one light: per pixel, [`DirectionalOne::shade`] then needs neither the light list nor
+    /// a call.
+    pub(crate) fn directional_one(&self) -> Option<DirectionalOne<'_, K>> {
+        let [light] = self.lights.as_slice() else {
+            return None;
+        };
+        let Source::Directional { l, h: Some(h) } = light.source else {
+            return None;
+        };
+        if !self.directional {
+            return None;
+        }
+        Some(DirectionalOne {
+            l,
+            h,
+            // Both below 2¹⁷: the sum does not saturate, as in `shade_directional`.
+            base: [0, 1, 2].map(|i| self.base[i].saturating_add(light.amb[i])),
+            dif: light.dif,
+            spe: light.spe,
+            shine: &self.shine,
+        })
+    }
+}
+
+impl<const K: usize> DirectionalOne<'_, K> {
+    /// [`Lighting::shade_directional`] for this one light, bit for bit: its channel sum
+    /// `base + ((amb·2¹⁵ + dif·d + spe·s + 2¹⁴) >> 15)` equals
+    /// `(base + amb) + ((dif·d + spe·s + 2¹⁴) >> 15)`, `amb·2¹⁵` being a multiple of 2¹⁵,
+    /// and no partial sum saturates (each stays below 2¹⁸).
+    #[inline(always)]
+    pub(crate) fn shade(&self, n: V3) -> [u32; 3] {
+        let ndl30 = n.dot_q30(self.l);
+        let ndl = (ndl30 + (1 << 14)) >> 15;
+        let (dif, spec) = if ndl30 > GATE_Q30 {
+            let h = self.h;
+            (
+                ndl.min(ONE) as u32,
+                self.shine.eval(n.dot(h), || n.cross_sq(h)),
+            )
+        } else {
+            (ndl.clamp(0, ONE) as u32, 0)
+        };
+        [0, 1, 2].map(|i| {
+            let t = (self.dif[i] * dif + self.spe[i] * spec + (1 << 14)) >> 15;
+            (self.base[i] + t).min(ONE as u32)
+        })
+    }
+}
+
 /// One light's diffuse and specular factors (Q15) from its interpolated quadratic Phong terms
 /// (`N·L` in Q29 and the specular argument, see [`Lighting::quadratic_terms`]), or `None`
 /// where `N·L ≤ 0` and the light adds only its ambient term.

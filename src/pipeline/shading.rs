@@ -7,14 +7,27 @@
 use super::config::Config;
 use super::{area2, FlatNormal, FrontFace, PhongEval, RasterOf, Renderer, Shading};
 use crate::clip::ScreenVertex;
-use crate::light::{Lighting, QuadShade};
+use crate::light::{DirectionalOne, Lighting, QuadShade};
 use crate::math::{normalize, normalize_near_unit, V3};
 use crate::raster::{self, Flat, Gouraud, LinearSpan, RasterCfg, Shade, F, LEVEL_BIAS, LEVEL_FRAC};
 use crate::target::{pixel_from_q15, DepthBuffer, Pixel, Target};
 
 /// Phong shading of a unit normal (no position needed); `DIR`: the lighting is directional
-/// and only that path is linked.
-struct PhongDir<'a, const L: usize, const K: usize, const DIR: bool>(&'a Lighting<L, K>);
+/// and only that path is linked. `one`: the lighting as its one directional light, where it
+/// is that ([`Lighting::directional_one`]), evaluated inline.
+struct PhongDir<'a, const L: usize, const K: usize, const DIR: bool> {
+    lighting: &'a Lighting<L, K>,
+    one: Option<DirectionalOne<'a, K>>,
+}
+
+impl<'a, const L: usize, const K: usize, const DIR: bool> PhongDir<'a, L, K, DIR> {
+    fn new(lighting: &'a Lighting<L, K>) -> Self {
+        PhongDir {
+            lighting,
+            one: lighting.directional_one(),
+        }
+    }
+}
 
 impl<P: Pixel, const L: usize, const K: usize, const DIR: bool> Shade<3, P>
     for PhongDir<'_, L, K, DIR>
@@ -23,9 +36,9 @@ impl<P: Pixel, const L: usize, const K: usize, const DIR: bool> Shade<3, P>
     fn pixel(&self, a: &[i32; 3], x: u16, y: u16) -> P {
         let n = normalize_near_unit(V3::new(a[0], a[1], a[2]), F);
         let c = if DIR {
-            self.0.shade_unit_directional(n)
+            self.lighting.shade_unit_directional(n)
         } else {
-            self.0.shade_unit(V3::ZERO, n)
+            self.lighting.shade_unit(V3::ZERO, n)
         };
         pixel_from_q15(c, x, y)
     }
@@ -33,7 +46,13 @@ impl<P: Pixel, const L: usize, const K: usize, const DIR: bool> Shade<3, P>
     // Out of line on every target: the lighting per pixel dwarfs a call.
     #[inline(never)]
     fn linear_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<3>) {
-        raster::plain_linear_span::<3, P, Self, DEPTH>(self, row, zrow, sp);
+        match &self.one {
+            Some(one) if DEPTH => raster::depth_span(row, zrow, sp, |a, x| {
+                let n = normalize_near_unit(V3::new(a[0], a[1], a[2]), F);
+                pixel_from_q15(one.shade(n), x, sp.y)
+            }),
+            _ => raster::plain_linear_span::<3, P, Self, DEPTH>(self, row, zrow, sp),
+        }
     }
 }
 
@@ -223,10 +242,10 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                     });
                     let v = [&v[0], &v[1], &v[2]];
                     if self.config.directional_only() {
-                        let sh = PhongDir::<L, K, true>(self.lighting);
+                        let sh = PhongDir::<L, K, true>::new(self.lighting);
                         raster::triangle(&cfg, v, target, depth, &sh);
                     } else {
-                        let sh = PhongDir::<L, K, false>(self.lighting);
+                        let sh = PhongDir::<L, K, false>::new(self.lighting);
                         raster::triangle(&cfg, v, target, depth, &sh);
                     }
                 }

@@ -18,7 +18,9 @@ mod setup;
 mod span;
 
 pub(crate) use quadratic::triangle_quadratic;
-pub(crate) use span::{plain_linear_span, Flat, Gouraud, LinearSpan, LEVEL_BIAS, LEVEL_FRAC};
+pub(crate) use span::{
+    depth_span, plain_linear_span, Flat, Gouraud, LinearSpan, LEVEL_BIAS, LEVEL_FRAC,
+};
 
 use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Pixel, Target};
