@@ -162,7 +162,8 @@ pub(crate) fn normalize(v: V3) -> V3 {
 #[inline(always)]
 pub(crate) fn normalize_near_unit(v: V3, frac: u32) -> V3 {
     let s = V3::new(v.x >> frac, v.y >> frac, v.z >> frac);
-    let big = |c: i32| c.unsigned_abs() > 1 << 15;
+    // `|c| > 2¹⁵` as one unsigned compare of `c + 2¹⁵` (below -2¹⁵ it wraps above 2¹⁶).
+    let big = |c: i32| c.wrapping_add(1 << 15) as u32 > 1 << 16;
     if big(s.x) || big(s.y) || big(s.z) {
         return normalize(v);
     }
