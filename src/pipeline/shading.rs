@@ -47,7 +47,7 @@ impl<P: Pixel, const L: usize, const K: usize, const DIR: bool> Shade<3, P>
     #[inline(never)]
     fn linear_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<3>) {
         match &self.one {
-            Some(one) if DEPTH => raster::depth_span(row, zrow, sp, |a, x| {
+            Some(one) if DEPTH => raster::depth_span::<P, 3, HEAVY>(row, zrow, sp, |a, x| {
                 let n = normalize_near_unit(V3::new(a[0], a[1], a[2]), F);
                 pixel_from_q15(one.shade(n), x, sp.y)
             }),
@@ -55,6 +55,11 @@ impl<P: Pixel, const L: usize, const K: usize, const DIR: bool> Shade<3, P>
         }
     }
 }
+
+/// Whether the one-light Phong span keeps a single loop ([`raster::depth_span`]'s `HEAVY`),
+/// with the pixel inlined: on RV32 (measured: fill-Phong 209.7 -> 193.4 instructions a pixel),
+/// not on ARM, where the pixel called out of line spilled less (M4F: 182.4 against 190.1).
+const HEAVY: bool = !cfg!(target_arch = "arm");
 
 /// Triangles smaller than this many pixels are Phong shaded exactly even with
 /// [`PhongEval::Quadratic`]: their fit would cost more than it saves.

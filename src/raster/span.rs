@@ -244,7 +244,7 @@ pub(crate) fn plain_linear_span<const N: usize, P: Pixel, S: Shade<N, P>, const 
 ) {
     let y = sp.y;
     if DEPTH {
-        depth_span(row, zrow, sp, |v, x| shade.pixel_packed(v, x, y));
+        depth_span::<P, N, false>(row, zrow, sp, |v, x| shade.pixel_packed(v, x, y));
     } else {
         let (mut v, d, mut x) = (sp.v, sp.d, sp.x0);
         for px in row.iter_mut() {
@@ -269,9 +269,11 @@ pub(crate) fn plain_linear_span<const N: usize, P: Pixel, S: Shade<N, P>, const 
 /// Where the depth is non-negative at both ends of the span it is at every pixel between
 /// (it is linear), and the loop drops the clamp ([`depth_of`]); otherwise (a triangle
 /// touching the near plane, where gradient rounding may take the plane a few units below 0)
-/// the loop keeps it.
+/// the loop keeps it. `HEAVY`: the pixel costs far more than the clamp, and the loop keeps
+/// it everywhere: one loop, into which LLVM then inlines the pixel (with two loops it calls
+/// a large pixel out of line).
 #[inline(always)]
-pub(crate) fn depth_span<P, const N: usize>(
+pub(crate) fn depth_span<P, const N: usize, const HEAVY: bool>(
     row: &mut [P],
     zrow: &mut [u16],
     sp: &LinearSpan<N>,
@@ -288,8 +290,10 @@ pub(crate) fn depth_span<P, const N: usize>(
                 *p = px(&v, x);
             }
             z = z.wrapping_add(sp.dz);
-            for (v, d) in v.iter_mut().zip(sp.d) {
-                *v = v.wrapping_add(d);
+            // Indexed: stepped through a zip, S1 cost 1% more on the M0 (measured).
+            #[allow(clippy::needless_range_loop)]
+            for k in 0..N {
+                v[k] = v[k].wrapping_add(sp.d[k]);
             }
             x = x.wrapping_add(1);
         }
@@ -305,7 +309,9 @@ pub(crate) fn depth_span<P, const N: usize>(
     let z = sp.z.wrapping_add(sp.dz.wrapping_mul(k));
     let v = core::array::from_fn(|j| sp.v[j].wrapping_add(sp.d[j].wrapping_mul(k)));
     let at = (z, sp.dz, v, sp.d, sp.x0);
-    if sp.z >= 0 && z >= 0 {
+    if HEAVY {
+        depth_loop::<P, N, true>(row, zrow, at, px);
+    } else if sp.z >= 0 && z >= 0 {
         depth_loop::<P, N, false>(row, zrow, at, px);
     } else {
         depth_loop::<P, N, true>(row, zrow, at, px);
@@ -400,7 +406,7 @@ impl<P: Pixel> Shade<0, P> for Flat {
     )]
     fn linear_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<0>) {
         match self.constant() {
-            Some(c) if DEPTH => depth_span(row, zrow, sp, |_, _| c),
+            Some(c) if DEPTH => depth_span::<P, 0, false>(row, zrow, sp, |_, _| c),
             Some(c) => row.fill(c),
             None => plain_linear_span::<0, P, Self, DEPTH>(self, row, zrow, sp),
         }
@@ -515,7 +521,7 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
                 x0: sp.x0,
                 y: sp.y,
             };
-            depth_span(row, zrow, &sp2, |v, x| {
+            depth_span::<P, 2, false>(row, zrow, &sp2, |v, x| {
                 self.pixel_packed(&[v[0], v[1], 0], x, sp.y)
             });
         } else {
@@ -562,7 +568,13 @@ mod tests {
             }
             let px = |v: &[i32; 2], x: u16| (v[0] ^ v[1].rotate_left(7) ^ i32::from(x)) as u32;
             let (mut row, mut zrow) = ([0u32; 300], zinit);
-            depth_span(&mut row[..n], &mut zrow[..n], &sp, px);
+            let (mut row2, mut zrow2) = ([0u32; 300], zinit);
+            depth_span::<u32, 2, false>(&mut row[..n], &mut zrow[..n], &sp, px);
+            depth_span::<u32, 2, true>(&mut row2[..n], &mut zrow2[..n], &sp, px);
+            assert!(
+                row == row2 && zrow == zrow2,
+                "case {case}: heavy loop differs"
+            );
             let (mut want, mut wz) = ([0u32; 300], zinit);
             let (mut z, mut v) = (sp.z, sp.v);
             for (i, (w, zd)) in want.iter_mut().zip(wz.iter_mut()).take(n).enumerate() {
