@@ -263,8 +263,8 @@ pub(crate) fn plain_linear_span<const N: usize, P: Pixel, S: Shade<N, P>, const 
 /// The loop runs from the last pixel to the first, every value stepped back by one
 /// subtraction from its value there (`v + k·d` in wrapping arithmetic: the very value `k`
 /// forward steps give, so the pixels are those of a forward walk). Counting down, one index
-/// addresses both rows and ends the loop (measured on the M4F: two instructions a pixel
-/// fewer than a forward walk's pointers and counter).
+/// addresses both rows and ends the loop (in the M4F's code: two instructions a pixel fewer
+/// than a forward walk's two pointers and counter).
 ///
 /// Where the depth is non-negative at both ends of the span it is at every pixel between
 /// (it is linear), and the loop drops the clamp ([`depth_of`]); otherwise (a triangle
