@@ -20,7 +20,9 @@ mod span;
 
 pub(crate) use quadratic::triangle_quadratic;
 pub(crate) use resume::{setup_walk, Walk};
-pub(crate) use span::{plain_linear_span, Flat, Gouraud, LinearSpan, LEVEL_BIAS, LEVEL_FRAC};
+pub(crate) use span::{
+    depth_span, plain_linear_span, Flat, Gouraud, LinearSpan, LEVEL_BIAS, LEVEL_FRAC,
+};
 
 use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Pixel, Target};
