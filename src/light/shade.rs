@@ -340,6 +340,43 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
         [n.dot_q30(l) >> 1, spec]
     }
 
+    /// For quadratic Phong's error bound: the unit vector `A` of light `j` whose cosine with
+    /// the normal bounds the specular cosine (the half vector; for the reflection form the
+    /// bisector of `L` and `V`, with `L·V` in Q15, where `R·V ≤ max(N·A, 0)²·(1 + L·V) − L·V`).
+    pub(crate) fn quadratic_axis(&self, j: usize) -> Option<(V3, Option<i32>)> {
+        let Source::Directional { l, h } = self.lights.get(j)?.source else {
+            return None;
+        };
+        match h {
+            Some(h) if self.half_vector => Some((h, None)),
+            _ => {
+                let s = V3::new(l.x, l.y, l.z + ONE);
+                let a = if s == V3::ZERO {
+                    V3::new(0, 0, ONE)
+                } else {
+                    normalize(s)
+                };
+                Some((a, Some(l.z)))
+            }
+        }
+    }
+
+    /// The specular argument of [`Lighting::quadratic_terms`] at specular cosine `c` (Q15);
+    /// `true` with it if the argument is a table position, whose power falls as it grows.
+    pub(crate) fn quadratic_arg(&self, c: i32) -> (i32, bool) {
+        let c = c.clamp(-ONE, ONE);
+        match self.shine.kind() {
+            PowKind::One => (0, false),
+            PowKind::Linear => (c << 14, false),
+            PowKind::Dot => (self.shine.index_of((ONE - c) as u32), true),
+            PowKind::Cross => {
+                let sin2 = (1u32 << 30) - (c * c) as u32;
+                let arg = if c > 0 { sin2 } else { (2u32 << 30) - sin2 };
+                (self.shine.index_of(arg), true)
+            }
+        }
+    }
+
     /// How far apart (Q15 colour, the largest channel) the colours of light `j` are from its
     /// terms `a` and `b` (as from [`Lighting::quadratic_terms`]): quadratic Phong's check of
     /// its fit against the exact terms.

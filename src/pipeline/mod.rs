@@ -7,6 +7,7 @@
 //! from the cache ([`Renderer::draw_processed`]) as often as there are bands.
 
 pub mod config;
+mod quad_bound;
 mod shading;
 
 use crate::clip::{clip_polygon, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES, MAX_POLY};
@@ -72,10 +73,16 @@ pub enum PhongEval {
     /// through their exact values at the corners and at the edge midpoints, and stepped by two
     /// additions each per pixel; the power is a table read.
     ///
-    /// Each triangle's fit is checked against the exact lighting at four more points (the
-    /// centroid, where a cubic's interior error peaks, and a quarter of the way along each
-    /// edge): if the colours differ there by more than `tolerance` eighths of an 8-bit level,
-    /// the triangle is evaluated exactly instead. `u8::MAX` skips the check.
+    /// Each triangle's fit is bounded before it is drawn: the fit's remainder per term
+    /// (estimated from ten more points, twice its largest value there), amplified by the
+    /// power's slope at the triangle's peak (the largest specular cosine over the corner
+    /// normals' spherical triangle, found exactly), summed over the lights. If that bound
+    /// exceeds `tolerance` eighths of an 8-bit level, the triangle is evaluated exactly
+    /// instead. The bound is an estimate (the remainder is sampled): over 1 000 seeded random
+    /// scenes with coarse meshes, close-ups, grazing views and shininess up to 128
+    /// (`tests/phong_quadratic_bound.rs`) no pixel was further from exact Phong than the
+    /// tolerance plus one level of rounding, apart from pixels at the `N·L > 0` gate, where
+    /// the specular term switches off. `u8::MAX` skips the check.
     ///
     /// For directional lights without spot cones and an infinite viewer (the terms then depend
     /// on the normal alone), up to 4 lights; other lightings, triangles under 12 pixels (where

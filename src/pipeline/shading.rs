@@ -290,39 +290,8 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             }
         }
         if let Some(tol) = tol {
-            // The quadratic at the check points from its Lagrange form (weights in ninths and
-            // eighths), against the exact terms there.
-            let v = |q: &[i32; 6], i: usize| i64::from(q[i]);
-            let centroid = |q: &[i32; 6]| {
-                let sum = -(v(q, 0) + v(q, 1) + v(q, 2)) + 4 * (v(q, 3) + v(q, 4) + v(q, 5));
-                (sum / 9) as i32
-            };
-            // A quarter of the way from corner i to corner j, along the edge with midpoint m.
-            let quarter = |q: &[i32; 6], i: usize, j: usize, m: usize| {
-                ((3 * v(q, i) - v(q, j) + 6 * v(q, m)) / 8) as i32
-            };
-            let checks: [([i64; 3], [usize; 3]); 4] = [
-                ([1, 1, 1], [0, 0, 0]),
-                ([3, 1, 0], [0, 1, 3]),
-                ([0, 3, 1], [1, 2, 4]),
-                ([1, 0, 3], [2, 0, 5]),
-            ];
-            for (k, (c, e)) in checks.iter().enumerate() {
-                let nc = at(*c);
-                let mut gap = 0u32;
-                for j in 0..N / 2 {
-                    let (qd, qs) = (&samples[2 * j], &samples[2 * j + 1]);
-                    let fit = if k == 0 {
-                        [centroid(qd), centroid(qs)]
-                    } else {
-                        [quarter(qd, e[0], e[1], e[2]), quarter(qs, e[0], e[1], e[2])]
-                    };
-                    let exact = self.lighting.quadratic_terms(j, nc);
-                    gap += self.lighting.quadratic_gap(j, exact, fit);
-                }
-                if gap > tol {
-                    return false;
-                }
+            if !super::quad_bound::within(self.lighting, &n, &samples, at, tol) {
+                return false;
             }
         }
         let sh = PhongQuad(self.lighting.quadratic_shade::<M>(T::Pixel::SCALE));
