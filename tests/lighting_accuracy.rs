@@ -118,6 +118,8 @@ fn random_light(rng: &mut Rng) -> Light {
         let cos_cutoff = match rng.below(10) {
             0 => 0.0,
             1 => 1.0,
+            // Narrow cones (0.3°–5°), where one Q15 step of the cosine is a wide angle.
+            2 | 3 => rng.range(0.3f64, 5.0).to_radians().cos(),
             _ => rng.f(),
         };
         l.spot = Some(Spot {
@@ -149,7 +151,9 @@ fn random_point(
             let al = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
             let axis = [axis[0] / al, axis[1] / al, axis[2] / al];
             let cc: f64 = spot.cos_cutoff.to_num::<f64>().min(1.0);
-            let ang = cc.acos() + rng.range(-0.01, 0.01);
+            // Within a tenth of the cutoff angle of a narrow cone, 0.01 rad of a wide one.
+            let w = (cc.acos() * 0.1).min(0.01);
+            let ang = cc.acos() + rng.range(-w, w);
             // A unit vector perpendicular to the axis.
             let r = rng.unit();
             let d = r[0] * axis[0] + r[1] * axis[1] + r[2] * axis[2];
@@ -303,6 +307,23 @@ fn within_one_level_of_the_reference_everywhere() {
         amplified
     );
     assert!(worst_err <= 1, "worst case:\n{}", worst.unwrap_or_default());
+    // The README's figures with their margins: a conversion that truncates instead of
+    // rounding keeps the max at 1 but halves the exact share and takes the mean to ½ level.
+    let exact_share = exact_channels as f64 / channels as f64;
+    let mean = total_err as f64 / channels as f64;
+    let points_exact = hist[0] as f64 / cases;
+    assert!(
+        exact_share >= 0.99,
+        "channels exact {exact_share:.4} (README: 99.5 %, margin 0.5 %)"
+    );
+    assert!(
+        points_exact >= 0.975,
+        "points exact {points_exact:.4} (README: 98.6 %, margin 1 %)"
+    );
+    assert!(
+        mean <= 0.01,
+        "mean error {mean:.4} (README: 0.005, margin 0.005)"
+    );
     // The suite must actually reach saturation, highlights and spots: guard the generator.
     assert!(hist[0] > 0 && hist[1] > 0);
 }

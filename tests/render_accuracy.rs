@@ -1,14 +1,18 @@
 //! Whole images against the f64 reference renderer: every demo scene in every shading mode.
 //!
 //! Requirements (8 bits per channel): coverage identical; flat and Gouraud within 1 level at
-//! every covered pixel; Phong within 2 levels everywhere with a mean error under 0.25 level.
+//! every covered pixel; Phong within 2 levels everywhere; in every mode the mean error and the
+//! share of exact channels within a stated margin of the README's figures.
 
 use microshade::pipeline::Shading;
 use microshade_scenes::{compare, render_fixed, render_reference, scene, SCENE_NAMES};
 
 const SIZE: u16 = 160;
 
-fn check(mode: Shading, max: u8, mean: f64) {
+/// `max`, `mean` and the smallest share of exact channels over the demo scenes: the README's
+/// table with a stated margin (mean + 0.01, exact share − 1 %), so that a biased rounding (the
+/// Gouraud bias cut from ½ to ¼ level: mean about ¼) fails clearly.
+fn check(mode: Shading, max: u8, mean: f64, exact: f64) {
     let mut rows = Vec::new();
     for name in SCENE_NAMES {
         let s = scene(name).expect("scene");
@@ -33,6 +37,7 @@ fn check(mode: Shading, max: u8, mean: f64) {
             c.worst_at
         );
         assert!(c.mean < mean, "{name} {mode:?}: mean {}", c.mean);
+        assert!(c.exact >= exact, "{name} {mode:?}: exact {}", c.exact);
     }
     for r in rows {
         println!("{r}");
@@ -41,15 +46,18 @@ fn check(mode: Shading, max: u8, mean: f64) {
 
 #[test]
 fn flat_within_one_level() {
-    check(Shading::Flat, 1, 0.25);
+    // README: mean 0.000–0.016, exact ≥ 98.39 %.
+    check(Shading::Flat, 1, 0.026, 0.9739);
 }
 
 #[test]
 fn gouraud_within_one_level() {
-    check(Shading::Gouraud, 1, 0.25);
+    // README: mean 0.0036–0.0060, exact ≥ 99.40 %.
+    check(Shading::Gouraud, 1, 0.016, 0.984);
 }
 
 #[test]
-fn phong_within_two_levels_mean_under_a_quarter() {
-    check(Shading::Phong, 2, 0.25);
+fn phong_within_two_levels_mean_near_the_readme() {
+    // README: mean 0.0040–0.0084, exact ≥ 99.16 %.
+    check(Shading::Phong, 2, 0.0184, 0.9816);
 }

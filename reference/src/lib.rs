@@ -224,9 +224,11 @@ fn pow(base: f64, exp: f64) -> f64 {
 /// `p` is the eye-space point, `n` the normal (any length, zero allowed), `back_facing` the
 /// facing flag used by two-sided lighting.
 ///
-/// `bias` shifts the model's only two discontinuous tests: the spot test becomes `cs >= cc + bias`
-/// and the specular gate becomes `N·L > bias`. bias = 0.0 is the exact model; callers evaluate
-/// with ±small bias to accept either side of a boundary within precision.
+/// `bias` (radians) shifts the model's only two discontinuous tests by an angle: the spot test
+/// becomes `angle(−L, axis) ≤ cutoff − bias` and the specular gate `angle(N, L) < 90° − bias`
+/// (`N·L > sin(bias)`). bias = 0.0 is the exact model; callers evaluate with ±small bias to
+/// accept either side of a boundary within precision. An angle, not a cosine: near a narrow
+/// cutoff one cosine step is a wide angle, and a cosine margin would hide a cone that wide.
 pub fn shade(
     model: &Model,
     lights: &[Light],
@@ -275,7 +277,12 @@ pub fn shade(
         let sp = match light.spot {
             Some(spot) if !is_directional || model.spot_on_directional => {
                 let cs = dot(neg(l), normalize(spot.direction));
-                if cs >= spot.cos_cutoff + bias {
+                let inside = if bias == 0.0 {
+                    cs >= spot.cos_cutoff
+                } else {
+                    cs.clamp(-1.0, 1.0).acos() <= spot.cos_cutoff.clamp(-1.0, 1.0).acos() - bias
+                };
+                if inside {
                     pow(cs.max(0.0), spot.exponent)
                 } else {
                     0.0
@@ -298,7 +305,7 @@ pub fn shade(
             }
         };
 
-        let spec = if n_dot_l > bias {
+        let spec = if n_dot_l > bias.sin() {
             pow(c.max(0.0), material.shininess)
         } else {
             0.0

@@ -66,8 +66,10 @@ pub fn fc(c: Rgb) -> [f64; 3] {
 pub use microshade_scenes::{ref_light, ref_material, ref_model};
 
 /// The margin by which the reference's two discontinuous tests are biased when the result
-/// lies on the other side of a boundary within the fixed-point precision.
-pub const BOUNDARY_MARGIN: f64 = 2e-4;
+/// lies on the other side of a boundary within the fixed-point precision: an angle (radians,
+/// 0.0057°), so that at a 2° cutoff it is a ninth of one Q15 step of the cosine (a cosine
+/// margin of 2·10⁻⁴ was 0.33° there and let a cone 4 steps wider pass).
+pub const BOUNDARY_MARGIN: f64 = 1e-4;
 
 /// One point evaluated both ways.
 pub struct Compared {
