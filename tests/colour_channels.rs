@@ -258,3 +258,24 @@ fn the_same_surface_drawn_twice_keeps_the_first() {
     }
     assert!(redrawn.is_empty(), "ties redrawn: {redrawn:#?}");
 }
+
+/// Every grey level through the 1-bit dither: over one 8 × 8 block exactly the thresholds
+/// `t` in `0..64` with `L > (t + ½)·255/64` are lit (counted in f64 here). The threshold is
+/// never an integer, so the comparison's strictness is pinned: at level 253, 63 pixels.
+#[test]
+fn binary_dither_lights_the_right_count_at_every_level() {
+    for level in 0..=255u32 {
+        let mut lit = 0;
+        for y in 0..8u16 {
+            for x in 0..8u16 {
+                lit += u32::from(
+                    BinaryColor::from_levels(level, level, level, x, y) == BinaryColor::On,
+                );
+            }
+        }
+        let want = (0..64)
+            .filter(|&t| f64::from(level) > (f64::from(t) + 0.5) * 255.0 / 64.0)
+            .count() as u32;
+        assert_eq!(lit, want, "level {level}");
+    }
+}
