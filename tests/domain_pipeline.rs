@@ -310,6 +310,11 @@ fn any_mesh_any_state_draws_without_panic_or_stray_writes() {
     eprintln!("rasterized, clipped, rejected, culled, quadratic: {totals:?}; {drawn} pixels");
     // The generator reaches every stage: the rasterizer, the clipper, rejection, culling and
     // quadratic Phong, not only the early exits.
-    assert!(totals.iter().all(|&t| t > 500), "{totals:?}");
+    // Quadratic Phong's per-triangle bound sends fewer triangles its way than the four-point
+    // check did (measured 360 here): 300 still shows the path is reached.
+    assert!(
+        totals[..4].iter().all(|&t| t > 500) && totals[4] > 300,
+        "{totals:?}"
+    );
     assert!(drawn > 100_000, "{drawn} pixels drawn in all");
 }
