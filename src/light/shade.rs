@@ -111,6 +111,14 @@ struct PreparedLight<const K: usize> {
     spot: Option<PreparedSpot<K>>,
 }
 
+impl<const K: usize> PreparedLight<K> {
+    /// Whether the light can add anything: with its three products zero, each channel's term
+    /// is `((0 + 2¹⁴) >> 15)·w …` = 0 whatever the weight, spot and geometry.
+    fn contributes(&self) -> bool {
+        self.amb != [0; 3] || self.dif != [0; 3] || self.spe != [0; 3]
+    }
+}
+
 /// Lights, material and light model prepared for per-point evaluation.
 ///
 /// `L` is the light capacity (default 8, OpenGL's minimum); `K` the number of entries in each
@@ -131,7 +139,15 @@ pub struct Lighting<const L: usize = 8, const K: usize = 128> {
     normal_only: bool,
     /// `normal_only` with Blinn's specular term (OpenGL's defaults): each light's weight is
     /// exactly one and its half vector fixed, so `shade_unit` takes a path with neither.
+    /// Judged on the active lights only (see `active`).
     directional: bool,
+    /// The lights the per-point code visits: `lights[..active]`. Preparation moves lights whose
+    /// three products with the material are all zero behind them (they add exactly 0); the
+    /// quadratic Phong fit still sees every light, so that its terms do not change.
+    active: usize,
+    /// Every active light's specular product `ls·ks` is zero: the specular power is not
+    /// evaluated (its product would be 0 whatever it is).
+    no_specular: bool,
 }
 
 fn mul_rgb(a: Rgb, b: Rgb) -> [u32; 3] {
@@ -190,6 +206,8 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             uses_position: false,
             normal_only: true,
             directional: true,
+            active: 0,
+            no_specular: true,
         }
     }
 
@@ -201,6 +219,29 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
         model: &LightModel,
         lights: &[Light],
         material: &Material,
+    ) -> Result<(), LightError> {
+        self.prepare_with(model, lights, material, true)
+    }
+
+    /// [`Lighting::prepare_into`] without the preparation's skips (zero terms, inactive
+    /// lights, constant attenuation): the general evaluation of every term, which the skips
+    /// must match to the bit. For tests and the benchmark's comparisons only.
+    #[doc(hidden)]
+    pub fn prepare_into_unskipped(
+        &mut self,
+        model: &LightModel,
+        lights: &[Light],
+        material: &Material,
+    ) -> Result<(), LightError> {
+        self.prepare_with(model, lights, material, false)
+    }
+
+    fn prepare_with(
+        &mut self,
+        model: &LightModel,
+        lights: &[Light],
+        material: &Material,
+        skip: bool,
     ) -> Result<(), LightError> {
         if K < 2 {
             return Err(LightError::TableTooSmall);
@@ -227,7 +268,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
                     let a = light.attenuation;
                     let clamp = model.clamp_attenuation;
                     let (kc, kl, kq) = (coeff(a.constant), coeff(a.linear), coeff(a.quadratic));
-                    let att = if kl.is_zero() && kq.is_zero() {
+                    let att = if skip && kl.is_zero() && kq.is_zero() {
                         Att::Const(att_weight(kc, clamp))
                     } else {
                         Att::Var { kc, kl, kq, clamp }
@@ -263,20 +304,38 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             let _ = self.lights.push(prepared);
         }
         // Directional sources carry their half vector exactly when the viewer is infinite.
-        let normal_only = self.lights.iter().all(|l| {
+        let normal_only = |l: &PreparedLight<K>| {
             l.spot.is_none() && matches!(l.source, Source::Directional { h: Some(_), .. })
-        });
-        self.normal_only = normal_only;
-        self.directional = normal_only && half_vector;
+        };
+        // Quadratic Phong's choice (and its number of terms) is made on every light: dropping
+        // one there would change the fit, not just skip a zero.
+        self.normal_only = self.lights.iter().all(normal_only);
+        self.active = self.lights.len();
+        if skip {
+            // A stable partition: the active lights keep their order (the sums are saturating
+            // additions of non-negative terms, so the order would not matter anyway).
+            let mut i = 0;
+            while i < self.active {
+                if self.lights[i].contributes() {
+                    i += 1;
+                } else {
+                    self.lights[i..self.active].rotate_left(1);
+                    self.active -= 1;
+                }
+            }
+        }
+        let active = &self.lights[..self.active];
+        self.directional = active.iter().all(normal_only) && half_vector;
+        self.no_specular = skip && active.iter().all(|l| l.spe == [0; 3]);
         self.base = [0, 1, 2].map(|i| ke[i] + ga_ka[i]);
         self.shine = PowTable::new(material.shininess);
         self.local_viewer = local_viewer;
         self.two_sided = model.two_sided;
         self.half_vector = half_vector;
         self.uses_position = local_viewer
-            || lights
+            || self.lights[..self.active]
                 .iter()
-                .any(|l| matches!(l.position, LightPosition::Positional(_)));
+                .any(|l| matches!(l.source, Source::Positional { .. }));
         Ok(())
     }
 
@@ -434,7 +493,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             V3::new(0, 0, ONE)
         };
         let mut sum = self.base;
-        for light in &self.lights {
+        for light in &self.lights[..self.active] {
             let (l, mut w, h) = match light.source {
                 Source::Directional { l, h } => (l, Weight::ONE, h),
                 Source::Positional { q, att } => {
@@ -475,7 +534,10 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             let ndl30 = n.dot_q30(l);
             let ndl = (ndl30 + (1 << 14)) >> 15;
             let (dif, spec) = if ndl30 > GATE_Q30 {
-                let spec = if self.half_vector {
+                // With every `ls·ks` zero the power's value is multiplied by 0.
+                let spec = if self.no_specular {
+                    0
+                } else if self.half_vector {
                     let h = match h {
                         Some(h) => h,
                         None => normalize(l.add(v)),
@@ -524,8 +586,11 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     /// the weight one (`((x·2^15 + 2^14) >> 15) << 0 = x`) and the stored half vector.
     #[inline(always)]
     pub(crate) fn shade_directional(&self, n: V3) -> [u32; 3] {
+        if self.no_specular {
+            return self.shade_diffuse(n);
+        }
         let mut sum = self.base;
-        for light in &self.lights {
+        for light in &self.lights[..self.active] {
             // Every source is such when `directional` is set.
             let Source::Directional { l, h: Some(h) } = light.source else {
                 continue;
@@ -546,6 +611,37 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             }
         }
         sum.map(|c| c.min(ONE as u32))
+    }
+
+    /// [`Lighting::shade_directional`] when no light has a specular product: its values with
+    /// `spec = 0`. Both of its diffuse cases are `ndl.clamp(0, ONE)` (above the gate `ndl ≥ 0`),
+    /// so the gate and the power drop out; the branch is taken once per point, not per light.
+    #[inline(always)]
+    fn shade_diffuse(&self, n: V3) -> [u32; 3] {
+        let mut sum = self.base;
+        for light in &self.lights[..self.active] {
+            let Source::Directional { l, .. } = light.source else {
+                continue;
+            };
+            let dif = ((n.dot_q30(l) + (1 << 14)) >> 15).clamp(0, ONE) as u32;
+            for (i, acc) in sum.iter_mut().enumerate() {
+                let inner = (light.amb[i] << 15) + light.dif[i] * dif;
+                *acc = acc.saturating_add((inner + (1 << 14)) >> 15);
+            }
+        }
+        sum.map(|c| c.min(ONE as u32))
+    }
+
+    /// Whether preparation found every specular product `ls·ks` zero, so that the specular
+    /// power is never evaluated.
+    pub fn skips_specular(&self) -> bool {
+        self.no_specular
+    }
+
+    /// The number of lights the per-point evaluation visits: those with a non-zero product
+    /// with the material (the others add exactly nothing and are skipped).
+    pub fn active_lights(&self) -> usize {
+        self.active
     }
 }
 
