@@ -15,6 +15,9 @@ pub struct Mesh<'a> {
     positions: &'a [Vec3],
     normals: &'a [Vec3],
     triangles: &'a [[u16; 3]],
+    /// The user's word that the mesh is closed and convex (see
+    /// [`Mesh::declare_closed_convex`]).
+    closed_convex: bool,
 }
 
 /// Why a mesh was rejected.
@@ -109,7 +112,32 @@ impl<'a> Mesh<'a> {
             positions,
             normals,
             triangles,
+            closed_convex: false,
         })
+    }
+
+    /// Declares the mesh closed (every edge shared by exactly two triangles, in opposite
+    /// directions) and convex (every vertex on or behind every face's plane), as
+    /// `microshade bake` detects and says in the file it writes. Nothing checks the word.
+    ///
+    /// Seen from outside with back-face culling ([`Cull::Back`](crate::pipeline::Cull)), such
+    /// a mesh's front faces do not overlap on screen, and the fill rule gives each pixel to
+    /// one of them: the image is the same with the depth test off
+    /// ([`Dynamic::depth_test`](crate::pipeline::config::Dynamic) `= false`, or
+    /// [`NoDepth`](crate::pipeline::config::NoDepth)), which saves the per-pixel test, and a
+    /// [`DepthBuffer::shared_row`](crate::target::DepthBuffer::shared_row) saves the depth
+    /// buffer's memory. This holds for one such mesh drawn alone on the background, with the
+    /// eye outside it (from inside every face is culled either way); `tests/skip.rs` checks it
+    /// bit for bit on the sphere and the convex shapes of [`shapes`].
+    pub const fn declare_closed_convex(mut self) -> Self {
+        self.closed_convex = true;
+        self
+    }
+
+    /// Whether the mesh was declared closed and convex ([`Mesh::declare_closed_convex`]): if
+    /// so, and it is drawn alone with back-face culling, it needs no depth test.
+    pub const fn is_closed_convex(&self) -> bool {
+        self.closed_convex
     }
 
     /// The vertex positions.

@@ -6,8 +6,10 @@
 
 mod eg;
 mod raw;
+mod rows;
 
 pub use eg::{DrawTargetSpans, FlushStats};
+pub use rows::{RowRuns, Rows};
 
 use core::ops::Range;
 use embedded_graphics_core::pixelcolor::{BinaryColor, Gray8, Rgb565, Rgb888};
@@ -150,11 +152,19 @@ fn check(len: usize, width: u16, rows: &Range<u16>) -> Result<(), BufferError> {
 
 /// A framebuffer over a caller-owned slice, row-major, holding rows `rows` of an image
 /// `width` pixels wide.
+///
+/// It records which rows are written (once per span, not per pixel), so that a frame that
+/// redraws a scene can [`clear_drawn`](Framebuffer::clear_drawn) only what the previous one
+/// drew, and a display driver can send only [`changed_rows`](Framebuffer::changed_rows).
 #[derive(Debug)]
 pub struct Framebuffer<'a, P> {
     data: &'a mut [P],
     width: u16,
     rows: Range<u16>,
+    /// Rows written since the last clear.
+    drawn: Rows,
+    /// Rows the last clear rewrote.
+    cleared: Rows,
 }
 
 impl<'a, P: Pixel> Framebuffer<'a, P> {
@@ -166,7 +176,15 @@ impl<'a, P: Pixel> Framebuffer<'a, P> {
     /// A band of the image: rows `rows` only.
     pub fn band(data: &'a mut [P], width: u16, rows: Range<u16>) -> Result<Self, BufferError> {
         check(data.len(), width, &rows)?;
-        Ok(Framebuffer { data, width, rows })
+        let h = rows.end - rows.start;
+        Ok(Framebuffer {
+            data,
+            width,
+            drawn: Rows::none(rows.start, h),
+            // Until the first clear the contents are the caller's: any row may differ.
+            cleared: Rows::all(rows.start, h),
+            rows,
+        })
     }
 
     /// Fills the held rows with one colour.
@@ -174,6 +192,41 @@ impl<'a, P: Pixel> Framebuffer<'a, P> {
         let n = usize::from(self.width) * usize::from(self.rows.end - self.rows.start);
         let n = n.min(self.data.len());
         fill_pixels(&mut self.data[..n], p);
+        let h = self.rows.end - self.rows.start;
+        self.cleared = Rows::all(self.rows.start, h);
+        self.drawn = Rows::none(self.rows.start, h);
+    }
+
+    /// Fills with one colour only the rows written since the last clear: the same contents as
+    /// [`Framebuffer::clear`] when the rest already holds `p` (after a clear to `p`, every
+    /// unwritten row does). A frame that redraws a scene on the same background then clears
+    /// only what the previous frame drew.
+    pub fn clear_drawn(&mut self, p: P) {
+        let w = usize::from(self.width);
+        let drawn = self.drawn;
+        for r in drawn.local_runs() {
+            let (a, b) = (usize::from(r.start) * w, usize::from(r.end) * w);
+            if let Some(s) = self.data.get_mut(a..b.min(self.data.len())) {
+                fill_pixels(s, p);
+            }
+        }
+        self.cleared = drawn;
+        self.drawn = Rows::none(self.rows.start, self.rows.end - self.rows.start);
+    }
+
+    /// The rows written since the last clear (every write through the [`Target`] methods
+    /// counts, whether or not it changed a pixel). Empty: the buffer holds only the clear
+    /// colour, and a band of it need not be sent if the display already shows that.
+    pub fn drawn_rows(&self) -> Rows {
+        self.drawn
+    }
+
+    /// The rows that may differ from the contents just before the last clear: those the
+    /// clear rewrote and those drawn since. With one clear per frame, every row outside this
+    /// set is the same as in the previous frame, so a display driver may send only these.
+    /// (Before the first clear, and after [`Framebuffer::clear`], every row.)
+    pub fn changed_rows(&self) -> Rows {
+        self.drawn.union(&self.cleared)
     }
 
     /// The pixel at `(x, y)`, if held.
@@ -185,10 +238,13 @@ impl<'a, P: Pixel> Framebuffer<'a, P> {
         self.data.get(i).copied()
     }
 
-    /// Moves the band to other rows of the image (the same size), for banded rendering.
+    /// Moves the band to other rows of the image (the same size), for banded rendering. The
+    /// row records move with it: they describe the buffer's own rows.
     pub fn set_rows(&mut self, start: u16) {
         let h = self.rows.end - self.rows.start;
         self.rows = start..start.saturating_add(h);
+        self.drawn.set_start(start);
+        self.cleared.set_start(start);
     }
 
     /// The held pixels, row-major.
@@ -213,11 +269,15 @@ impl<P: Pixel> Target for Framebuffer<'_, P> {
         }
         let w = usize::from(self.width);
         let i = usize::from(y - self.rows.start) * w;
+        self.drawn.mark(y - self.rows.start);
         self.data.get_mut(i..i + w)
     }
     #[inline]
     fn span_mut(&mut self, y: u16, x0: u16, x1: u16) -> Option<&mut [P]> {
-        span_of(self.data, self.width, &self.rows, y, x0, x1)
+        let s = span_of(self.data, self.width, self.width, &self.rows, y, x0, x1)?;
+        // In range: `span_of` checked `rows` holds `y`.
+        self.drawn.mark(y.wrapping_sub(self.rows.start));
+        Some(s)
     }
     fn fill_run(&mut self, y: u16, x: u16, len: u16, pixel: P) {
         if let Some(r) = self.row(y) {
@@ -244,6 +304,8 @@ pub struct DepthBuffer<'a> {
     data: &'a mut [u16],
     width: u16,
     rows: Range<u16>,
+    /// Elements from one row to the next: `width`, or 0 for [`DepthBuffer::shared_row`].
+    stride: u16,
 }
 
 impl<'a> DepthBuffer<'a> {
@@ -253,14 +315,71 @@ impl<'a> DepthBuffer<'a> {
     /// A depth buffer for rows `rows` of an image `width` pixels wide.
     pub fn new(data: &'a mut [u16], width: u16, rows: Range<u16>) -> Result<Self, BufferError> {
         check(data.len(), width, &rows)?;
-        Ok(DepthBuffer { data, width, rows })
+        Ok(DepthBuffer {
+            data,
+            width,
+            rows,
+            stride: width,
+        })
+    }
+
+    /// A depth buffer for rows `rows` with the storage of one row, which every row shares:
+    /// for drawing with the depth test off, where the rasterizer neither reads nor writes
+    /// depth but still asks for a row. A closed convex mesh drawn with back-face culling
+    /// needs no depth test (its front faces do not overlap: see
+    /// [`Mesh::declare_closed_convex`](crate::geometry::Mesh::declare_closed_convex)), and so
+    /// saves `width × (rows − 1) × 2` bytes. With the depth test on its results are wrong
+    /// (never out of bounds). `data` needs `width` elements.
+    pub fn shared_row(
+        data: &'a mut [u16],
+        width: u16,
+        rows: Range<u16>,
+    ) -> Result<Self, BufferError> {
+        if rows.start >= rows.end {
+            return Err(BufferError::BadRows);
+        }
+        check(data.len(), width, &(0..1))?;
+        Ok(DepthBuffer {
+            data,
+            width,
+            rows,
+            stride: 0,
+        })
     }
 
     /// Clears to the far value.
     pub fn clear(&mut self) {
-        let n = usize::from(self.width) * usize::from(self.rows.end - self.rows.start);
+        let h = if self.stride == 0 {
+            1
+        } else {
+            self.rows.end - self.rows.start
+        };
+        let n = usize::from(self.width) * usize::from(h);
         let n = n.min(self.data.len());
         fill_pixels(&mut self.data[..n], Self::FAR);
+    }
+
+    /// Clears to the far value only `rows` (of the image, for example a framebuffer's
+    /// [`drawn_rows`](Framebuffer::drawn_rows) when it holds the same rows as this buffer):
+    /// the same as [`DepthBuffer::clear`] when the other rows already hold the far value.
+    pub fn clear_rows(&mut self, rows: &Rows) {
+        if self.stride == 0 {
+            self.clear();
+            return;
+        }
+        let w = usize::from(self.width);
+        for r in rows.runs() {
+            let lo = r.start.max(self.rows.start);
+            let hi = r.end.min(self.rows.end);
+            if lo >= hi {
+                continue;
+            }
+            let a = usize::from(lo - self.rows.start) * w;
+            let b = usize::from(hi - self.rows.start) * w;
+            if let Some(s) = self.data.get_mut(a..b.min(self.data.len())) {
+                fill_pixels(s, Self::FAR);
+            }
+        }
     }
 
     /// Moves the band to other rows (the same size).
@@ -284,23 +403,24 @@ impl<'a> DepthBuffer<'a> {
         if x >= self.width || !self.rows.contains(&y) {
             return None;
         }
-        let i = usize::from(y - self.rows.start) * usize::from(self.width) + usize::from(x);
+        let i = usize::from(y - self.rows.start) * usize::from(self.stride) + usize::from(x);
         self.data.get(i).copied()
     }
 
     /// Values `x0..x1` of row `y`.
     #[inline]
     pub(crate) fn span_mut(&mut self, y: u16, x0: u16, x1: u16) -> Option<&mut [u16]> {
-        span_of(self.data, self.width, &self.rows, y, x0, x1)
+        span_of(self.data, self.width, self.stride, &self.rows, y, x0, x1)
     }
 }
 
-/// Elements `x0..x1` of row `y` of a `width`-wide buffer holding `rows`: one index and one
-/// bounds check.
+/// Elements `x0..x1` of row `y` of a `width`-wide buffer holding `rows`, `stride` elements
+/// from one row to the next: one index and one bounds check.
 #[inline(always)]
 fn span_of<'s, T>(
     data: &'s mut [T],
     width: u16,
+    stride: u16,
     rows: &Range<u16>,
     y: u16,
     x0: u16,
@@ -309,7 +429,7 @@ fn span_of<'s, T>(
     if !rows.contains(&y) || x1 > width || x0 > x1 {
         return None;
     }
-    let i = usize::from(y - rows.start) * usize::from(width) + usize::from(x0);
+    let i = usize::from(y - rows.start) * usize::from(stride) + usize::from(x0);
     data.get_mut(i..i + usize::from(x1 - x0))
 }
 
