@@ -162,6 +162,25 @@ fn source(m: &MeshData, obj: &Obj, file_name: &[u8], opts: &BakeOptions) -> Stri
         ),
     };
     let what = format!("`{source_name}`{normalized}, {normals}");
+    let convexity = crate::convex::closed_convex(&m.positions, &m.triangles);
+    // Only a closed convex mesh gets the declaration: other files stay as they were.
+    let (declare, convex_note) = if convexity.is_closed_convex() {
+        (
+            ".declare_closed_convex()",
+            format!(
+                "//
+                 // Closed and convex (every edge shared by two triangles in opposite directions;
+                 // no vertex more than 4/65536 in front of a face's plane, the worst {:.2e}): drawn
+                 // alone with back-face culling it needs no depth test. Hence the
+                 // `declare_closed_convex()` above; draw it with `depth_test = false` and a
+                 // one-row `DepthBuffer::shared_row` instead of a depth buffer.
+",
+                convexity.worst
+            ),
+        )
+    } else {
+        ("", String::new())
+    };
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -172,9 +191,9 @@ fn source(m: &MeshData, obj: &Obj, file_name: &[u8], opts: &BakeOptions) -> Stri
          // `include!` this file, then build the mesh (`Mesh::new` is a `const fn`):\n\
          //     const {name}: microshade::geometry::Mesh<'static> =\n\
          //         match microshade::geometry::Mesh::new(&{name}_POSITIONS, &{name}_NORMALS, &{name}_TRIANGLES) {{\n\
-         //             Ok(m) => m,\n\
+         //             Ok(m) => m{declare},\n\
          //             Err(_) => panic!(\"invalid mesh\"),\n\
-         //         }};\n",
+         //         }};\n{convex_note}",
         obj.positions.len(),
         obj.triangles.len(),
     );
@@ -217,6 +236,14 @@ fn source(m: &MeshData, obj: &Obj, file_name: &[u8], opts: &BakeOptions) -> Stri
         let _ = writeln!(s, "    [{}, {}, {}],", t[0], t[1], t[2]);
     }
     s.push_str("];\n");
+    if convexity.is_closed_convex() {
+        let _ = writeln!(
+            s,
+            "\n/// `{name}` is closed and convex (checked by `microshade bake`): drawn alone with\n\
+             /// back-face culling it needs no depth test.\n\
+             pub const {name}_CLOSED_CONVEX: bool = true;"
+        );
+    }
     s
 }
 

@@ -6,6 +6,7 @@
 
 pub mod bake;
 pub mod cli;
+pub mod convex;
 pub mod image;
 pub mod meshdata;
 pub mod obj;
