@@ -194,7 +194,7 @@ fn prepared_skips_shade_every_point_like_the_general_evaluation() {
     }
     // The skips were taken often enough to be tested.
     assert!(no_spec > 100, "specular skipped in {no_spec} cases");
-    assert!(dropped > 100, "{dropped} lights dropped");
+    assert!(dropped > 50, "{dropped} lights dropped");
     assert!(dir > 100, "{dir} directional cases");
 }
 

@@ -139,14 +139,10 @@ pub struct Lighting<const L: usize = 8, const K: usize = 128> {
     normal_only: bool,
     /// `normal_only` with Blinn's specular term (OpenGL's defaults): each light's weight is
     /// exactly one and its half vector fixed, so `shade_unit` takes a path with neither.
-    /// Judged on the active lights only (see `active`).
+    /// Judged on the lights kept (see `prepare_with`).
     directional: bool,
-    /// The lights the per-point code visits: `lights[..active]`. Preparation moves lights whose
-    /// three products with the material are all zero behind them (they add exactly 0); the
-    /// quadratic Phong fit still sees every light, so that its terms do not change.
-    active: usize,
-    /// Every active light's specular product `ls·ks` is zero: the specular power is not
-    /// evaluated (its product would be 0 whatever it is).
+    /// Every light's specular product `ls·ks` is zero: the specular power is not evaluated
+    /// (its product would be 0 whatever it is).
     no_specular: bool,
 }
 
@@ -206,7 +202,6 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             uses_position: false,
             normal_only: true,
             directional: true,
-            active: 0,
             no_specular: true,
         }
     }
@@ -310,30 +305,23 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
         // Quadratic Phong's choice (and its number of terms) is made on every light: dropping
         // one there would change the fit, not just skip a zero.
         self.normal_only = self.lights.iter().all(normal_only);
-        self.active = self.lights.len();
-        if skip {
-            // A stable partition: the active lights keep their order (the sums are saturating
-            // additions of non-negative terms, so the order would not matter anyway).
-            let mut i = 0;
-            while i < self.active {
-                if self.lights[i].contributes() {
-                    i += 1;
-                } else {
-                    self.lights[i..self.active].rotate_left(1);
-                    self.active -= 1;
-                }
-            }
+        // Lights whose three products are zero add exactly 0: dropped, except where quadratic
+        // Phong may fit the lighting (`normal_only`), whose terms come one pair per light.
+        // (A slice of the kept lights instead cost S2's per-pixel loop 8 instructions a pixel
+        // on the M4F.)
+        if skip && !self.normal_only {
+            self.lights.retain(|l| l.contributes());
         }
-        let active = &self.lights[..self.active];
-        self.directional = active.iter().all(normal_only) && half_vector;
-        self.no_specular = skip && active.iter().all(|l| l.spe == [0; 3]);
+        self.directional = self.lights.iter().all(normal_only) && half_vector;
+        self.no_specular = skip && self.lights.iter().all(|l| l.spe == [0; 3]);
         self.base = [0, 1, 2].map(|i| ke[i] + ga_ka[i]);
         self.shine = PowTable::new(material.shininess);
         self.local_viewer = local_viewer;
         self.two_sided = model.two_sided;
         self.half_vector = half_vector;
         self.uses_position = local_viewer
-            || self.lights[..self.active]
+            || self
+                .lights
                 .iter()
                 .any(|l| matches!(l.source, Source::Positional { .. }));
         Ok(())
@@ -493,7 +481,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             V3::new(0, 0, ONE)
         };
         let mut sum = self.base;
-        for light in &self.lights[..self.active] {
+        for light in &self.lights {
             let (l, mut w, h) = match light.source {
                 Source::Directional { l, h } => (l, Weight::ONE, h),
                 Source::Positional { q, att } => {
@@ -590,7 +578,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             return self.shade_diffuse(n);
         }
         let mut sum = self.base;
-        for light in &self.lights[..self.active] {
+        for light in &self.lights {
             // Every source is such when `directional` is set.
             let Source::Directional { l, h: Some(h) } = light.source else {
                 continue;
@@ -619,7 +607,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     #[inline(always)]
     fn shade_diffuse(&self, n: V3) -> [u32; 3] {
         let mut sum = self.base;
-        for light in &self.lights[..self.active] {
+        for light in &self.lights {
             let Source::Directional { l, .. } = light.source else {
                 continue;
             };
@@ -639,9 +627,11 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     }
 
     /// The number of lights the per-point evaluation visits: those with a non-zero product
-    /// with the material (the others add exactly nothing and are skipped).
+    /// with the material (the others add exactly nothing and are dropped), or every light
+    /// where quadratic Phong may fit the lighting (directional lights only, no spots, an
+    /// infinite viewer).
     pub fn active_lights(&self) -> usize {
-        self.active
+        self.lights.len()
     }
 }
 
