@@ -529,7 +529,7 @@ fn clearing_only_the_drawn_rows_gives_the_same_frames() {
     let (mut full_c, mut full_z) = (vec![bg; N], vec![0u16; N]);
     let (mut part_c, mut part_z) = (vec![bg; N], vec![0u16; N]);
     let mut full = Framebuffer::new(&mut full_c, W, H).unwrap();
-    let mut part = Framebuffer::new(&mut part_c, W, H).unwrap();
+    let mut part = Framebuffer::tracked(&mut part_c, W, H).unwrap();
     let mut fz = DepthBuffer::new(&mut full_z, W, 0..H).unwrap();
     let mut pz = DepthBuffer::new(&mut part_z, W, 0..H).unwrap();
     part.clear(bg);

@@ -258,6 +258,45 @@ pub struct Config {
     pub interpolation: Interpolation,
     /// How Phong shading evaluates the lighting (S2 only).
     pub phong: PhongEval,
+    /// A run-time skip of issue 9 §3 to price, or its control.
+    pub skip: Skip,
+}
+
+/// The skips of issue 9 §3 the variants price, each with the control it must match to the
+/// bit (`S1-K128`, S1's own frame, for the depth and row skips).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Skip {
+    /// None: the scene as defined.
+    Off,
+    /// The material's specular colour zero, the lighting prepared with its skips (`skipped`)
+    /// or with `Lighting::prepare_into_unskipped`, the general evaluation of every term.
+    Spec0 {
+        /// Whether preparation's skips are on.
+        skipped: bool,
+    },
+    /// The depth test off and a one-row `DepthBuffer::shared_row`: the sphere is closed and
+    /// convex and drawn with back-face culling.
+    NoDepth,
+    /// A second frame of the scene, timed after an untimed first: cleared in full, or only
+    /// the rows the first drew (`Framebuffer::clear_drawn`, `DepthBuffer::clear_rows`).
+    Frame2 {
+        /// Whether only the drawn rows are cleared.
+        drawn_only: bool,
+    },
+}
+
+impl Skip {
+    /// The variant name's suffix.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Skip::Off => "",
+            Skip::Spec0 { skipped: false } => "spec0-general",
+            Skip::Spec0 { skipped: true } => "spec0",
+            Skip::NoDepth => "nodepth",
+            Skip::Frame2 { drawn_only: false } => "frame2-full",
+            Skip::Frame2 { drawn_only: true } => "frame2-drawn",
+        }
+    }
 }
 
 impl Config {
@@ -267,7 +306,15 @@ impl Config {
         subpixel_bits: 4,
         interpolation: Interpolation::Linear,
         phong: PhongEval::Exact,
+        skip: Skip::Off,
     };
+
+    const fn skip(skip: Skip) -> Config {
+        Config {
+            skip,
+            ..Config::DEFAULT
+        }
+    }
 
     const fn k(pow_entries: usize) -> Config {
         Config {
@@ -327,7 +374,7 @@ const fn variant(name: &'static str, scene: Scene, config: Config) -> Variant {
 /// as the controls its other variants compare with: the variants binary holds five
 /// instantiations of the library, so the compiler inlines differently there and its counts
 /// for the same frame differ slightly from the normative binary's.
-pub const VARIANTS: [Variant; 39] = [
+pub const VARIANTS: [Variant; 47] = [
     variant("S1-K16", Scene::S1, Config::k(16)),
     variant("S1-K32", Scene::S1, Config::k(32)),
     variant("S1-K64", Scene::S1, Config::k(64)),
@@ -367,6 +414,38 @@ pub const VARIANTS: [Variant; 39] = [
     variant("S4", Scene::S4, Config::DEFAULT),
     variant("teapot", Scene::Teapot, Config::DEFAULT),
     variant("bunny", Scene::Bunny, Config::DEFAULT),
+    variant(
+        "S1-spec0-general",
+        Scene::S1,
+        Config::skip(Skip::Spec0 { skipped: false }),
+    ),
+    variant(
+        "S1-spec0",
+        Scene::S1,
+        Config::skip(Skip::Spec0 { skipped: true }),
+    ),
+    variant(
+        "S2-spec0-general",
+        Scene::S2,
+        Config::skip(Skip::Spec0 { skipped: false }),
+    ),
+    variant(
+        "S2-spec0",
+        Scene::S2,
+        Config::skip(Skip::Spec0 { skipped: true }),
+    ),
+    variant("S1-nodepth", Scene::S1, Config::skip(Skip::NoDepth)),
+    variant(
+        "S1-frame2-full",
+        Scene::S1,
+        Config::skip(Skip::Frame2 { drawn_only: false }),
+    ),
+    variant(
+        "S1-frame2-drawn",
+        Scene::S1,
+        Config::skip(Skip::Frame2 { drawn_only: true }),
+    ),
+    variant("S2-nodepth", Scene::S2, Config::skip(Skip::NoDepth)),
 ];
 
 /// The light model: OpenGL's (half vector, infinite viewer, global ambient 0.2).
@@ -788,9 +867,20 @@ fn frame<C: Clock, const K: usize>(
     let mut m = Measure::default();
     let mesh = Mesh::new(st.positions, st.normals, st.triangles).map_err(|_| BenchError::Mesh)?;
 
+    let mut material = st.material;
+    if let Skip::Spec0 { .. } = config.skip {
+        material.specular = Rgb::BLACK;
+    }
+    let lights = &st.lights[..st.count];
     let t0 = clock.now();
-    let lighting =
-        Lighting::<VARIANT_LIGHTS, K>::prepare(&st.model, &st.lights[..st.count], &st.material);
+    let lighting = match config.skip {
+        Skip::Spec0 { skipped: false } => {
+            let mut l = Lighting::<VARIANT_LIGHTS, K>::empty();
+            l.prepare_into_unskipped(&st.model, lights, &material)
+                .map(|()| l)
+        }
+        _ => Lighting::<VARIANT_LIGHTS, K>::prepare(&st.model, lights, &material),
+    };
     let t1 = clock.now();
     m.prepare = (t1 - t0).saturating_sub(overhead);
     let lighting = lighting.map_err(|_| BenchError::Lighting)?;
@@ -804,23 +894,86 @@ fn frame<C: Clock, const K: usize>(
         r.set_viewport(WIDTH, HEIGHT, u32::from(config.subpixel_bits))?;
         r.interpolation = config.interpolation;
         r.phong = config.phong;
+        r.depth_test = config.skip != Skip::NoDepth;
         Ok(r)
     });
     let t1 = clock.now();
     m.setup = (t1 - t0).saturating_sub(overhead);
     let r = r.map_err(|_| BenchError::Renderer)?;
 
-    let mut fb =
-        Framebuffer::new(&mut *buf.color, WIDTH, HEIGHT).map_err(|_| BenchError::Buffer)?;
-    let mut zb =
-        DepthBuffer::new(&mut *buf.depth, WIDTH, 0..HEIGHT).map_err(|_| BenchError::Buffer)?;
+    let depth_pixels = if config.skip == Skip::NoDepth {
+        usize::from(WIDTH)
+    } else {
+        PIXELS
+    };
+    let depth = buf
+        .depth
+        .get_mut(..depth_pixels)
+        .ok_or(BenchError::Buffer)?;
+    let zb = if config.skip == Skip::NoDepth {
+        DepthBuffer::shared_row(depth, WIDTH, 0..HEIGHT)
+    } else {
+        DepthBuffer::new(depth, WIDTH, 0..HEIGHT)
+    }
+    .map_err(|_| BenchError::Buffer)?;
+    let cache = &mut *buf.cache;
+    let mut m = if let Skip::Frame2 { drawn_only } = config.skip {
+        // Only these frames pay for recording rows.
+        let fb =
+            Framebuffer::tracked(&mut *buf.color, WIDTH, HEIGHT).map_err(|_| BenchError::Buffer)?;
+        let clear = |fb: &mut Framebuffer<'_, Rgb565, true>, zb: &mut DepthBuffer<'_>| {
+            if drawn_only {
+                let drawn = fb.drawn_rows();
+                fb.clear_drawn(BACKGROUND);
+                zb.clear_rows(&drawn);
+            } else {
+                fb.clear(BACKGROUND);
+                zb.clear();
+            }
+        };
+        timed(&r, &mesh, cache, fb, zb, true, clear, clock, overhead, m)?
+    } else {
+        let fb =
+            Framebuffer::new(&mut *buf.color, WIDTH, HEIGHT).map_err(|_| BenchError::Buffer)?;
+        let clear = |fb: &mut Framebuffer<'_, Rgb565>, zb: &mut DepthBuffer<'_>| {
+            fb.clear(BACKGROUND);
+            zb.clear();
+        };
+        timed(&r, &mesh, cache, fb, zb, false, clear, clock, overhead, m)?
+    };
+    m.buffer_bytes = buffer_bytes(PIXELS, st.positions.len())
+        - u32::try_from((PIXELS - depth_pixels) * core::mem::size_of::<u16>()).unwrap_or(0);
+    Ok(m)
+}
+
+/// The timed part of [`frame`]: `clear`, `process`, `draw_processed`, after an untimed first
+/// frame if `twice` (the frame a second one clears).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn timed<C: Clock, const K: usize, const TRACK: bool>(
+    r: &Renderer<'_, VARIANT_LIGHTS, K>,
+    mesh: &Mesh<'_>,
+    cache: &mut [CachedVertex],
+    mut fb: Framebuffer<'_, Rgb565, TRACK>,
+    mut zb: DepthBuffer<'_>,
+    twice: bool,
+    clear: impl Fn(&mut Framebuffer<'_, Rgb565, TRACK>, &mut DepthBuffer<'_>),
+    clock: &mut C,
+    overhead: u64,
+    mut m: Measure,
+) -> Result<Measure, BenchError> {
+    if twice {
+        fb.clear(BACKGROUND);
+        zb.clear();
+        r.draw_mesh(mesh, cache, &mut fb, &mut zb)
+            .map_err(|_| BenchError::Draw)?;
+    }
     let t0 = clock.now();
-    fb.clear(BACKGROUND);
-    zb.clear();
+    clear(&mut fb, &mut zb);
     let t1 = clock.now();
-    let done = r.process(&mesh, buf.cache);
+    let done = r.process(mesh, cache);
     let t2 = clock.now();
-    let stats = r.draw_processed(&mesh, buf.cache, &mut fb, &mut zb);
+    let stats = r.draw_processed(mesh, cache, &mut fb, &mut zb);
     let t3 = clock.now();
     done.map_err(|_| BenchError::Draw)?;
     m.stats = stats.map_err(|_| BenchError::Draw)?;
@@ -831,6 +984,5 @@ fn frame<C: Clock, const K: usize>(
     let mut covered = 0u32;
     m.checksum = hash_pixels(FNV_OFFSET, fb.data(), &mut covered);
     m.pixels = covered;
-    m.buffer_bytes = buffer_bytes(PIXELS, st.positions.len());
     Ok(m)
 }

@@ -153,11 +153,14 @@ fn check(len: usize, width: u16, rows: &Range<u16>) -> Result<(), BufferError> {
 /// A framebuffer over a caller-owned slice, row-major, holding rows `rows` of an image
 /// `width` pixels wide.
 ///
-/// It records which rows are written (once per span, not per pixel), so that a frame that
-/// redraws a scene can [`clear_drawn`](Framebuffer::clear_drawn) only what the previous one
-/// drew, and a display driver can send only [`changed_rows`](Framebuffer::changed_rows).
+/// With `TRACK` ([`Framebuffer::tracked`]) it records which rows are written (once per span,
+/// not per pixel), so that a frame that redraws a scene can
+/// [`clear_drawn`](Framebuffer::clear_drawn) only what the previous one drew, and a display
+/// driver can send only [`changed_rows`](Framebuffer::changed_rows). Without (the default,
+/// [`Framebuffer::new`]) the rasterizer's path has no such cost: recording costs about 13
+/// instructions a span row (S1's frame on the M4F +78 k, about 3 %).
 #[derive(Debug)]
-pub struct Framebuffer<'a, P> {
+pub struct Framebuffer<'a, P, const TRACK: bool = false> {
     data: &'a mut [P],
     width: u16,
     rows: Range<u16>,
@@ -175,26 +178,23 @@ impl<'a, P: Pixel> Framebuffer<'a, P> {
 
     /// A band of the image: rows `rows` only.
     pub fn band(data: &'a mut [P], width: u16, rows: Range<u16>) -> Result<Self, BufferError> {
-        check(data.len(), width, &rows)?;
-        let h = rows.end - rows.start;
-        Ok(Framebuffer {
-            data,
-            width,
-            drawn: Rows::none(rows.start, h),
-            // Until the first clear the contents are the caller's: any row may differ.
-            cleared: Rows::all(rows.start, h),
-            rows,
-        })
+        Self::make(data, width, rows)
+    }
+}
+
+impl<'a, P: Pixel> Framebuffer<'a, P, true> {
+    /// The whole image, recording which rows are written (see [`Framebuffer`]).
+    pub fn tracked(data: &'a mut [P], width: u16, height: u16) -> Result<Self, BufferError> {
+        Self::make(data, width, 0..height)
     }
 
-    /// Fills the held rows with one colour.
-    pub fn clear(&mut self, p: P) {
-        let n = usize::from(self.width) * usize::from(self.rows.end - self.rows.start);
-        let n = n.min(self.data.len());
-        fill_pixels(&mut self.data[..n], p);
-        let h = self.rows.end - self.rows.start;
-        self.cleared = Rows::all(self.rows.start, h);
-        self.drawn = Rows::none(self.rows.start, h);
+    /// A band of the image, recording which rows are written.
+    pub fn tracked_band(
+        data: &'a mut [P],
+        width: u16,
+        rows: Range<u16>,
+    ) -> Result<Self, BufferError> {
+        Self::make(data, width, rows)
     }
 
     /// Fills with one colour only the rows written since the last clear: the same contents as
@@ -228,6 +228,31 @@ impl<'a, P: Pixel> Framebuffer<'a, P> {
     pub fn changed_rows(&self) -> Rows {
         self.drawn.union(&self.cleared)
     }
+}
+
+impl<'a, P: Pixel, const TRACK: bool> Framebuffer<'a, P, TRACK> {
+    fn make(data: &'a mut [P], width: u16, rows: Range<u16>) -> Result<Self, BufferError> {
+        check(data.len(), width, &rows)?;
+        let h = rows.end - rows.start;
+        Ok(Framebuffer {
+            data,
+            width,
+            drawn: Rows::none(rows.start, h),
+            // Until the first clear the contents are the caller's: any row may differ.
+            cleared: Rows::all(rows.start, h),
+            rows,
+        })
+    }
+
+    /// Fills the held rows with one colour.
+    pub fn clear(&mut self, p: P) {
+        let n = usize::from(self.width) * usize::from(self.rows.end - self.rows.start);
+        let n = n.min(self.data.len());
+        fill_pixels(&mut self.data[..n], p);
+        let h = self.rows.end - self.rows.start;
+        self.cleared = Rows::all(self.rows.start, h);
+        self.drawn = Rows::none(self.rows.start, h);
+    }
 
     /// The pixel at `(x, y)`, if held.
     pub fn get(&self, x: u16, y: u16) -> Option<P> {
@@ -253,7 +278,7 @@ impl<'a, P: Pixel> Framebuffer<'a, P> {
     }
 }
 
-impl<P: Pixel> Target for Framebuffer<'_, P> {
+impl<P: Pixel, const TRACK: bool> Target for Framebuffer<'_, P, TRACK> {
     type Pixel = P;
     const SENDS_RUNS: bool = false;
     fn width(&self) -> u16 {
@@ -269,11 +294,16 @@ impl<P: Pixel> Target for Framebuffer<'_, P> {
         }
         let w = usize::from(self.width);
         let i = usize::from(y - self.rows.start) * w;
-        self.drawn.mark(y - self.rows.start);
+        if TRACK {
+            self.drawn.mark(y - self.rows.start);
+        }
         self.data.get_mut(i..i + w)
     }
     #[inline]
     fn span_mut(&mut self, y: u16, x0: u16, x1: u16) -> Option<&mut [P]> {
+        if !TRACK {
+            return span_of(self.data, self.width, self.width, &self.rows, y, x0, x1);
+        }
         let s = span_of(self.data, self.width, self.width, &self.rows, y, x0, x1)?;
         // In range: `span_of` checked `rows` holds `y`.
         self.drawn.mark(y.wrapping_sub(self.rows.start));

@@ -8,7 +8,7 @@ use super::Framebuffer;
 use embedded_graphics_core::pixelcolor::raw::{RawData, RawU16};
 use embedded_graphics_core::pixelcolor::Rgb565;
 
-impl Framebuffer<'_, Rgb565> {
+impl<const TRACK: bool> Framebuffer<'_, Rgb565, TRACK> {
     /// The held rows' pixels, row-major.
     fn held(&self) -> &[Rgb565] {
         let n = usize::from(self.width) * usize::from(self.rows.end - self.rows.start);

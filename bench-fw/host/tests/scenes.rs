@@ -7,7 +7,7 @@ use microshade::math::Vec3;
 use microshade::pipeline::CachedVertex;
 use microshade::pipeline::{Interpolation, PhongEval};
 use microshade_bench::{
-    run, run_variant, spheres, Buffers, Clock, Config, Measure, Scene, Variant, PIXELS,
+    run, run_variant, spheres, Buffers, Clock, Config, Measure, Scene, Skip, Variant, PIXELS,
     POW_TABLE_SIZES, VARIANTS, VERTICES,
 };
 use microshade_bench_host::{
@@ -236,6 +236,20 @@ fn variants_are_distinct_and_named_after_their_setting() {
         assert!(v.scene.band_rows().is_none(), "{}", v.name);
         let d = Config::DEFAULT;
         let c = v.config;
+        if c.skip != Skip::Off {
+            // The skips: named after theirs, every other setting the default.
+            assert_eq!(v.name, format!("{}-{}", v.scene.name(), c.skip.name()));
+            assert_eq!(
+                Config {
+                    skip: Skip::Off,
+                    ..c
+                },
+                d,
+                "{}",
+                v.name
+            );
+            continue;
+        }
         let quad = match c.phong {
             PhongEval::Exact => None,
             PhongEval::Quadratic { tolerance: 4 } => Some("quad".to_string()),
@@ -292,7 +306,7 @@ fn every_variant_changes_the_frame_it_should() {
     let base = [Scene::S1, Scene::S2, Scene::S3].map(|s| (s, render(s)));
     for v in VARIANTS
         .iter()
-        .filter(|v| v.config != Config::DEFAULT && v.scene.is_s123())
+        .filter(|v| v.config != Config::DEFAULT && v.scene.is_s123() && v.config.skip == Skip::Off)
     {
         let m = render_variant(v);
         let b = &base.iter().find(|(s, _)| *s == v.scene).expect("base").1;
@@ -321,4 +335,40 @@ fn every_variant_changes_the_frame_it_should() {
             );
         }
     }
+}
+
+/// Issue 9 §3: every skip draws its control's frame to the bit. The depth and row skips draw
+/// the scene's own frame; the zero-specular frames (another material) match the general
+/// evaluation's, and differ from the scene's (so the material did change).
+#[test]
+fn skip_variants_draw_their_controls_frames() {
+    let by_name = |n: &str| {
+        let v = VARIANTS
+            .iter()
+            .find(|v| v.name == n)
+            .unwrap_or_else(|| panic!("{n}"));
+        render_variant(v)
+    };
+    let mut seen = 0;
+    for v in VARIANTS.iter().filter(|v| v.config.skip != Skip::Off) {
+        let m = render_variant(v);
+        let control = match v.config.skip {
+            Skip::Spec0 { skipped: true } => by_name(&format!("{}-spec0-general", v.scene.name())),
+            Skip::Spec0 { skipped: false } => {
+                let own = render(v.scene);
+                assert_ne!(m.checksum, own.checksum, "{}", v.name);
+                continue;
+            }
+            _ => render(v.scene),
+        };
+        assert_eq!(
+            (m.checksum, m.pixels),
+            (control.checksum, control.pixels),
+            "{}",
+            v.name
+        );
+        assert_eq!(m.stats, control.stats, "{}", v.name);
+        seen += 1;
+    }
+    assert_eq!(seen, 6);
 }
