@@ -169,12 +169,16 @@ mod tests {
         assert_eq!(runs.as_slice(), &[10..13, 17..18, 249..250]);
         assert_eq!(r.count(), 5);
         assert!(r.contains(12) && !r.contains(13) && !r.contains(9) && !r.contains(250));
-        // 600 rows: two rows per entry, the last group clipped to the buffer.
+        // 600 rows (more than 2 · 256): four rows per entry.
         let mut t = Rows::none(0, 600);
         t.mark(5);
         t.mark(599);
         let runs: heapless::Vec<Range<u16>, 8> = t.runs().collect();
-        assert_eq!(runs.as_slice(), &[4..6, 598..600]);
+        assert_eq!(runs.as_slice(), &[4..8, 596..600]);
+        // 501 rows: two per entry, the last group clipped to the buffer.
+        let mut v = Rows::none(0, 501);
+        v.mark(500);
+        assert_eq!(v.runs().next(), Some(500..501));
         // 16384 rows: 64 per entry; every row falls in the map.
         let mut u = Rows::none(0, 16384);
         u.mark(16383);
