@@ -111,6 +111,14 @@ struct PreparedLight<const K: usize> {
     spot: Option<PreparedSpot<K>>,
 }
 
+impl<const K: usize> PreparedLight<K> {
+    /// Whether the light can add anything: with its three products zero, each channel's term
+    /// is `((0 + 2¹⁴) >> 15)·w …` = 0 whatever the weight, spot and geometry.
+    fn contributes(&self) -> bool {
+        self.amb != [0; 3] || self.dif != [0; 3] || self.spe != [0; 3]
+    }
+}
+
 /// Lights, material and light model prepared for per-point evaluation.
 ///
 /// `L` is the light capacity (default 8, OpenGL's minimum); `K` the number of entries in each
@@ -131,7 +139,11 @@ pub struct Lighting<const L: usize = 8, const K: usize = 128> {
     normal_only: bool,
     /// `normal_only` with Blinn's specular term (OpenGL's defaults): each light's weight is
     /// exactly one and its half vector fixed, so `shade_unit` takes a path with neither.
+    /// Judged on the lights kept (see `prepare_with`).
     directional: bool,
+    /// Every light's specular product `ls·ks` is zero: the specular power is not evaluated
+    /// (its product would be 0 whatever it is).
+    no_specular: bool,
 }
 
 fn mul_rgb(a: Rgb, b: Rgb) -> [u32; 3] {
@@ -190,6 +202,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             uses_position: false,
             normal_only: true,
             directional: true,
+            no_specular: true,
         }
     }
 
@@ -201,6 +214,29 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
         model: &LightModel,
         lights: &[Light],
         material: &Material,
+    ) -> Result<(), LightError> {
+        self.prepare_with(model, lights, material, true)
+    }
+
+    /// [`Lighting::prepare_into`] without the preparation's skips (zero terms, inactive
+    /// lights, constant attenuation): the general evaluation of every term, which the skips
+    /// must match to the bit. For tests and the benchmark's comparisons only.
+    #[doc(hidden)]
+    pub fn prepare_into_unskipped(
+        &mut self,
+        model: &LightModel,
+        lights: &[Light],
+        material: &Material,
+    ) -> Result<(), LightError> {
+        self.prepare_with(model, lights, material, false)
+    }
+
+    fn prepare_with(
+        &mut self,
+        model: &LightModel,
+        lights: &[Light],
+        material: &Material,
+        skip: bool,
     ) -> Result<(), LightError> {
         if K < 2 {
             return Err(LightError::TableTooSmall);
@@ -227,7 +263,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
                     let a = light.attenuation;
                     let clamp = model.clamp_attenuation;
                     let (kc, kl, kq) = (coeff(a.constant), coeff(a.linear), coeff(a.quadratic));
-                    let att = if kl.is_zero() && kq.is_zero() {
+                    let att = if skip && kl.is_zero() && kq.is_zero() {
                         Att::Const(att_weight(kc, clamp))
                     } else {
                         Att::Var { kc, kl, kq, clamp }
@@ -263,20 +299,31 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             let _ = self.lights.push(prepared);
         }
         // Directional sources carry their half vector exactly when the viewer is infinite.
-        let normal_only = self.lights.iter().all(|l| {
+        let normal_only = |l: &PreparedLight<K>| {
             l.spot.is_none() && matches!(l.source, Source::Directional { h: Some(_), .. })
-        });
-        self.normal_only = normal_only;
-        self.directional = normal_only && half_vector;
+        };
+        // Quadratic Phong's choice (and its number of terms) is made on every light: dropping
+        // one there would change the fit, not just skip a zero.
+        self.normal_only = self.lights.iter().all(normal_only);
+        // Lights whose three products are zero add exactly 0: dropped, except where quadratic
+        // Phong may fit the lighting (`normal_only`), whose terms come one pair per light.
+        // (A slice of the kept lights instead cost S2's per-pixel loop 8 instructions a pixel
+        // on the M4F.)
+        if skip && !self.normal_only {
+            self.lights.retain(|l| l.contributes());
+        }
+        self.directional = self.lights.iter().all(normal_only) && half_vector;
+        self.no_specular = skip && self.lights.iter().all(|l| l.spe == [0; 3]);
         self.base = [0, 1, 2].map(|i| ke[i] + ga_ka[i]);
         self.shine = PowTable::new(material.shininess);
         self.local_viewer = local_viewer;
         self.two_sided = model.two_sided;
         self.half_vector = half_vector;
         self.uses_position = local_viewer
-            || lights
+            || self
+                .lights
                 .iter()
-                .any(|l| matches!(l.position, LightPosition::Positional(_)));
+                .any(|l| matches!(l.source, Source::Positional { .. }));
         Ok(())
     }
 
@@ -512,7 +559,10 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             let ndl30 = n.dot_q30(l);
             let ndl = (ndl30 + (1 << 14)) >> 15;
             let (dif, spec) = if ndl30 > GATE_Q30 {
-                let spec = if self.half_vector {
+                // With every `ls·ks` zero the power's value is multiplied by 0.
+                let spec = if self.no_specular {
+                    0
+                } else if self.half_vector {
                     let h = match h {
                         Some(h) => h,
                         None => normalize(l.add(v)),
@@ -561,6 +611,9 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     /// the weight one (`((x·2^15 + 2^14) >> 15) << 0 = x`) and the stored half vector.
     #[inline(always)]
     pub(crate) fn shade_directional(&self, n: V3) -> [u32; 3] {
+        if self.no_specular {
+            return self.shade_diffuse(n);
+        }
         let mut sum = self.base;
         for light in &self.lights {
             // Every source is such when `directional` is set.
@@ -583,6 +636,39 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             }
         }
         sum.map(|c| c.min(ONE as u32))
+    }
+
+    /// [`Lighting::shade_directional`] when no light has a specular product: its values with
+    /// `spec = 0`. Both of its diffuse cases are `ndl.clamp(0, ONE)` (above the gate `ndl ≥ 0`),
+    /// so the gate and the power drop out; the branch is taken once per point, not per light.
+    #[inline(always)]
+    fn shade_diffuse(&self, n: V3) -> [u32; 3] {
+        let mut sum = self.base;
+        for light in &self.lights {
+            let Source::Directional { l, .. } = light.source else {
+                continue;
+            };
+            let dif = ((n.dot_q30(l) + (1 << 14)) >> 15).clamp(0, ONE) as u32;
+            for (i, acc) in sum.iter_mut().enumerate() {
+                let inner = (light.amb[i] << 15) + light.dif[i] * dif;
+                *acc = acc.saturating_add((inner + (1 << 14)) >> 15);
+            }
+        }
+        sum.map(|c| c.min(ONE as u32))
+    }
+
+    /// Whether preparation found every specular product `ls·ks` zero, so that the specular
+    /// power is never evaluated.
+    pub fn skips_specular(&self) -> bool {
+        self.no_specular
+    }
+
+    /// The number of lights the per-point evaluation visits: those with a non-zero product
+    /// with the material (the others add exactly nothing and are dropped), or every light
+    /// where quadratic Phong may fit the lighting (directional lights only, no spots, an
+    /// infinite viewer).
+    pub fn active_lights(&self) -> usize {
+        self.lights.len()
     }
 }
 
