@@ -39,6 +39,9 @@ use embedded_graphics_core::pixelcolor::{IntoStorage, Rgb565, RgbColor};
 use microshade::geometry::Mesh;
 use microshade::light::{Attenuation, Light, LightModel, Lighting, Material, Spot};
 use microshade::math::{Rgb, Vec3};
+use microshade::pipeline::config::{
+    Config as PipelineConfig, Directional, Fixed, Gouraud, Linear, NoDepth,
+};
 use microshade::pipeline::{
     ActiveTriangle, BandWalker, CachedVertex, Cull, DrawStats, FrameVertex, GouraudVertex,
     GouraudVertexNoDepth, Interpolation, PhongEval, Renderer, Shading,
@@ -668,13 +671,33 @@ pub fn run<C: Clock>(
         };
         let m = if with_depth {
             let cache = buf.frame_cache.get_mut(..n).ok_or(BenchError::Buffer)?;
-            banded(&r, mesh, rows, cache, b, clock, overhead, m)?
+            banded(&r, true, mesh, rows, cache, b, clock, overhead, m)?
         } else {
             let cache = buf
                 .frame_cache_nodepth
                 .get_mut(..n)
                 .ok_or(BenchError::Buffer)?;
-            banded(&r, mesh, rows, cache, b, clock, overhead, m)?
+            if cfg!(feature = "microbit") {
+                // The 16 KiB firmware fixes its configuration, as a firmware of that size
+                // would: Gouraud, screen-linear, no depth, directional lights (the same
+                // pixels as the run-time renderer, `tests/config.rs`), which links and
+                // stacks only that path.
+                let f = Renderer::with_config(
+                    &lighting,
+                    WIDTH,
+                    HEIGHT,
+                    Fixed::<Gouraud, Linear, NoDepth, Directional>::NEW,
+                )
+                .map(|mut f| {
+                    f.set_modelview(*r.modelview());
+                    f.projection = r.projection;
+                    f
+                })
+                .map_err(|_| BenchError::Renderer)?;
+                banded(&f, false, mesh, rows, cache, b, clock, overhead, m)?
+            } else {
+                banded(&r, false, mesh, rows, cache, b, clock, overhead, m)?
+            }
         };
         return Ok(m);
     }
@@ -754,8 +777,9 @@ struct Band<'a> {
 /// depth test is on.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
-fn banded<V: FrameVertex, C: Clock>(
-    r: &Renderer<'_, LIGHTS>,
+fn banded<V: FrameVertex, C: Clock, K: PipelineConfig>(
+    r: &Renderer<'_, LIGHTS, 128, K>,
+    depth_test: bool,
     mesh: Mesh<'_>,
     rows: u16,
     cache: &mut [V],
@@ -767,7 +791,7 @@ fn banded<V: FrameVertex, C: Clock>(
     let pixels = usize::from(WIDTH) * usize::from(rows);
     let color = buf.color.get_mut(..pixels).ok_or(BenchError::Buffer)?;
     let mut fb = Framebuffer::band(color, WIDTH, 0..rows).map_err(|_| BenchError::Buffer)?;
-    let mut zb = if r.depth_test {
+    let mut zb = if depth_test {
         let depth = buf.depth.get_mut(..pixels).ok_or(BenchError::Buffer)?;
         Some(DepthBuffer::new(depth, WIDTH, 0..rows).map_err(|_| BenchError::Buffer)?)
     } else {
@@ -802,7 +826,7 @@ fn banded<V: FrameVertex, C: Clock>(
     m.frame = m.clear + m.vertex + m.raster;
     m.stats = frame.stats();
     m.active = walker.peak() as u32;
-    let depth_bytes = if r.depth_test { pixels * 2 } else { 0 };
+    let depth_bytes = if depth_test { pixels * 2 } else { 0 };
     let bytes = pixels * core::mem::size_of::<Rgb565>()
         + depth_bytes
         + cache_bytes

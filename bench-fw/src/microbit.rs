@@ -24,35 +24,35 @@ use microshade_bench::{run, BenchError, Buffers, Clock, Measure, Scene};
 
 /// The scene this firmware renders.
 #[cfg(target_os = "none")]
-const SCENE: Scene = Scene::CoarseBand4;
+const SCENE: Scene = Scene::S1Band8NoDepth;
 
 /// Colour and depth values: one band of [`SCENE`].
 #[cfg(target_os = "none")]
-const COLOR_PIXELS: usize = microshade_bench::TINY_BAND_PIXELS;
+const COLOR_PIXELS: usize = microshade_bench::SMALL_BAND_PIXELS;
 
-/// The depth band.
+/// No depth band.
 #[cfg(target_os = "none")]
-const DEPTH_PIXELS: usize = microshade_bench::TINY_BAND_PIXELS;
+const DEPTH_PIXELS: usize = 0;
 
-/// Vertex cache entries: the coarse sphere's.
+/// No general vertex cache: the prepared frame has its own.
 #[cfg(target_os = "none")]
-const CACHE_VERTICES: usize = microshade_bench::COARSE_VERTICES;
+const CACHE_VERTICES: usize = 0;
 
 /// No depth-band vertex cache.
 #[cfg(target_os = "none")]
 const FRAME_VERTICES: usize = 0;
 
-/// No prepared frame.
+/// S1's vertices without depth.
 #[cfg(target_os = "none")]
-const FRAME_VERTICES_NODEPTH: usize = 0;
+const FRAME_VERTICES_NODEPTH: usize = microshade_bench::VERTICES;
 
-/// No bins.
+/// S1's bins for 8-row bands.
 #[cfg(target_os = "none")]
-const BIN_ENTRIES: usize = 0;
+const BIN_ENTRIES: usize = microshade_bench::S1_BIN_ENTRIES;
 
-/// No active triangles.
+/// S1's most active triangles in 8-row bands.
 #[cfg(target_os = "none")]
-const ACTIVE_SLOTS: usize = 0;
+const ACTIVE_SLOTS: usize = microshade_bench::S1_ACTIVE;
 
 /// This binary's one scene.
 #[cfg(target_os = "none")]
