@@ -39,6 +39,13 @@ MESA_MIN_EXACT, MESA_MAX_STEPS, MESA_MAX_COVERAGE = 88.50, 1, 16
 CALIB_TOLERANCE = 16
 # RAM of the machines with little of it.
 RAM_LIMIT = {"microbit": 16 * 1024}
+# Scenes drawn in bands (their checksum must be S1's) and the most instructions an 8-row one may
+# take on the microbit against the M0's whole S1 frame (issue 9: 1.25x).
+BAND_SCENES = ["S1-bands", "S1-band8", "S1-band8-nodepth"]
+BAND_LIMIT = 1.25
+# The target whose S1 a target's band scenes are compared with (the microbit runs no S1: the
+# same Cortex-M0 code on mps2).
+S1_OF = {"microbit": "thumbv6m"}
 
 
 def parse(path):
@@ -140,11 +147,13 @@ def main(argv):
     tsv = [[s, "host-ns", h["frame"], h["clear"], h["vertex"], h["raster"], h["prepare"],
             hdetail.get(s, {}).get("setup", ""), h["pixels"], h["checksum"], "-"]
            for s, h in host.items()]
-    all_variants, by_target = set(), {}
+    all_variants, by_target, band_detail = set(), {}, {}
     for path in args[1:]:
         res, detail, calib, errors, elf, target, velf, variants, suite, _ = parse(path)
         all_variants |= variants
         by_target[target] = res
+        for scene, d in detail.items():
+            band_detail[(target, scene)] = d
         failures += [f"{target}: {e}" for e in errors]
         # Two calibration lines per binary run.
         runs = 1 + (velf is not None)
@@ -245,6 +254,33 @@ def main(argv):
             head += [t, "vs base"]
         table(head + ["pixels", "checksum", "host"], vrows)
         print()
+    band_rows = []
+    for target, res in by_target.items():
+        base = by_target.get(S1_OF.get(target, target), {}).get("S1")
+        for scene in BAND_SCENES:
+            r = res.get(scene)
+            if r is None:
+                continue
+            h = host.get("S1")
+            if h and (r["checksum"], r["pixels"]) != (h["checksum"], h["pixels"]):
+                failures.append(f"{target}: {scene} is not S1's frame (checksum {r['checksum']},"
+                                f" S1 {h['checksum']})")
+            ratio = int(r["frame"]) / int(base["frame"]) if base else None
+            if ratio is not None and target in RAM_LIMIT and scene.startswith("S1-band8") \
+                    and ratio > BAND_LIMIT:
+                failures.append(f"{target}: {scene} takes {ratio:.3f}x S1's instructions"
+                                f" (limit {BAND_LIMIT}x)")
+            band_rows.append([scene, target, r["frame"], base["frame"] if base else "-",
+                              f"{ratio:.3f}x" if ratio is not None else "-",
+                              band_detail.get((target, scene), {}).get("buffers", "?"),
+                              band_detail.get((target, scene), {}).get("active", "?"),
+                              band_detail.get((target, scene), {}).get("stack_peak", "?")])
+    if band_rows:
+        print("== bands (frame against the same target's whole S1; the microbit's against"
+              " thumbv6m's; buffers: colour, depth, vertices, bins and the active triangles used)")
+        table(["scene", "target", "frame", "S1 frame", "ratio", "buffers", "active", "stack"],
+              band_rows)
+        print()
     print("== code and memory (bytes; .text split by symbol names, inlined code counts where it lands)")
     table(["target", ".text", "microshade", "runtime", "core", "fixed", "bench+rt", ".rodata",
            "ms.rodata", "static RAM", "peak stack"], size_rows)
@@ -282,10 +318,10 @@ def self_test():
     import os
     import tempfile
 
-    def scene_lines(target, scenes, checksum="0x00000001"):
+    def scene_lines(target, scenes, checksum="0x00000001", frame=10):
         out = []
         for s in scenes:
-            out.append(f"{s} {target} frame=10 clear=1 vertex=2 raster=7 prepare=3 pixels=5"
+            out.append(f"{s} {target} frame={frame} clear=1 vertex=2 raster=7 prepare=3 pixels=5"
                        f" per_pixel=1.40 checksum={checksum}")
             out.append(f"# {s} {target} setup=1 stack_peak=100 buffers=10")
         return out
@@ -295,6 +331,13 @@ def self_test():
     calib = ["calib t ticks_per_instruction=8/5 loop=2000 measured=2009 read_overhead=6 ok=1",
              "calib t ticks_per_instruction=8/5 loop=2000000 measured=2000006 read_overhead=6 ok=1"]
     fw = calib + ["suite t " + " ".join(NORMATIVE)] + scene_lines("t", NORMATIVE) + ["done t"]
+    band8 = scene_lines("host-ns", ["S1-band8-nodepth"])
+    m0 = ["elf thumbv6m /nonexistent"] + fw
+
+    def microbit(frame):
+        return (["elf microbit /nonexistent"] + calib + ["suite microbit S1-band8-nodepth"]
+                + scene_lines("microbit", ["S1-band8-nodepth"], frame=frame) + ["done microbit"])
+
     cases = {
         "good": (host, fw, 0),
         "host printed nothing": ([], fw, 1),
@@ -313,17 +356,27 @@ def self_test():
         "firmware error": (host, fw + ["S1 t error=Draw"], 1),
         "QEMU failed": (host, fw + ["t error=qemu exit status 124"], 1),
         "stack overflow": (host, fw + ["S1 t error=stack overflow (peak 5904 bytes)"], 1),
+        "bands not S1's frame": (
+            [l for l in host if not l.startswith("S1-bands ")]
+            + scene_lines("host-ns", ["S1-bands"], "0x00000002")[:1],
+            fw[:3] + scene_lines("t", NORMATIVE[:-1]) + scene_lines("t", ["S1-bands"], "0x00000002"),
+            1),
+        "microbit bands within 1.25x": (host + band8, [m0, microbit(12)], 0),
+        "microbit bands over 1.25x": (host + band8, [m0, microbit(13)], 1),
     }
     bad = []
     with tempfile.TemporaryDirectory() as d:
         for name, (h, f, want) in cases.items():
-            hp, fp = os.path.join(d, "host.out"), os.path.join(d, "t.out")
+            hp = os.path.join(d, "host.out")
             with open(hp, "w") as o:
                 o.write("\n".join(h) + "\n")
-            with open(fp, "w") as o:
-                o.write("\n".join(f) + "\n")
+            fps = []
+            for i, out in enumerate(f if f and isinstance(f[0], list) else [f]):
+                fps.append(os.path.join(d, f"t{i}.out"))
+                with open(fps[-1], "w") as o:
+                    o.write("\n".join(out) + "\n")
             with contextlib.redirect_stdout(io.StringIO()):
-                got = main(["--check", hp, fp])
+                got = main(["--check", hp] + fps)
             print(f"  {'ok  ' if got == want else 'BAD '} {name}: exit {got}, expected {want}")
             if got != want:
                 bad.append(name)

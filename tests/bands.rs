@@ -408,3 +408,54 @@ fn errors_say_what_is_missing() {
     assert_eq!(core::mem::size_of::<GouraudVertex>(), 14);
     assert_eq!(core::mem::size_of::<GouraudVertexNoDepth>(), 10);
 }
+
+/// A walker needs exactly the entries its `peak` reports: with that many the bands are the
+/// whole frame, with one fewer some band fails with `ActiveFull` (never a wrong image), for
+/// S1 in every band height, with depth and without.
+#[test]
+fn the_peak_is_the_buffer_a_frame_needs() {
+    let s = s1();
+    let mesh = Mesh::new(&s.positions, &s.positions, &s.triangles).unwrap();
+    let lighting = s1_lighting();
+    for depth in [true, false] {
+        let r = s1_renderer(&lighting, Shading::Gouraud, depth, -3 << 16);
+        let want = whole(&r, &mesh, 240, 240);
+        for rows in BANDS {
+            let (_, peak) = banded::<GouraudVertex>(&r, &mesh, 240, 240, rows, depth);
+            let mut cache = vec![GouraudVertex::default(); mesh.positions().len()];
+            let mut bins = bins_for(&mesh, rows, 240);
+            let frame = r.prepare_frame(mesh, rows, &mut cache, &mut bins).unwrap();
+            for n in [peak, peak - 1] {
+                let mut slots = vec![ActiveTriangle::EMPTY; n];
+                let mut walker = BandWalker::new(&mut slots);
+                let mut img = vec![BG; 240 * 240];
+                let mut result = Ok(());
+                for b in 0..frame.bands() {
+                    let rs = frame.rows(b);
+                    let (s, e) = (usize::from(rs.start) * 240, usize::from(rs.end) * 240);
+                    let mut fb = Framebuffer::band(&mut img[s..e], 240, rs.clone()).unwrap();
+                    let mut zb = vec![0u16; e - s];
+                    let mut d = DepthBuffer::new(&mut zb, 240, rs).unwrap();
+                    d.clear();
+                    result = r.draw_band(&frame, &mut walker, b, &mut fb, depth.then_some(&mut d));
+                    if result.is_err() {
+                        break;
+                    }
+                }
+                if n == peak {
+                    assert_eq!(result, Ok(()), "{rows} rows, {n} entries");
+                    assert_eq!(first_difference(&img, &want, 240), None, "{rows} rows");
+                    assert_eq!(walker.peak(), peak);
+                } else {
+                    assert_eq!(
+                        result,
+                        Err(RenderError::ActiveFull { given: n }),
+                        "{rows} rows"
+                    );
+                }
+            }
+        }
+    }
+    // What a 16 KiB part pays per entry (S1 in 8-row bands needs 26 of them).
+    assert_eq!(core::mem::size_of::<ActiveTriangle>(), 104);
+}

@@ -598,7 +598,7 @@ pub struct Buffers<'a> {
     pub frame_cache_nodepth: &'a mut [GouraudVertexNoDepth],
     /// The prepared frames' bins: [`S1_BIN_ENTRIES`] for 8-row bands.
     pub bins: &'a mut [u16],
-    /// The triangles a band walker carries: [`S1_ACTIVE`] for 8-row bands.
+    /// The triangles a band walker holds: [`S1_ACTIVE_SLOTS`] for S1's bands.
     pub active: &'a mut [ActiveTriangle],
 }
 
@@ -608,8 +608,14 @@ pub const S1_VISIBLE: usize = 264;
 /// Bin entries of S1 prepared for 8-row bands: one per visible triangle, two per band, one.
 pub const S1_BIN_ENTRIES: usize = S1_VISIBLE + 2 * (HEIGHT as usize).div_ceil(8) + 1;
 
-/// The most triangles S1 carries across an 8-row band boundary (60-row bands: 23).
+/// The most triangles a band walker holds at once for S1 in 8-row bands
+/// (`BandWalker::peak`: those carried across a band boundary and the one being set up), as
+/// measured; the host tests pin it.
 pub const S1_ACTIVE: usize = 26;
+
+/// The walker entries the firmware gives S1's bands: the measured [`S1_ACTIVE`] and a margin
+/// of four (15 %); past them `draw_band` fails with `ActiveFull` (the scene's `Draw` error).
+pub const S1_ACTIVE_SLOTS: usize = S1_ACTIVE + 4;
 
 /// The bytes of `pixels` colour and depth values and `vertices` cache entries.
 fn buffer_bytes(pixels: usize, vertices: usize) -> u32 {
@@ -628,6 +634,29 @@ pub fn run<C: Clock>(
     buf: &mut Buffers<'_>,
     clock: &mut C,
 ) -> Result<Measure, BenchError> {
+    run_in::<false, C>(scene, buf, clock)
+}
+
+/// [`run`], but [`Scene::S1Band8NoDepth`] through a renderer of fixed configuration,
+/// `Fixed<Gouraud, Linear, NoDepth, Directional>`, as a 16 KiB firmware would draw it: it
+/// links and stacks only that path, with the same pixels as the run-time renderer
+/// (`tests/config.rs` of the library). The scene of the `microbit` harness.
+#[inline(never)]
+pub fn run_fixed<C: Clock>(
+    scene: Scene,
+    buf: &mut Buffers<'_>,
+    clock: &mut C,
+) -> Result<Measure, BenchError> {
+    run_in::<true, C>(scene, buf, clock)
+}
+
+/// [`run`] (`FIXED`: [`run_fixed`]).
+#[inline(always)]
+fn run_in<const FIXED: bool, C: Clock>(
+    scene: Scene,
+    buf: &mut Buffers<'_>,
+    clock: &mut C,
+) -> Result<Measure, BenchError> {
     let (positions, triangles) = scene.sphere();
     // The cost of reading the clock, subtracted from every region.
     let overhead = {
@@ -635,8 +664,25 @@ pub fn run<C: Clock>(
         let b = clock.now();
         b - a
     };
-    let mut m = Measure::default();
     let mesh = Mesh::new(positions, positions, triangles).map_err(|_| BenchError::Mesh)?;
+    match scene.prepared() {
+        Some(with_depth) => run_prepared::<FIXED, C>(scene, with_depth, mesh, buf, clock, overhead),
+        None => run_whole(scene, mesh, buf, clock, overhead),
+    }
+}
+
+/// A scene drawn through `process` and `draw_processed`: whole, or in bands that re-cull
+/// every triangle. Out of line, as [`run_prepared`] is.
+#[inline(never)]
+fn run_whole<C: Clock>(
+    scene: Scene,
+    mesh: Mesh<'_>,
+    buf: &mut Buffers<'_>,
+    clock: &mut C,
+    overhead: u64,
+) -> Result<Measure, BenchError> {
+    let positions = mesh.positions();
+    let mut m = Measure::default();
 
     let (model, lights, material) = (light_model(), [light()], material());
     let t0 = clock.now();
@@ -646,61 +692,13 @@ pub fn run<C: Clock>(
     let lighting = lighting.map_err(|_| BenchError::Lighting)?;
 
     let t0 = clock.now();
-    let r = Renderer::new(&lighting, WIDTH, HEIGHT).map(|mut r| {
-        r.set_modelview(Mat4::translate(Vec3::from_bits(0, 0, -3 << 16)));
-        r.projection = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
-        r.shading = scene.shading();
-        r
-    });
+    let r = renderer(&lighting, scene);
     let t1 = clock.now();
     m.setup = (t1 - t0).saturating_sub(overhead);
     let r = r.map_err(|_| BenchError::Renderer)?;
 
     let mut covered = 0u32;
     let mut hash = FNV_OFFSET;
-    if let Some(with_depth) = scene.prepared() {
-        let mut r = r;
-        r.depth_test = with_depth;
-        let rows = scene.band_rows().unwrap_or(HEIGHT);
-        let n = positions.len();
-        let b = Band {
-            color: &mut *buf.color,
-            depth: &mut *buf.depth,
-            bins: &mut *buf.bins,
-            active: &mut *buf.active,
-        };
-        let m = if with_depth {
-            let cache = buf.frame_cache.get_mut(..n).ok_or(BenchError::Buffer)?;
-            banded(&r, true, mesh, rows, cache, b, clock, overhead, m)?
-        } else {
-            let cache = buf
-                .frame_cache_nodepth
-                .get_mut(..n)
-                .ok_or(BenchError::Buffer)?;
-            if cfg!(feature = "microbit") {
-                // The 16 KiB firmware fixes its configuration, as a firmware of that size
-                // would: Gouraud, screen-linear, no depth, directional lights (the same
-                // pixels as the run-time renderer, `tests/config.rs`), which links and
-                // stacks only that path.
-                let f = Renderer::with_config(
-                    &lighting,
-                    WIDTH,
-                    HEIGHT,
-                    Fixed::<Gouraud, Linear, NoDepth, Directional>::NEW,
-                )
-                .map(|mut f| {
-                    f.set_modelview(*r.modelview());
-                    f.projection = r.projection;
-                    f
-                })
-                .map_err(|_| BenchError::Renderer)?;
-                banded(&f, false, mesh, rows, cache, b, clock, overhead, m)?
-            } else {
-                banded(&r, false, mesh, rows, cache, b, clock, overhead, m)?
-            }
-        };
-        return Ok(m);
-    }
     let cache = buf
         .cache
         .get_mut(..positions.len())
@@ -762,6 +760,107 @@ pub fn run<C: Clock>(
     m.pixels = covered;
     m.checksum = hash;
     Ok(m)
+}
+
+/// The scenes' renderer: S1's camera and viewport, `scene`'s shading, the run-time
+/// configuration.
+fn renderer<'l>(
+    lighting: &'l Lighting<LIGHTS>,
+    scene: Scene,
+) -> Result<Renderer<'l, LIGHTS>, microshade::pipeline::RenderError> {
+    Renderer::new(lighting, WIDTH, HEIGHT).map(|mut r| {
+        r.set_modelview(Mat4::translate(Vec3::from_bits(0, 0, -3 << 16)));
+        r.projection = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
+        r.shading = scene.shading();
+        r
+    })
+}
+
+/// `Lighting::prepare_into`, out of line: the light being prepared then takes stack only
+/// while it is.
+#[inline(never)]
+fn prepare_into(
+    lighting: &mut Lighting<LIGHTS>,
+    model: &LightModel,
+    lights: &[Light],
+    material: &Material,
+) -> Result<(), microshade::light::LightError> {
+    lighting.prepare_into(model, lights, material)
+}
+
+/// A scene drawn from a prepared frame ([`Scene::prepared`]), out of line so that the
+/// whole-frame path's values take none of its stack. The lighting is prepared in place
+/// (`prepare_into`: one `Lighting` on the stack, no moves of it).
+#[inline(never)]
+fn run_prepared<const FIXED: bool, C: Clock>(
+    scene: Scene,
+    with_depth: bool,
+    mesh: Mesh<'_>,
+    buf: &mut Buffers<'_>,
+    clock: &mut C,
+    overhead: u64,
+) -> Result<Measure, BenchError> {
+    let mut m = Measure::default();
+    let (model, lights, material) = (light_model(), [light()], material());
+    let mut lighting = Lighting::<LIGHTS>::empty();
+    let t0 = clock.now();
+    let done = prepare_into(&mut lighting, &model, &lights, &material);
+    let t1 = clock.now();
+    m.prepare = (t1 - t0).saturating_sub(overhead);
+    done.map_err(|_| BenchError::Lighting)?;
+    let rows = scene.band_rows().unwrap_or(HEIGHT);
+    let n = mesh.positions().len();
+    let b = Band {
+        color: &mut *buf.color,
+        depth: &mut *buf.depth,
+        bins: &mut *buf.bins,
+        active: &mut *buf.active,
+    };
+    if FIXED && with_depth {
+        // The fixed configuration draws without depth only.
+        return Err(BenchError::Renderer);
+    }
+    if with_depth {
+        let t0 = clock.now();
+        let r = renderer(&lighting, scene);
+        let t1 = clock.now();
+        m.setup = (t1 - t0).saturating_sub(overhead);
+        let r = r.map_err(|_| BenchError::Renderer)?;
+        let cache = buf.frame_cache.get_mut(..n).ok_or(BenchError::Buffer)?;
+        return banded(&r, true, mesh, rows, cache, b, clock, overhead, m);
+    }
+    let cache = buf
+        .frame_cache_nodepth
+        .get_mut(..n)
+        .ok_or(BenchError::Buffer)?;
+    if FIXED {
+        let t0 = clock.now();
+        let f = Renderer::with_config(
+            &lighting,
+            WIDTH,
+            HEIGHT,
+            Fixed::<Gouraud, Linear, NoDepth, Directional>::NEW,
+        );
+        let mut f = match f {
+            Ok(f) => f,
+            Err(_) => return Err(BenchError::Renderer),
+        };
+        f.set_modelview(Mat4::translate(Vec3::from_bits(0, 0, -3 << 16)));
+        f.projection = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
+        let t1 = clock.now();
+        m.setup = (t1 - t0).saturating_sub(overhead);
+        banded(&f, false, mesh, rows, cache, b, clock, overhead, m)
+    } else {
+        let t0 = clock.now();
+        let r = renderer(&lighting, scene).map(|mut r| {
+            r.depth_test = false;
+            r
+        });
+        let t1 = clock.now();
+        m.setup = (t1 - t0).saturating_sub(overhead);
+        let r = r.map_err(|_| BenchError::Renderer)?;
+        banded(&r, false, mesh, rows, cache, b, clock, overhead, m)
+    }
 }
 
 /// The buffers of a banded frame besides its vertex cache.

@@ -33,7 +33,7 @@ const BIN_ENTRIES: usize = microshade_bench::S1_BIN_ENTRIES;
 
 /// Active triangles: S1's most in 8-row bands.
 #[cfg(target_os = "none")]
-const ACTIVE_SLOTS: usize = microshade_bench::S1_ACTIVE;
+const ACTIVE_SLOTS: usize = microshade_bench::S1_ACTIVE_SLOTS;
 
 /// Depth values: as many as colour values.
 #[cfg(target_os = "none")]

@@ -2,17 +2,17 @@
 //! 16 KiB RAM). Build with `--features microbit` (its memory map, `memory-microbit.x`) for
 //! thumbv6m-none-eabi; `run.sh` does.
 //!
-//! It runs [`Scene::CoarseBand4`] (S1's scene with a 12 × 6 sphere in 4-row bands). S1 itself
-//! in 8-row bands from a prepared frame does not fit yet: without depth ([`Scene::S1Band8NoDepth`])
-//! it needs a 240 × 8 colour band (3 840 bytes), S1's vertices in the 10-byte
-//! `GouraudVertexNoDepth` (4 820), the bins ([`microshade_bench::S1_BIN_ENTRIES`], 650) and
-//! the triangles carried across band boundaries ([`microshade_bench::S1_ACTIVE`] × 132 = 3 432):
-//! 12 756 bytes static, plus 5.6 KB of peak stack (measured on mps2), about 18.4 KB; with the
-//! depth band and the 14-byte `GouraudVertex` about 24 KB. Both run on mps2 (their figures are
-//! in the results). To try S1 here, set [`SCENE`] to `Scene::S1Band8NoDepth`,
-//! [`COLOR_PIXELS`] to `SMALL_BAND_PIXELS`, [`DEPTH_PIXELS`] and [`CACHE_VERTICES`] to 0,
-//! `FRAME_VERTICES_NODEPTH` to `VERTICES`, `BIN_ENTRIES` to `S1_BIN_ENTRIES` and
-//! `ACTIVE_SLOTS` to `S1_ACTIVE`. The firmware fails if its stack reaches the statics.
+//! It runs S1 in 30 bands of 8 rows without a depth buffer ([`Scene::S1Band8NoDepth`]: S1's
+//! sphere is closed and convex and drawn with back-face culling, so the depth test decides
+//! nothing) through `run_fixed`, a renderer of fixed configuration (Gouraud, screen-linear,
+//! no depth, directional lights), each band sent to the checksum as a display driver would
+//! receive it; the checksum must be S1's. Its RAM, all static but the stack: a 240 × 8 colour
+//! band (3 840 bytes), S1's 482 vertices in the 10-byte `GouraudVertexNoDepth` (4 820), the
+//! bins ([`microshade_bench::S1_BIN_ENTRIES`] × 2 = 650) and the band walker's entries
+//! ([`microshade_bench::S1_ACTIVE_SLOTS`] × 104 = 3 120: the measured bound
+//! [`microshade_bench::S1_ACTIVE`] and a margin of four); the `Lighting` and the renderer
+//! are on the stack (`run_prepared` in `src/lib.rs`). The firmware fails if its stack reaches
+//! the statics, and `run.sh --check` if statics and peak stack exceed 16 KiB.
 #![cfg_attr(target_os = "none", no_std)]
 #![cfg_attr(target_os = "none", no_main)]
 
@@ -20,7 +20,7 @@
 mod fw;
 
 #[cfg(target_os = "none")]
-use microshade_bench::{run, BenchError, Buffers, Clock, Measure, Scene};
+use microshade_bench::{run_fixed, BenchError, Buffers, Clock, Measure, Scene};
 
 /// The scene this firmware renders.
 #[cfg(target_os = "none")]
@@ -52,7 +52,7 @@ const BIN_ENTRIES: usize = microshade_bench::S1_BIN_ENTRIES;
 
 /// S1's most active triangles in 8-row bands.
 #[cfg(target_os = "none")]
-const ACTIVE_SLOTS: usize = microshade_bench::S1_ACTIVE;
+const ACTIVE_SLOTS: usize = microshade_bench::S1_ACTIVE_SLOTS;
 
 /// This binary's one scene.
 #[cfg(target_os = "none")]
@@ -65,7 +65,7 @@ fn run_scene<C: Clock>(
     buf: &mut Buffers<'_>,
     clock: &mut C,
 ) -> Result<Measure, BenchError> {
-    run(SCENE, buf, clock)
+    run_fixed(SCENE, buf, clock)
 }
 
 #[cfg(not(target_os = "none"))]

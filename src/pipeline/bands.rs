@@ -293,7 +293,9 @@ impl ActiveTriangle {
 const NIL: u16 = u16::MAX;
 
 /// The state of one core drawing bands of a [`Frame`]: the triangles that continue below the
-/// band last drawn, in mesh order, in a caller-provided buffer (at most 65 535 entries).
+/// band last drawn, in mesh order, in a caller-provided buffer (at most 65 535 entries). A
+/// triangle is set up in place in a free entry, so the buffer holds those carried from the
+/// band above and one more, the triangle being set up.
 pub struct BandWalker<'s> {
     slots: &'s mut [ActiveTriangle],
     head: u16,
@@ -304,7 +306,8 @@ pub struct BandWalker<'s> {
 }
 
 impl<'s> BandWalker<'s> {
-    /// A walker holding up to `slots.len()` triangles at a time between bands.
+    /// A walker holding up to `slots.len()` triangles at a time (carried between bands, or
+    /// being set up).
     pub fn new(slots: &'s mut [ActiveTriangle]) -> Self {
         let n = slots.len().min(usize::from(NIL));
         let slots = &mut slots[..n];
@@ -332,7 +335,8 @@ impl<'s> BandWalker<'s> {
         self.next_band = 0;
     }
 
-    /// The most triangles held at once since the walker was made: the buffer a frame needs.
+    /// The most triangles held at once since the walker was made (those carried and the one
+    /// being set up): the buffer a frame needs.
     pub fn peak(&self) -> usize {
         usize::from(self.peak)
     }
@@ -390,10 +394,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         let Some(cache) = cache.get_mut(..n) else {
             return Err(RenderError::CacheTooSmall { needed: n, given });
         };
-        let plan = VertexPlan::new(&self.modelview, &self.projection);
-        for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
-            *c = V::pack(&self.vertex(p, nr, plan));
-        }
+        self.pack_vertices(mesh, cache);
         let verts: &'f [V] = cache;
 
         // Culling, and a count per band.
@@ -467,6 +468,17 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         })
     }
 
+    /// The vertex stage of a prepared frame, into `cache`.
+    // Out of line: the vertex stage's stack (lighting included) is then not part of the frame
+    // that draws the bands.
+    #[inline(never)]
+    fn pack_vertices<V: FrameVertex>(&self, mesh: Mesh<'_>, cache: &mut [V]) {
+        let plan = VertexPlan::new(&self.modelview, &self.projection);
+        for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
+            *c = V::pack(&self.vertex(p, nr, plan));
+        }
+    }
+
     /// Culls one triangle of a prepared frame: its band and whether it is back-facing, or
     /// `None` if nothing of it is drawn (counted in `stats`).
     #[inline(always)]
@@ -530,8 +542,9 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
     /// the bands above. Both must hold the band's rows ([`Frame::rows`]), and every band must
     /// be drawn with the same renderer state and pixel format. A walker draws bands in
     /// increasing order, stepping the rows of any it skips; a band above the last one drawn
-    /// starts the walk again from the top. `Err(RenderError::ActiveFull)` if more triangles
-    /// continue below a band than the walker holds (the band is then incomplete).
+    /// starts the walk again from the top. `Err(RenderError::ActiveFull)` if a triangle is to be
+    /// set up while every entry of the walker holds one carried from above (the band is then
+    /// incomplete).
     pub fn draw_band<V: FrameVertex, T: Target>(
         &self,
         frame: &Frame<'_, V>,
@@ -573,6 +586,9 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
     }
 
     /// One band: the active triangles and the band's own, merged in mesh order.
+    // Out of line, once per band: the caller's values (the frame's preparation among them)
+    // then take none of the stack below it.
+    #[inline(never)]
     fn band_pass<V: FrameVertex, T: Target>(
         &self,
         frame: &Frame<'_, V>,
@@ -594,27 +610,29 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             };
             if take_new {
                 let Some(e) = new.next() else { break };
-                let Some(mut a) = self.start(frame, e, out) else {
-                    continue;
-                };
-                if self.resume(frame, &mut a, rows, out) {
-                    continue;
-                }
-                // It continues below the band: into a free slot, before `cur`.
+                // Set up in a free slot, in place: no triangle is moved, and the stack holds
+                // none. So a walker needs a free slot for every triangle it sets up.
                 let s = w.free;
-                let next_free = w.next_of(s);
-                let Some(slot) = w.slot(s) else {
+                let Some(slot) = w.slots.get_mut(usize::from(s)) else {
                     return Err(RenderError::ActiveFull {
                         given: w.slots.len(),
                     });
                 };
-                a.next = cur;
-                *slot = a;
+                let next_free = slot.next;
+                w.peak = w.peak.max(w.used + 1);
+                let carried =
+                    self.start(frame, e, out, slot) && !self.resume(frame, slot, rows, out);
+                if !carried {
+                    // Done within the band (or nothing to draw): the slot stays free.
+                    slot.next = next_free;
+                    continue;
+                }
+                // It continues below the band: the slot joins the list, before `cur`.
+                slot.next = cur;
                 w.free = next_free;
                 w.set_next(prev, s);
                 prev = s;
                 w.used += 1;
-                w.peak = w.peak.max(w.used);
             } else {
                 let next = w.next_of(cur);
                 let Some(a) = w.slots.get_mut(usize::from(cur)) else {
@@ -637,27 +655,32 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         Ok(())
     }
 
-    /// Sets up a binned triangle (`e`: its bin entry), or `None` if it covers no row.
+    /// Sets up a binned triangle (`e`: its bin entry) into `slot`; `false` if it covers no
+    /// row (`slot` is then unchanged).
     #[inline(never)]
     fn start<V: FrameVertex, T: Target>(
         &self,
         frame: &Frame<'_, V>,
         e: u16,
         out: &Out<'_, '_, T>,
-    ) -> Option<ActiveTriangle> {
+        slot: &mut ActiveTriangle,
+    ) -> bool {
         let t = e & !BACK;
         let back = e & BACK != 0;
-        let tri = frame.mesh.triangles().get(usize::from(t))?;
+        let Some(tri) = frame.mesh.triangles().get(usize::from(t)) else {
+            return false;
+        };
         let v = tri.map(|i| frame.verts.get(usize::from(i)).map(|v| v.unpack()));
         let (Some(a), Some(b), Some(c)) = (v[0], v[1], v[2]) else {
-            return None;
+            return false;
         };
-        let active = |kind| {
-            Some(ActiveTriangle {
+        let mut active = |kind| {
+            *slot = ActiveTriangle {
                 tri: t,
                 next: NIL,
                 kind,
-            })
+            };
+            true
         };
         let held = tri.map(|i| {
             frame
@@ -685,14 +708,18 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         match shading {
             Shading::Flat if linear => {
                 let sh = self.flat_levels::<T::Pixel>([&a.attrs, &b.attrs, &c.attrs], back);
-                let walk = setup_walk(&cfg, [&s[0], &s[1], &s[2]], rows, out.width)?;
-                active(Kind::Flat(walk, sh))
+                match setup_walk(&cfg, [&s[0], &s[1], &s[2]], rows, out.width) {
+                    Some(walk) => active(Kind::Flat(walk, sh)),
+                    None => false,
+                }
             }
             Shading::Gouraud if linear => {
                 let flip = back && self.lighting.two_sided() && !self.config.unlit();
                 let v = gouraud_vertices::<T::Pixel>(&s, &[a.attrs, b.attrs, c.attrs], flip);
-                let walk = setup_walk(&cfg, [&v[0], &v[1], &v[2]], rows, out.width)?;
-                active(Kind::Gouraud(walk))
+                match setup_walk(&cfg, [&v[0], &v[1], &v[2]], rows, out.width) {
+                    Some(walk) => active(Kind::Gouraud(walk)),
+                    None => false,
+                }
             }
             _ => active(Kind::Redo { end, clip: false }),
         }
@@ -717,6 +744,13 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
     ) -> bool {
         let cfg = self.raster_cfg();
         let from = if out.draw { rows.0 } else { rows.1 };
+        let t = a.tri;
+        // The corners, for a walk entering its lower half (asked for once per triangle).
+        let corners = || {
+            let tri = frame.mesh.triangles().get(usize::from(t))?;
+            let c = |i: u16| frame.verts.get(usize::from(i))?.corner();
+            Some([c(tri[0])?, c(tri[1])?, c(tri[2])?])
+        };
         match &mut a.kind {
             Kind::Gouraud(walk) => walk.walk(
                 &cfg,
@@ -725,10 +759,19 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                 out.target,
                 out.depth,
                 &Gouraud,
+                &corners,
             ),
             Kind::Flat(walk, lv) => {
                 let sh = Flat(lv.map(u32::from));
-                walk.walk(&cfg, (from, rows.1), out.width, out.target, out.depth, &sh)
+                walk.walk(
+                    &cfg,
+                    (from, rows.1),
+                    out.width,
+                    out.target,
+                    out.depth,
+                    &sh,
+                    &corners,
+                )
             }
             Kind::Redo { end, clip } => {
                 if out.draw {

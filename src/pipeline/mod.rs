@@ -170,7 +170,7 @@ pub enum RenderError {
     /// rows, no depth buffer for the depth test, no band rows, or a mesh of more than 32 767
     /// triangles for a prepared frame.
     Band,
-    /// More triangles continue below a band than the [`BandWalker`] holds.
+    /// A [`BandWalker`] had no free entry to set up a triangle in.
     ActiveFull {
         /// Entries given.
         given: usize,

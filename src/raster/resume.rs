@@ -15,27 +15,34 @@ use super::{RasterCfg, Shade};
 use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Target};
 
-/// A set-up triangle between two rows of its walk: its edges, the edge its lower half starts
-/// with, and its depth and `N` attribute values at the start of the row last walked.
+/// A set-up triangle between two rows of its walk: its edges, how to make the edge its lower
+/// half starts with, and its depth and `N` attribute values at the start of the row last
+/// walked.
+///
+/// What a band walker carries for every triangle that continues into the next band, so it is
+/// kept small: rows in 16 bits (a viewport has at most 16 384), flags in a byte, and the
+/// lower half's new edge not held but set up when the walk reaches it, from the corners
+/// (the same call with the same values as [`setup_in`]'s, so the same edge).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Walk<const N: usize> {
-    /// The next row to walk.
-    py: i32,
-    /// The first row of the lower half.
-    mid: i32,
-    /// One past the last row.
-    hi: i32,
     /// The start of the row last walked.
     prev: i32,
-    /// Whether the tracks stand at row `py` already (the first row, set up by [`setup_walk`]).
-    fresh: bool,
-    /// Which edges are set: [`LEFT`], [`RIGHT`], [`LOWER`] (the lower half's new edge) and
-    /// [`LOWER_LEFT`] (it replaces the left edge, else the right one). Flags rather than
-    /// `Option`s: 12 bytes less per triangle carried between bands.
+    /// The next row to walk.
+    py: u16,
+    /// The first row of the lower half.
+    mid: u16,
+    /// One past the last row.
+    hi: u16,
+    /// Which edges are set ([`LEFT`], [`RIGHT`]), whether the lower half has a new edge
+    /// ([`LOWER`]) and on which side ([`LOWER_LEFT`]: it replaces the left edge, else the
+    /// right one); in bits [`LOWER_SHIFT`].. where that edge runs from: set-up corner
+    /// `i` (0 to 2) to the next, and [`SWAPPED`]: set-up swapped the input's corners 1 and 2.
     has: u8,
+    /// Whether the tracks stand at row `py` already (the first row, set up by
+    /// [`setup_walk`]). A `bool` also gives the walker's enum its tag for free.
+    fresh: bool,
     l: Edge,
     r: Edge,
-    lower: Edge,
     zt: Track,
     t: [Track; N],
 }
@@ -44,10 +51,15 @@ const LEFT: u8 = 1;
 const RIGHT: u8 = 2;
 const LOWER: u8 = 4;
 const LOWER_LEFT: u8 = 8;
+/// The first bit of the lower edge's start corner.
+const LOWER_SHIFT: u8 = 4;
+/// Set-up swapped corners 1 and 2.
+const SWAPPED: u8 = 64;
 
 /// Sets up a triangle of screen vertices (any winding) over the rows `rows` of an image
 /// `width` pixels wide, for a walk in pieces; `None` if it covers no row there (or has no
-/// area). Its attributes are interpolated screen-linearly whatever `cfg` says.
+/// area, or its rows do not fit 16 bits). Its attributes are interpolated screen-linearly
+/// whatever `cfg` says.
 #[inline(always)]
 pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
     cfg: &R,
@@ -66,33 +78,44 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
     } = setup_in(cfg, v, rows, width)?;
     let [(_, row_mid, ul, ur), (_, row_hi, ll, lr)] = halves;
     // At most the edge from the middle vertex down starts below it (see `setup`).
-    let (lower, lower_has) = match (ll, lr) {
+    let lower_has = match (ll, lr) {
         (Some(_), Some(_)) => return None,
-        (Some(e), None) => (e, LOWER | LOWER_LEFT),
-        (None, Some(e)) => (e, LOWER),
-        (None, None) => (Edge::default(), 0),
+        (Some(_), None) => LOWER | LOWER_LEFT,
+        (None, Some(_)) => LOWER,
+        (None, None) => 0,
     };
+    // That edge, when there is one, is the one that does not touch the top corner (the top
+    // is then unique: a flat top's two corners would start both of the other edges).
+    let y_top = p.iter().map(|q| q.1).min().unwrap_or(0);
+    let lower_i = (0..3)
+        .find(|&i| p[i].1 != y_top && p[(i + 1) % 3].1 != y_top)
+        .unwrap_or(0) as u8;
     let flag = |e: &Option<Edge>, f: u8| if e.is_some() { f } else { 0 };
+    let row = |r: i64| u16::try_from(r).ok();
     let mut w = Walk {
-        py: row_lo as i32,
-        mid: row_mid as i32,
-        hi: row_hi as i32,
         prev: 0,
+        py: row(row_lo)?,
+        mid: row(row_mid)?,
+        hi: row(row_hi)?,
+        has: flag(&ul, LEFT)
+            | flag(&ur, RIGHT)
+            | lower_has
+            | lower_i << LOWER_SHIFT
+            | if order[1] == 2 { SWAPPED } else { 0 },
         fresh: true,
-        has: flag(&ul, LEFT) | flag(&ur, RIGHT) | lower_has,
         l: ul.unwrap_or_default(),
         r: ur.unwrap_or_default(),
-        lower,
         zt: Track::new(&zplane),
         t: [Track::default(); N],
     };
     if w.py == w.mid {
-        w.descend();
+        // The walk starts in the lower half: its edge is the one set up here.
+        w.install(ll.or(lr));
     }
     // The first row's values from the planes, as `rows_loop` takes them; the planes are not
     // kept.
     let lo = if w.has & LEFT != 0 { w.l.q.max(0) } else { 0 };
-    let y = w.py;
+    let y = i32::from(w.py);
     w.zt.row(&zplane, lo, y, 0, true);
     for k in 0..N {
         let a = order.map(|i| i64::from(v[i].attrs[k]));
@@ -105,22 +128,49 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
 }
 
 impl<const N: usize> Walk<N> {
-    /// Enters the lower half: its new edge replaces its side's (the other edge runs on).
-    fn descend(&mut self) {
-        if self.has & LOWER != 0 {
+    /// Enters the lower half with its new edge `e` (if it has one), which replaces its side's
+    /// (the other edge runs on).
+    fn install(&mut self, e: Option<Edge>) {
+        if let (Some(e), true) = (e, self.has & LOWER != 0) {
             if self.has & LOWER_LEFT != 0 {
-                self.l = self.lower;
+                self.l = e;
                 self.has |= LEFT;
             } else {
-                self.r = self.lower;
+                self.r = e;
                 self.has |= RIGHT;
             }
         }
     }
 
+    /// Enters the lower half from the middle of a walk: its new edge is set up from the
+    /// triangle's input corners (subpixel positions, in the order given to [`setup_walk`])
+    /// as [`setup_in`] set it up, `Edge::new` of the same corners at the same row.
+    fn descend<R: RasterCfg>(&mut self, cfg: &R, corners: &impl Fn() -> Option<[(i32, i32); 3]>) {
+        if self.has & LOWER == 0 {
+            return;
+        }
+        let e = corners().map(|c| {
+            let c = if self.has & SWAPPED != 0 {
+                [c[0], c[2], c[1]]
+            } else {
+                c
+            };
+            let i = usize::from(self.has >> LOWER_SHIFT & 3) % 3;
+            let sub = 1i64 << cfg.sub_bits();
+            let yc = i64::from(self.mid) * sub + sub / 2;
+            Edge::new(c[i], c[(i + 1) % 3], yc, cfg.sub_bits())
+        });
+        match e {
+            Some(_) => self.install(e),
+            None => self.has &= !(LEFT | RIGHT),
+        }
+    }
+
     /// Walks the rows from where the walk stands to `rows.1` (or the triangle's end), drawing
     /// the spans of rows from `rows.0` on into `target` and `depth` (rows before it are only
-    /// stepped). `width`: the image's. Returns whether the triangle is done.
+    /// stepped). `width`: the image's; `corners`: the triangle's input corners, asked for if
+    /// the walk reaches its lower half (`None` leaves that half undrawn). Returns whether the
+    /// triangle is done.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn walk<R: RasterCfg, T: Target, S: Shade<N, T::Pixel>>(
@@ -131,27 +181,26 @@ impl<const N: usize> Walk<N> {
         target: &mut T,
         depth: &mut DepthBuffer,
         shade: &S,
+        corners: &impl Fn() -> Option<[(i32, i32); 3]>,
     ) -> bool {
-        let stop = rows.1.min(self.hi);
+        let stop = rows.1.min(i32::from(self.hi));
         let mut st = Tracks {
             t: self.t,
             a: [0; N],
         };
-        while self.py < stop {
+        let mut py = i32::from(self.py);
+        let (mid, hi) = (i32::from(self.mid), i32::from(self.hi));
+        while py < stop {
             if self.has & (LEFT | RIGHT) != LEFT | RIGHT {
                 // A half without both edges draws nothing (as in `rows_loop`).
-                self.py = if self.py < self.mid {
-                    self.mid
-                } else {
-                    self.hi
-                };
-                if self.py == self.mid {
-                    self.descend();
+                py = if py < mid { mid } else { hi };
+                if py == mid {
+                    self.descend(cfg, corners);
                 }
                 continue;
             }
             let (lo, hi) = (self.l.q.max(0), self.r.q.min(width));
-            let y = self.py;
+            let y = py;
             let first = self.fresh;
             self.fresh = false;
             let dx = lo.wrapping_sub(self.prev);
@@ -177,13 +226,15 @@ impl<const N: usize> Walk<N> {
             }
             self.l.step();
             self.r.step();
-            self.py += 1;
-            if self.py == self.mid {
-                self.descend();
+            py += 1;
+            if py == mid {
+                self.descend(cfg, corners);
             }
         }
+        // Rows of the walk fit 16 bits (set-up checked `hi`), and `py` stops at `hi`.
+        self.py = py as u16;
         self.t = st.t;
-        self.py >= self.hi
+        py >= hi
     }
 }
 

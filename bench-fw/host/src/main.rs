@@ -46,7 +46,7 @@ fn main() {
     let mut frame_cache = vec![GouraudVertex::default(); microshade_bench::VERTICES];
     let mut frame_cache_nodepth = vec![GouraudVertexNoDepth::default(); microshade_bench::VERTICES];
     let mut bins = vec![0u16; microshade_bench::S1_BIN_ENTRIES];
-    let mut active = vec![ActiveTriangle::EMPTY; microshade_bench::S1_ACTIVE];
+    let mut active = vec![ActiveTriangle::EMPTY; microshade_bench::S1_ACTIVE_SLOTS];
     let mut clock = Nanos(Instant::now());
     let mut failed = false;
     // The normative scenes, then the small-band ones (the 16 KiB firmware's), then the

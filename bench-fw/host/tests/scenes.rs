@@ -34,13 +34,22 @@ fn render_with(
     pixels: usize,
     f: impl FnOnce(&mut Buffers<'_>) -> Measure,
 ) -> (Measure, Vec<Rgb565>) {
+    render_slots(pixels, microshade_bench::S1_ACTIVE_SLOTS, f)
+}
+
+/// [`render_with`] and `slots` band walker entries.
+fn render_slots<R>(
+    pixels: usize,
+    slots: usize,
+    f: impl FnOnce(&mut Buffers<'_>) -> R,
+) -> (R, Vec<Rgb565>) {
     let mut color = vec![Rgb565::BLACK; pixels];
     let mut depth = vec![0u16; pixels];
     let mut cache = vec![CachedVertex::default(); microshade_bench::MAX_VERTICES];
     let mut frame_cache = vec![GouraudVertex::default(); microshade_bench::VERTICES];
     let mut frame_cache_nodepth = vec![GouraudVertexNoDepth::default(); microshade_bench::VERTICES];
     let mut bins = vec![0u16; microshade_bench::S1_BIN_ENTRIES];
-    let mut active = vec![ActiveTriangle::EMPTY; microshade_bench::S1_ACTIVE];
+    let mut active = vec![ActiveTriangle::EMPTY; slots];
     let mut buf = Buffers {
         color: &mut color,
         depth: &mut depth,
@@ -209,7 +218,13 @@ fn bands_give_the_whole_frame() {
                 microshade_bench::S1_VISIBLE,
                 "{scene:?}"
             );
-            assert!(bands.active as usize <= microshade_bench::S1_ACTIVE);
+            if rows == 8 {
+                assert_eq!(
+                    bands.active as usize,
+                    microshade_bench::S1_ACTIVE,
+                    "{scene:?}"
+                );
+            }
             assert!(bands.active > 0);
         } else {
             assert_eq!(
@@ -393,4 +408,32 @@ fn skip_variants_draw_their_controls_frames() {
         seen += 1;
     }
     assert_eq!(seen, 6);
+}
+
+/// The 16 KiB firmware's scene: S1 in 8-row bands without depth through the fixed
+/// configuration (`run_fixed`) is S1 to the bit, in band-sized buffers; the walker needs
+/// exactly the measured `S1_ACTIVE` entries (one fewer fails, as `ActiveFull`, not with a
+/// wrong image).
+#[test]
+fn the_microbit_scene_is_s1_and_needs_s1_active_entries() {
+    let whole = render(Scene::S1);
+    let scene = Scene::S1Band8NoDepth;
+    let pixels = 240 * 8;
+    let bands = microshade_bench::S1_ACTIVE;
+    let (fixed, _) = render_slots(pixels, bands, |buf| {
+        microshade_bench::run_fixed(scene, buf, &mut Zero)
+    });
+    let fixed = fixed.expect("S1_ACTIVE entries are enough");
+    assert_eq!(
+        (fixed.checksum, fixed.pixels),
+        (whole.checksum, whole.pixels)
+    );
+    assert_eq!(fixed.active as usize, bands);
+    for run in [
+        microshade_bench::run::<Zero>,
+        microshade_bench::run_fixed::<Zero>,
+    ] {
+        let (short, _) = render_slots(pixels, bands - 1, |buf| run(scene, buf, &mut Zero));
+        assert_eq!(short, Err(microshade_bench::BenchError::Draw));
+    }
 }

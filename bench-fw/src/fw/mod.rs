@@ -18,7 +18,7 @@ use core::ptr::addr_of_mut;
 
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
 use microshade::pipeline::{ActiveTriangle, CachedVertex, GouraudVertex, GouraudVertexNoDepth};
-use microshade_bench::{Buffers, Clock};
+use microshade_bench::{BenchError, Buffers, Clock, Measure};
 
 #[cfg(target_arch = "arm")]
 #[path = "arm.rs"]
@@ -72,13 +72,20 @@ impl Write for Line {
 }
 
 macro_rules! say {
-    ($($arg:tt)*) => {{
-        let mut l = $crate::fw::Line::new();
-        let _ = core::fmt::Write::write_fmt(&mut l, format_args!("{}\n", format_args!($($arg)*)));
-        l.send();
-    }};
+    ($($arg:tt)*) => {
+        $crate::fw::say_line(format_args!($($arg)*))
+    };
 }
 pub(crate) use say;
+
+/// Sends one line. Out of line: its buffer is on the stack only while it prints, not in the
+/// frame of every caller (below the scenes, in the firmware's main loop).
+#[inline(never)]
+pub(crate) fn say_line(args: fmt::Arguments<'_>) {
+    let mut l = Line::new();
+    let _ = writeln!(l, "{}", args);
+    l.send();
+}
 
 /// The calibrated counter: instructions = ticks · `mul` / 2³².
 struct Instructions {
@@ -135,7 +142,9 @@ const CALIB_LOOPS: [u32; 2] = [1_000, 1_000_000];
 const CALIB_TOLERANCE: u64 = 16;
 
 /// Calibrates the counter (see the module's documentation), printing one `calib` line per check
-/// loop; stops the firmware with a failure if the counter does not calibrate.
+/// loop; stops the firmware with a failure if the counter does not calibrate. Out of line, as
+/// every printing function here is: their line buffers then take no stack below the scenes.
+#[inline(never)]
 fn calibrate() -> Instructions {
     let Some((p, q)) = ticks_per_instruction() else {
         say!(
@@ -197,6 +206,7 @@ const _: () = assert!(
 
 /// The scenes named on the semihosting command line (`-semihosting-config ...,arg=S1`), or
 /// all of them, as a mask over `crate::SUITE`.
+#[inline(never)]
 fn selected() -> u64 {
     let mut buf = [0u8; 128];
     let n = plat::cmdline(&mut buf);
@@ -243,6 +253,79 @@ fn deepest(lo: usize, top: usize) -> usize {
     p
 }
 
+/// Says that a scene's stack reached the paint's bottom.
+#[inline(never)]
+fn overflow(name: &str, peak: usize) {
+    say!(
+        "{} {} error=stack overflow (peak {} bytes reached the paint's bottom)",
+        name,
+        TARGET,
+        peak
+    );
+}
+
+/// Prints the `suite` lines.
+#[inline(never)]
+fn print_suite() {
+    // The scenes this binary runs, on as many `suite` lines as one line's buffer needs.
+    let mut l = Line::new();
+    for (i, name) in crate::SUITE.iter().enumerate() {
+        if i % 8 == 0 {
+            let _ = write!(l, "suite {}", TARGET);
+        }
+        let _ = write!(l, " {}", name);
+        if i % 8 == 7 || i + 1 == crate::SUITE.len() {
+            let _ = writeln!(l);
+            l.send();
+        }
+    }
+}
+
+/// Prints a scene's result lines (`peak`: its stack, `at_call`: the stack in use when it was
+/// called); whether it succeeded.
+#[inline(never)]
+fn report(name: &str, result: Result<Measure, BenchError>, peak: usize, at_call: usize) -> bool {
+    match result {
+        Ok(m) => {
+            let pp = m.per_pixel_x100();
+            say!(
+                "{} {} frame={} clear={} vertex={} raster={} prepare={} pixels={} per_pixel={}.{:02} checksum=0x{:08x}",
+                name,
+                TARGET,
+                m.frame,
+                m.clear,
+                m.vertex,
+                m.raster,
+                m.prepare,
+                m.pixels,
+                pp / 100,
+                pp % 100,
+                m.checksum
+            );
+            say!(
+                "# {} {} setup={} stack_peak={} stack_at_call={} buffers={} active={} triangles={} rasterized={} culled={} rejected={} clipped={}",
+                name,
+                TARGET,
+                m.setup,
+                peak,
+                at_call,
+                m.buffer_bytes,
+                m.active,
+                m.stats.triangles,
+                m.stats.rasterized,
+                m.stats.culled,
+                m.stats.rejected,
+                m.stats.clipped
+            );
+        }
+        Err(e) => {
+            say!("{} {} error={:?}", name, TARGET, e);
+            return false;
+        }
+    }
+    true
+}
+
 /// The firmware proper, entered from the target's start-up code with interrupts set up.
 pub fn bench_main() -> ! {
     plat::init();
@@ -250,6 +333,8 @@ pub fn bench_main() -> ! {
     let (color, depth, cache) = unsafe {
         // Element by element: a whole-array temporary would sit on the stack (21 KiB).
         let first = addr_of_mut!(CACHE) as *mut CachedVertex;
+        // (Empty in the binaries without a general cache.)
+        #[allow(clippy::reversed_empty_ranges)]
         for i in 0..crate::CACHE_VERTICES {
             first.add(i).write(CachedVertex::default());
         }
@@ -266,18 +351,7 @@ pub fn bench_main() -> ! {
         )
     };
     let mut clock = calibrate();
-    // The scenes this binary runs, on as many `suite` lines as one line's buffer needs.
-    let mut l = Line::new();
-    for (i, name) in crate::SUITE.iter().enumerate() {
-        if i % 8 == 0 {
-            let _ = write!(l, "suite {}", TARGET);
-        }
-        let _ = write!(l, " {}", name);
-        if i % 8 == 7 || i + 1 == crate::SUITE.len() {
-            let _ = writeln!(l);
-            l.send();
-        }
-    }
+    print_suite();
 
     let (stack_end, stack_start) = plat::stack_bounds();
     let mut ok = true;
@@ -304,53 +378,11 @@ pub fn bench_main() -> ! {
         // Paint gone down to the bottom: the stack may have run into the statics below it,
         // so neither the frame nor the figure can be trusted.
         if low < lo + 64 {
-            say!(
-                "{} {} error=stack overflow (peak {} bytes reached the paint's bottom)",
-                name,
-                TARGET,
-                peak
-            );
+            overflow(name, peak);
             ok = false;
             continue;
         }
-        match result {
-            Ok(m) => {
-                let pp = m.per_pixel_x100();
-                say!(
-                    "{} {} frame={} clear={} vertex={} raster={} prepare={} pixels={} per_pixel={}.{:02} checksum=0x{:08x}",
-                    name,
-                    TARGET,
-                    m.frame,
-                    m.clear,
-                    m.vertex,
-                    m.raster,
-                    m.prepare,
-                    m.pixels,
-                    pp / 100,
-                    pp % 100,
-                    m.checksum
-                );
-                say!(
-                    "# {} {} setup={} stack_peak={} stack_at_call={} buffers={} active={} triangles={} rasterized={} culled={} rejected={} clipped={}",
-                    name,
-                    TARGET,
-                    m.setup,
-                    peak,
-                    stack_start - sp,
-                    m.buffer_bytes,
-                    m.active,
-                    m.stats.triangles,
-                    m.stats.rasterized,
-                    m.stats.culled,
-                    m.stats.rejected,
-                    m.stats.clipped
-                );
-            }
-            Err(e) => {
-                ok = false;
-                say!("{} {} error={:?}", name, TARGET, e);
-            }
-        }
+        ok &= report(name, result, peak, stack_start - sp);
     }
     say!("done {}", TARGET);
     plat::exit(ok)
