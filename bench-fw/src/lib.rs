@@ -40,7 +40,7 @@ use microshade::geometry::Mesh;
 use microshade::light::{Attenuation, Light, LightModel, Lighting, Material, Spot};
 use microshade::math::{Rgb, Vec3};
 use microshade::pipeline::config::{
-    Config as PipelineConfig, Directional, Fixed, Gouraud, Linear, NoDepth,
+    Config as PipelineConfig, Depth, DepthLess, Directional, Fixed, Gouraud, Linear, NoDepth,
 };
 use microshade::pipeline::{
     ActiveTriangle, BandWalker, CachedVertex, Cull, DrawStats, FrameVertex, GouraudVertex,
@@ -637,10 +637,11 @@ pub fn run<C: Clock>(
     run_in::<false, C>(scene, buf, clock)
 }
 
-/// [`run`], but [`Scene::S1Band8NoDepth`] through a renderer of fixed configuration,
-/// `Fixed<Gouraud, Linear, NoDepth, Directional>`, as a 16 KiB firmware would draw it: it
-/// links and stacks only that path, with the same pixels as the run-time renderer
-/// (`tests/config.rs` of the library). The scene of the `microbit` harness.
+/// [`run`], but the scenes drawn from a prepared frame through a renderer of fixed
+/// configuration, `Fixed<Gouraud, Linear, D, Directional>` (`D`: the scene's depth test), as a
+/// 16 KiB firmware would draw them: it links and stacks only that path, with the same pixels
+/// as the run-time renderer (`tests/config.rs` of the library). The `microbit` harness runs
+/// [`Scene::S1Band8NoDepth`] so.
 #[inline(never)]
 pub fn run_fixed<C: Clock>(
     scene: Scene,
@@ -816,51 +817,67 @@ fn run_prepared<const FIXED: bool, C: Clock>(
         bins: &mut *buf.bins,
         active: &mut *buf.active,
     };
-    if FIXED && with_depth {
-        // The fixed configuration draws without depth only.
-        return Err(BenchError::Renderer);
-    }
-    if with_depth {
-        let t0 = clock.now();
-        let r = renderer(&lighting, scene);
-        let t1 = clock.now();
-        m.setup = (t1 - t0).saturating_sub(overhead);
-        let r = r.map_err(|_| BenchError::Renderer)?;
-        let cache = buf.frame_cache.get_mut(..n).ok_or(BenchError::Buffer)?;
-        return banded(&r, true, mesh, rows, cache, b, clock, overhead, m);
-    }
-    let cache = buf
-        .frame_cache_nodepth
-        .get_mut(..n)
-        .ok_or(BenchError::Buffer)?;
     if FIXED {
-        let t0 = clock.now();
-        let f = Renderer::with_config(
-            &lighting,
-            WIDTH,
-            HEIGHT,
-            Fixed::<Gouraud, Linear, NoDepth, Directional>::NEW,
-        );
-        let mut f = match f {
-            Ok(f) => f,
-            Err(_) => return Err(BenchError::Renderer),
+        return if with_depth {
+            let cache = buf.frame_cache.get_mut(..n).ok_or(BenchError::Buffer)?;
+            banded_fixed::<DepthLess, _, _>(&lighting, mesh, rows, cache, b, clock, overhead, m)
+        } else {
+            let cache = buf
+                .frame_cache_nodepth
+                .get_mut(..n)
+                .ok_or(BenchError::Buffer)?;
+            banded_fixed::<NoDepth, _, _>(&lighting, mesh, rows, cache, b, clock, overhead, m)
         };
-        f.set_modelview(Mat4::translate(Vec3::from_bits(0, 0, -3 << 16)));
-        f.projection = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
-        let t1 = clock.now();
-        m.setup = (t1 - t0).saturating_sub(overhead);
-        banded(&f, false, mesh, rows, cache, b, clock, overhead, m)
+    }
+    let t0 = clock.now();
+    let r = renderer(&lighting, scene).map(|mut r| {
+        r.depth_test = with_depth;
+        r
+    });
+    let t1 = clock.now();
+    m.setup = (t1 - t0).saturating_sub(overhead);
+    let r = r.map_err(|_| BenchError::Renderer)?;
+    if with_depth {
+        let cache = buf.frame_cache.get_mut(..n).ok_or(BenchError::Buffer)?;
+        banded(&r, true, mesh, rows, cache, b, clock, overhead, m)
     } else {
-        let t0 = clock.now();
-        let r = renderer(&lighting, scene).map(|mut r| {
-            r.depth_test = false;
-            r
-        });
-        let t1 = clock.now();
-        m.setup = (t1 - t0).saturating_sub(overhead);
-        let r = r.map_err(|_| BenchError::Renderer)?;
+        let cache = buf
+            .frame_cache_nodepth
+            .get_mut(..n)
+            .ok_or(BenchError::Buffer)?;
         banded(&r, false, mesh, rows, cache, b, clock, overhead, m)
     }
+}
+
+/// [`banded`] through `Fixed<Gouraud, Linear, D, Directional>` (S1's configuration, depth
+/// test `D`), the renderer made in place.
+#[allow(clippy::too_many_arguments)]
+fn banded_fixed<D: Depth, V: FrameVertex, C: Clock>(
+    lighting: &Lighting<LIGHTS>,
+    mesh: Mesh<'_>,
+    rows: u16,
+    cache: &mut [V],
+    b: Band<'_>,
+    clock: &mut C,
+    overhead: u64,
+    mut m: Measure,
+) -> Result<Measure, BenchError> {
+    let t0 = clock.now();
+    let f = Renderer::with_config(
+        lighting,
+        WIDTH,
+        HEIGHT,
+        Fixed::<Gouraud, Linear, D, Directional>::NEW,
+    );
+    let mut f = match f {
+        Ok(f) => f,
+        Err(_) => return Err(BenchError::Renderer),
+    };
+    f.set_modelview(Mat4::translate(Vec3::from_bits(0, 0, -3 << 16)));
+    f.projection = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
+    let t1 = clock.now();
+    m.setup = (t1 - t0).saturating_sub(overhead);
+    banded(&f, D::TEST, mesh, rows, cache, b, clock, overhead, m)
 }
 
 /// The buffers of a banded frame besides its vertex cache.
