@@ -655,8 +655,8 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         Ok(())
     }
 
-    /// Sets up a binned triangle (`e`: its bin entry) into `slot`; `false` if it covers no
-    /// row (`slot` is then unchanged).
+    /// Sets up a binned triangle (`e`: its bin entry) in place into `slot`; `false` if it
+    /// covers no row (`slot` then holds nothing of use: the caller keeps it free).
     #[inline(never)]
     fn start<V: FrameVertex, T: Target>(
         &self,
@@ -708,18 +708,27 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         match shading {
             Shading::Flat if linear => {
                 let sh = self.flat_levels::<T::Pixel>([&a.attrs, &b.attrs, &c.attrs], back);
-                match setup_walk(&cfg, [&s[0], &s[1], &s[2]], rows, out.width) {
-                    Some(walk) => active(Kind::Flat(walk, sh)),
-                    None => false,
+                if !matches!(slot.kind, Kind::Flat(..)) {
+                    slot.kind = Kind::Flat(Walk::default(), sh);
                 }
+                let Kind::Flat(walk, lv) = &mut slot.kind else {
+                    return false;
+                };
+                *lv = sh;
+                (slot.tri, slot.next) = (t, NIL);
+                setup_walk(&cfg, [&s[0], &s[1], &s[2]], rows, out.width, walk)
             }
             Shading::Gouraud if linear => {
                 let flip = back && self.lighting.two_sided() && !self.config.unlit();
                 let v = gouraud_vertices::<T::Pixel>(&s, &[a.attrs, b.attrs, c.attrs], flip);
-                match setup_walk(&cfg, [&v[0], &v[1], &v[2]], rows, out.width) {
-                    Some(walk) => active(Kind::Gouraud(walk)),
-                    None => false,
+                if !matches!(slot.kind, Kind::Gouraud(_)) {
+                    slot.kind = Kind::Gouraud(Walk::default());
                 }
+                let Kind::Gouraud(walk) = &mut slot.kind else {
+                    return false;
+                };
+                (slot.tri, slot.next) = (t, NIL);
+                setup_walk(&cfg, [&v[0], &v[1], &v[2]], rows, out.width, walk)
             }
             _ => active(Kind::Redo { end, clip: false }),
         }

@@ -57,17 +57,20 @@ const LOWER_SHIFT: u8 = 4;
 const SWAPPED: u8 = 64;
 
 /// Sets up a triangle of screen vertices (any winding) over the rows `rows` of an image
-/// `width` pixels wide, for a walk in pieces; `None` if it covers no row there (or has no
-/// area, or its rows do not fit 16 bits). Its attributes are interpolated screen-linearly
-/// whatever `cfg` says.
+/// `width` pixels wide into `w`, for a walk in pieces; `false` if it covers no row there (or
+/// has no area, or its rows do not fit 16 bits; `w` is then unspecified). Its attributes are
+/// interpolated screen-linearly whatever `cfg` says. Into a walk in place rather than
+/// returned: a walker's entry is written once, not built on the stack and moved (two copies
+/// of about 100 bytes per triangle on the M0).
 #[inline(always)]
 pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
     cfg: &R,
     v: [&ScreenVertex<N>; 3],
     rows: (i64, i64),
     width: i32,
-) -> Option<Walk<N>> {
-    let Setup {
+    w: &mut Walk<N>,
+) -> bool {
+    let Some(Setup {
         p,
         order,
         recip,
@@ -75,11 +78,14 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
         width: _,
         halves,
         zplane,
-    } = setup_in(cfg, v, rows, width)?;
+    }) = setup_in(cfg, v, rows, width)
+    else {
+        return false;
+    };
     let [(_, row_mid, ul, ur), (_, row_hi, ll, lr)] = halves;
     // At most the edge from the middle vertex down starts below it (see `setup`).
     let lower_has = match (ll, lr) {
-        (Some(_), Some(_)) => return None,
+        (Some(_), Some(_)) => return false,
         (Some(_), None) => LOWER | LOWER_LEFT,
         (None, Some(_)) => LOWER,
         (None, None) => 0,
@@ -92,22 +98,18 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
         .unwrap_or(0) as u8;
     let flag = |e: &Option<Edge>, f: u8| if e.is_some() { f } else { 0 };
     let row = |r: i64| u16::try_from(r).ok();
-    let mut w = Walk {
-        prev: 0,
-        py: row(row_lo)?,
-        mid: row(row_mid)?,
-        hi: row(row_hi)?,
-        has: flag(&ul, LEFT)
-            | flag(&ur, RIGHT)
-            | lower_has
-            | lower_i << LOWER_SHIFT
-            | if order[1] == 2 { SWAPPED } else { 0 },
-        fresh: true,
-        l: ul.unwrap_or_default(),
-        r: ur.unwrap_or_default(),
-        zt: Track::new(&zplane),
-        t: [Track::default(); N],
+    let (Some(py), Some(mid), Some(hi)) = (row(row_lo), row(row_mid), row(row_hi)) else {
+        return false;
     };
+    (w.py, w.mid, w.hi) = (py, mid, hi);
+    w.has = flag(&ul, LEFT)
+        | flag(&ur, RIGHT)
+        | lower_has
+        | lower_i << LOWER_SHIFT
+        | if order[1] == 2 { SWAPPED } else { 0 };
+    w.fresh = true;
+    w.l = ul.unwrap_or_default();
+    w.r = ur.unwrap_or_default();
     if w.py == w.mid {
         // The walk starts in the lower half: its edge is the one set up here.
         w.install(ll.or(lr));
@@ -116,6 +118,7 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
     // kept.
     let lo = if w.has & LEFT != 0 { w.l.q.max(0) } else { 0 };
     let y = i32::from(w.py);
+    w.zt = Track::new(&zplane);
     w.zt.row(&zplane, lo, y, 0, true);
     for k in 0..N {
         let a = order.map(|i| i64::from(v[i].attrs[k]));
@@ -124,7 +127,24 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
         w.t[k].row(&plane, lo, y, 0, true);
     }
     w.prev = lo;
-    Some(w)
+    true
+}
+
+impl<const N: usize> Default for Walk<N> {
+    fn default() -> Self {
+        Walk {
+            prev: 0,
+            py: 0,
+            mid: 0,
+            hi: 0,
+            has: 0,
+            fresh: false,
+            l: Edge::default(),
+            r: Edge::default(),
+            zt: Track::default(),
+            t: [Track::default(); N],
+        }
+    }
 }
 
 impl<const N: usize> Walk<N> {
@@ -204,7 +224,8 @@ impl<const N: usize> Walk<N> {
             let first = self.fresh;
             self.fresh = false;
             let dx = lo.wrapping_sub(self.prev);
-            if !first {
+            // Without the depth test the spans read no depth: its track is not stepped.
+            if !first && cfg.depth_test() {
                 self.zt.row(&Plane::default(), lo, y, dx, false);
             }
             st.row(lo, y, dx, first);
