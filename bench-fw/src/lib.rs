@@ -78,7 +78,7 @@ pub const FILL_TRIANGLES: [[u16; 3]; 2] = [[0, 1, 2], [0, 2, 3]];
 /// definition's own generator (`ref/s1_mesh.py`) so that the firmware reads them from flash:
 /// [`spheres::S1_POSITIONS`] and [`spheres::S1_TRIANGLES`] are S1 (the host tests compare them
 /// with `ref/S1_sphere.obj` and with `microshade::geometry::shapes::uv_sphere`);
-/// `COARSE_*` (12 × 6) is the small sphere of the 16 KiB `microbit` harness.
+/// `COARSE_*` (12 × 6) is the small sphere of the `coarse` scenes (the old band path).
 #[allow(clippy::large_const_arrays)]
 pub mod spheres {
     use microshade::math::Vec3;
@@ -157,7 +157,8 @@ pub enum Scene {
     /// S1's scene with the coarse 12 × 6 sphere, whole frame (the reference of
     /// [`Scene::CoarseBand4`]).
     Coarse,
-    /// The coarse sphere in 60 bands of 4 rows: the scene of the `microbit` harness.
+    /// The coarse sphere in 60 bands of 4 rows through `draw_processed` per band (the old band
+    /// path, which re-culls every triangle in every band).
     CoarseBand4,
     /// A two-triangle quad filling the screen, flat (variants only): the span loop's cost per
     /// pixel, with the set-up spread over 57 600 pixels.
