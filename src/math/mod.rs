@@ -11,7 +11,9 @@ mod vector;
 mod wide;
 
 pub(crate) use fx::{recip_q24, Fx};
-pub(crate) use vector::{normalize, normalize_near_unit, normalize_with_length, V3};
+pub(crate) use vector::{
+    normalize, normalize_const, normalize_near_unit, normalize_with_length, V3,
+};
 pub(crate) use wide::{row_point, Wide};
 
 pub use fixed::types::{I16F16, U16F16, U1F15};
@@ -165,15 +167,27 @@ impl Rgb {
         Rgb::new(Unit::from_bits(r), Unit::from_bits(g), Unit::from_bits(b))
     }
 
-    /// A colour from `f32` channels, each clamped to [0, 1]; `Err` for NaN.
-    pub fn from_f32(r: f32, g: f32, b: f32) -> Result<Self, NumError> {
-        fn ch(v: f32) -> Result<Unit, NumError> {
+    /// A colour from `f32` channels, each clamped to [0, 1] and rounded to the nearest Q15
+    /// step (ties to even); `Err` for NaN. A `const fn`: a scene fixed at build time carries
+    /// its colours as data, not this conversion.
+    pub const fn from_f32(r: f32, g: f32, b: f32) -> Result<Self, NumError> {
+        // `v · 2¹⁵` is exact for v in [0, 1], and so is its fraction below: one rounding,
+        // fixed's `saturating_from_num` rounding (checked against it in the tests), without
+        // its generic float decoding (320 bytes on the M0 where it was linked).
+        const fn ch(v: f32) -> Option<Unit> {
             if v.is_nan() {
-                return Err(NumError::NotFinite);
+                return None;
             }
-            Ok(Unit::saturating_from_num(v.clamp(0.0, 1.0)))
+            let x = v.clamp(0.0, 1.0) * 32768.0;
+            let i = x as u16;
+            let f = x - i as f32;
+            let up = f > 0.5 || (f == 0.5 && i & 1 == 1);
+            Some(Unit::from_bits(i + up as u16))
         }
-        Ok(Rgb::new(ch(r)?, ch(g)?, ch(b)?))
+        match (ch(r), ch(g), ch(b)) {
+            (Some(r), Some(g), Some(b)) => Ok(Rgb::new(r, g, b)),
+            _ => Err(NumError::NotFinite),
+        }
     }
 
     /// The channels as `f32`, as the lighting sees them (clamped to [0, 1]).
@@ -203,5 +217,45 @@ impl Rgb {
             }
         }
         [c(self.r), c(self.g), c(self.b)]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `Rgb::from_f32`'s own rounding against fixed's conversion, which it replaced: every
+    /// tie and its neighbours, a dense sweep and the edges.
+    #[test]
+    fn colour_from_f32_rounds_as_fixed_does() {
+        let fixed = |v: f32| Unit::saturating_from_num(v.clamp(0.0, 1.0));
+        let check = |v: f32| {
+            let got = Rgb::from_f32(v, v, v).map(|c| c.r);
+            assert_eq!(got, Ok(fixed(v)), "{v:e}");
+        };
+        for i in 0..=65536u32 {
+            // Every multiple of 2⁻¹⁶ (the ties among them) and its two f32 neighbours.
+            let v = i as f32 / 65536.0;
+            check(v);
+            check(f32::from_bits(v.to_bits().wrapping_add(1)));
+            check(f32::from_bits(v.to_bits().saturating_sub(1)));
+        }
+        let mut bits = 0u32;
+        while bits < 0x3F80_0000 {
+            check(f32::from_bits(bits));
+            bits += 997;
+        }
+        for v in [
+            -0.0,
+            -1.0,
+            2.0,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::MIN_POSITIVE,
+        ] {
+            check(v);
+        }
+        assert_eq!(Rgb::from_f32(f32::NAN, 0.0, 0.0), Err(NumError::NotFinite));
+        assert_eq!(Rgb::from_f32(0.0, 0.0, f32::NAN), Err(NumError::NotFinite));
     }
 }
