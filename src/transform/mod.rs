@@ -33,7 +33,7 @@ pub struct Mat4 {
 
 const ONE16: i32 = 1 << 16;
 
-fn to_bits(v: f32) -> i32 {
+const fn to_bits(v: f32) -> i32 {
     // Saturating: callers' documented range is ±32767.
     let v = (v * 65536.0).clamp(-2_147_483_520.0, 2_147_483_520.0);
     if v.is_nan() {
@@ -47,7 +47,7 @@ fn to_bits(v: f32) -> i32 {
 
 /// `sin` and `cos` of `x` radians in `f32`, to about 1e-7: a Taylor polynomial after reduction to
 /// [−π/4, π/4] (micromath's 2·10⁻³ would misplace vertices by a pixel on a 240-pixel screen).
-pub fn sin_cos(x: f32) -> (f32, f32) {
+pub const fn sin_cos(x: f32) -> (f32, f32) {
     use core::f32::consts::FRAC_PI_2;
     if !x.is_finite() {
         return (0.0, 1.0);
@@ -78,10 +78,14 @@ impl Mat4 {
     };
 
     /// From `f32` rows (saturating at ±32767; NaN becomes 0).
-    pub fn from_f32(rows: [[f32; 4]; 4]) -> Mat4 {
-        Mat4 {
-            m: rows.map(|r| r.map(to_bits)),
+    pub const fn from_f32(rows: [[f32; 4]; 4]) -> Mat4 {
+        let mut m = [[0; 4]; 4];
+        let mut k = 0;
+        while k < 16 {
+            m[k / 4][k % 4] = to_bits(rows[k / 4][k % 4]);
+            k += 1;
         }
+        Mat4 { m }
     }
 
     /// The entries as `f32` rows.
@@ -142,7 +146,9 @@ impl Mat4 {
 
     /// Perspective projection (`gluPerspective`): vertical field of view in degrees, aspect
     /// width/height, near and far distances (positive). Degenerate inputs give the identity.
-    pub fn perspective(fovy: f32, aspect: f32, near: f32, far: f32) -> Mat4 {
+    /// A `const fn` (as are [`Mat4::frustum`] and [`Mat4::ortho`]): a fixed projection can be
+    /// a constant, and a firmware then links none of this `f32` code.
+    pub const fn perspective(fovy: f32, aspect: f32, near: f32, far: f32) -> Mat4 {
         let (s, c) = sin_cos(fovy * (core::f32::consts::PI / 360.0));
         if !(s > 0.0) || !(aspect > 0.0) || !(near > 0.0) || !(far > near) {
             return Mat4::IDENTITY;
@@ -158,7 +164,7 @@ impl Mat4 {
     }
 
     /// Perspective frustum (`glFrustum`).
-    pub fn frustum(l: f32, r: f32, b: f32, t: f32, n: f32, f: f32) -> Mat4 {
+    pub const fn frustum(l: f32, r: f32, b: f32, t: f32, n: f32, f: f32) -> Mat4 {
         if r == l || t == b || !(n > 0.0) || !(f > n) {
             return Mat4::IDENTITY;
         }
@@ -171,7 +177,7 @@ impl Mat4 {
     }
 
     /// Orthographic projection (`glOrtho`).
-    pub fn ortho(l: f32, r: f32, b: f32, t: f32, n: f32, f: f32) -> Mat4 {
+    pub const fn ortho(l: f32, r: f32, b: f32, t: f32, n: f32, f: f32) -> Mat4 {
         if r == l || t == b || f == n {
             return Mat4::IDENTITY;
         }
@@ -286,21 +292,19 @@ impl Mat4 {
     /// transpose times the determinant; normals are renormalized, so the factor does not
     /// matter, and no division is needed). Rows scaled so the largest entry fits 16.16.
     pub fn normal_matrix(&self) -> NormalMatrix {
+        // One loop over the nine cofactors, the largest magnitude kept as they come: made
+        // once per model-view change, it is kept small rather than unrolled (638 bytes on the
+        // M0 as iterator chains, which the probes all link).
+        const NEXT: [usize; 5] = [1, 2, 0, 1, 2];
         let a = |i: usize, j: usize| i64::from(self.m[i][j]);
-        let mut c = [[0i64; 3]; 3];
-        for (i, row) in c.iter_mut().enumerate() {
-            for (j, e) in row.iter_mut().enumerate() {
-                let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
-                let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
-                *e = a(i1, j1) * a(i2, j2) - a(i1, j2) * a(i2, j1);
-            }
+        let mut c = [0i64; 9];
+        let mut max = 0u64;
+        for (k, e) in c.iter_mut().enumerate() {
+            let (i, j) = (k / 3, k % 3);
+            let (i1, i2, j1, j2) = (NEXT[i], NEXT[i + 1], NEXT[j], NEXT[j + 1]);
+            *e = a(i1, j1) * a(i2, j2) - a(i1, j2) * a(i2, j1);
+            max = max.max(e.unsigned_abs());
         }
-        let max = c
-            .iter()
-            .flatten()
-            .map(|v| v.unsigned_abs())
-            .max()
-            .unwrap_or(0);
         // Scale so the largest entry lies in [2^29, 2^30): products with Q15 normals fit i64
         // comfortably and the result keeps 30 bits.
         let mut shift = 0i32;
@@ -308,15 +312,14 @@ impl Mat4 {
             let bits = 64 - max.leading_zeros() as i32;
             shift = bits - 30;
         }
-        let m = c.map(|r| {
-            r.map(|v| {
-                if shift >= 0 {
-                    (v >> shift) as i32
-                } else {
-                    (v << -shift) as i32
-                }
-            })
-        });
+        let mut m = [[0i32; 3]; 3];
+        for (k, v) in c.into_iter().enumerate() {
+            m[k / 3][k % 3] = if shift >= 0 {
+                (v >> shift) as i32
+            } else {
+                (v << -shift) as i32
+            };
+        }
         let identity = m == [[1 << 29, 0, 0], [0, 1 << 29, 0], [0, 0, 1 << 29]];
         NormalMatrix { m, identity }
     }
@@ -424,6 +427,29 @@ impl SqrtApprox for f32 {
 mod tests {
     use super::*;
 
+    /// A projection made in a `const` is the one made at run time, bit for bit (the probes and
+    /// firmware with a fixed projection rely on it).
+    #[test]
+    fn const_projections_equal_run_time_ones() {
+        const P: Mat4 = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
+        const F: Mat4 = Mat4::frustum(-1.0, 2.0, -0.5, 0.75, 0.5, 40.0);
+        const O: Mat4 = Mat4::ortho(-3.0, 3.0, -2.0, 2.5, -1.0, 9.0);
+        let bb = core::hint::black_box;
+        assert_eq!(P, Mat4::perspective(bb(45.0), bb(1.0), bb(1.0), bb(10.0)));
+        assert_eq!(F, Mat4::frustum(bb(-1.0), 2.0, -0.5, 0.75, 0.5, 40.0));
+        assert_eq!(O, Mat4::ortho(bb(-3.0), 3.0, -2.0, 2.5, -1.0, 9.0));
+        // gluPerspective's entries for S1, to the 16.16 step: f = cot(22.5°) = 2.414 214.
+        let f = 2.414_213_5f64;
+        let want = [f, f, -11.0 / 9.0, -20.0 / 9.0, -1.0];
+        let got = [P.m[0][0], P.m[1][1], P.m[2][2], P.m[2][3], P.m[3][2]];
+        for (g, w) in got.iter().zip(want) {
+            assert!(
+                (f64::from(*g) / 65536.0 - w).abs() < 1.0 / 65536.0,
+                "{g} {w}"
+            );
+        }
+    }
+
     #[test]
     fn sin_cos_accuracy() {
         let mut worst = 0f64;
@@ -474,6 +500,50 @@ mod tests {
     fn any(st: &mut u64) -> i32 {
         let s = (next(st) % 32) as u32;
         (next(st) as i32) >> s
+    }
+
+    /// The normal matrix is the cofactor matrix of the upper 3 × 3, scaled by the power of two
+    /// that brings its largest entry to [2²⁹, 2³⁰), computed here in i128 from the textbook
+    /// formula, entry by entry, for matrices of every scale.
+    #[test]
+    fn normal_matrix_is_the_scaled_cofactor_matrix() {
+        let mut st = 7u64;
+        for t in 0..20_000 {
+            let mut m = Mat4::IDENTITY;
+            for r in 0..3 {
+                for c in 0..3 {
+                    m.m[r][c] = if t % 5 == 0 && r != c {
+                        0
+                    } else {
+                        any(&mut st)
+                    };
+                }
+            }
+            let a = |i: usize, j: usize| i128::from(m.m[i][j]);
+            let cof = |i: usize, j: usize| {
+                let (i1, i2, j1, j2) = ((i + 1) % 3, (i + 2) % 3, (j + 1) % 3, (j + 2) % 3);
+                a(i1, j1) * a(i2, j2) - a(i1, j2) * a(i2, j1)
+            };
+            let max = (0..9)
+                .map(|k| cof(k / 3, k % 3).unsigned_abs())
+                .max()
+                .unwrap();
+            let shift = if max == 0 {
+                0
+            } else {
+                128 - max.leading_zeros() as i32 - 30
+            };
+            let want = core::array::from_fn::<[i32; 3], 3, _>(|i| {
+                core::array::from_fn(|j| {
+                    let v = cof(i, j);
+                    (if shift >= 0 { v >> shift } else { v << -shift }) as i32
+                })
+            });
+            let n = m.normal_matrix();
+            assert_eq!(n.m, want, "{:?}", m.m);
+            let id = [[1 << 29, 0, 0], [0, 1 << 29, 0], [0, 0, 1 << 29]];
+            assert_eq!(n.identity, want == id);
+        }
     }
 
     /// The shortcuts for special matrices give the general products' values.
