@@ -5,8 +5,8 @@
 use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb565};
 use microshade::light::Lighting;
 use microshade::pipeline::config::{
-    AnyLights, Config, DepthLess, Directional, Dynamic, Fixed, Flat, Gouraud, Linear, NoDepth,
-    Perspective, Phong, PhongQuadratic,
+    AnyLights, Config, DepthLess, Directional, Dynamic, Fixed, Flat, FlatFace, Gouraud, Linear,
+    NoDepth, Perspective, Phong, PhongQuadratic,
 };
 use microshade::pipeline::{
     CachedVertex, DrawStats, FlatNormal, Interpolation, PhongEval, RenderError, Renderer, Shading,
@@ -60,7 +60,9 @@ fn same<C: Config, P: Pixel + Default + PartialEq + core::fmt::Debug>(
     let mut covered = 0;
     for flat_normal in [FlatNormal::Face, FlatNormal::Provoking] {
         let (fp, fz, fs) = render::<C, P>(s, &lighting, config, flat_normal);
-        let (dp, dz, ds) = render::<Dynamic, P>(s, &lighting, dynamic_of(&config), flat_normal);
+        // A mode that fixes the normal ignores the field: drawn with the field set otherwise.
+        let dyn_normal = config.flat_normal().unwrap_or(flat_normal);
+        let (dp, dz, ds) = render::<Dynamic, P>(s, &lighting, dynamic_of(&config), dyn_normal);
         assert!(
             fp == dp,
             "{}: colours differ from the run-time path",
@@ -87,6 +89,7 @@ where
 {
     let c = [
         same::<Fixed<Flat, I, D, Lt>, Rgb565>(s, Fixed::NEW),
+        same::<Fixed<FlatFace, I, D, Lt>, Rgb565>(s, Fixed::NEW),
         same::<Fixed<Gouraud, I, D, Lt>, Rgb565>(s, Fixed::NEW),
         same::<Fixed<Phong, I, D, Lt>, Rgb565>(s, Fixed::NEW),
         same::<Fixed<PhongQuadratic, I, D, Lt>, Rgb565>(s, Fixed::NEW),

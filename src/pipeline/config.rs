@@ -15,7 +15,7 @@
 
 use core::marker::PhantomData;
 
-use super::{Interpolation, PhongEval, Shading};
+use super::{FlatNormal, Interpolation, PhongEval, Shading};
 
 /// The choices of a draw call. Implemented by [`Dynamic`] and [`Fixed`].
 pub trait Config: Copy {
@@ -40,6 +40,11 @@ pub trait Config: Copy {
     /// Lighting off: vertices carry their own colours (immediate mode's `color`).
     fn unlit(&self) -> bool {
         false
+    }
+    /// The normal of flat shading if fixed at compile time ([`FlatFace`]); `None`: the
+    /// renderer's `flat_normal` field decides.
+    fn flat_normal(&self) -> Option<FlatNormal> {
+        None
     }
 }
 
@@ -98,18 +103,26 @@ impl Config for Dynamic {
     }
 }
 
-/// A shading mode fixed at compile time: [`Flat`], [`Gouraud`], [`Phong`] or
+/// A shading mode fixed at compile time: [`Flat`], [`FlatFace`], [`Gouraud`], [`Phong`] or
 /// [`PhongQuadratic`].
 pub trait Mode {
     /// The mode.
     const SHADING: Shading;
     /// The Phong evaluation (exact for the modes that are not Phong).
     const PHONG: PhongEval = PhongEval::Exact;
+    /// The flat-shading normal, if the mode fixes it (see [`Config::flat_normal`]).
+    const FLAT_NORMAL: Option<FlatNormal> = None;
 }
 
 /// Flat shading (one lighting evaluation per triangle).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Flat;
+/// Flat shading with the face normal ([`FlatNormal::Face`], the renderer's default) fixed:
+/// the renderer's `flat_normal` is not read, and the vertex stage neither transforms nor
+/// normalizes normals (the face normal comes from the eye positions), so none of that is
+/// linked. The same pixels as [`Flat`] with face normals.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FlatFace;
 /// Gouraud shading (lighting per vertex, colours interpolated).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Gouraud;
@@ -123,6 +136,10 @@ pub struct PhongQuadratic<const TOLERANCE: u8 = 4>;
 
 impl Mode for Flat {
     const SHADING: Shading = Shading::Flat;
+}
+impl Mode for FlatFace {
+    const SHADING: Shading = Shading::Flat;
+    const FLAT_NORMAL: Option<FlatNormal> = Some(FlatNormal::Face);
 }
 impl Mode for Gouraud {
     const SHADING: Shading = Shading::Gouraud;
@@ -275,5 +292,9 @@ impl<M: Mode, I: Interp, D: Depth, Lt: Lights, Cl: Clip> Config for Fixed<M, I, 
     #[inline(always)]
     fn clipping(&self) -> bool {
         Cl::CLIPPING
+    }
+    #[inline(always)]
+    fn flat_normal(&self) -> Option<FlatNormal> {
+        M::FLAT_NORMAL
     }
 }

@@ -371,6 +371,12 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         &self.config
     }
 
+    /// The normal of flat shading: the configuration's if it fixes one, else the field's.
+    #[inline(always)]
+    fn flat_normal(&self) -> FlatNormal {
+        self.config.flat_normal().unwrap_or(self.flat_normal)
+    }
+
     /// The lighting at a point through the path the configuration links.
     #[inline(always)]
     fn shade_point(&self, p: V3, n: V3) -> [u32; 3] {
@@ -462,9 +468,23 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             clip_of(&self.projection, eye)
         };
         let (code, screen) = self.viewport.code_and_screen(&clip);
+        let flat_face =
+            self.config.shading() == Shading::Flat && self.flat_normal() == FlatNormal::Face;
+        if self.config.unlit() || flat_face {
+            // Face normals come from the eye positions: a flat renderer that uses them links
+            // no per-vertex normal (nor its normalization), and the cache holds zeros there.
+            let attrs = match self.config.unlit() {
+                true => [0; 6],
+                false => [eye.x, eye.y, eye.z, 0, 0, 0],
+            };
+            return CachedVertex {
+                screen,
+                code,
+                attrs,
+            };
+        }
         let n = self.normals.apply(n.bits());
         let attrs = match self.config.shading() {
-            _ if self.config.unlit() => [0; 6],
             Shading::Gouraud => {
                 // Front, then (two-sided) back: one loop, so that the inlined lighting is
                 // linked once, not a second time or as a call to a second routine.

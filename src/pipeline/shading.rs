@@ -268,20 +268,26 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             let l = |i: usize| (c[i] as u32 * P::SCALE[i] + (1 << 14)) >> 15;
             return Flat([l(0), l(1), l(2)]);
         }
+        let c = self.flat_color(source, back);
+        let l = |i: usize| (c[i] * P::SCALE[i] + (1 << 14)) >> 15;
+        Flat([l(0), l(1), l(2)])
+    }
+
+    /// The lit colour (Q15) of a flat-shaded triangle: apart from [`Renderer::flat_shade`] so
+    /// that it is linked once, not once per pixel format.
+    fn flat_color(&self, source: [&[i32; 6]; 3], back: bool) -> [u32; 3] {
         let flip = back && self.lighting.two_sided();
         // Lighting at the provoking (last) vertex with the chosen normal.
         let a = source[2];
         let eye = V3::new(a[0], a[1], a[2]);
-        let mut n = match self.flat_normal {
+        let mut n = match self.flat_normal() {
             FlatNormal::Provoking => V3::new(a[3], a[4], a[5]),
             FlatNormal::Face => self.face_normal(source),
         };
         if flip {
             n = n.neg();
         }
-        let c = self.shade_point(eye, n);
-        let l = |i: usize| (c[i] * P::SCALE[i] + (1 << 14)) >> 15;
-        Flat([l(0), l(1), l(2)])
+        self.shade_point(eye, n)
     }
 
     /// Quadratic Phong for one screen triangle (`N` = 2 × lights, padded with zero terms):
@@ -290,16 +296,33 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
     /// nothing was drawn.
     fn phong_quadratic<const N: usize, const M: usize, T: Target>(
         &self,
-        (s, attrs, sign, cfg, tol): QuadArgs<'_, C>,
+        q: QuadArgs<'_, C>,
         target: &mut T,
         depth: &mut DepthBuffer,
     ) -> bool {
+        let Some(samples) = self.quadratic_fit::<N>(q) else {
+            return false;
+        };
+        let (s, cfg) = (q.0, q.3);
+        let sh = PhongQuad(self.lighting.quadratic_shade::<M>(T::Pixel::SCALE));
+        raster::triangle_quadratic(cfg, [&s[0], &s[1], &s[2]], &samples, target, depth, &sh)
+    }
+
+    /// Quadratic Phong's samples of a triangle's terms, if the triangle takes the fit and the
+    /// fit passes its check: the part of [`Renderer::phong_quadratic`] that does not depend on
+    /// the pixel format, kept out of line so that it is linked once per light count, not once
+    /// per format too.
+    #[inline(never)]
+    fn quadratic_fit<const N: usize>(
+        &self,
+        (s, attrs, sign, cfg, tol): QuadArgs<'_, C>,
+    ) -> Option<[[i32; 6]; N]> {
         // Below a dozen pixels the fit and its check cost more than exact evaluation saves
         // (measured on the M4F: about 3 000 instructions a triangle against about 250 a pixel).
         let xy = |v: &ScreenVertex<0>| (v.x, v.y);
         let area = area2(xy(&s[0]), xy(&s[1]), xy(&s[2])).unsigned_abs();
         if area < (2 * QUADRATIC_MIN_PIXELS) << (2 * cfg.sub_bits()) {
-            return false;
+            return None;
         }
         let n = attrs.map(|a| V3::new(sign * a[3], sign * a[4], sign * a[5]));
         // The normal at the screen point with barycentric weights ∝ `c`: the weighted mean of
@@ -340,11 +363,10 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         }
         if let Some(tol) = tol {
             if !super::quad_bound::within(self.lighting, &n, &samples, at, tol) {
-                return false;
+                return None;
             }
         }
-        let sh = PhongQuad(self.lighting.quadratic_shade::<M>(T::Pixel::SCALE));
-        raster::triangle_quadratic(cfg, [&s[0], &s[1], &s[2]], &samples, target, depth, &sh)
+        Some(samples)
     }
 
     /// The unit face normal from the corners' eye positions, oriented to the front side.
