@@ -41,8 +41,8 @@ pub(crate) const INDEX_FRAC: u32 = 20;
 
 /// `m, s` with `(a · m) >> s ≈ a · steps · 2^INDEX_FRAC / end` and `m < 2³²`, so that the
 /// product with an argument below 2³² fits 64 bits.
-fn index_mult(steps: u64, end: u32) -> (u64, u32) {
-    let end = u64::from(end.max(1));
+const fn index_mult(steps: u64, end: u32) -> (u64, u32) {
+    let end = if end > 1 { end as u64 } else { 1 };
     let mut s = 0;
     while s < 40 && ((steps << (INDEX_FRAC + s + 1)) / end) < (1 << 32) {
         s += 1;
@@ -51,7 +51,7 @@ fn index_mult(steps: u64, end: u32) -> (u64, u32) {
 }
 
 /// A tabulated power function with `K` entries (`K − 1` interpolation intervals).
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug)]
 pub(crate) struct PowTable<const K: usize> {
     kind: PowKind,
     /// First argument (in the kind's units) at which the result is taken as zero.
@@ -65,11 +65,11 @@ pub(crate) struct PowTable<const K: usize> {
     entries: [u16; K],
 }
 
-fn mul_q30(a: u64, b: u64) -> u64 {
+const fn mul_q30(a: u64, b: u64) -> u64 {
     (a * b + (1 << 29)) >> 30
 }
 
-fn pow_q30(mut x: u64, mut n: u32) -> u64 {
+const fn pow_q30(mut x: u64, mut n: u32) -> u64 {
     let mut r = 1u64 << 30;
     while n > 0 {
         if n & 1 == 1 {
@@ -82,15 +82,33 @@ fn pow_q30(mut x: u64, mut n: u32) -> u64 {
 }
 
 /// The tabulated function at argument `a` (Q30), in Q30.
-fn f_q30(kind: PowKind, n: u32, a: u64) -> u64 {
+const fn f_q30(kind: PowKind, n: u32, a: u64) -> u64 {
     let one = 1u64 << 30;
-    let a = a.min(one);
+    let a = if a < one { a } else { one };
     match kind {
         // (1 − δ)^n
         PowKind::Dot => pow_q30(one - a, n),
         // (1 − t)^(n/2) = √(1 − t)^n
-        _ => pow_q30(((one - a) << 30).isqrt(), n),
+        _ => pow_q30(isqrt60(one - a), n),
     }
+}
+
+/// `⌊√(x · 2³⁰)⌋` for `x ≤ 2³⁰`, digit by digit: exact, as `u64::isqrt`, in a tenth of its
+/// code (504 bytes on the M0), for about 30 more steps a call, once per table node.
+const fn isqrt60(x: u64) -> u64 {
+    let n = x << 30;
+    let (mut rem, mut root) = (n, 0u64);
+    let mut bit = 1u64 << 60;
+    while bit != 0 {
+        if rem >= root + bit {
+            rem -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    root
 }
 
 impl<const K: usize> PowTable<K> {
@@ -111,9 +129,10 @@ impl<const K: usize> PowTable<K> {
     /// The table for integer exponent `n` (values above 128 are treated as 128).
     ///
     /// `K` must be at least 2; smaller tables fall back to exact zero beyond the peak, which
-    /// [`crate::light::Lighting`] rejects before getting here.
-    pub(crate) fn new(n: u8) -> Self {
-        let n = u32::from(n.min(128));
+    /// [`crate::light::Lighting`] rejects before getting here. A `const fn`, as is the
+    /// lighting's preparation.
+    pub(crate) const fn new(n: u8) -> Self {
+        let n = if n < 128 { n as u32 } else { 128 };
         let kind = match n {
             0 => PowKind::One,
             1 => PowKind::Linear,
@@ -149,21 +168,23 @@ impl<const K: usize> PowTable<K> {
             _ => hi,
         } as u32;
         let end_q30 = match kind {
-            PowKind::Dot => u64::from(end) << 15,
-            _ => u64::from(end),
+            PowKind::Dot => (end as u64) << 15,
+            _ => end as u64,
         };
         let steps = (K - 1) as u64;
         // Node j is evaluated once (it was four times, for the second differences), and
         // entry j − 1 written from it and the two before it.
         let (mut before, mut at) = (0i64, 0i64);
         let mut d2 = 0;
-        for j in 0..=steps + 1 {
+        let mut j = 0;
+        while j <= steps + 1 {
             let after = if j <= steps {
                 f_q30(kind, n, end_q30 * j / steps) as i64
             } else {
                 0
             };
-            if let Some(e) = j.checked_sub(1).and_then(|i| {
+            if j >= 1 && j - 1 < K as u64 {
+                let i = j - 1;
                 // Both functions are convex, so a chord lies above the curve by up to
                 // h²f''/8. Lowering each node by h²f''/16 (from the second difference)
                 // centres the interpolation error and halves its maximum; the last node
@@ -172,17 +193,27 @@ impl<const K: usize> PowTable<K> {
                 if i > 0 && i < steps {
                     d2 = before - 2 * at + after;
                 }
-                t.entries.get_mut(i as usize)
-            }) {
-                let v = (at - d2 / 16).clamp(0, 1 << 30);
-                *e = ((v + (1 << 14)) >> 15) as u16;
+                let v = at - d2 / 16;
+                let v = if v < 0 {
+                    0
+                } else if v > 1 << 30 {
+                    1 << 30
+                } else {
+                    v
+                };
+                t.entries[i as usize] = ((v + (1 << 14)) >> 15) as u16;
             }
             (before, at) = (at, after);
+            j += 1;
         }
         // pos (Q15 index) = ((a >> pre) · mult) >> post, with (a >> pre) < 2^16 and
         // mult < 2^15 so that the product fits in 32 bits.
         let pre = (32 - end.leading_zeros()).saturating_sub(16);
-        let ap = u64::from((end >> pre).max(1));
+        let ap = if end >> pre > 1 {
+            (end >> pre) as u64
+        } else {
+            1
+        };
         let mut post = 0u32;
         while post < 40 && ((steps << (16 + post)) / ap) < (1 << 15) {
             post += 1;
@@ -298,6 +329,41 @@ mod tests {
             worst = worst.max((got - want).abs());
         }
         worst
+    }
+
+    #[test]
+    fn digit_square_root_is_exact() {
+        let mut x = 0u64;
+        while x <= 1 << 30 {
+            assert_eq!(isqrt60(x), (x << 30).isqrt(), "{x}");
+            x += 1 + x / 4096;
+        }
+        for x in [0, 1, 2, 3, (1 << 30) - 1, 1 << 30] {
+            assert_eq!(isqrt60(x), (x << 30).isqrt(), "{x}");
+        }
+    }
+
+    /// A table made in a `const` is the one made at run time.
+    #[test]
+    fn const_tables_equal_run_time_tables() {
+        const T: [PowTable<128>; 4] = [
+            PowTable::new(0),
+            PowTable::new(5),
+            PowTable::new(32),
+            PowTable::new(128),
+        ];
+        for (t, n) in T.iter().zip([0, 5, 32, 128]) {
+            let r = PowTable::<128>::new(core::hint::black_box(n));
+            assert_eq!(
+                (t.kind, t.end, t.entries),
+                (r.kind, r.end, r.entries),
+                "{n}"
+            );
+            assert_eq!(
+                (t.pre, t.mult, t.post, t.imul, t.ishift),
+                (r.pre, r.mult, r.post, r.imul, r.ishift)
+            );
+        }
     }
 
     #[test]

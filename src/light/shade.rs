@@ -7,8 +7,9 @@
 
 use super::pow::{PowKind, PowTable};
 use super::{Facing, Light, LightError, LightModel, LightPosition, Material, Specular, Viewer};
-use crate::math::{normalize, normalize_with_length, Fx, Rgb, Unit, Vec3, ONE, V3};
-use heapless::Vec;
+use crate::math::{
+    normalize, normalize_const, normalize_with_length, Fx, Rgb, Unit, Vec3, ONE, V3,
+};
 
 /// The specular gate `N·L > 0` on the Q30 dot product of two Q15 unit vectors.
 ///
@@ -58,7 +59,7 @@ enum Att {
 /// where fixed-point errors, amplified by it, would exceed one 8-bit level.
 const DEN_FLOOR: Fx = Fx::new(1, -6);
 
-fn att_weight(den: Fx, clamp: bool) -> Weight {
+const fn att_weight(den: Fx, clamp: bool) -> Weight {
     let den = if den.ge(DEN_FLOOR) { den } else { DEN_FLOOR };
     let a = den.recip();
     if clamp && a.ge(Fx::new(1, 0)) {
@@ -93,7 +94,7 @@ enum Cone {
     Sin2(u32),
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug)]
 struct PreparedSpot<const K: usize> {
     /// Unit vector along the cone axis, reversed: `cs = L · axis`.
     axis: V3,
@@ -101,7 +102,7 @@ struct PreparedSpot<const K: usize> {
     pow: PowTable<K>,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug)]
 struct PreparedLight<const K: usize> {
     source: Source,
     /// `la·ka`, `ld·kd`, `ls·ks` in Q15.
@@ -111,11 +112,85 @@ struct PreparedLight<const K: usize> {
     spot: Option<PreparedSpot<K>>,
 }
 
+const fn is_zero3(c: [u32; 3]) -> bool {
+    c[0] | c[1] | c[2] == 0
+}
+
 impl<const K: usize> PreparedLight<K> {
+    /// A placeholder for the unused entries of [`Lights`].
+    const UNUSED: Self = PreparedLight {
+        source: Source::Directional {
+            l: V3::ZERO,
+            h: None,
+        },
+        amb: [0; 3],
+        dif: [0; 3],
+        spe: [0; 3],
+        spot: None,
+    };
+
     /// Whether the light can add anything: with its three products zero, each channel's term
     /// is `((0 + 2¹⁴) >> 15)·w …` = 0 whatever the weight, spot and geometry.
-    fn contributes(&self) -> bool {
-        self.amb != [0; 3] || self.dif != [0; 3] || self.spe != [0; 3]
+    const fn contributes(&self) -> bool {
+        !is_zero3(self.amb) || !is_zero3(self.dif) || !is_zero3(self.spe)
+    }
+
+    /// Directional, without a spot, with its half vector (an infinite viewer): its terms
+    /// depend on the normal alone.
+    const fn normal_only(&self) -> bool {
+        self.spot.is_none() && matches!(self.source, Source::Directional { h: Some(_), .. })
+    }
+}
+
+/// [`Lighting::all_lights`]: whether every prepared light is
+/// [`PreparedLight::normal_only`], has no specular product, is directional.
+struct AllLights {
+    normal_only: bool,
+    no_specular: bool,
+    directional: bool,
+}
+
+/// The prepared lights: an array and a count, read as the slice of the first `len` (what a
+/// `heapless::Vec` held, which a `const fn` cannot fill).
+#[derive(Clone)]
+struct Lights<const K: usize, const L: usize> {
+    items: [PreparedLight<K>; L],
+    len: usize,
+}
+
+impl<const K: usize, const L: usize> Lights<K, L> {
+    const EMPTY: Self = Lights {
+        items: [PreparedLight::UNUSED; L],
+        len: 0,
+    };
+
+    #[inline(always)]
+    fn as_slice(&self) -> &[PreparedLight<K>] {
+        // `len ≤ L` always; the fallback only keeps the slicing free of a panic.
+        self.items.get(..self.len).unwrap_or(&[])
+    }
+}
+
+impl<const K: usize, const L: usize> core::ops::Deref for Lights<K, L> {
+    type Target = [PreparedLight<K>];
+    #[inline(always)]
+    fn deref(&self) -> &[PreparedLight<K>] {
+        self.as_slice()
+    }
+}
+
+impl<'a, const K: usize, const L: usize> IntoIterator for &'a Lights<K, L> {
+    type Item = &'a PreparedLight<K>;
+    type IntoIter = core::slice::Iter<'a, PreparedLight<K>>;
+    #[inline(always)]
+    fn into_iter(self) -> Self::IntoIter {
+        self.as_slice().iter()
+    }
+}
+
+impl<const K: usize, const L: usize> core::fmt::Debug for Lights<K, L> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_list().entries(self.as_slice()).finish()
     }
 }
 
@@ -128,7 +203,7 @@ impl<const K: usize> PreparedLight<K> {
 pub struct Lighting<const L: usize = 8, const K: usize = 128> {
     /// `ke + ga·ka` in Q15.
     base: [u32; 3],
-    lights: Vec<PreparedLight<K>, L>,
+    lights: Lights<K, L>,
     shine: PowTable<K>,
     local_viewer: bool,
     two_sided: bool,
@@ -146,17 +221,28 @@ pub struct Lighting<const L: usize = 8, const K: usize = 128> {
     no_specular: bool,
 }
 
-fn mul_rgb(a: Rgb, b: Rgb) -> [u32; 3] {
+const fn mul_rgb(a: Rgb, b: Rgb) -> [u32; 3] {
     let (a, b) = (a.q15(), b.q15());
-    [0, 1, 2].map(|i| (a[i] * b[i] + (1 << 14)) >> 15)
+    const fn m(a: u32, b: u32) -> u32 {
+        (a * b + (1 << 14)) >> 15
+    }
+    [m(a[0], b[0]), m(a[1], b[1]), m(a[2], b[2])]
 }
 
-fn clamp_pos(v: V3) -> V3 {
-    let c = |x: i32| x.clamp(-POS_LIMIT, POS_LIMIT);
+const fn clamp_pos(v: V3) -> V3 {
+    const fn c(x: i32) -> i32 {
+        if x < -POS_LIMIT {
+            -POS_LIMIT
+        } else if x > POS_LIMIT {
+            POS_LIMIT
+        } else {
+            x
+        }
+    }
     V3::new(c(v.x), c(v.y), c(v.z))
 }
 
-fn coeff(c: crate::math::Coeff) -> Fx {
+const fn coeff(c: crate::math::Coeff) -> Fx {
     Fx::new(c.to_bits(), -16)
 }
 
@@ -164,7 +250,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     /// Prepares up to `L` lights with `K`-entry power tables: `Lighting::<1>::new(…)` for one
     /// light, or `let l: Lighting = Lighting::new(…)` for the default 8. Same as
     /// [`Lighting::prepare`].
-    pub fn new(
+    pub const fn new(
         model: &LightModel,
         lights: &[Light],
         material: &Material,
@@ -178,14 +264,33 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     /// arithmetic and divisions, once. The result is built on the stack and moved out (about
     /// `size_of::<Self>()` several times over, 3.4 KB each for the defaults): where stack is
     /// scarce, keep one `Lighting` and use [`Lighting::prepare_into`].
-    pub fn prepare(
+    ///
+    /// A `const fn`: a scene whose lights and material are fixed can prepare its lighting in a
+    /// `const`, and a firmware then carries the prepared tables as data and none of this code.
+    ///
+    /// ```
+    /// use microshade::light::{Light, LightModel, Lighting, Material};
+    /// use microshade::math::Vec3;
+    /// const L: Lighting<1> = match Lighting::prepare(
+    ///     &LightModel::opengl(),
+    ///     &[Light::directional(Vec3::from_bits(0, 0, 1 << 16))],
+    ///     &Material::DEFAULT,
+    /// ) {
+    ///     Ok(l) => l,
+    ///     Err(_) => panic!("one light fits"),
+    /// };
+    /// assert!(L.is_directional());
+    /// ```
+    pub const fn prepare(
         model: &LightModel,
         lights: &[Light],
         material: &Material,
     ) -> Result<Self, LightError> {
         let mut out = Self::empty();
-        out.prepare_into(model, lights, material)?;
-        Ok(out)
+        match out.prepare_into(model, lights, material) {
+            Ok(()) => Ok(out),
+            Err(e) => Err(e),
+        }
     }
 
     /// No lights, shininess 0, OpenGL's switches off: shades every point black. A `const fn`,
@@ -194,7 +299,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     pub const fn empty() -> Self {
         Lighting {
             base: [0; 3],
-            lights: Vec::new(),
+            lights: Lights::EMPTY,
             shine: PowTable::one(),
             local_viewer: false,
             two_sided: false,
@@ -209,7 +314,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     /// [`Lighting::prepare`] into `self`, building each light's tables in place: the stack
     /// holds one prepared light at a time (about 400 bytes for `K = 128`), not the whole
     /// `Lighting`. On `Err`, `self` is left unchanged.
-    pub fn prepare_into(
+    pub const fn prepare_into(
         &mut self,
         model: &LightModel,
         lights: &[Light],
@@ -222,7 +327,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
     /// lights, constant attenuation): the general evaluation of every term, which the skips
     /// must match to the bit. For tests and the benchmark's comparisons only.
     #[doc(hidden)]
-    pub fn prepare_into_unskipped(
+    pub const fn prepare_into_unskipped(
         &mut self,
         model: &LightModel,
         lights: &[Light],
@@ -231,7 +336,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
         self.prepare_with(model, lights, material, false)
     }
 
-    fn prepare_with(
+    const fn prepare_with(
         &mut self,
         model: &LightModel,
         lights: &[Light],
@@ -249,14 +354,22 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
         }
         let ga_ka = mul_rgb(model.global_ambient, material.ambient);
         let ke = material.emission.q15();
-        let local_viewer = model.viewer == Viewer::Local;
-        let half_vector = model.specular == Specular::HalfVector;
-        self.lights.clear();
-        for light in lights {
+        let local_viewer = matches!(model.viewer, Viewer::Local);
+        let half_vector = matches!(model.specular, Specular::HalfVector);
+        // Loops by index and `const` helpers throughout: this runs in `const` context too.
+        self.lights.len = 0;
+        let mut i = 0;
+        while i < lights.len() {
+            let light = &lights[i];
+            i += 1;
             let (source, directional) = match light.position {
                 LightPosition::Directional(d) => {
-                    let l = normalize(d.bits());
-                    let h = (!local_viewer).then(|| normalize(l.add(V3::new(0, 0, ONE))));
+                    let l = normalize_const(d.bits());
+                    let h = if local_viewer {
+                        None
+                    } else {
+                        Some(normalize_const(l.add(V3::new(0, 0, ONE))))
+                    };
                     (Source::Directional { l, h }, true)
                 }
                 LightPosition::Positional(q) => {
@@ -281,7 +394,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
                         Cone::Cos(cc as i32)
                     };
                     Some(PreparedSpot {
-                        axis: normalize(s.direction.bits()).neg(),
+                        axis: normalize_const(s.direction.bits()).neg(),
                         cone,
                         pow: PowTable::new(s.exponent),
                     })
@@ -296,35 +409,58 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
                 spot,
             };
             // Capacity was checked above.
-            let _ = self.lights.push(prepared);
+            if self.lights.len < L {
+                self.lights.items[self.lights.len] = prepared;
+                self.lights.len += 1;
+            }
         }
         // Directional sources carry their half vector exactly when the viewer is infinite.
-        let normal_only = |l: &PreparedLight<K>| {
-            l.spot.is_none() && matches!(l.source, Source::Directional { h: Some(_), .. })
-        };
         // Quadratic Phong's choice (and its number of terms) is made on every light: dropping
         // one there would change the fit, not just skip a zero.
-        self.normal_only = self.lights.iter().all(normal_only);
+        self.normal_only = self.all_lights().normal_only;
         // Lights whose three products are zero add exactly 0: dropped, except where quadratic
         // Phong may fit the lighting (`normal_only`), whose terms come one pair per light.
         // (A slice of the kept lights instead cost S2's per-pixel loop 8 instructions a pixel
         // on the M4F.)
         if skip && !self.normal_only {
-            self.lights.retain(|l| l.contributes());
+            let (mut r, mut w) = (0, 0);
+            while r < self.lights.len && r < L {
+                if self.lights.items[r].contributes() {
+                    self.lights.items[w] = self.lights.items[r];
+                    w += 1;
+                }
+                r += 1;
+            }
+            self.lights.len = w;
         }
-        self.directional = self.lights.iter().all(normal_only) && half_vector;
-        self.no_specular = skip && self.lights.iter().all(|l| l.spe == [0; 3]);
-        self.base = [0, 1, 2].map(|i| ke[i] + ga_ka[i]);
+        let all = self.all_lights();
+        self.directional = all.normal_only && half_vector;
+        self.no_specular = skip && all.no_specular;
+        self.base = [ke[0] + ga_ka[0], ke[1] + ga_ka[1], ke[2] + ga_ka[2]];
         self.shine = PowTable::new(material.shininess);
         self.local_viewer = local_viewer;
         self.two_sided = model.two_sided;
         self.half_vector = half_vector;
-        self.uses_position = local_viewer
-            || self
-                .lights
-                .iter()
-                .any(|l| matches!(l.source, Source::Positional { .. }));
+        self.uses_position = local_viewer || !all.directional;
         Ok(())
+    }
+
+    /// What holds for every prepared light (a loop by index: this runs in `const` context).
+    const fn all_lights(&self) -> AllLights {
+        let mut all = AllLights {
+            normal_only: true,
+            no_specular: true,
+            directional: true,
+        };
+        let mut i = 0;
+        while i < self.lights.len && i < L {
+            let l = &self.lights.items[i];
+            all.normal_only &= l.normal_only();
+            all.no_specular &= is_zero3(l.spe);
+            all.directional &= matches!(l.source, Source::Directional { .. });
+            i += 1;
+        }
+        all
     }
 
     /// Whether back faces are lit with the reversed normal.

@@ -35,15 +35,16 @@ const fn recip_table() -> [u32; RECIP_STEPS + 1] {
 /// `1/μ` in Q24 (relative error below 7·10⁻⁵) for `μ = m / 2^15` with `m` in [2¹⁵, 2¹⁶);
 /// 0 outside.
 #[inline(always)]
-pub(crate) fn recip_q24(m: u32) -> u32 {
+pub(crate) const fn recip_q24(m: u32) -> u32 {
     // Index by the 6 bits below the leading one.
     let idx = (m >> 9).wrapping_sub(64) as usize;
     let frac = m & 0x1FF;
-    match (RECIP.get(idx), RECIP.get(idx + 1)) {
-        // a - b < 2^18, frac < 2^9: the product fits.
-        (Some(&a), Some(&b)) => a - (((a - b) * frac + 256) >> 9),
-        _ => 0,
+    if idx >= RECIP_STEPS {
+        return 0;
     }
+    let (a, b) = (RECIP[idx], RECIP[idx + 1]);
+    // a - b < 2^18, frac < 2^9: the product fits.
+    a - (((a - b) * frac + 256) >> 9)
 }
 
 pub(crate) const fn bit_length(x: u32) -> u32 {
@@ -120,7 +121,7 @@ impl Fx {
     }
 
     /// `1/x`; zero maps to the largest value (callers floor the argument first).
-    pub(crate) fn recip(self) -> Fx {
+    pub(crate) const fn recip(self) -> Fx {
         if self.m == 0 {
             return Fx {
                 m: (1 << MB) - 1,

@@ -190,6 +190,44 @@ pub(crate) fn normalize_with_length(v: V3) -> (V3, Fx, Fx) {
     }
 }
 
+/// [`normalize`] as a `const fn`, for preparation in `const` context (the lighting of a scene
+/// fixed at build time): the same steps with `const` operations, kept apart so that the
+/// per-point code is not touched (`normalize_const_equals_normalize` compares the two).
+pub(crate) const fn normalize_const(v: V3) -> V3 {
+    let (ax, ay, az) = (v.x.unsigned_abs(), v.y.unsigned_abs(), v.z.unsigned_abs());
+    let m = if ax > ay { ax } else { ay };
+    let m = if m > az { m } else { az };
+    if m == 0 {
+        return V3::ZERO;
+    }
+    let s = bit_length(m) as i32 - 15;
+    let v = if s > 0 {
+        let s = s as u32;
+        V3::new(shr_round(v.x, s), shr_round(v.y, s), shr_round(v.z, s))
+    } else {
+        let s = (-s) as u32;
+        V3::new(v.x << s, v.y << s, v.z << s)
+    };
+    let sq = (v.x * v.x) as u32 + (v.y * v.y) as u32 + (v.z * v.z) as u32;
+    // inv_len
+    let j = (sq >> 30 != 0) as u32;
+    let mm = sq >> (2 * j);
+    let idx = ((mm >> 22) - 64) as usize;
+    let frac = (mm >> 8) & 0x3FFF;
+    let r = if idx >= ISQRT_STEPS {
+        0
+    } else {
+        let (a, b) = (ISQRT[idx], ISQRT[idx + 1]);
+        let g = a - (((a - b) * frac + (1 << 13)) >> 14);
+        (g + (1 << (7 + j))) >> (8 + j)
+    } as i32;
+    V3::new(
+        (v.x * r + (1 << 14)) >> 15,
+        (v.y * r + (1 << 14)) >> 15,
+        (v.z * r + (1 << 14)) >> 15,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -242,6 +280,35 @@ mod tests {
         }
         assert!(worst_len < 8e-5, "length error {worst_len}");
         assert!(worst_dir < 8e-5, "direction error {worst_dir}");
+    }
+
+    #[test]
+    fn normalize_const_equals_normalize() {
+        let mut st = 0x5eed_u64;
+        let check = |v: V3| assert_eq!(normalize_const(v), normalize(v), "{v:?}");
+        for e in [
+            i32::MIN,
+            i32::MAX,
+            0,
+            1,
+            -1,
+            1 << 15,
+            -(1 << 15),
+            3,
+            46341,
+            -46341,
+        ] {
+            check(V3::new(e, 0, 0));
+            check(V3::new(e, e, e));
+            check(V3::new(1, e, e.wrapping_neg()));
+        }
+        for _ in 0..200_000 {
+            let r = next(&mut st);
+            // Every scale: components cut to a random bit length.
+            let b = (r % 32) as u32;
+            let mut c = |k: u32| ((next(&mut st) as i32) >> (31 - b)) ^ (k as i32 & 1);
+            check(V3::new(c(1), c(2), c(3)));
+        }
     }
 
     #[test]
