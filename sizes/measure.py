@@ -55,6 +55,9 @@ def sizes(elf):
             continue
         c = crate_of(name)
         c = {"embedded_graphics_core": "embedded_graphics_core", "microshade_sizes": "(firmware)"}.get(c, c)
+        # The lighting the fixed probes prepare at build time is the library's data.
+        if re.search(r"::PREPARED_LIGHTING(::h[0-9a-f]{16})?$", name):
+            c = "microshade"
         per.setdefault(c, {"text": 0, "rodata": 0})[sect] += size
     return per
 
@@ -78,6 +81,9 @@ def main():
                    check=True, env=env)
     prof_dir = "release" if a.profile == "release" else a.profile
     limits = dict((k, int(v)) for k, v in (l.split("=") for l in a.limit))
+    unknown = sorted(set(limits) - set(PROBES) - {p + LEAN_SUFFIX for p in LEAN})
+    if unknown:
+        sys.exit(f"unknown probe in --limit: {', '.join(unknown)}")
     failed = False
     rows = []
     def elf(p):

@@ -29,32 +29,77 @@ pub const MESH: Mesh<'static> =
 pub const SIZE: u16 = 240;
 const PIXELS: usize = SIZE as usize * SIZE as usize;
 
-/// S1's lighting: one white directional light towards (1, 1, 1), OpenGL's model.
-pub fn lighting() -> Option<Lighting<1, 128>> {
-    let kd = Rgb::from_f32(0.8, 0.3, 0.2).ok()?;
-    let material = Material {
+/// S1's material (diffuse and ambient 0.8, 0.3, 0.2; specular 0.5, shininess 32), a
+/// constant as a firmware with a fixed scene has it.
+pub const MATERIAL: Material = {
+    let (Ok(kd), Ok(ks)) = (Rgb::from_f32(0.8, 0.3, 0.2), Rgb::from_f32(0.5, 0.5, 0.5)) else {
+        panic!("colours")
+    };
+    Material {
         emission: Rgb::BLACK,
         ambient: kd,
         diffuse: kd,
-        specular: Rgb::from_f32(0.5, 0.5, 0.5).ok()?,
+        specular: ks,
         shininess: 32,
+    }
+};
+
+/// S1's projection (fovy 45°, aspect 1, near 1, far 10), a constant.
+pub const PROJECTION: Mat4 = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
+
+/// S1's light: white, directional, towards (1, 1, 1) in eye space.
+pub const LIGHTS: [Light; 1] = [Light::directional(Vec3::from_bits(
+    1 << 16,
+    1 << 16,
+    1 << 16,
+))];
+
+/// S1's lighting prepared at build time, as a firmware with S1's fixed light and material
+/// has it: data, no preparation code. `measure.py` counts this static as the library's
+/// read-only data.
+pub static PREPARED_LIGHTING: Lighting<1, 128> =
+    match Lighting::prepare(&LightModel::opengl(), &LIGHTS, &MATERIAL) {
+        Ok(l) => l,
+        Err(_) => panic!("one light fits"),
     };
-    let light = Light::directional(Vec3::from_bits(1 << 16, 1 << 16, 1 << 16));
-    Lighting::prepare(&LightModel::opengl(), &[light], &material).ok()
+
+/// S1's lighting prepared at run time, as a firmware whose lights may change prepares it.
+pub fn lighting() -> Option<Lighting<1, 128>> {
+    Lighting::prepare(&LightModel::opengl(), &LIGHTS, &MATERIAL).ok()
 }
 
-/// One S1 frame with configuration `config` into a `P` framebuffer: clear, vertex stage,
-/// every triangle. The result goes through `black_box` so that nothing is optimized away.
+/// Where a probe's lighting comes from.
+#[derive(Clone, Copy)]
+pub enum Prep {
+    /// [`PREPARED_LIGHTING`].
+    Build,
+    /// [`lighting`].
+    Run,
+}
+
+/// One S1 frame with configuration `config` into a `P` framebuffer, the lighting prepared as
+/// `prep` says: clear, vertex stage, every triangle. The result goes through `black_box` so that nothing is optimized away.
 pub fn frame<C: Config, P: Pixel + Default>(
+    prep: Prep,
     config: C,
     f: impl FnOnce(&mut Renderer<'_, 1, 128, C>),
 ) {
-    let Some(lighting) = lighting() else { return };
-    let Ok(mut r) = Renderer::with_config(&lighting, SIZE, SIZE, config) else {
+    let run;
+    let lighting = match prep {
+        Prep::Build => &PREPARED_LIGHTING,
+        Prep::Run => match lighting() {
+            Some(l) => {
+                run = l;
+                &run
+            }
+            None => return,
+        },
+    };
+    let Ok(mut r) = Renderer::with_config(lighting, SIZE, SIZE, config) else {
         return;
     };
     r.set_modelview(Mat4::translate(Vec3::from_bits(0, 0, -3 << 16)));
-    r.projection = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
+    r.projection = PROJECTION;
     f(&mut r);
     let mut pixels = [P::default(); PIXELS];
     let mut depth = [0u16; PIXELS];

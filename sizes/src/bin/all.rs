@@ -22,10 +22,10 @@ fn every_choice(r: &mut microshade::pipeline::Renderer<'_, 1, 128, Dynamic>) {
 
 #[no_mangle]
 pub extern "C" fn _start() -> ! {
-    use microshade_sizes::frame;
-    frame::<_, Rgb565>(Dynamic::default(), every_choice);
-    frame::<_, Rgb888>(Dynamic::default(), every_choice);
-    frame::<_, Gray8>(Dynamic::default(), every_choice);
-    frame::<_, BinaryColor>(Dynamic::default(), every_choice);
+    use microshade_sizes::{frame, Prep};
+    frame::<_, Rgb565>(Prep::Run, Dynamic::default(), every_choice);
+    frame::<_, Rgb888>(Prep::Run, Dynamic::default(), every_choice);
+    frame::<_, Gray8>(Prep::Run, Dynamic::default(), every_choice);
+    frame::<_, BinaryColor>(Prep::Run, Dynamic::default(), every_choice);
     loop {}
 }

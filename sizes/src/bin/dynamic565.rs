@@ -24,6 +24,10 @@ fn every_choice(r: &mut microshade::pipeline::Renderer<'_, 1, 128, Dynamic>) {
 
 #[no_mangle]
 pub extern "C" fn _start() -> ! {
-    microshade_sizes::frame::<_, Rgb565>(Dynamic::default(), every_choice);
+    microshade_sizes::frame::<_, Rgb565>(
+        microshade_sizes::Prep::Run,
+        Dynamic::default(),
+        every_choice,
+    );
     loop {}
 }

@@ -1,8 +1,8 @@
-//! S1 as firmware of its kind would draw it: Flat shading, RGB565, depth test, directional lights.
+//! S1 as firmware of its kind would draw it: Flat shading (face normals, fixed), RGB565, depth test, directional lights.
 #![no_std]
 #![no_main]
 
-use microshade::pipeline::config::{DepthLess, Directional, Fixed, Flat, Linear};
+use microshade::pipeline::config::{DepthLess, Directional, Fixed, FlatFace, Linear};
 
 #[panic_handler]
 fn panic(_: &core::panic::PanicInfo) -> ! {
@@ -11,7 +11,11 @@ fn panic(_: &core::panic::PanicInfo) -> ! {
 
 #[no_mangle]
 pub extern "C" fn _start() -> ! {
-    let c = Fixed::<Flat, Linear, DepthLess, Directional>::NEW;
-    microshade_sizes::frame::<_, microshade_sizes::S1Pixel>(c, |_| {});
+    let c = Fixed::<FlatFace, Linear, DepthLess, Directional>::NEW;
+    microshade_sizes::frame::<_, microshade_sizes::S1Pixel>(
+        microshade_sizes::Prep::Build,
+        c,
+        |_| {},
+    );
     loop {}
 }

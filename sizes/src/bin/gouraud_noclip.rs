@@ -12,6 +12,10 @@ fn panic(_: &core::panic::PanicInfo) -> ! {
 #[no_mangle]
 pub extern "C" fn _start() -> ! {
     let c = Fixed::<Gouraud, Linear, DepthLess, Directional, NoClip>::NEW;
-    microshade_sizes::frame::<_, microshade_sizes::S1Pixel>(c, |_| {});
+    microshade_sizes::frame::<_, microshade_sizes::S1Pixel>(
+        microshade_sizes::Prep::Build,
+        c,
+        |_| {},
+    );
     loop {}
 }
