@@ -79,6 +79,9 @@ pub struct Polygon {
     pub ideal: Vec<[f64; 2]>,
     /// Snapped corners in subpixels.
     pub snapped: Vec<(i64, i64)>,
+    /// Per corner, its weights of the mesh triangle's three corners (a corner of the mesh
+    /// triangle has a unit weight; a corner made by clipping, the mix at the crossing).
+    pub weights: Vec<[f64; 3]>,
     /// Whether a snapped corner's `x·S` or `y·S` lay within `1e-9` of a rounding tie.
     pub tie: bool,
     /// Whether it is back-facing.
@@ -224,14 +227,7 @@ pub fn polygons(
                 normal: v.normal,
             });
         }
-        let area = polygon_area(&snapped);
-        let back = back_facing(area, view.front_face);
-        let culled = area == 0
-            || match view.cull {
-                Cull::None => false,
-                Cull::Back => back,
-                Cull::Front => !back,
-            };
+        let (back, culled) = facing(view, &snapped);
         // Flat shading: the face normal of the eye-space triangle at the provoking (last)
         // vertex, as the scenes configure the library (`FlatNormal::Face`).
         let (e0, e1, e2) = (corners[0].eye, corners[1].eye, corners[2].eye);
@@ -256,6 +252,7 @@ pub fn polygons(
             source,
             ideal,
             snapped,
+            weights,
             tie,
             back_facing: back,
             culled,
@@ -263,6 +260,66 @@ pub fn polygons(
         });
     }
     out
+}
+
+impl Polygon {
+    /// Corner `i` as the fan's triangles carry it (its snapped position, depth, `1/w`, eye
+    /// position and normal).
+    pub fn corner(&self, i: usize) -> Option<&RefVertex> {
+        match i {
+            0 => self.triangles.first().map(|t| &t.v[0]),
+            _ => self
+                .triangles
+                .get(i - 1)
+                .map(|t| &t.v[1])
+                .or_else(|| self.triangles.get(i - 2).map(|t| &t.v[2])),
+        }
+    }
+}
+
+/// Facing of a snapped polygon and whether culling (or a zero area) discards it.
+fn facing(view: &View, snapped: &[(i64, i64)]) -> (bool, bool) {
+    let area = polygon_area(snapped);
+    let back = back_facing(area, view.front_face);
+    let culled = area == 0
+        || match view.cull {
+            Cull::None => false,
+            Cull::Back => back,
+            Cull::Front => !back,
+        };
+    (back, culled)
+}
+
+/// `p` with some corners snapped to other grid points: `snap(i)` gives corner `i`'s new
+/// snapped position, or `None` to keep it. Facing, culling and the fan's vertices follow from
+/// the new corners as [`polygons`] derives them.
+///
+/// For a comparison with a pipeline whose fixed-point transform may round a corner that lies
+/// within a fraction of a subpixel of a rounding tie the other way: the caller decides which
+/// snappings are legitimate (within half a subpixel of [`Polygon::ideal`] and the pipeline's
+/// stated precision).
+pub fn resnap(
+    view: &View,
+    p: &Polygon,
+    mut snap: impl FnMut(usize) -> Option<(i64, i64)>,
+) -> Polygon {
+    let mut q = p.clone();
+    for (i, c) in q.snapped.iter_mut().enumerate() {
+        if let Some(s) = snap(i) {
+            *c = s;
+        }
+    }
+    let (back, culled) = facing(view, &q.snapped);
+    q.back_facing = back;
+    q.culled = culled;
+    for (i, t) in q.triangles.iter_mut().enumerate() {
+        // The fan `0, i + 1, i + 2`.
+        for (v, k) in t.v.iter_mut().zip([0, i + 1, i + 2]) {
+            (v.sx, v.sy) = q.snapped[k];
+        }
+        t.back_facing = back;
+    }
+    q
 }
 
 /// Distance from `p` to the segment `a b`.

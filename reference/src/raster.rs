@@ -480,6 +480,76 @@ pub fn extrapolate(
     ))
 }
 
+/// Gouraud shading of pixel `(px, py)` of `tri` with each corner lit at its own choice among
+/// `biases` ([`shade`]'s bias): per channel the smallest and the largest value any choice
+/// gives. None if `tri` does not cover the pixel.
+///
+/// The discontinuities of the model (spot cutoff, `N·L > 0` gate) are evaluated at the
+/// corners in Gouraud shading; a [`render_biased`] image shifts them alike at every corner,
+/// so a triangle with one corner on each side of a cutoff matches none of its images. The
+/// weights are non-negative inside the triangle, so each channel's extremes take each
+/// corner's extremes.
+#[allow(clippy::too_many_arguments)]
+pub fn gouraud_range(
+    params: &Params,
+    model: &Model,
+    lights: &[Light],
+    material: &Material,
+    tri: &RefTriangle,
+    (px, py): (i64, i64),
+    biases: &[f64],
+) -> Option<(Rgb, Rgb)> {
+    let pos = tri.v.map(|v| (v.sx, v.sy));
+    let order = coverage_order(&pos)?;
+    let w = order.map(|i| pos[i]);
+    let vs = order.map(|i| tri.v[i]);
+    let a = area2(&w) as f64;
+    let e = covered_edges(&w, centre(px, py, params.subpixel))?;
+    let lambda = e.map(|x| x as f64 / a);
+    let weights = if params.perspective {
+        let q: [f64; 3] = core::array::from_fn(|i| lambda[i] * vs[i].inv_w);
+        let sum = q[0] + q[1] + q[2];
+        q.map(|x| x / sum)
+    } else {
+        lambda
+    };
+    let corner_colours = |bias: f64| -> [Rgb; 3] {
+        let lit = |(eye, normal): (Vec3, Vec3)| {
+            clamp01(shade(
+                model,
+                lights,
+                material,
+                eye,
+                normal,
+                tri.back_facing,
+                bias,
+            ))
+        };
+        match tri.gouraud {
+            None => vs.map(|v| lit((v.eye, v.normal))),
+            Some(g) => {
+                let c = g.corners.map(lit);
+                order.map(|i| blend(g.weights[i], c))
+            }
+        }
+    };
+    let mut lo = [[f64::INFINITY; 3]; 3];
+    let mut hi = [[f64::NEG_INFINITY; 3]; 3];
+    for &b in biases {
+        let c = corner_colours(b);
+        for k in 0..3 {
+            for ch in 0..3 {
+                lo[k][ch] = lo[k][ch].min(c[k][ch]);
+                hi[k][ch] = hi[k][ch].max(c[k][ch]);
+            }
+        }
+    }
+    if biases.is_empty() {
+        return None;
+    }
+    Some((clamp01(blend(weights, lo)), clamp01(blend(weights, hi))))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -928,6 +998,60 @@ mod tests {
         // ⇒ 0.05 + 0.025 = 0.075.
         let f = color_at(t, Mode::Gouraud, false, 0, 0);
         assert_close(f.color[0], 0.075);
+    }
+
+    #[test]
+    fn gouraud_range_takes_each_corner_on_either_side_of_the_gate() {
+        // Specular only, shininess 0: 1 where N·L passes the gate, else 0. Corners 0 and 1
+        // have N ⊥ L (exactly on the gate: off at bias 0, on at a negative bias), corner 2
+        // N = L (on).
+        let (model, _, _) = diffuse_only();
+        let lights = [Light {
+            position: LightPosition::Directional([0.0, 0.0, 1.0]),
+            ambient: [0.0; 3],
+            diffuse: [0.0; 3],
+            specular: [1.0; 3],
+            ..Light::default()
+        }];
+        let material = Material {
+            emission: [0.0; 3],
+            ambient: [0.0; 3],
+            diffuse: [0.0; 3],
+            specular: [1.0; 3],
+            shininess: 0.0,
+        };
+        let mut t = interp_triangle([1.0; 3]);
+        for (v, n) in
+            t.v.iter_mut()
+                .zip([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+        {
+            v.normal = n;
+        }
+        let p = params(10, 10, Mode::Gouraud, false);
+        // λ = (0.4, 0.25, 0.35) at pixel (2, 3): 0.35 with both gated corners off, 1 with both
+        // on; one bias alone gives one of the two.
+        for t in [t, swapped(t)] {
+            let (lo, hi) = gouraud_range(
+                &p,
+                &model,
+                &lights,
+                &material,
+                &t,
+                (2, 3),
+                &[0.0, 1e-3, -1e-3],
+            )
+            .expect("covered");
+            for ch in 0..3 {
+                assert_close(lo[ch], 0.35);
+                assert_close(hi[ch], 1.0);
+            }
+            let (lo, hi) =
+                gouraud_range(&p, &model, &lights, &material, &t, (2, 3), &[0.0]).expect("covered");
+            assert_close(lo[0], 0.35);
+            assert_close(hi[0], 0.35);
+            // Not covered: none.
+            assert!(gouraud_range(&p, &model, &lights, &material, &t, (9, 9), &[0.0]).is_none());
+        }
     }
 
     #[test]

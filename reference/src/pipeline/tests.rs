@@ -166,3 +166,60 @@ fn coverage_counts_pixels_and_marks_the_band_at_the_ideal_edges() {
     assert!(near[3 * 8 + 4]);
     assert!(!near[2 * 8 + 3]);
 }
+
+#[test]
+fn corners_and_their_weights_follow_the_fan() {
+    let v = View {
+        modelview: identity(),
+        projection: perspective(90.0, 1.0, 1.0, 10.0),
+        width: 16,
+        height: 16,
+        subpixel_bits: 4,
+        cull: Cull::None,
+        front_face: FrontFace::Ccw,
+    };
+    // A quadrilateral after the near cut: corners 0, 1 are mesh corners, 2 and 3 clip points.
+    let p = one(&v, [[-0.5, -0.5, -3.0], [0.5, -0.5, -3.0], [0.0, 0.5, 2.0]]);
+    let p = &p[0];
+    assert_eq!(p.weights.len(), 4);
+    for i in 0..4 {
+        let c = p.corner(i).expect("corner");
+        assert_eq!((c.sx, c.sy), p.snapped[i], "corner {i}");
+        assert!((p.weights[i].iter().sum::<f64>() - 1.0).abs() < 1e-12);
+    }
+    assert!(p.corner(4).is_none());
+    assert_eq!(p.weights[0], [1.0, 0.0, 0.0]);
+    // The clip points mix corner 2 with the one their edge starts from.
+    assert!(
+        p.weights[2][2] > 0.0 && p.weights[2][2] < 1.0,
+        "{:?}",
+        p.weights
+    );
+}
+
+#[test]
+fn resnap_moves_corners_and_rederives_facing() {
+    let mut v = pixel_view(8, 8, Cull::Back);
+    // Counter-clockwise with y up: front, kept.
+    let tri = [[1.0, 1.0, 0.0], [1.0, 5.0, 0.0], [5.0, 1.0, 0.0]];
+    let p = polygons(&v, &tri, &[[0.0, 0.0, 1.0]; 3], &[[0, 1, 2]]);
+    let p = &p[0];
+    assert!(!p.culled && !p.back_facing);
+    // Corner 2 moved one subpixel: every fan triangle sees it, the rest stays.
+    let q = resnap(&v, p, |i| (i == 2).then_some((81, 16)));
+    assert_eq!(q.snapped, vec![(16, 16), (16, 80), (81, 16)]);
+    assert_eq!((q.triangles[0].v[2].sx, q.triangles[0].v[2].sy), (81, 16));
+    assert_eq!(q.triangles[0].v[2].z, p.triangles[0].v[2].z);
+    assert_eq!(q.ideal, p.ideal);
+    assert!(!q.culled);
+    // Moved across the opposite edge, it turns back-facing: culled under Cull::Back, drawn
+    // back-facing without culling.
+    let r = resnap(&v, p, |i| (i == 2).then_some((0, 200)));
+    assert!(r.back_facing && r.culled && r.triangles[0].back_facing);
+    v.cull = Cull::None;
+    let r = resnap(&v, p, |i| (i == 2).then_some((0, 200)));
+    assert!(r.back_facing && !r.culled);
+    // Onto the line of the other two: zero area, culled.
+    let z = resnap(&v, p, |i| (i == 2).then_some((16, 48)));
+    assert!(z.culled);
+}
