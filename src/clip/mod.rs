@@ -354,11 +354,50 @@ fn lerp_value(va: i64, vb: i64, da: i64, den: i64) -> i64 {
     va + q * da + (r as i128 * da as i128 / den as i128) as i64
 }
 
+/// The attributes of a guard-band crossing for screen-linear interpolation: at the crossing's
+/// parameter along the projected edge, `s = t·w_b / w(t)` for the clip-space parameter `t`, or
+/// `da·w_b / (da·w_b − db·w_a)`. The guard band is invisible only so: a screen-linear
+/// attribute is affine over the projected polygon, and a corner on its edge at the clip-space
+/// `t` would bend it (up to 3 levels on a close-up floor of the worst-case suite, #420). The
+/// near and far crossings keep `t` (the polygon there is what the model interpolates over, as
+/// OpenGL clips), and so does perspective-correct interpolation, which is exact at `t`.
+fn screen_lerp<const N: usize>(
+    a: &ClipVertex<N>,
+    b: &ClipVertex<N>,
+    da: i64,
+    db: i64,
+    mut out: ClipVertex<N>,
+) -> ClipVertex<N> {
+    let (wa, wb) = (a.clip[3], b.clip[3]);
+    if wa <= 0 || wb <= 0 {
+        return out;
+    }
+    // Both products are below 2^94; brought to 62 bits together, their ratio stays within
+    // 2^-60 of the exact one.
+    let num = i128::from(da) * i128::from(wb);
+    let den = num - i128::from(db) * i128::from(wa);
+    if num < 0 || den <= 0 {
+        return out;
+    }
+    let shift = (128 - den.leading_zeros()).saturating_sub(62);
+    let (num, den) = ((num >> shift) as i64, (den >> shift) as i64);
+    if den == 0 {
+        return out;
+    }
+    for i in 0..N {
+        out.attrs[i] = lerp_value(i64::from(a.attrs[i]), i64::from(b.attrs[i]), num, den) as i32;
+    }
+    out
+}
+
 /// Clips the triangle against the planes in `planes` (outcode bits); returns the polygon.
+/// `screen_linear`: the attributes will be interpolated screen-linearly (see [`screen_lerp`]
+/// for what that changes at the guard band).
 pub(crate) fn clip_polygon<const N: usize>(
     vp: &Viewport,
     tri: [ClipVertex<N>; 3],
     planes: u8,
+    screen_linear: bool,
     out: &mut heapless::Vec<ClipVertex<N>, MAX_POLY>,
 ) {
     let mut a: heapless::Vec<ClipVertex<N>, MAX_POLY> = heapless::Vec::new();
@@ -374,13 +413,22 @@ pub(crate) fn clip_polygon<const N: usize>(
         for i in 0..n {
             let (p, q) = (&a[i], &a[(i + 1) % n]);
             let (dp, dq) = (vp.distance(&p.clip, bit), vp.distance(&q.clip, bit));
+            let screen = screen_linear && bit & (NEAR | FAR) == 0;
+            let cut = |a: &ClipVertex<N>, c: &ClipVertex<N>, da: i64, dc: i64| {
+                let v = lerp(a, c, da, dc);
+                if screen {
+                    screen_lerp(a, c, da, dc, v)
+                } else {
+                    v
+                }
+            };
             if dp >= 0 {
                 let _ = b.push(*p);
                 if dq < 0 {
-                    let _ = b.push(lerp(p, q, dp, dq));
+                    let _ = b.push(cut(p, q, dp, dq));
                 }
             } else if dq >= 0 {
-                let _ = b.push(lerp(q, p, dq, dp));
+                let _ = b.push(cut(q, p, dq, dp));
             }
         }
         a = b;
@@ -397,6 +445,61 @@ mod tests {
     use super::*;
 
     use crate::math::test_rng::next;
+
+    /// A guard-band crossing carries, for screen-linear interpolation, the attribute at its
+    /// position along the projected edge (so the guard band changes no pixel's value), and
+    /// for perspective-correct interpolation the one at its clip-space parameter; the near
+    /// plane's crossing keeps the clip-space parameter either way.
+    #[test]
+    fn guard_crossings_interpolate_along_the_projected_edge() {
+        let vp = Viewport::new(160, 160, 4);
+        let one = 1i64 << 16;
+        // From inside (x_ndc = 0, w = 3) to far beyond the right guard plane (x_ndc = 60,
+        // w = 0.2): the attribute goes from 0 to 2^20.
+        let a = ClipVertex {
+            clip: [0, 0, 0, 3 * one],
+            attrs: [0i32],
+        };
+        let b = ClipVertex {
+            clip: [12 * one, 0, 0, one / 5],
+            attrs: [1 << 20],
+        };
+        let tri = [a, b, a];
+        let cut = |linear: bool| {
+            let mut out = heapless::Vec::new();
+            clip_polygon(&vp, tri, GUARD_RIGHT, linear, &mut out);
+            let v = *out.iter().find(|v| v.clip != a.clip).expect("a crossing");
+            (v, vp.project(&v).expect("in front"))
+        };
+        let (v, sv) = cut(true);
+        // Its screen x is on the guard plane: the share of the projected edge it covers.
+        let sx = |c: &[i64; 4]| (c[0] as f64 / c[3] as f64 + 1.0) * 1280.0;
+        let s = (f64::from(sv.x) - sx(&a.clip)) / (sx(&b.clip) - sx(&a.clip));
+        let want = s * f64::from(1 << 20);
+        assert!(
+            (f64::from(v.attrs[0]) - want).abs() <= 2.0 + 2e-4 * want,
+            "{} against {want}",
+            v.attrs[0]
+        );
+        // The clip-space parameter would be far off: the crossing is most of the way along
+        // the edge in clip space (w falls fast), a small part of it on the screen.
+        let (p, _) = cut(false);
+        let t = (p.clip[0] - a.clip[0]) as f64 / (b.clip[0] - a.clip[0]) as f64;
+        assert!((f64::from(p.attrs[0]) - t * f64::from(1 << 20)).abs() <= 2.0);
+        assert!(f64::from(p.attrs[0]) > 2.0 * want, "{} {want}", p.attrs[0]);
+        // The near plane keeps the clip-space parameter in both modes.
+        let c = ClipVertex {
+            clip: [0, 0, -4 * one, 2 * one],
+            attrs: [1 << 20],
+        };
+        for linear in [true, false] {
+            let mut out = heapless::Vec::new();
+            clip_polygon(&vp, [a, c, a], NEAR, linear, &mut out);
+            let v = out.iter().find(|v| v.clip != a.clip).expect("a crossing");
+            // z + w: 3 at a, −2 at c: t = 3/5.
+            assert!((v.attrs[0] - (3 << 20) / 5).abs() <= 1, "{v:?}");
+        }
+    }
 
     /// The M0 forms of the products, which the host does not otherwise run.
     #[test]

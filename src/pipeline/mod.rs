@@ -644,7 +644,8 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             attrs: attrs[k],
         });
         let mut poly = heapless::Vec::<ClipVertex<6>, MAX_POLY>::new();
-        clip_polygon(&self.viewport, tri, codes & CLIP_PLANES, &mut poly);
+        let linear = self.config.interpolation() == Interpolation::Linear;
+        clip_polygon(&self.viewport, tri, codes & CLIP_PLANES, linear, &mut poly);
         let mut s = heapless::Vec::<ScreenVertex<6>, MAX_POLY>::new();
         for v in &poly {
             match self.viewport.project(v) {
@@ -722,7 +723,8 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                 continue;
             }
             let mut poly = heapless::Vec::<ClipVertex<9>, MAX_POLY>::new();
-            clip_polygon(&self.viewport, tri9, or & CLIP_PLANES, &mut poly);
+            let linear = self.config.interpolation() == Interpolation::Linear;
+            clip_polygon(&self.viewport, tri9, or & CLIP_PLANES, linear, &mut poly);
             let s: heapless::Vec<ScreenVertex<9>, MAX_POLY> = poly
                 .iter()
                 .filter_map(|v| self.viewport.project(v))
