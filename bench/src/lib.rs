@@ -31,3 +31,5 @@ pub mod pareto;
 pub mod render;
 pub mod report;
 pub mod worst;
+pub mod worst_probe;
+pub mod worst_snap;

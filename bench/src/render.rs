@@ -125,7 +125,8 @@ pub fn scene(name: &'static str) -> Option<Scene> {
     }
 }
 
-fn renderer<'l, const K: usize>(
+/// The library's renderer for `scene` with `cfg` (not drawn; for `capture` and tools).
+pub fn renderer<'l, const K: usize>(
     scene: &Scene,
     lighting: &'l Lighting<LIGHTS, K>,
     cfg: &Config,

@@ -13,9 +13,12 @@
 //! Per image and mode ([`Errors`]): the largest channel error in 8-bit levels, the pixels
 //! more than one level off, the mean; each raw and "away from the discontinuities": a pixel's
 //! error is then the smallest against the reference evaluated with the spot cutoff and the
-//! `N·L > 0` gate shifted by `±`[`GATE_BIAS`] (`microshade_ref::shade`'s bias), which accepts
-//! either side of the model's two discontinuous tests within that margin in cosine. Pixels
-//! covered by only one image (the two snappings disagree at an edge) are counted apart.
+//! `N·L > 0` gate shifted by `±`[`GATE_BIAS`] (`microshade_ref::shade`'s bias, an angle),
+//! which accepts either side of the model's two discontinuous tests within that margin; for
+//! Gouraud, which evaluates them at the corners, each corner on either side independently.
+//! The reference takes the library's rounding of a corner where the 16.16 precision explains
+//! it (`crate::worst_snap`). Pixels covered by only one image (the two snappings disagree at
+//! an edge) are counted apart.
 
 use microshade::light::{Attenuation, Light, LightModel, Specular, Spot, Viewer};
 use microshade::math::{Rgb, Vec3};
@@ -30,11 +33,13 @@ use crate::render::{self, Config, BACKGROUND, DEFAULT_SUBPIXEL_BITS};
 
 /// Image side.
 pub const SIZE: u16 = 160;
-/// The shift of the spot cutoff and the specular gate (in cosine) within which a pixel may
-/// take either side of them.
+/// The shift of the spot cutoff and the specular gate (an angle, radians: 0.06°) within which
+/// a pixel may take either side of them.
 pub const GATE_BIAS: f64 = 1e-3;
 /// The suite's default seed.
 pub const SEED: u64 = 0x5ca1_ab1e;
+/// The scenes CI renders (`tests/worst_case.rs`): the first of the default suite.
+pub const CI_IMAGES: usize = 40;
 
 /// One mode and fast setting.
 #[derive(Clone, Debug, PartialEq)]
@@ -384,8 +389,13 @@ pub struct References {
     pub near: Vec<Vec<usize>>,
     /// Per polygon (index as in [`References::near`]), its triangles.
     pub pieces: Vec<Vec<rr::RefTriangle>>,
+    /// The triangles of the images (fragments' `tri` index them).
+    pub tris: Vec<rr::RefTriangle>,
     /// The parameters and lighting of the images.
     pub params: rr::Params,
+    /// The corners snapped where the library snapped them
+    /// ([`crate::worst_snap::adopt_library_snapping`]).
+    pub snapping: crate::worst_snap::SnapStats,
     /// The reference's lighting.
     pub lighting: (
         microshade_ref::Model,
@@ -409,7 +419,11 @@ pub fn references(scene: &Scene, shading: Shading, perspective: bool) -> Referen
         FrontFace::Ccw,
         (SIZE, SIZE, DEFAULT_SUBPIXEL_BITS),
     );
-    let polys = ref_polygons(&view, &scene.mesh.mesh());
+    let (polys, snapping) = crate::worst_snap::adopt_library_snapping(
+        scene,
+        &view,
+        ref_polygons(&view, &scene.mesh.mesh()),
+    );
     let mut tris = Vec::new();
     let mut poly_of = Vec::new();
     for (k, p) in polys.iter().enumerate().filter(|(_, p)| !p.culled) {
@@ -431,11 +445,13 @@ pub fn references(scene: &Scene, shading: Shading, perspective: bool) -> Referen
     let at = |bias: f64| rr::render_biased(&params, &model, &lights, &material, &tris, bias);
     References {
         images: [at(0.0), at(GATE_BIAS), at(-GATE_BIAS)],
+        tris: tris.clone(),
         poly_of,
         near: near_edges(&view, &polys, EDGE_BAND),
         pieces: polys.iter().map(|p| p.triangles.clone()).collect(),
         params,
         lighting: (model, lights, material),
+        snapping,
     }
 }
 
@@ -520,6 +536,33 @@ fn error_at(
     }
 }
 
+/// Gouraud evaluates the discontinuities at the corners: the error at a pixel of the
+/// visible reference triangle with each of its corners on either side of them within
+/// [`GATE_BIAS`], independently (`microshade_ref::raster::gouraud_range`); `u8::MAX` where
+/// no reference triangle is visible.
+fn gouraud_either_side(px: [u8; 3], refs: &References, (x, y): (usize, usize)) -> u8 {
+    let Some(f) = refs.images[0].visible(x, y) else {
+        return u8::MAX;
+    };
+    let (model, lights, material) = &refs.lighting;
+    let Some((lo, hi)) = rr::gouraud_range(
+        &refs.params,
+        model,
+        lights,
+        material,
+        &refs.tris[f.tri],
+        (x as i64, y as i64),
+        &[0.0, GATE_BIAS, -GATE_BIAS],
+    ) else {
+        return u8::MAX;
+    };
+    let (lo, hi) = (microshade_ref::to_u8(lo), microshade_ref::to_u8(hi));
+    (0..3)
+        .map(|k| lo[k].saturating_sub(px[k]).max(px[k].saturating_sub(hi[k])))
+        .max()
+        .unwrap_or(0)
+}
+
 /// Compares a library image with its references.
 pub fn measure(img: &Image, refs: &References) -> Errors {
     let mut e = Errors::default();
@@ -530,12 +573,15 @@ pub fn measure(img: &Image, refs: &References) -> Errors {
             let raw = error_at(img.rgb[i], (&refs.images[0], 0.0), refs, (x, y));
             match (drawn, raw) {
                 (true, Some((raw, edge))) => {
-                    let away = refs.images[1..]
+                    let mut away = refs.images[1..]
                         .iter()
                         .zip([GATE_BIAS, -GATE_BIAS])
                         .filter_map(|(r, b)| error_at(img.rgb[i], (r, b), refs, (x, y)))
                         .map(|(e, _)| e)
                         .fold(raw, u8::min);
+                    if away > 1 && refs.params.mode == rr::Mode::Gouraud {
+                        away = away.min(gouraud_either_side(img.rgb[i], refs, (x, y)));
+                    }
                     e.both += 1;
                     e.edge += u64::from(edge);
                     e.sum += u64::from(raw);
@@ -586,6 +632,8 @@ pub struct Summary {
     pub sum: u64,
     /// Host time of all its frames (seconds).
     pub seconds: f64,
+    /// The corners its references snapped as the library did.
+    pub snapping: crate::worst_snap::SnapStats,
 }
 
 impl Summary {
@@ -600,7 +648,8 @@ impl Summary {
         self.over1_away as f64 / self.pixels.max(1) as f64
     }
 
-    fn add(&mut self, c: &Case, e: &Errors, seconds: f64) {
+    fn add(&mut self, c: &Case, e: &Errors, refs: &References, seconds: f64) {
+        self.snapping.add(&refs.snapping);
         self.images += 1;
         self.quadratic_images += u64::from(c.quadratic);
         self.pixels += e.both;
@@ -620,11 +669,12 @@ impl Summary {
 }
 
 /// Runs cases `range` of the suite seeded by `seed` in every mode; `progress` is called after
-/// each case. Returns one summary per mode, in [`modes`] order.
+/// each case with its index and the summaries so far. Returns one summary per mode, in
+/// [`modes`] order.
 pub fn run(
     seed: u64,
     range: core::ops::Range<usize>,
-    mut progress: impl FnMut(usize),
+    mut progress: impl FnMut(usize, &[Summary]),
 ) -> Result<Vec<Summary>, String> {
     let meshes = Meshes::load()?;
     let modes = modes();
@@ -647,9 +697,9 @@ pub fn run(
             let frame = render::render(&c.scene, &m.config, SIZE, SIZE, BACKGROUND, 1)?;
             let img = render::image(&frame.pixels, &frame.depth, SIZE, SIZE);
             let e = measure(&img, r);
-            summary.add(&c, &e, frame.median().as_secs_f64());
+            summary.add(&c, &e, r, frame.median().as_secs_f64());
         }
-        progress(index);
+        progress(index, &out);
     }
     Ok(out)
 }

@@ -1,61 +1,67 @@
-//! The worst-case suite, small (`microshade_bench::worst`, the first 40 of its seeded random
-//! scenes, every mode): the bounds that hold by construction are asserted with their margins;
-//! the fast modes' figures are printed (the full suite, `--bin worst`, reports them).
+//! The worst-case suite, small (`microshade_bench::worst`, the first `CI_IMAGES` of its
+//! seeded random scenes, every mode): the exact modes' bound, and every figure that
+//! `docs/worst-cases.md` quotes for these scenes, each within the margin the document states
+//! (so that the document cannot go stale: after a change to the library, regenerate it with
+//! `cargo run --release -p microshade-bench --bin worst`).
 
-use microshade_bench::worst::{self, Summary};
+use std::sync::OnceLock;
 
-const IMAGES: usize = 40;
+use microshade_bench::worst::{self, Summary, CI_IMAGES};
+
+/// One run shared by the tests (about 35 s in the test profile).
+fn rows() -> &'static [Summary] {
+    static ROWS: OnceLock<Vec<Summary>> = OnceLock::new();
+    ROWS.get_or_init(|| {
+        let rows = worst::run(worst::SEED, 0..CI_IMAGES, |_, _| {}).expect("suite");
+        for r in &rows {
+            println!(
+                "{:16} max {:3} away {:3} >1 {:6} ({:.4} %) in {:2} images, mean {:.4}, coverage {}",
+                r.name,
+                r.max,
+                r.max_away,
+                r.over1_away,
+                100.0 * r.share_over1(),
+                r.images_over1,
+                r.mean(),
+                r.coverage_mismatch
+            );
+        }
+        rows
+    })
+}
 
 fn row<'a>(rows: &'a [Summary], name: &str) -> &'a Summary {
     rows.iter().find(|r| r.name == name).expect("mode")
 }
 
 #[test]
-fn exact_modes_hold_their_measured_bounds_on_random_hard_scenes() {
-    let rows = worst::run(worst::SEED, 0..IMAGES, |_| {}).expect("suite");
-    for r in &rows {
-        println!(
-            "{:16} max {:3} away {:3} >1 {:6} ({:.4} %) in {:2} images, mean {:.4}, coverage {}",
-            r.name,
-            r.max,
-            r.max_away,
-            r.over1_away,
-            100.0 * r.share_over1(),
-            r.images_over1,
-            r.mean(),
-            r.coverage_mismatch
-        );
-    }
+fn exact_modes_hold_one_level_on_random_hard_scenes() {
+    let rows = rows();
     // Not vacuous: every mode saw every image and most of them drew plenty.
-    for r in &rows {
-        assert_eq!(r.images, IMAGES as u64, "{}", r.name);
+    for r in rows {
+        assert_eq!(r.images, CI_IMAGES as u64, "{}", r.name);
         assert!(r.pixels > 100_000, "{}: only {} pixels", r.name, r.pixels);
     }
-    // Measured on main de1cd50 (these 40 scenes): Gouraud screen-linear max 1; Gouraud
-    // perspective-correct at every pixel max 2 (2 pixels, near-plane close-ups); exact
-    // Phong max 5 (case 8, a bunny under spot and point lights, 4 pixels over 1 level) and
-    // 4 perspective-correct; means 0.005–0.007. Asserted with those maxima, a pixel count
-    // over 1 level of at most 1 in 20 000, and a mean under 0.02 (3× the measured one).
-    for (name, max) in [
-        ("gouraud", 1),
-        ("gouraud-persp1", 2),
-        ("phong", 5),
-        ("phong-persp1", 5),
-    ] {
-        let r = row(&rows, name);
+    // The exact modes are within one level of the reference away from the spot cutoff and
+    // the N·L gate, at every pixel of these scenes (docs/raster-model.md: the reference takes
+    // the library's rounding of a corner only within the 16.16 precision; that happened, so
+    // the sliver corners that made the old worst cases are in these scenes too).
+    for name in ["gouraud", "gouraud-persp1", "phong", "phong-persp1"] {
+        let r = row(rows, name);
         assert!(
-            r.max_away <= max,
+            r.max_away <= 1,
             "{name}: {} levels off at {:?}",
             r.max_away,
             r.worst
         );
-        assert!(r.over1_away * 20_000 <= r.pixels, "{name}: {r:?}");
+        assert_eq!(r.over1_away, 0, "{name}: {r:?}");
         assert!(r.mean() < 0.02, "{name}: mean {}", r.mean());
+        assert!(r.snapping.adopted > 0 && r.snapping.beyond == 0, "{r:?}");
     }
     // Coverage: the library's snapping and the reference's disagree only at edges (the
     // independent comparison, tests/raster_independent.rs, bounds where); here under 1 in 200
     // of the compared pixels.
-    for r in &rows {
+    for r in rows {
         assert!(
             r.coverage_mismatch * 200 <= r.pixels,
             "{}: {} of {} pixels differ in coverage",
@@ -66,22 +72,79 @@ fn exact_modes_hold_their_measured_bounds_on_random_hard_scenes() {
     }
 }
 
-/// The README's claims (exact Phong and Gouraud within one level; perspective-correct every
-/// 4 px "within one level"; quadratic Phong at the default tolerance "max 1–2") do not hold
-/// on this suite (issue 12; measured on main de1cd50: exact Phong 5, Gouraud every pixel 2,
-/// Phong every 4 px 43, quadratic at ½ level 5, see docs/worst-cases.md). Kept as the
-/// reproduction until the bounds hold; run with `--ignored`.
+/// A row of the document's CI table: mode, max, max away, pixels over one level, pixels,
+/// mean.
+#[derive(Debug)]
+struct Quoted {
+    name: String,
+    max: u8,
+    max_away: u8,
+    over1: u64,
+    pixels: u64,
+    mean: f64,
+}
+
+/// The rows of `docs/worst-cases.md`'s table of the first scenes.
+fn quoted() -> Vec<Quoted> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/worst-cases.md");
+    let doc = std::fs::read_to_string(path).expect("docs/worst-cases.md");
+    let heading = format!("## The first {CI_IMAGES} scenes (CI)");
+    let table = doc
+        .split_once(&heading)
+        .unwrap_or_else(|| panic!("no section {heading:?}"))
+        .1;
+    table
+        .lines()
+        .take_while(|l| !l.starts_with("## "))
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| mode"))
+        .map(|l| {
+            let c: Vec<&str> = l.split('|').map(str::trim).collect();
+            let n = |i: usize| c[i].parse::<f64>().unwrap_or_else(|e| panic!("{l}: {e}"));
+            Quoted {
+                name: c[1].to_string(),
+                max: n(2) as u8,
+                max_away: n(3) as u8,
+                over1: n(4) as u64,
+                pixels: n(5) as u64,
+                mean: n(6),
+            }
+        })
+        .collect()
+}
+
 #[test]
-#[ignore = "library: documented bounds fail on random hard scenes (issue 12)"]
-fn modes_meet_the_readme_bounds() {
-    let rows = worst::run(worst::SEED, 0..IMAGES, |_| {}).expect("suite");
-    for (name, max) in [
-        ("gouraud-persp1", 1),
-        ("phong", 1),
-        ("phong-persp4", 1),
-        ("quad4", 2),
-    ] {
-        let r = row(&rows, name);
+fn figures_match_the_document() {
+    let rows = rows();
+    let quoted = quoted();
+    // Every mode is quoted, once.
+    assert_eq!(quoted.len(), rows.len(), "{quoted:?}");
+    let near = |fresh: f64, doc: f64, rel: f64, abs: f64| (fresh - doc).abs() <= rel * doc + abs;
+    for q in &quoted {
+        let r = row(rows, &q.name);
+        let what = format!("{}: fresh {r:?}, docs/worst-cases.md {q:?}", q.name);
+        // The margins the document states: max and max away ±1 level, pixels over one level
+        // ±(10 % + 2), mean ±(10 % + 0.0005); the pixel count compared (coverage) ±1 %.
+        assert!(r.max.abs_diff(q.max) <= 1, "{what}");
+        assert!(r.max_away.abs_diff(q.max_away) <= 1, "{what}");
+        assert!(
+            near(r.over1_away as f64, q.over1 as f64, 0.1, 2.0),
+            "{what}"
+        );
+        assert!(near(r.pixels as f64, q.pixels as f64, 0.01, 0.0), "{what}");
+        assert!(near(r.mean(), q.mean, 0.1, 0.0005), "{what}");
+    }
+}
+
+/// The README's claims for the fast modes (perspective-correct every 4 px "within one
+/// level"; quadratic Phong at the default tolerance "max 1–2") do not hold on this suite
+/// (issue 12; see docs/worst-cases.md's presets table). Kept as the reproduction until the
+/// bounds hold; run with `--ignored`.
+#[test]
+#[ignore = "library: documented fast-mode bounds fail on random hard scenes (issue 12)"]
+fn fast_modes_meet_the_readme_bounds() {
+    let rows = rows();
+    for (name, max) in [("gouraud-persp4", 1), ("phong-persp4", 1), ("quad4", 2)] {
+        let r = row(rows, name);
         assert!(r.max_away <= max, "{name}: {r:?}");
     }
 }

@@ -7,17 +7,24 @@
 //!   --images N   random scenes (default 1000), each rendered in every mode
 //!   --seed S     the suite's seed (default microshade_bench::worst::SEED)
 //!   --out FILE   where to write the report (default docs/worst-cases.md; `-` for stdout)
+//!   --case N     instead: case N alone, its worst pixels in --mode NAME (default phong),
+//!                the --top K (default 3) of them with what the library and reference have
 //! ```
 
 use std::path::Path;
 
 use microshade_bench::pareto::{front, Point};
 use microshade_bench::worst::{self, Summary, GATE_BIAS, SIZE};
+use microshade_bench::worst_snap;
 
 struct Args {
     images: usize,
     seed: u64,
     out: String,
+    /// `--case N`: look at one case instead of running the suite.
+    case: Option<usize>,
+    mode: String,
+    top: usize,
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -28,6 +35,9 @@ fn parse_args() -> Result<Args, String> {
             .join("../docs/worst-cases.md")
             .display()
             .to_string(),
+        case: None,
+        mode: "phong".into(),
+        top: 3,
     };
     let mut it = std::env::args().skip(1);
     while let Some(arg) = it.next() {
@@ -40,8 +50,11 @@ fn parse_args() -> Result<Args, String> {
                 a.seed = u64::from_str_radix(v, 16).map_err(|e| format!("--seed (hex): {e}"))?;
             }
             "--out" => a.out = value()?,
+            "--case" => a.case = Some(value()?.parse().map_err(|e| format!("--case: {e}"))?),
+            "--mode" => a.mode = value()?,
+            "--top" => a.top = value()?.parse().map_err(|e| format!("--top: {e}"))?,
             "-h" | "--help" => {
-                println!("usage: worst [--images N] [--seed HEX] [--out FILE|-]");
+                println!("usage: worst [--images N] [--seed HEX] [--out FILE|-] | --case N [--mode NAME] [--top K]");
                 std::process::exit(0);
             }
             other => return Err(format!("unknown argument {other}")),
@@ -60,7 +73,7 @@ fn group(name: &str) -> &'static str {
     }
 }
 
-fn markdown(rows: &[Summary], args: &Args) -> String {
+fn markdown(rows: &[Summary], ci: Option<&[Summary]>, args: &Args) -> String {
     let mut s = String::new();
     s.push_str("# Worst cases: time against error over a randomized suite\n\n");
     s.push_str(&format!(
@@ -80,12 +93,18 @@ fn markdown(rows: &[Summary], args: &Args) -> String {
     s.push_str(&format!(
         "Errors are per pixel, the largest channel difference in 8-bit levels. *max* is raw; \
          *max away* accepts either side of the model's two discontinuities (spot cutoff, \
-         `N·L > 0` gate) within {GATE_BIAS} in cosine. *> 1* counts the pixels more than one \
-         level off (away from the discontinuities) and the images that have one. Pixels only \
+         `N·L > 0` gate) within {GATE_BIAS} rad in angle (Gouraud, which evaluates them at \
+         the corners: each corner on either side independently). *> 1* counts the pixels \
+         more than one level off (away from the discontinuities) and the images that have \
+         one. The reference snaps a corner as the library did where the 16.16 precision \
+         explains the difference (below); a pixel within a subpixel of an ideal edge is \
+         measured against either side's surface (`bench/src/worst.rs`). Pixels only \
          one image covers (the two snappings of an edge disagree) are excluded and counted. \
          *time* is the host's wall time of all the mode's frames relative to the group's \
          first row (release build; noisy on a loaded machine). *front* marks the Pareto \
-         front within the group on time against max away (M) and against mean (m).\n\n"
+         front within the group on time against max away (M) and against mean (m). One \
+         case alone, with what the library and the reference have at its worst pixels: \
+         `worst --case N --mode NAME`.\n\n"
     ));
     s.push_str(
         "| group | mode | max | max away | > 1 (pixels, share) | images > 1 | mean | coverage differs | time | front | worst case (max away) |\n\
@@ -145,6 +164,102 @@ fn markdown(rows: &[Summary], args: &Args) -> String {
         "\nThe quadratic modes evaluate only the scenes with directional lights and an \
          infinite viewer; the other scenes take exact Phong there, so their rows mix both.\n",
     );
+    s.push_str(&presets(rows));
+    s.push_str(&snapping(rows));
+    if let Some(ci) = ci {
+        s.push_str(&ci_table(ci));
+    }
+    s
+}
+
+/// The presets (`microshade::pipeline::Preset`) by the rows they set, with the bound their
+/// documentation states and whether the suite's max error away from the discontinuities
+/// holds it.
+fn presets(rows: &[Summary]) -> String {
+    let mut s = String::from(
+        "\n## The presets against their documented bounds\n\n\
+         Each preset (`Renderer::apply_preset`) by the mode rows above it sets, with the \
+         largest error its documentation (`pipeline::Preset`, the README) states and the \
+         suite's max away from the discontinuities.\n\n\
+         | preset | row | documented max | max away | holds | > 1 (share) | mean |\n\
+         |---|---|--:|--:|---|--:|--:|\n",
+    );
+    for (preset, name, bound) in PRESET_ROWS {
+        let Some(r) = rows.iter().find(|r| r.name == *name) else {
+            continue;
+        };
+        s.push_str(&format!(
+            "| {preset} | {name} | {bound} | {} | {} | {:.4} % | {:.4} |\n",
+            r.max_away,
+            if r.max_away <= *bound {
+                "yes"
+            } else {
+                "**no**"
+            },
+            100.0 * r.share_over1(),
+            r.mean(),
+        ));
+    }
+    s
+}
+
+/// The presets' rows and documented maxima: `Fast` quadratic Phong at half a level ("max
+/// 1–2"), `Balanced` exact screen-linear ("within one level in every mode"),
+/// `PerspectiveCorrect` exact every 4 pixels ("within one level").
+const PRESET_ROWS: &[(&str, &str, u8)] = &[
+    ("Fast", "quad4", 2),
+    ("Balanced", "gouraud", 1),
+    ("Balanced", "phong", 1),
+    ("PerspectiveCorrect", "gouraud-persp4", 1),
+    ("PerspectiveCorrect", "phong-persp4", 1),
+];
+
+/// How often the reference took the library's rounding of a corner.
+fn snapping(rows: &[Summary]) -> String {
+    let Some(st) = rows.first().map(|r| r.snapping) else {
+        return String::new();
+    };
+    format!(
+        "\n## Corners the reference snapped as the library did\n\n\
+         A corner within a fraction of a subpixel of a rounding tie may round either way in \
+         the library's 16.16 transform; on a sliver a one-subpixel move changes the colour \
+         across it by tens of levels. The reference takes the library's rounding of a corner \
+         where it lies within ½ + {units} units of the ideal position on both axes (one unit: \
+         a 2⁻¹⁶ error of the eye coordinates carried through the projection, \
+         `bench/src/worst_snap.rs`), and nothing else of the library's. Over the suite: \
+         {adopted} of {matched} corners taken from the library, {beyond} \
+         beyond the bound (kept as the reference's own); the largest distance beyond half a \
+         subpixel {max:.2} units.\n",
+        units = worst_snap::SNAP_UNITS,
+        adopted = st.adopted,
+        matched = st.matched,
+        beyond = st.beyond,
+        max = st.max_units,
+    )
+}
+
+/// The first scenes' rows, which `bench/tests/worst_case.rs` runs in CI and compares with.
+fn ci_table(rows: &[Summary]) -> String {
+    let n = rows.first().map_or(0, |r| r.images);
+    let mut s = format!(
+        "\n## The first {n} scenes (CI)\n\n\
+         `cargo test -p microshade-bench --test worst_case` renders these scenes and fails \
+         where a fresh figure is off this table by more than its margin: max and max away \
+         ±1 level, pixels over one level ±(10 % + 2), mean ±(10 % + 0.0005).\n\n\
+         | mode | max | max away | > 1 (pixels) | pixels | mean |\n\
+         |---|--:|--:|--:|--:|--:|\n"
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {:.4} |\n",
+            r.name,
+            r.max,
+            r.max_away,
+            r.over1_away,
+            r.pixels,
+            r.mean()
+        ));
+    }
     s
 }
 
@@ -156,9 +271,24 @@ fn main() {
             std::process::exit(2);
         }
     };
+    if let Some(index) = args.case {
+        match microshade_bench::worst_probe::probe(args.seed, index, &args.mode, args.top) {
+            Ok(s) => print!("{s}"),
+            Err(e) => {
+                eprintln!("worst: {e}");
+                std::process::exit(1);
+            }
+        }
+        return;
+    }
     let t0 = std::time::Instant::now();
     let n = args.images;
-    let rows = match worst::run(args.seed, 0..n, |i| {
+    let mut ci: Option<Vec<Summary>> = None;
+    let rows = match worst::run(args.seed, 0..n, |i, so_far| {
+        // The scenes CI runs (`tests/worst_case.rs`), of the default suite only.
+        if i + 1 == worst::CI_IMAGES && args.seed == worst::SEED {
+            ci = Some(so_far.to_vec());
+        }
         if (i + 1) % 50 == 0 {
             eprintln!(
                 "{} / {n} scenes, {:.0} s",
@@ -173,7 +303,7 @@ fn main() {
             std::process::exit(1);
         }
     };
-    let md = markdown(&rows, &args);
+    let md = markdown(&rows, ci.as_deref(), &args);
     if args.out == "-" {
         print!("{md}");
     } else if let Err(e) = std::fs::write(&args.out, &md) {
