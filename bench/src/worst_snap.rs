@@ -26,8 +26,9 @@ use microshade::pipeline::Shading;
 /// moves `x_c` by about `|P₀₀|·δ` and `w` by `δ`, so `x_c/w` by `(|P₀₀| + |x_c/w|)·δ/w`.
 /// With `δ = 2⁻¹⁶` that is one unit: 0.03 subpixel at `w` = 3 under a 25° field of view,
 /// over a subpixel at the near plane's `w` = 0.1 and at clip points far beside the window.
-/// The largest distance measured is in `docs/worst-cases.md` (under half a unit on the 1 000
-/// scenes); two units leave room without taking a rounding the precision does not explain.
+/// The largest distance measured is in `docs/worst-cases.md`: 2.48 units on the 1 000 scenes,
+/// with 4 of their 1.5 million corners beyond two units (kept as the reference's own; no
+/// pixel of those scenes is then more than one level off in an exact mode).
 pub const SNAP_UNITS: f64 = 2.0;
 
 /// One [`SNAP_UNITS`] unit in subpixels for a corner at clip-space `w` whose ideal window
