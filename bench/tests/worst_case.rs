@@ -135,15 +135,20 @@ fn figures_match_the_document() {
     }
 }
 
-/// The README's claims for the fast modes (perspective-correct every 4 px "within one
-/// level"; quadratic Phong at the default tolerance "max 1–2") do not hold on this suite
-/// (issue 12; see docs/worst-cases.md's presets table). Kept as the reproduction until the
-/// bounds hold; run with `--ignored`.
+/// The presets hold the maxima their documentation states (`pipeline::Preset`, the
+/// presets table of docs/worst-cases.md): `Fast` (quadratic Phong at half a level) 2,
+/// `Balanced` and `PerspectiveCorrect` (exact at every pixel) 1. Perspective-correct every 4
+/// pixels is no preset: it fails on grazing close-ups (the document's persp4 rows).
 #[test]
-#[ignore = "library: documented fast-mode bounds fail on random hard scenes (issue 12)"]
-fn fast_modes_meet_the_readme_bounds() {
+fn presets_meet_their_documented_bounds() {
     let rows = rows();
-    for (name, max) in [("gouraud-persp4", 1), ("phong-persp4", 1), ("quad4", 2)] {
+    for (name, max) in [
+        ("quad4", 2),
+        ("gouraud", 1),
+        ("phong", 1),
+        ("gouraud-persp1", 1),
+        ("phong-persp1", 1),
+    ] {
         let r = row(rows, name);
         assert!(r.max_away <= max, "{name}: {r:?}");
     }

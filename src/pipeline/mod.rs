@@ -120,10 +120,11 @@ pub enum Preset {
     /// [`Renderer::new`]'s settings: exact Phong, screen-linear, 4 subpixel bits: within one
     /// level of the screen-linear reference in every mode (mean ≤ 0.016).
     Balanced,
-    /// Perspective-correct interpolation exact every 4 pixels and exact Phong: within one level
-    /// of OpenGL's perspective-correct result on the benchmark sphere (mean 0.005; screen-linear
-    /// is off by 0.12 on average and up to 30 levels on a floor at a grazing angle), for several
-    /// times the frame cost (two divisions every 4 pixels: see `docs/tradeoff.md`).
+    /// Perspective-correct interpolation exact at every pixel and exact Phong: within one level
+    /// of the perspective-correct reference away from the spot and `N·L` discontinuities over
+    /// the 1 000 random hard scenes of `docs/worst-cases.md` (mean 0.0055), for several times
+    /// the frame cost (two divisions per pixel). Exact every 4 pixels costs less but is not a
+    /// preset: on grazing close-ups it is up to 6 levels off in Gouraud and 122 in Phong there.
     PerspectiveCorrect,
 }
 
@@ -326,7 +327,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K, Dynamic> {
             Preset::Fast => (Interpolation::Linear, PhongEval::QUADRATIC),
             Preset::Balanced => (Interpolation::Linear, PhongEval::Exact),
             Preset::PerspectiveCorrect => (
-                Interpolation::Perspective { log2_step: 2 },
+                Interpolation::Perspective { log2_step: 0 },
                 PhongEval::Exact,
             ),
         };

@@ -205,13 +205,13 @@ fn presets(rows: &[Summary]) -> String {
 
 /// The presets' rows and documented maxima: `Fast` quadratic Phong at half a level ("max
 /// 1–2"), `Balanced` exact screen-linear ("within one level in every mode"),
-/// `PerspectiveCorrect` exact every 4 pixels ("within one level").
+/// `PerspectiveCorrect` exact at every pixel ("within one level").
 const PRESET_ROWS: &[(&str, &str, u8)] = &[
     ("Fast", "quad4", 2),
     ("Balanced", "gouraud", 1),
     ("Balanced", "phong", 1),
-    ("PerspectiveCorrect", "gouraud-persp4", 1),
-    ("PerspectiveCorrect", "phong-persp4", 1),
+    ("PerspectiveCorrect", "gouraud-persp1", 1),
+    ("PerspectiveCorrect", "phong-persp1", 1),
 ];
 
 /// How often the reference took the library's rounding of a corner.
