@@ -10,7 +10,7 @@ mod pow;
 mod shade;
 
 pub use shade::Lighting;
-pub(crate) use shade::{DirectionalOne, QuadShade};
+pub(crate) use shade::{DirectionalOne, QuadShade, SPEC_ANY, SPEC_CROSS};
 
 use crate::math::{scalar_from_f32, Coeff, NumError, Rgb, Unit, Vec3};
 

@@ -236,21 +236,22 @@ impl<const K: usize> PowTable<K> {
 
     /// Table look-up at argument `a` in the kind's units, Q15 result.
     #[inline(always)]
-    fn lookup(&self, a: u32) -> u32 {
+    pub(crate) fn lookup(&self, a: u32) -> u32 {
         if a >= self.end {
             return 0;
         }
         let pos = ((a >> self.pre) * self.mult) >> self.post;
         let idx = (pos >> 15) as usize;
         let fr = pos & 0x7FFF;
-        match (self.entries.get(idx), self.entries.get(idx + 1)) {
-            (Some(&e0), Some(&e1)) => {
+        // Both entries by one bounds check; an argument just below `end` may land on the
+        // last entry, which then stands alone.
+        match self.entries.get(idx..idx + 2) {
+            Some(&[e0, e1]) => {
                 let (e0, e1) = (u32::from(e0), u32::from(e1));
                 // The tabulated functions decrease: e0 ≥ e1.
                 e0 - (((e0 - e1) * fr + (1 << 14)) >> 15)
             }
-            (Some(&e0), None) => u32::from(e0),
-            _ => 0,
+            _ => self.entries.get(idx).map_or(0, |&e| u32::from(e)),
         }
     }
 

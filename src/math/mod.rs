@@ -11,7 +11,9 @@ mod vector;
 mod wide;
 
 pub(crate) use fx::{recip_q24, Fx};
-pub(crate) use vector::{normalize, normalize_near_unit, normalize_with_length, V3};
+pub(crate) use vector::{
+    inv_len_near_unit, normalize, normalize_near_unit, normalize_with_length, NEAR_UNIT_MAX, V3,
+};
 pub(crate) use wide::{row_point, Wide};
 
 pub use fixed::types::{I16F16, U16F16, U1F15};

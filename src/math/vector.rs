@@ -63,8 +63,9 @@ impl V3 {
     }
 }
 
-/// Intervals of the inverse square root table over μ in [1, 4].
-const ISQRT_STEPS: usize = 192;
+/// Intervals of the inverse square root table over μ in [1, 4], and 16 beyond, to 4.25,
+/// for [`inv_len_near_unit`].
+const ISQRT_STEPS: usize = 192 + 16;
 
 /// `1/√μ` in Q24 at μ = 1 + i/64.
 static ISQRT: [u32; ISQRT_STEPS + 1] = isqrt_table();
@@ -134,6 +135,27 @@ fn inv_len(sq: u32) -> u32 {
     let g = a - (((a - b) * frac + (1 << 13)) >> 14);
     // 2^30/√sq = 2^(16−j)/√μ = g · 2^(16−j−24).
     (g + (1 << (7 + j))) >> (8 + j)
+}
+
+/// Squared lengths (Q30) up to which [`inv_len_near_unit`] applies: 2³⁰ + 2²⁶ (`|v|` just
+/// above 1.03).
+pub(crate) const NEAR_UNIT_MAX: u32 = (1 << 30) + (1 << 26);
+
+/// `2³⁰/√sq` for the squared lengths of interpolated unit normals, `sq` in
+/// [2²⁸, [`NEAR_UNIT_MAX`]) (the caller checks; 0 outside): [`inv_len`]'s value below 2³⁰,
+/// and above it the same interpolation carried on over the table's last entries rather than
+/// the coarser scaled branch. One path without selects: interpolated unit normals are never
+/// longer than 1 but by rounding, and those at a triangle's corners often are, just.
+#[inline(always)]
+pub(crate) fn inv_len_near_unit(sq: u32) -> u32 {
+    let idx = ((sq >> 22) as usize).wrapping_sub(64);
+    let frac = (sq >> 8) & 0x3FFF;
+    let (a, b) = match ISQRT.get(idx..idx.wrapping_add(2)) {
+        Some(&[a, b]) => (a, b),
+        _ => return 0,
+    };
+    let g = a - (((a - b) * frac + (1 << 13)) >> 14);
+    (g + (1 << 7)) >> 8
 }
 
 #[inline(always)]
@@ -210,6 +232,25 @@ mod tests {
             worst = worst.max((r / exact - 1.0).abs());
         }
         assert!(worst < 4e-5, "worst relative error {worst}");
+    }
+
+    #[test]
+    fn near_unit_inverse_length_is_inv_len_below_one() {
+        let mut worst = 0f64;
+        for sq in ((1u32 << 28)..NEAR_UNIT_MAX)
+            .step_by(997)
+            .chain([(1 << 30) - 1])
+        {
+            let r = inv_len_near_unit(sq);
+            if sq < 1 << 30 {
+                assert_eq!(r, inv_len(sq), "{sq}");
+            }
+            let exact = 2f64.powi(30) / (sq as f64).sqrt();
+            worst = worst.max((r as f64 / exact - 1.0).abs());
+        }
+        assert!(worst < 4e-5, "worst relative error {worst}");
+        assert_eq!(inv_len_near_unit((1 << 28) - 1), 0);
+        assert_eq!(inv_len_near_unit(NEAR_UNIT_MAX), 0);
     }
 
     #[test]

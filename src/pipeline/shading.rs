@@ -7,33 +7,48 @@
 use super::config::Config;
 use super::{area2, FlatNormal, FrontFace, PhongEval, RasterOf, Renderer, Shading};
 use crate::clip::ScreenVertex;
-use crate::light::{DirectionalOne, Lighting, QuadShade};
+use crate::light::{DirectionalOne, Lighting, QuadShade, SPEC_ANY, SPEC_CROSS};
 use crate::math::{normalize, normalize_near_unit, V3};
 use crate::raster::{self, Flat, Gouraud, LinearSpan, RasterCfg, Shade, F, LEVEL_BIAS, LEVEL_FRAC};
 use crate::target::{pixel_from_q15, DepthBuffer, Pixel, Target};
 
-/// Phong shading of a unit normal (no position needed); `DIR`: the lighting is directional
-/// and only that path is linked. `one`: the lighting as its one directional light, where it
-/// is that ([`Lighting::directional_one`]), evaluated inline.
-struct PhongDir<'a, const L: usize, const K: usize, const DIR: bool> {
+/// Phong shading of a unit normal (no position needed) into pixels `P`; `DIR`: the lighting
+/// is directional and only that path is linked. `one`: the lighting as its one directional
+/// light, where it is that ([`Lighting::directional_one`]), evaluated inline; the corner
+/// normals are then turned into its frame ([`PhongDir::corner`]).
+struct PhongDir<'a, P, const L: usize, const K: usize, const DIR: bool> {
     lighting: &'a Lighting<L, K>,
     one: Option<DirectionalOne<'a, K>>,
+    pixel: core::marker::PhantomData<P>,
 }
 
-impl<'a, const L: usize, const K: usize, const DIR: bool> PhongDir<'a, L, K, DIR> {
+impl<'a, P: Pixel, const L: usize, const K: usize, const DIR: bool> PhongDir<'a, P, L, K, DIR> {
     fn new(lighting: &'a Lighting<L, K>) -> Self {
         PhongDir {
             lighting,
-            one: lighting.directional_one(),
+            one: lighting.directional_one(P::SCALE),
+            pixel: core::marker::PhantomData,
+        }
+    }
+
+    /// The attributes the rasterizer interpolates for a corner normal `n` (Q15).
+    fn corner(&self, n: [i32; 3]) -> [i32; 3] {
+        match &self.one {
+            Some(one) => one.turn(n),
+            None => n,
         }
     }
 }
 
 impl<P: Pixel, const L: usize, const K: usize, const DIR: bool> Shade<3, P>
-    for PhongDir<'_, L, K, DIR>
+    for PhongDir<'_, P, L, K, DIR>
 {
     #[inline(always)]
     fn pixel(&self, a: &[i32; 3], x: u16, y: u16) -> P {
+        if let Some(one) = &self.one {
+            let [r, g, b] = one.levels::<SPEC_ANY>(a, F, P::SCALE);
+            return P::from_levels(r, g, b, x, y);
+        }
         let n = normalize_near_unit(V3::new(a[0], a[1], a[2]), F);
         let c = if DIR {
             self.lighting.shade_unit_directional(n)
@@ -46,10 +61,18 @@ impl<P: Pixel, const L: usize, const K: usize, const DIR: bool> Shade<3, P>
     // Out of line on every target: the lighting per pixel dwarfs a call.
     #[inline(never)]
     fn linear_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<3>) {
+        let y = sp.y;
         match &self.one {
+            // The specular kind chosen once per span, not per pixel.
+            Some(one) if DEPTH && one.is_cross() => {
+                raster::depth_span::<P, 3, HEAVY>(row, zrow, sp, |a, x| {
+                    let [r, g, b] = one.levels::<SPEC_CROSS>(a, F, P::SCALE);
+                    P::from_levels(r, g, b, x, y)
+                })
+            }
             Some(one) if DEPTH => raster::depth_span::<P, 3, HEAVY>(row, zrow, sp, |a, x| {
-                let n = normalize_near_unit(V3::new(a[0], a[1], a[2]), F);
-                pixel_from_q15(one.shade(n), x, sp.y)
+                let [r, g, b] = one.levels::<SPEC_ANY>(a, F, P::SCALE);
+                P::from_levels(r, g, b, x, y)
             }),
             _ => raster::plain_linear_span::<3, P, Self, DEPTH>(self, row, zrow, sp),
         }
@@ -57,9 +80,11 @@ impl<P: Pixel, const L: usize, const K: usize, const DIR: bool> Shade<3, P>
 }
 
 /// Whether the one-light Phong span keeps a single loop ([`raster::depth_span`]'s `HEAVY`),
-/// with the pixel inlined: on RV32 (measured: fill-Phong 209.7 -> 193.4 instructions a pixel),
-/// not on ARM, where the pixel called out of line spilled less (M4F: 182.4 against 190.1).
-const HEAVY: bool = !cfg!(target_arch = "arm");
+/// with the pixel inlined (ARMv6-M has a loop of its own). Measured, fill-Phong instructions a
+/// pixel: RV32 209.7 -> 193.4 with the earlier pixel; the M4F kept the pixel out of line
+/// while it was larger (182.4 against 190.1), and with the turned frame inlines it
+/// (121.4 -> 114.5).
+const HEAVY: bool = true;
 
 /// Triangles smaller than this many pixels are Phong shaded exactly even with
 /// [`PhongEval::Quadratic`]: their fit would cost more than it saves.
@@ -119,6 +144,27 @@ impl<P: Pixel, const L: usize, const K: usize> Shade<6, P> for PhongPos<'_, L, K
     fn linear_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<6>) {
         raster::plain_linear_span::<6, P, Self, DEPTH>(self, row, zrow, sp);
     }
+}
+
+/// The corners of a Phong-shaded triangle without positions: each normal (reversed if
+/// `sign` is −1) through `corner`.
+#[inline(always)]
+fn phong_corners(
+    s: &[ScreenVertex<0>; 3],
+    attrs: &[[i32; 6]; 3],
+    sign: i32,
+    corner: impl Fn([i32; 3]) -> [i32; 3],
+) -> [ScreenVertex<3>; 3] {
+    core::array::from_fn::<ScreenVertex<3>, 3, _>(|k| {
+        let a = &attrs[k];
+        ScreenVertex {
+            x: s[k].x,
+            y: s[k].y,
+            z: s[k].z,
+            w: s[k].w,
+            attrs: corner([sign * a[3], sign * a[4], sign * a[5]]),
+        }
+    })
 }
 
 /// The corners of a Gouraud-shaded triangle with their colours as levels of `P`: the front
@@ -235,23 +281,14 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                     };
                     raster::triangle(&cfg, [&v[0], &v[1], &v[2]], target, depth, &sh);
                 } else {
-                    let v = core::array::from_fn::<ScreenVertex<3>, 3, _>(|k| {
-                        let a = &attrs[k];
-                        ScreenVertex {
-                            x: s[k].x,
-                            y: s[k].y,
-                            z: s[k].z,
-                            w: s[k].w,
-                            attrs: [sign * a[3], sign * a[4], sign * a[5]],
-                        }
-                    });
-                    let v = [&v[0], &v[1], &v[2]];
                     if self.config.directional_only() {
-                        let sh = PhongDir::<L, K, true>::new(self.lighting);
-                        raster::triangle(&cfg, v, target, depth, &sh);
+                        let sh = PhongDir::<T::Pixel, L, K, true>::new(self.lighting);
+                        let v = phong_corners(s, attrs, sign, |n| sh.corner(n));
+                        raster::triangle(&cfg, [&v[0], &v[1], &v[2]], target, depth, &sh);
                     } else {
-                        let sh = PhongDir::<L, K, false>::new(self.lighting);
-                        raster::triangle(&cfg, v, target, depth, &sh);
+                        let sh = PhongDir::<T::Pixel, L, K, false>::new(self.lighting);
+                        let v = phong_corners(s, attrs, sign, |n| sh.corner(n));
+                        raster::triangle(&cfg, [&v[0], &v[1], &v[2]], target, depth, &sh);
                     }
                 }
             }
