@@ -12,7 +12,8 @@ mod wide;
 
 pub(crate) use fx::{recip_q24, Fx};
 pub(crate) use vector::{
-    normalize, normalize_const, normalize_near_unit, normalize_with_length, V3,
+    inv_len_near_unit, normalize, normalize_const, normalize_near_unit, normalize_with_length,
+    NEAR_UNIT_MAX, V3,
 };
 pub(crate) use wide::{row_point, Wide};
 
