@@ -7,7 +7,7 @@
 //! off-screen the input. Triangles wholly outside one plane, or wholly beside the screen, are
 //! rejected.
 
-use crate::math::{mul_wide, recip_q24, to_i32, SLOW_MUL64};
+use crate::math::{bit_len, mul_wide, recip_q24, to_i32, SLOW_MUL64};
 
 /// Outcode bits, one per plane.
 pub(crate) const NEAR: u8 = 1;
@@ -145,6 +145,15 @@ impl Viewport {
     /// Being inside bounds every intermediate (see `fast_w`). Other points take `project`.
     #[inline(always)]
     pub fn code_and_screen(&self, c: &[i64; 4]) -> (u8, ScreenVertex<0>) {
+        let [x, y, z, w] = *c;
+        // On screen and in the depth range, |x|, |y|, |z| ≤ w sets no bit (the guard is at
+        // least 1): three comparisons instead of eight, and 32-bit projection.
+        let within = |v: i64| (v + w) as u64 <= (2 * w) as u64;
+        if (2..self.fast_w).contains(&w) && within(x) && within(y) && within(z) {
+            if let Some(s) = self.project_on_screen(x as i32, y as i32, z as i32, w as i32) {
+                return (0, s);
+            }
+        }
         let code = self.outcode(c);
         if code & CLIP_PLANES != 0 {
             return (code, ScreenVertex::default());
@@ -200,6 +209,57 @@ impl Viewport {
         let sx = div(nx)?;
         let sy = div(ny)?;
         let zz = div(nz)?.clamp(0, Z_MAX);
+        Some(ScreenVertex {
+            x: sx,
+            y: sy,
+            z: zz,
+            w: w as i32,
+            attrs: [],
+        })
+    }
+
+    /// [`Viewport::project`] of a point with `|x|, |y|, |z| ≤ w` and `w` in `[2, fast_w)`;
+    /// `None` (never, by the bounds below) where an estimate is not settled by its remainder.
+    ///
+    /// The numerators `a·K + w` (`a` in `[0, 2w]`, `K` the width or height in subpixels or
+    /// `Z_MAX`) lie in `[0, D·(K + 1))` for `D = 2w`: shifted right by `t = b − 3` (`D` has
+    /// `b` bits) they stay below `2^(log2 K + 4)` ≤ `2^26`, so that a reciprocal off by a few
+    /// units of its 2^30 (`recip_near`) moves an estimate by less than 2^-2: with the
+    /// dropped low bits (< 1/4) and the truncations each estimate is off by at most one,
+    /// which one remainder step either way corrects, in wrapping 32-bit arithmetic (the
+    /// remainder lies in `[−D, 2D)`, `D < 2^28`).
+    #[inline(always)]
+    fn project_on_screen(&self, x: i32, y: i32, z: i32, w: i32) -> Option<ScreenVertex<0>> {
+        let hw = u32::from(self.width) << self.sub_bits;
+        let hh = u32::from(self.height) << self.sub_bits;
+        let d = (2 * w) as u32;
+        let b = bit_len(d);
+        let t = b - 3;
+        let r = recip_near(d, b);
+        let w = w as u32;
+        // a ≤ 2w < 2^28 and k < 2^23: a·k + w < 2^51.
+        let div = |n: u64| -> Option<i32> {
+            let e = mul_hi(shr_low(n as i64, t) as u32, r);
+            let mut rem = (n as u32).wrapping_sub(e.wrapping_mul(d)) as i32;
+            let mut q = e as i32;
+            if rem < 0 {
+                rem = rem.wrapping_add(d as i32);
+                q -= 1;
+            } else if rem >= d as i32 {
+                rem -= d as i32;
+                q += 1;
+            }
+            (0..d as i32).contains(&rem).then_some(q)
+        };
+        let (ax, ay, az) = (
+            (x + w as i32) as u32,
+            (w as i32 - y) as u32,
+            (z + w as i32) as u32,
+        );
+        let sx = div(mul_u16(ax, hw) + u64::from(w))?;
+        let sy = div(mul_u16(ay, hh) + u64::from(w))?;
+        // In [0, Z_MAX] already: no clamp.
+        let zz = div(mul_u32(az, Z_MAX as u32) + u64::from(w))?;
         Some(ScreenVertex {
             x: sx,
             y: sy,
@@ -291,6 +351,56 @@ fn times_z_max(v: i32) -> i64 {
     } else {
         i64::from(v) * i64::from(Z_MAX)
     }
+}
+
+/// `a · b` for `a < 2^28`, `b < 2^23`, exact; from 16-bit halves where 64-bit products are
+/// calls (`ah < 2^12`, `bh < 2^7`: every partial product fits `u32`).
+#[inline(always)]
+fn mul_u32(a: u32, b: u32) -> u64 {
+    if SLOW_MUL64 {
+        let (ah, al) = (a >> 16, a & 0xFFFF);
+        let (bh, bl) = (b >> 16, b & 0xFFFF);
+        let mid = u64::from(ah * bl) + u64::from(al * bh);
+        (u64::from(ah * bh) << 32) + (mid << 16) + u64::from(al * bl)
+    } else {
+        u64::from(a) * u64::from(b)
+    }
+}
+
+/// `a · k` for `a < 2^28`, `k ≤ 2^15`, exact: two 32-bit products where 64-bit ones are calls.
+#[inline(always)]
+fn mul_u16(a: u32, k: u32) -> u64 {
+    if SLOW_MUL64 {
+        (u64::from((a >> 16) * k) << 16) + u64::from((a & 0xFFFF) * k)
+    } else {
+        u64::from(a) * u64::from(k)
+    }
+}
+
+/// `floor(a · b / 2^32)` for `a < 2^26`, `b < 2^31`, exact; from 16-bit halves where 64-bit
+/// products are calls: with `m = ah·bl + al·bh` (< 2^26 + 2^31) and `l = al·bl`,
+/// `a·b = ah·bh·2^32 + m·2^16 + l`, whose floor by 2^32 is `ah·bh + floor((m + floor(l/2^16))
+/// / 2^16)`, the sum below 2^32.
+#[inline(always)]
+fn mul_hi(a: u32, b: u32) -> u32 {
+    if SLOW_MUL64 {
+        let (ah, al) = (a >> 16, a & 0xFFFF);
+        let (bh, bl) = (b >> 16, b & 0xFFFF);
+        ah * bh + ((ah * bl + al * bh + ((al * bl) >> 16)) >> 16)
+    } else {
+        ((u64::from(a) * u64::from(b)) >> 32) as u32
+    }
+}
+
+/// [`recip_pow2`] without its exact settling: the Newton step's value, a few units of
+/// 2^30 from `floor(2^(b + 29) / d)` (`project_on_screen` needs no more).
+#[inline(always)]
+fn recip_near(d: u32, b: u32) -> u32 {
+    let k = b + 29;
+    let num = 1i64 << k;
+    let x0 = (recip_q24((d << (32 - b)) >> 16) << 6) as i32;
+    let e = num - mul_wide(d as i32, x0);
+    (x0 as i64 + (mul_wide(x0, shr_low(e, b - 1)) >> 30)) as u32
 }
 
 /// `floor(2^(b + 29) / d)` for `d` of `b` bits, `b` in 3..=28, without a division: a table
@@ -428,6 +538,89 @@ mod tests {
             let v = next(&mut st) as i64 >> (next(&mut st) % 64);
             let s = (next(&mut st) % 32) as u32;
             assert_eq!(shr_low(v, s), (v >> s) as i32, "{v} {s}");
+        }
+    }
+
+    /// The M0 forms of the bit length and the products of `project_on_screen`.
+    #[test]
+    fn search_and_halves_are_exact() {
+        let mut st = 4u64;
+        for i in 0..200_000u32 {
+            let d = (next(&mut st) as u32 >> (i % 32)).max(1);
+            assert_eq!(
+                crate::math::bit_len_search(d),
+                32 - d.leading_zeros(),
+                "{d}"
+            );
+            let a = next(&mut st) as u32 >> (6 + i % 26);
+            let b = next(&mut st) as u32 >> 1;
+            let want = ((u64::from(a) * u64::from(b)) >> 32) as u32;
+            assert_eq!(mul_hi(a, b), want, "{a} {b}");
+            let (a, b) = (a >> 2, b >> (9 + i % 23));
+            assert_eq!(mul_u32(a, b), u64::from(a) * u64::from(b));
+            let k = b >> 7;
+            assert_eq!(mul_u16(a, k), u64::from(a) * u64::from(k));
+        }
+        for (a, b) in [
+            ((1 << 26) - 1, (1 << 31) - 1),
+            ((1 << 28) - 1, (1 << 23) - 1),
+        ] {
+            assert_eq!(
+                mul_hi(a >> 2, b),
+                ((u64::from(a >> 2) * u64::from(b)) >> 32) as u32
+            );
+            assert_eq!(mul_u32(a, b >> 8), u64::from(a) * u64::from(b >> 8));
+        }
+    }
+
+    /// The unsettled reciprocal stays within the few units `project_on_screen` allows.
+    #[test]
+    fn near_reciprocal_is_within_sixteen_units() {
+        let mut st = 6u64;
+        for b in 3..=28u32 {
+            let lo = 1u32 << (b - 1);
+            let span = lo;
+            let check = |d: u32| {
+                let want = (1i64 << (b + 29)) / i64::from(d);
+                let got = i64::from(recip_near(d, b));
+                assert!((got - want).abs() <= 16, "{d}: {got} {want}");
+            };
+            for k in 0..span.min(4096) {
+                check(lo + k);
+                check(lo + span - 1 - k);
+            }
+            for _ in 0..20_000 {
+                check(lo | (next(&mut st) as u32 & (span - 1)));
+            }
+        }
+    }
+
+    /// The on-screen fast path settles every point it takes (no fallback), over every scale
+    /// of `w`, and gives `project`'s values.
+    #[test]
+    fn on_screen_projection_always_settles() {
+        let mut st = 12u64;
+        for vp in [
+            Viewport::new(240, 240, 4),
+            Viewport::new(2048, 16, 4),
+            Viewport::new(1, 1, 8),
+            Viewport::new(16384, 3, 1),
+        ] {
+            for i in 0..300_000u32 {
+                let w = (2 + (next(&mut st) >> (36 + i % 28)) as i64).min(vp.fast_w - 1);
+                let w = if i % 7 == 0 {
+                    vp.fast_w - 1 - (i as i64 % 3)
+                } else {
+                    w
+                };
+                let c = |st: &mut u64| (next(st) % (2 * w as u64 + 1)) as i64 - w;
+                let (x, y, z) = (c(&mut st), c(&mut st), c(&mut st));
+                let p = [x, y, z, w];
+                let got = vp.project_on_screen(x as i32, y as i32, z as i32, w as i32);
+                let want = vp.project(&ClipVertex { clip: p, attrs: [] });
+                assert_eq!(got, want, "{p:?} {vp:?}");
+                assert_eq!(vp.outcode(&p), 0);
+            }
         }
     }
 

@@ -18,7 +18,7 @@ pub use bands::{
 use crate::clip::{clip_polygon, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES, MAX_POLY};
 use crate::geometry::Mesh;
 use crate::light::Lighting;
-use crate::math::{row_point, Vec3, V3};
+use crate::math::{row_point, Vec3, SLOW_MUL64, V3};
 use crate::raster::RasterCfg;
 use crate::target::{DepthBuffer, Target};
 use crate::transform::{Mat4, NormalMatrix, VertexPlan};
@@ -307,6 +307,78 @@ fn area2(a: (i32, i32), b: (i32, i32), c: (i32, i32)) -> i64 {
     (i64::from(b.0) - ax) * (i64::from(c.1) - ay) - (i64::from(c.0) - ax) * (i64::from(b.1) - ay)
 }
 
+/// Culling's answer for each winding of a screen triangle (see [`Renderer::facing`]).
+#[derive(Clone, Copy)]
+struct FacingRule {
+    /// Whether triangles of negative area (counter-clockwise with y up) are drawn.
+    keep_neg: bool,
+    /// Whether triangles of positive area are drawn.
+    keep_pos: bool,
+    /// Whether triangles of negative area are back faces.
+    back_neg: bool,
+}
+
+/// What the draw loop does with a triangle from the vertex cache.
+enum Kept {
+    /// Wholly outside one plane, or beside the screen.
+    Rejected,
+    /// Culled, or of zero area.
+    Culled,
+    /// Drawn without clipping; back-facing or not.
+    Front(bool),
+    /// Crosses a clipping plane: clipped, then culled by the clipped polygon.
+    Clip,
+}
+
+impl FacingRule {
+    /// Back-facing flag for a screen area, or `None` if culled or degenerate.
+    #[inline(always)]
+    fn facing(&self, area: i64) -> Option<bool> {
+        if area < 0 {
+            self.keep_neg.then_some(self.back_neg)
+        } else if area > 0 {
+            self.keep_pos.then_some(!self.back_neg)
+        } else {
+            None
+        }
+    }
+
+    /// The decision of `draw_cached` for three cached vertices, with the area of the ones that
+    /// need no clipping from [`area_inside`].
+    #[inline(always)]
+    fn classify(&self, a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> Kept {
+        if a.code & b.code & c.code != 0 {
+            return Kept::Rejected;
+        }
+        if (a.code | b.code | c.code) & CLIP_PLANES != 0 {
+            return Kept::Clip;
+        }
+        match self.facing(area_inside(a, b, c)) {
+            None => Kept::Culled,
+            Some(back) => Kept::Front(back),
+        }
+    }
+}
+
+/// [`area2`] of three cached vertices inside the guard band. There every coordinate lies
+/// within ±(guard + 1)·max(W, H)·2^S/2 ≤ 3·2^14, so that the differences fit `i32`; where
+/// 64-bit products are calls and every coordinate lies in [0, 2^15) (on screen), the area
+/// is taken in 32 bits: the differences lie in (−2^15, 2^15), each product in (−2^30, 2^30),
+/// their difference in `i32`.
+#[inline(always)]
+fn area_inside(a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> i64 {
+    let (ax, ay) = (a.screen.x, a.screen.y);
+    let (bx, by, cx, cy) = (b.screen.x, b.screen.y, c.screen.x, c.screen.y);
+    let d1x = bx.wrapping_sub(ax);
+    let d1y = cy.wrapping_sub(ay);
+    let d2x = cx.wrapping_sub(ax);
+    let d2y = by.wrapping_sub(ay);
+    if SLOW_MUL64 && ((ax | ay | bx | by | cx | cy) as u32) < 1 << 15 {
+        return i64::from(d1x * d1y - d2x * d2y);
+    }
+    i64::from(d1x) * i64::from(d1y) - i64::from(d2x) * i64::from(d2y)
+}
+
 impl<'l, const L: usize, const K: usize> Renderer<'l, L, K, Dynamic> {
     /// A renderer for a `width × height` image with the most subpixel bits (up to 4) that the
     /// size allows (4 up to 2048 pixels a side, 3 up to 4096, 2 up to 8192, 1 up to 16384),
@@ -441,11 +513,10 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         v
     }
 
-    /// The vertex stage for one vertex.
+    /// The eye-space position (16.16) of a model-space point, through the shape `plan` found.
     #[inline(always)]
-    fn vertex(&self, p: Vec3, n: Vec3, plan: VertexPlan) -> CachedVertex {
-        let p = p.bits();
-        let eye = if plan.translation {
+    fn eye_of(&self, p: V3, plan: VertexPlan) -> V3 {
+        if plan.translation {
             // e = p·2^16 + t·2^16 exactly: round16 of it is p + t, saturated.
             let t = &self.modelview.m;
             V3::new(
@@ -455,15 +526,24 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             )
         } else {
             self.modelview.eye_point(p)
-        };
+        }
+    }
+
+    /// The outcode and screen position of an eye-space point.
+    #[inline(always)]
+    fn screen_of(&self, eye: V3, plan: VertexPlan) -> (u8, ScreenVertex<0>) {
         let clip = if plan.perspective {
             self.projection.perspective_clip(eye)
         } else {
             clip_of(&self.projection, eye)
         };
-        let (code, screen) = self.viewport.code_and_screen(&clip);
-        let n = self.normals.apply(n.bits());
-        let attrs = match self.config.shading() {
+        self.viewport.code_and_screen(&clip)
+    }
+
+    /// The cached attributes of a vertex at `eye` with the eye-space unit normal `n`.
+    #[inline(always)]
+    fn attrs_of(&self, eye: V3, n: V3) -> [i32; 6] {
+        match self.config.shading() {
             _ if self.config.unlit() => [0; 6],
             Shading::Gouraud => {
                 // Front, then (two-sided) back: one loop, so that the inlined lighting is
@@ -485,12 +565,28 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                 c
             }
             _ => [eye.x, eye.y, eye.z, n.x, n.y, n.z],
-        };
+        }
+    }
+
+    /// The vertex stage for one vertex.
+    #[inline(always)]
+    fn vertex(&self, p: Vec3, n: Vec3, plan: VertexPlan) -> CachedVertex {
+        let eye = self.eye_of(p.bits(), plan);
+        let (code, screen) = self.screen_of(eye, plan);
+        let n = self.normals.apply(n.bits());
         CachedVertex {
             screen,
             code,
-            attrs,
+            attrs: self.attrs_of(eye, n),
         }
+    }
+
+    /// Whether [`Renderer::process`] lights only the vertices of triangles that culling
+    /// keeps: Gouraud lighting with culling on, where a closed mesh has about half of its
+    /// vertices on faces that are never drawn.
+    #[inline(always)]
+    fn lights_on_demand(&self) -> bool {
+        !self.config.unlit() && self.config.shading() == Shading::Gouraud && self.cull != Cull::None
     }
 
     /// Runs the vertex stage over `mesh` into `cache` (transform, normals, per-vertex lighting
@@ -504,8 +600,54 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             });
         };
         let plan = VertexPlan::new(&self.modelview, &self.projection);
+        if !self.lights_on_demand() {
+            for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
+                *c = self.vertex(p, nr, plan);
+            }
+            return Ok(());
+        }
+        // Positions first; then the vertices of the triangles that culling keeps are marked
+        // (attrs[0] = 0, the others hold NOT_DRAWN), and only those are lit. A triangle is
+        // kept exactly as `draw_processed` draws it, so every colour it reads is the one the
+        // single pass computes; the others' attributes are left at zero.
+        const NOT_DRAWN: i32 = -1;
+        for (c, &p) in cache.iter_mut().zip(mesh.positions()) {
+            let (code, screen) = self.screen_of(self.eye_of(p.bits(), plan), plan);
+            *c = CachedVertex {
+                screen,
+                code,
+                attrs: [NOT_DRAWN, 0, 0, 0, 0, 0],
+            };
+        }
+        let facing = self.facing_rule();
+        for tri in mesh.triangles() {
+            let idx = tri.map(usize::from);
+            let (Some(a), Some(b), Some(c)) =
+                (cache.get(idx[0]), cache.get(idx[1]), cache.get(idx[2]))
+            else {
+                continue;
+            };
+            if matches!(facing.classify(a, b, c), Kept::Rejected | Kept::Culled) {
+                continue;
+            }
+            for i in idx {
+                if let Some(v) = cache.get_mut(i) {
+                    v.attrs[0] = 0;
+                }
+            }
+        }
+        let uses_eye = self.lighting.needs_position();
         for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
-            *c = self.vertex(p, nr, plan);
+            if c.attrs[0] == NOT_DRAWN {
+                c.attrs[0] = 0;
+                continue;
+            }
+            let eye = if uses_eye {
+                self.eye_of(p.bits(), plan)
+            } else {
+                V3::ZERO
+            };
+            c.attrs = self.attrs_of(eye, self.normals.apply(nr.bits()));
         }
         Ok(())
     }
@@ -539,24 +681,53 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             });
         };
         let mut stats = DrawStats::default();
+        let facing = self.facing_rule();
+        let p = mesh.positions();
+        // The culled half of a closed mesh costs these few lines and is counted at the end;
+        // everything else is out of this loop.
+        let (mut invalid, mut front) = (0u32, 0u32);
         for tri in mesh.triangles() {
-            let idx = tri.map(usize::from);
-            let (Some(a), Some(b), Some(c)) =
-                (cache.get(idx[0]), cache.get(idx[1]), cache.get(idx[2]))
-            else {
+            let [i, j, k] = tri.map(usize::from);
+            let (Some(a), Some(b), Some(c)) = (cache.get(i), cache.get(j), cache.get(k)) else {
+                invalid += 1;
                 continue;
             };
-            let p = mesh.positions();
-            let pos = [&p[idx[0]], &p[idx[1]], &p[idx[2]]];
-            self.draw_cached(
-                [a, b, c],
-                pos,
-                [&a.attrs, &b.attrs, &c.attrs],
-                target,
-                depth,
-                &mut stats,
-            );
+            match facing.classify(a, b, c) {
+                Kept::Culled => {}
+                Kept::Rejected => stats.rejected += 1,
+                Kept::Front(back) => {
+                    front += 1;
+                    let q = self.draw_front(
+                        [a, b, c],
+                        [&a.attrs, &b.attrs, &c.attrs],
+                        back,
+                        target,
+                        depth,
+                    );
+                    stats.quadratic += u32::from(q);
+                }
+                Kept::Clip => {
+                    let (Some(pa), Some(pb), Some(pc)) = (p.get(i), p.get(j), p.get(k)) else {
+                        invalid += 1;
+                        continue;
+                    };
+                    let source = [&a.attrs, &b.attrs, &c.attrs];
+                    self.draw_needs_clip(
+                        [a, b, c],
+                        [pa, pb, pc],
+                        source,
+                        target,
+                        depth,
+                        &mut stats,
+                    );
+                }
+            }
         }
+        // Each counted triangle was rejected, drawn whole, clipped or else culled.
+        let counted = (mesh.triangles().len() as u32).wrapping_sub(invalid);
+        stats.triangles = counted;
+        stats.rasterized += front;
+        stats.culled += counted - stats.rejected - front - stats.clipped;
         Ok(stats)
     }
 
@@ -574,57 +745,89 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     ) {
         stats.triangles += 1;
         let [a, b, c] = v;
-        if a.code & b.code & c.code != 0 {
-            stats.rejected += 1;
+        match self.facing_rule().classify(a, b, c) {
+            Kept::Rejected => stats.rejected += 1,
+            Kept::Culled => stats.culled += 1,
+            Kept::Front(back) => {
+                stats.rasterized += 1;
+                let q = self.draw_front(v, source, back, target, depth);
+                stats.quadratic += u32::from(q);
+            }
+            Kept::Clip => self.draw_needs_clip(v, pos, source, target, depth, stats),
+        }
+    }
+
+    /// Draws a triangle that needs no clipping; whether quadratic Phong drew it. Out of line:
+    /// the copies it makes would otherwise take registers from the draw loop.
+    #[inline(never)]
+    fn draw_front<T: Target>(
+        &self,
+        v: [&CachedVertex; 3],
+        source: [&[i32; 6]; 3],
+        back: bool,
+        target: &mut T,
+        depth: &mut DepthBuffer,
+    ) -> bool {
+        let s = v.map(|c| c.screen);
+        // Vertex by vertex: copied whole, the 72 bytes went through a `memcpy` call.
+        let mut attrs = [[0; 6]; 3];
+        for (a, c) in attrs.iter_mut().zip(v) {
+            *a = c.attrs;
+        }
+        self.draw_one(&s, &attrs, source, back, target, depth)
+    }
+
+    /// Clips a triangle that crosses a clipping plane and draws the pieces (out of line: the
+    /// clipper's frame would otherwise be set up for every triangle of the draw loop).
+    #[inline(never)]
+    fn draw_needs_clip<T: Target>(
+        &self,
+        v: [&CachedVertex; 3],
+        pos: [&Vec3; 3],
+        source: [&[i32; 6]; 3],
+        target: &mut T,
+        depth: &mut DepthBuffer,
+        stats: &mut DrawStats,
+    ) {
+        let [a, b, c] = v;
+        stats.clipped += 1;
+        if !self.config.clipping() || !cfg!(feature = "clip") {
+            stats.dropped += 1;
             return;
         }
-        if (a.code | b.code | c.code) & CLIP_PLANES == 0 {
-            // Culling first: about half of a closed mesh goes no further, so nothing is copied
-            // for it.
-            let xy = |c: &CachedVertex| (c.screen.x, c.screen.y);
-            let ar = area2(xy(a), xy(b), xy(c));
-            let Some(back) = self.facing(ar) else {
-                stats.culled += 1;
-                return;
-            };
-            stats.rasterized += 1;
-            let s = [a.screen, b.screen, c.screen];
-            let attrs = [a.attrs, b.attrs, c.attrs];
-            stats.quadratic += u32::from(self.draw_one(&s, &attrs, source, back, target, depth));
-        } else {
-            stats.clipped += 1;
-            if !self.config.clipping() || !cfg!(feature = "clip") {
-                stats.dropped += 1;
-                return;
-            }
-            let clips = pos.map(|p| self.eye_clip(*p).1);
-            let (drawn, culled, quadratic) = self.draw_clipped(
-                clips,
-                v.map(|c| c.attrs),
-                source,
-                a.code | b.code | c.code,
-                target,
-                depth,
-            );
-            stats.rasterized += drawn;
-            stats.culled += culled;
-            stats.quadratic += quadratic;
+        let clips = pos.map(|p| self.eye_clip(*p).1);
+        let (drawn, culled, quadratic) = self.draw_clipped(
+            clips,
+            v.map(|c| c.attrs),
+            source,
+            a.code | b.code | c.code,
+            target,
+            depth,
+        );
+        stats.rasterized += drawn;
+        stats.culled += culled;
+        stats.quadratic += quadratic;
+    }
+
+    /// What culling does with each winding, decided once per draw.
+    fn facing_rule(&self) -> FacingRule {
+        // y-down screen: a negative area is counter-clockwise with y up.
+        let front_neg = self.front_face == FrontFace::Ccw;
+        let (keep_neg, keep_pos) = match self.cull {
+            Cull::None => (true, true),
+            Cull::Back => (front_neg, !front_neg),
+            Cull::Front => (!front_neg, front_neg),
+        };
+        FacingRule {
+            keep_neg,
+            keep_pos,
+            back_neg: !front_neg,
         }
     }
 
     /// Back-facing flag for a screen area, or `None` if culled or degenerate.
     fn facing(&self, area: i64) -> Option<bool> {
-        if area == 0 {
-            return None;
-        }
-        // y-down screen: A < 0 is counter-clockwise with y up.
-        let ccw = area < 0;
-        let front = ccw == (self.front_face == FrontFace::Ccw);
-        match self.cull {
-            Cull::Back if !front => None,
-            Cull::Front if front => None,
-            _ => Some(!front),
-        }
+        self.facing_rule().facing(area)
     }
 
     /// Clips a triangle (clip coordinates and cached attributes) and draws the pieces. Only

@@ -359,6 +359,8 @@ pub struct NormalMatrix {
 
 impl NormalMatrix {
     /// The eye-space unit normal (Q15 internally) of a model-space normal of any length.
+    /// Inline for the identity, which is a normalization alone; the products out of line.
+    #[inline(always)]
     pub(crate) fn apply(&self, n: V3) -> V3 {
         if self.identity {
             // r = n·2^29 and s = max(bitlen(max|n|) − 2, 0) below: r >> s is n shifted left by
@@ -371,6 +373,11 @@ impl NormalMatrix {
             }
             return normalize(n);
         }
+        self.apply_general(n)
+    }
+
+    #[inline(never)]
+    fn apply_general(&self, n: V3) -> V3 {
         let r = self
             .m
             .map(|r| mul_wide(r[0], n.x) + mul_wide(r[1], n.y) + mul_wide(r[2], n.z));
