@@ -7,7 +7,7 @@
 //! off-screen the input. Triangles wholly outside one plane, or wholly beside the screen, are
 //! rejected.
 
-use crate::math::{bit_len, mul_wide, recip_q24, to_i32, SLOW_MUL64};
+use crate::math::{mul_wide, recip_q24, to_i32, SLOW_MUL64};
 
 /// Outcode bits, one per plane.
 pub(crate) const NEAR: u8 = 1;
@@ -148,8 +148,14 @@ impl Viewport {
         let [x, y, z, w] = *c;
         // On screen and in the depth range, |x|, |y|, |z| ≤ w sets no bit (the guard is at
         // least 1): three comparisons instead of eight, and 32-bit projection.
-        let within = |v: i64| (v + w) as u64 <= (2 * w) as u64;
-        if (2..self.fast_w).contains(&w) && within(x) && within(y) && within(z) {
+        // With w in [2, fast_w): v fits i32 and −w ≤ v ≤ w, in 32-bit operations.
+        let w32 = w as i32;
+        let within = |v: i64| {
+            let v32 = v as i32;
+            i64::from(v32) == v && (v32.wrapping_add(w32) as u32) <= (2 * w32) as u32
+        };
+        let fast = (w.wrapping_sub(2) as u64) < (self.fast_w - 2) as u64;
+        if fast && within(x) && within(y) && within(z) {
             if let Some(s) = self.project_on_screen(x as i32, y as i32, z as i32, w as i32) {
                 return (0, s);
             }
@@ -233,7 +239,7 @@ impl Viewport {
         let hw = u32::from(self.width) << self.sub_bits;
         let hh = u32::from(self.height) << self.sub_bits;
         let d = (2 * w) as u32;
-        let b = bit_len(d);
+        let b = 32 - d.leading_zeros();
         let t = b - 3;
         let r = recip_near(d, b);
         let w = w as u32;
@@ -396,11 +402,35 @@ fn mul_hi(a: u32, b: u32) -> u32 {
 /// 2^30 from `floor(2^(b + 29) / d)` (`project_on_screen` needs no more).
 #[inline(always)]
 fn recip_near(d: u32, b: u32) -> u32 {
-    let k = b + 29;
-    let num = 1i64 << k;
-    let x0 = (recip_q24((d << (32 - b)) >> 16) << 6) as i32;
-    let e = num - mul_wide(d as i32, x0);
-    (x0 as i64 + (mul_wide(x0, shr_low(e, b - 1)) >> 30)) as u32
+    recip_near_with::<SLOW_MUL64>(d, b)
+}
+
+/// [`recip_near`] with the split product (`SPLIT`) or the 64-bit one.
+#[inline(always)]
+fn recip_near_with<const SPLIT: bool>(d: u32, b: u32) -> u32 {
+    // With dn = d·2^(32−b) in [2^31, 2^32), 2^(b+29)/d = 2^61/dn ≈ x0 (table, relative error
+    // below 2^-13), and the Newton step x0·(1 + ε), ε = (2^61 − dn·x0)/2^61, takes its error
+    // term in units of 2^31 (below 2^17 in magnitude): constant shifts only.
+    let dn = d << (32 - b);
+    let x0 = recip_q24(dn >> 16) << 6;
+    let p = if SPLIT {
+        mul_hi31_split(dn, x0)
+    } else {
+        ((u64::from(dn) * u64::from(x0)) >> 31) as u32
+    };
+    let e = (1u32 << 30).wrapping_sub(p) as i32;
+    (x0 as i32).wrapping_add((mul_wide(x0 as i32, e) >> 30) as i32) as u32
+}
+
+/// `floor(a · b / 2^31)` for `b ≤ 2^30` and a product below 2^62, to within one, from 16-bit
+/// halves (each partial sum halved so that it fits 32 bits).
+#[inline(always)]
+fn mul_hi31_split(a: u32, b: u32) -> u32 {
+    let (ah, al) = (a >> 16, a & 0xFFFF);
+    let (bh, bl) = (b >> 16, b & 0xFFFF);
+    // ah·bl < 2^32, al·bh ≤ 2^30: the halves' sum is below 2^31 + 2^29 + 2^15.
+    let m = ((ah * bl) >> 1) + ((al * bh) >> 1) + ((al * bl) >> 17);
+    ((ah * bh) << 1) + (m >> 14)
 }
 
 /// `floor(2^(b + 29) / d)` for `d` of `b` bits, `b` in 3..=28, without a division: a table
@@ -541,17 +571,11 @@ mod tests {
         }
     }
 
-    /// The M0 forms of the bit length and the products of `project_on_screen`.
+    /// The M0 forms of the products of `project_on_screen`.
     #[test]
-    fn search_and_halves_are_exact() {
+    fn halves_are_exact() {
         let mut st = 4u64;
         for i in 0..200_000u32 {
-            let d = (next(&mut st) as u32 >> (i % 32)).max(1);
-            assert_eq!(
-                crate::math::bit_len_search(d),
-                32 - d.leading_zeros(),
-                "{d}"
-            );
             let a = next(&mut st) as u32 >> (6 + i % 26);
             let b = next(&mut st) as u32 >> 1;
             let want = ((u64::from(a) * u64::from(b)) >> 32) as u32;
@@ -582,8 +606,18 @@ mod tests {
             let span = lo;
             let check = |d: u32| {
                 let want = (1i64 << (b + 29)) / i64::from(d);
-                let got = i64::from(recip_near(d, b));
-                assert!((got - want).abs() <= 16, "{d}: {got} {want}");
+                for got in [
+                    recip_near_with::<false>(d, b),
+                    recip_near_with::<true>(d, b),
+                ] {
+                    let got = i64::from(got);
+                    assert!((got - want).abs() <= 16, "{d}: {got} {want}");
+                }
+                let dn = d << (32 - b);
+                let x0 = recip_q24(dn >> 16) << 6;
+                let exact = (u64::from(dn) * u64::from(x0)) >> 31;
+                let split = u64::from(mul_hi31_split(dn, x0));
+                assert!(exact - split <= 1, "{dn} {x0}");
             };
             for k in 0..span.min(4096) {
                 check(lo + k);

@@ -60,30 +60,6 @@ pub(crate) fn mul_wide_split(a: i32, b: i32) -> i64 {
     (i64::from(hi) << 32) | i64::from(lo)
 }
 
-/// The bit length of `d ≥ 1` (0 for 0): a search where `leading_zeros` is a library call
-/// (`__clzsi2`, about 35 instructions on ARMv6-M).
-#[inline(always)]
-pub(crate) fn bit_len(d: u32) -> u32 {
-    if ARMV6M {
-        bit_len_search(d)
-    } else {
-        32 - d.leading_zeros()
-    }
-}
-
-/// [`bit_len`] by halving.
-#[inline(always)]
-pub(crate) fn bit_len_search(d: u32) -> u32 {
-    let (mut v, mut n) = (d, 0);
-    for s in [16, 8, 4, 2, 1] {
-        if v >> s != 0 {
-            v >>= s;
-            n += s;
-        }
-    }
-    n + v
-}
-
 /// `v` if it fits `i32`.
 #[inline(always)]
 pub(crate) fn to_i32(v: i64) -> Option<i32> {

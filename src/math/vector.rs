@@ -5,7 +5,7 @@
 //! from a 193-entry table (built at compile time) with linear interpolation, relative error
 //! below 4·10⁻⁵ (table and rounding); the unit vector comes out in Q15.
 
-use super::fx::Fx;
+use super::fx::{bit_length, Fx};
 
 /// Three `i32` components: Q15 for unit vectors, 16.16 for positions.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -106,7 +106,7 @@ fn scaled(v: V3) -> Option<Scaled> {
     if m == 0 {
         return None;
     }
-    let s = super::bit_len(m) as i32 - 15;
+    let s = bit_length(m) as i32 - 15;
     let v = if s > 0 {
         let s = s as u32;
         V3::new(shr_round(v.x, s), shr_round(v.y, s), shr_round(v.z, s))

@@ -198,7 +198,10 @@ pub struct DrawStats {
 }
 
 /// One vertex after the vertex stage, as kept in the caller's cache.
+// In this order the outcode lies at byte 16, within reach of the M0's byte loads with an
+// immediate offset (below 32), which the culling loop reads three times per triangle.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[repr(C)]
 pub struct CachedVertex {
     pub(crate) screen: ScreenVertex<0>,
     pub(crate) code: u8,
@@ -590,7 +593,9 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     }
 
     /// Runs the vertex stage over `mesh` into `cache` (transform, normals, per-vertex lighting
-    /// for Gouraud shading).
+    /// for Gouraud shading). With Gouraud lighting and culling on, only the vertices of
+    /// triangles that [`Renderer::draw_processed`] draws with this state are lit (the others'
+    /// colours are left at zero): draw the cache with the same culling and winding.
     pub fn process(&self, mesh: &Mesh, cache: &mut [CachedVertex]) -> Result<(), RenderError> {
         let n = mesh.positions().len();
         let Some(cache) = cache.get_mut(..n) else {
