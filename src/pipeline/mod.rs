@@ -584,14 +584,6 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         }
     }
 
-    /// Whether [`Renderer::process`] lights only the vertices of triangles that culling
-    /// keeps: Gouraud lighting with culling on, where a closed mesh has about half of its
-    /// vertices on faces that are never drawn.
-    #[inline(always)]
-    fn lights_on_demand(&self) -> bool {
-        !self.config.unlit() && self.config.shading() == Shading::Gouraud && self.cull != Cull::None
-    }
-
     /// Runs the vertex stage over `mesh` into `cache` (transform, normals, per-vertex lighting
     /// for Gouraud shading). With Gouraud lighting and culling on, only the vertices of
     /// triangles that [`Renderer::draw_processed`] draws with this state are lit (the others'
@@ -605,7 +597,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             });
         };
         let plan = VertexPlan::new(&self.modelview, &self.projection);
-        if !self.lights_on_demand() {
+        if self.config.unlit() || self.config.shading() != Shading::Gouraud {
             for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
                 *c = self.vertex(p, nr, plan);
             }
@@ -615,17 +607,22 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         // (attrs[0] = 0, the others hold NOT_DRAWN), and only those are lit. A triangle is
         // kept exactly as `draw_processed` draws it, so every colour it reads is the one the
         // single pass computes; the others' attributes are left at zero.
+        // Without culling every vertex is lit (marked at once); Gouraud takes these passes
+        // whatever the culling, so that a configuration links its lighting once.
         const NOT_DRAWN: i32 = -1;
+        let culling = self.cull != Cull::None;
+        let mark = if culling { NOT_DRAWN } else { 0 };
         for (c, &p) in cache.iter_mut().zip(mesh.positions()) {
             let (code, screen) = self.screen_of(self.eye_of(p.bits(), plan), plan);
             *c = CachedVertex {
                 screen,
                 code,
-                attrs: [NOT_DRAWN, 0, 0, 0, 0, 0],
+                attrs: [mark, 0, 0, 0, 0, 0],
             };
         }
         let facing = self.facing_rule();
-        for tri in mesh.triangles() {
+        let marking: &[[u16; 3]] = if culling { mesh.triangles() } else { &[] };
+        for tri in marking {
             let idx = tri.map(usize::from);
             let (Some(a), Some(b), Some(c)) =
                 (cache.get(idx[0]), cache.get(idx[1]), cache.get(idx[2]))
