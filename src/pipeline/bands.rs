@@ -40,6 +40,13 @@ pub trait FrameVertex: Copy + Default {
     fn corner(&self) -> Option<(i32, i32)>;
     /// Back to the vertex stage's form (what the form does not hold is zero).
     fn unpack(&self) -> CachedVertex;
+    /// Sets the vertex stage's attributes of the vertex (its colours, for Gouraud).
+    fn set_attrs(&mut self, attrs: &[i32; 6]);
+    /// Marks the vertex as used by no drawn triangle (yet), with a value no vertex stage
+    /// gives; [`FrameVertex::set_attrs`] clears the mark.
+    fn mark_unused(&mut self);
+    /// Whether the vertex carries the mark of [`FrameVertex::mark_unused`].
+    fn unused(&self) -> bool;
 }
 
 impl FrameVertex for CachedVertex {
@@ -58,7 +65,25 @@ impl FrameVertex for CachedVertex {
     fn unpack(&self) -> CachedVertex {
         *self
     }
+    #[inline(always)]
+    fn set_attrs(&mut self, attrs: &[i32; 6]) {
+        self.attrs = *attrs;
+    }
+    #[inline(always)]
+    fn mark_unused(&mut self) {
+        // Lit colours are Q15 levels, never negative.
+        self.attrs[0] = UNUSED_ATTR;
+    }
+    #[inline(always)]
+    fn unused(&self) -> bool {
+        self.attrs[0] == UNUSED_ATTR
+    }
 }
+
+/// The mark of an unused general vertex (a lit colour is never negative).
+const UNUSED_ATTR: i32 = i32::MIN;
+/// The mark of an unused compact vertex (a Q15 colour is at most 2¹⁵).
+const UNUSED_C: u16 = u16::MAX;
 
 /// A Gouraud vertex in 14 bytes: screen position (16 bits each), depth (22 bits) and the
 /// front colour (Q15, 16 bits a channel), for one-sided lighting and screen-linear
@@ -117,8 +142,8 @@ fn corner16(v: &CachedVertex) -> Option<(i16, i16)> {
 }
 
 /// The front colour in 16 bits a channel (Q15 colours lie in `0..=2¹⁵`).
-fn colour16(v: &CachedVertex) -> [u16; 3] {
-    [0, 1, 2].map(|i| v.attrs[i].clamp(0, 1 << 15) as u16)
+fn colour16(attrs: &[i32; 6]) -> [u16; 3] {
+    [0, 1, 2].map(|i| attrs[i].clamp(0, 1 << 15) as u16)
 }
 
 /// A vertex with `(x, y, z)` on screen and front colour `c`, lit one-sided.
@@ -156,7 +181,7 @@ impl FrameVertex for GouraudVertex {
                 y,
                 z_lo: z as u16,
                 z_hi: (z >> 16) as u16,
-                c: colour16(v),
+                c: colour16(&v.attrs),
             },
             _ => GouraudVertex {
                 z_hi: 1 << 15,
@@ -173,6 +198,18 @@ impl FrameVertex for GouraudVertex {
         let z = i32::from(self.z_hi & 63) << 16 | i32::from(self.z_lo);
         gouraud_cached(self.x, self.y, z, self.c)
     }
+    #[inline(always)]
+    fn set_attrs(&mut self, attrs: &[i32; 6]) {
+        self.c = colour16(attrs);
+    }
+    #[inline(always)]
+    fn mark_unused(&mut self) {
+        self.c[0] = UNUSED_C;
+    }
+    #[inline(always)]
+    fn unused(&self) -> bool {
+        self.c[0] == UNUSED_C
+    }
 }
 
 impl FrameVertex for GouraudVertexNoDepth {
@@ -185,7 +222,7 @@ impl FrameVertex for GouraudVertexNoDepth {
             Some((x, y)) => GouraudVertexNoDepth {
                 x,
                 y,
-                c: colour16(v),
+                c: colour16(&v.attrs),
             },
             None => GouraudVertexNoDepth {
                 x: i16::MIN,
@@ -200,6 +237,18 @@ impl FrameVertex for GouraudVertexNoDepth {
     #[inline(always)]
     fn unpack(&self) -> CachedVertex {
         gouraud_cached(self.x, self.y, 0, self.c)
+    }
+    #[inline(always)]
+    fn set_attrs(&mut self, attrs: &[i32; 6]) {
+        self.c = colour16(attrs);
+    }
+    #[inline(always)]
+    fn mark_unused(&mut self) {
+        self.c[0] = UNUSED_C;
+    }
+    #[inline(always)]
+    fn unused(&self) -> bool {
+        self.c[0] == UNUSED_C
     }
 }
 
@@ -394,8 +443,10 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         let Some(cache) = cache.get_mut(..n) else {
             return Err(RenderError::CacheTooSmall { needed: n, given });
         };
-        self.pack_vertices(mesh, cache);
-        let verts: &'f [V] = cache;
+        // With Gouraud lighting, positions first and only the vertices of binned triangles
+        // lit (as `process` does for the whole frame): the others are never read.
+        let light_later = !self.config.unlit() && self.config.shading() == Shading::Gouraud;
+        self.pack_vertices(mesh, cache, light_later);
 
         // Culling, and a count per band.
         let nb = usize::from(bands) + 1;
@@ -406,7 +457,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         let mut count = 0usize;
         for (t, tri) in mesh.triangles().iter().enumerate() {
             stats.triangles += 1;
-            let Some((band, back)) = self.classify(verts, *tri, band_rows, &mut stats) else {
+            let Some((band, back)) = self.classify(cache, *tri, band_rows, &mut stats) else {
                 continue;
             };
             if let Some(e) = entries.get_mut(count) {
@@ -421,6 +472,10 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         if needed > given {
             return Err(RenderError::BinsTooSmall { needed, given });
         }
+        if light_later {
+            self.light_binned(mesh, cache, &entries[..count]);
+        }
+        let verts: &'f [V] = cache;
         // Counts to offsets (`starts[b]`: the first entry of band `b`).
         let mut sum = 0u16;
         for s in starts.iter_mut() {
@@ -472,10 +527,53 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
     // Out of line: the vertex stage's stack (lighting included) is then not part of the frame
     // that draws the bands.
     #[inline(never)]
-    fn pack_vertices<V: FrameVertex>(&self, mesh: Mesh<'_>, cache: &mut [V]) {
+    fn pack_vertices<V: FrameVertex>(&self, mesh: Mesh<'_>, cache: &mut [V], positions: bool) {
         let plan = VertexPlan::new(&self.modelview, &self.projection);
+        if positions {
+            for (c, &p) in cache.iter_mut().zip(mesh.positions()) {
+                let (code, screen) = self.screen_of(self.eye_of(p.bits(), plan), plan);
+                let v = CachedVertex {
+                    screen,
+                    code,
+                    attrs: [0; 6],
+                };
+                *c = V::pack(&v);
+                c.mark_unused();
+            }
+            return;
+        }
         for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
             *c = V::pack(&self.vertex(p, nr, plan));
+        }
+    }
+
+    /// Lights the vertices of the binned triangles `entries` (their marks cleared first), and
+    /// gives the others zero colours, as the vertex stage of [`Renderer::process`] does.
+    #[inline(never)]
+    fn light_binned<V: FrameVertex>(&self, mesh: Mesh<'_>, cache: &mut [V], entries: &[u16]) {
+        for &e in entries {
+            let Some(tri) = mesh.triangles().get(usize::from(e & !BACK)) else {
+                continue;
+            };
+            for &i in tri {
+                if let Some(v) = cache.get_mut(usize::from(i)) {
+                    v.set_attrs(&[0; 6]);
+                }
+            }
+        }
+        let plan = VertexPlan::new(&self.modelview, &self.projection);
+        let uses_eye = self.lighting.needs_position();
+        for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
+            if c.unused() {
+                c.set_attrs(&[0; 6]);
+                continue;
+            }
+            let eye = if uses_eye {
+                self.eye_of(p.bits(), plan)
+            } else {
+                crate::math::V3::ZERO
+            };
+            c.set_attrs(&self.attrs_of(eye, self.normals.apply(nr.bits())));
         }
     }
 
