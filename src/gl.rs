@@ -79,6 +79,18 @@ fn size_ok(width: u16, height: u16) -> bool {
     width > 0 && height > 0 && width.max(height) <= 16384
 }
 
+/// The most subpixel bits, up to llvmpipe's 8, that an image of this size takes
+/// (`side · 2^bits ≤ 2¹⁵`, as [`Renderer::set_viewport`] requires); 1 for sides beyond 16384
+/// (which [`size_ok`] refuses).
+const fn finest_subpixel_bits(width: u16, height: u16) -> u32 {
+    let side = if width > height { width } else { height } as u32;
+    let mut bits = 8;
+    while bits > 1 && side << bits > 1 << 15 {
+        bits -= 1;
+    }
+    bits
+}
+
 /// An immediate-mode context drawing into `target` and `depth`.
 pub struct Context<'a, 'd, T: Target, const L: usize = 8> {
     target: &'a mut T,
@@ -105,6 +117,7 @@ pub struct Context<'a, 'd, T: Target, const L: usize = 8> {
     count: u32,
     error: Option<GlError>,
     stats: DrawStats,
+    subpixel_bits: Option<u8>,
 }
 
 impl<'a, 'd, T: Target, const L: usize> Context<'a, 'd, T, L> {
@@ -147,6 +160,7 @@ impl<'a, 'd, T: Target, const L: usize> Context<'a, 'd, T, L> {
             count: 0,
             error: (!size_ok(width, height)).then_some(GlError::InvalidValue),
             stats: DrawStats::default(),
+            subpixel_bits: None,
         }
     }
 
@@ -339,6 +353,18 @@ impl<'a, 'd, T: Target, const L: usize> Context<'a, 'd, T, L> {
         }
         self.width = width;
         self.height = height;
+        Ok(())
+    }
+
+    /// How finely vertices are snapped: `None` (the initial state) snaps to the most subpixel
+    /// bits the viewport allows, up to llvmpipe's 8, which is what brings smooth-shaded scenes
+    /// to at least 99 % of pixels equal to Mesa's in RGB565 (`conformance/`); `Some(b)` to at
+    /// most `b` bits (fewer where the size does not allow `b`, none below 1): `Some(4)` draws
+    /// what [`Renderer::new`] draws, the default of a firmware, whose triangle set-up stays in
+    /// 32 bits there. Not an OpenGL call (GL fixes the precision per implementation).
+    pub fn subpixel_bits(&mut self, bits: Option<u8>) -> Result<(), GlError> {
+        self.outside()?;
+        self.subpixel_bits = bits;
         Ok(())
     }
 
@@ -563,6 +589,18 @@ impl<'a, 'd, T: Target, const L: usize> Context<'a, 'd, T, L> {
         Ok(())
     }
 
+    /// The subpixel bits of the current viewport ([`Context::subpixel_bits`]). By default as
+    /// fine as the size allows, as llvmpipe snaps to 8 bits: with `Renderer::new`'s 4,
+    /// vertices land up to 1/32 pixel from GL's and move a few percent of smooth-shaded pixels
+    /// by one RGB565 step (measured in `conformance/`).
+    fn snapping(&self) -> u32 {
+        let finest = finest_subpixel_bits(self.width, self.height);
+        match self.subpixel_bits {
+            None => finest,
+            Some(b) => u32::from(b).clamp(1, finest),
+        }
+    }
+
     fn triangle(&mut self, t: [Vtx; 3], provoking: Vtx) {
         // Prepared at `begin` (at most L lights can be enabled, so preparation succeeds).
         let Some(lighting) = &self.lighting else {
@@ -571,6 +609,11 @@ impl<'a, 'd, T: Target, const L: usize> Context<'a, 'd, T, L> {
         let Ok(mut r) = Renderer::new(lighting, self.width, self.height) else {
             return;
         };
+        if r.set_viewport(self.width, self.height, self.snapping())
+            .is_err()
+        {
+            return;
+        }
         r.set_modelview(self.modelview());
         r.projection = self.projection();
         r.shading = match self.shade {
@@ -598,5 +641,24 @@ impl<'a, 'd, T: Target, const L: usize> Context<'a, 'd, T, L> {
             self.depth,
             &mut self.stats,
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::finest_subpixel_bits;
+
+    #[test]
+    fn finest_subpixel_bits_is_the_largest_the_viewport_takes() {
+        for side in 1..=16384u32 {
+            let b = finest_subpixel_bits(side as u16, 1);
+            assert!((1..=8).contains(&b), "{side}: {b}");
+            assert!(side << b <= 1 << 15, "{side}: {b}");
+            assert!(b == 8 || side << (b + 1) > 1 << 15, "{side}: {b}");
+            assert_eq!(finest_subpixel_bits(1, side as u16), b);
+        }
+        assert_eq!(finest_subpixel_bits(240, 240), 7);
+        assert_eq!(finest_subpixel_bits(128, 64), 8);
+        assert_eq!(finest_subpixel_bits(2048, 16), 4);
     }
 }

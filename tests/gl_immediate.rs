@@ -50,11 +50,12 @@ fn projection() -> Mat4 {
     Mat4::perspective(45.0, 1.0, 1.0, 10.0)
 }
 
-fn mesh_path(shading: Shading) -> Vec<Rgb888> {
+fn mesh_path(shading: Shading, subpixel_bits: u32) -> Vec<Rgb888> {
     let (p, n, t) = sphere();
     let mesh = Mesh::new(&p, &n, &t).unwrap();
     let lighting: Lighting = Lighting::new(&LightModel::opengl(), &lights(), &material()).unwrap();
     let mut r = Renderer::new(&lighting, W, W).unwrap();
+    r.set_viewport(W, W, subpixel_bits).unwrap();
     r.set_modelview(modelview());
     r.projection = projection();
     r.shading = shading;
@@ -69,7 +70,7 @@ fn mesh_path(shading: Shading) -> Vec<Rgb888> {
     px
 }
 
-fn immediate_path(shade: ShadeModel) -> Vec<Rgb888> {
+fn immediate_path(shade: ShadeModel, subpixel_bits: Option<u8>) -> Vec<Rgb888> {
     let (p, n, t) = sphere();
     let mut px = vec![Rgb888::BLACK; N];
     let mut zb = vec![0u16; N];
@@ -78,6 +79,7 @@ fn immediate_path(shade: ShadeModel) -> Vec<Rgb888> {
     depth.clear();
     {
         let mut gl: Context<_> = Context::new(&mut fb, &mut depth, W, W);
+        gl.subpixel_bits(subpixel_bits).unwrap();
         gl.matrix_mode(MatrixMode::Projection).unwrap();
         gl.load_matrix(projection()).unwrap();
         gl.matrix_mode(MatrixMode::ModelView).unwrap();
@@ -112,11 +114,25 @@ fn immediate_triangles_match_the_mesh_path_pixel_for_pixel() {
         (Shading::Gouraud, ShadeModel::Smooth),
         (Shading::Phong, ShadeModel::Phong),
     ] {
-        let a = mesh_path(shading);
-        let b = immediate_path(shade);
-        let lit = a.iter().filter(|&&c| c != Rgb888::BLACK).count();
-        assert!(lit > 1000, "{shading:?}: the sphere must be drawn");
-        assert!(a == b, "{shading:?}: the two paths differ");
+        // By default the context snaps as finely as the size allows (64 · 2⁸ ≤ 2¹⁵); asked
+        // for 4 bits, or more than the size allows, it snaps as `Renderer::new` does.
+        for (bits, asked) in [
+            (8, None),
+            (8, Some(8)),
+            (8, Some(12)),
+            (4, Some(4)),
+            (1, Some(0)),
+        ] {
+            let a = mesh_path(shading, bits);
+            let b = immediate_path(shade, asked);
+            let lit = a.iter().filter(|&&c| c != Rgb888::BLACK).count();
+            assert!(lit > 1000, "{shading:?}: the sphere must be drawn");
+            assert!(a == b, "{shading:?}, {asked:?}: the two paths differ");
+        }
+        assert!(
+            mesh_path(shading, 8) != mesh_path(shading, 4),
+            "{shading:?}: the snapping must show"
+        );
     }
 }
 

@@ -249,6 +249,9 @@ fn draw<P: Pixel>(scene: &Scene, mesh: &MeshData, clear: P) -> Result<(Vec<P>, D
     depth.clear();
     let stats = {
         let mut c: Context<_> = Context::new(&mut fb, &mut depth, w, h);
+        // Snapped as a firmware's `Renderer::new` snaps (4 bits), so that the preview is the
+        // firmware's frame, bit for bit, rather than the finer snapping GL programs get.
+        c.subpixel_bits(Some(4)).map_err(gl_err("subpixel_bits"))?;
         c.matrix_mode(MatrixMode::Projection)
             .map_err(gl_err("glMatrixMode"))?;
         c.load_identity().map_err(gl_err("glLoadIdentity"))?;

@@ -246,6 +246,64 @@ impl Scene {
 }
 
 impl Scene {
+    /// Renders through the immediate-mode context (`microshade::gl`), as a GL 1.x program
+    /// would: the matrices loaded, the lights given with an identity model-view (the scene's
+    /// lights are in eye space), every triangle between `begin` and `end` with its normals.
+    /// The context picks the subpixel bits itself.
+    pub fn render_gl(&self) -> Result<Frame, String> {
+        use microshade::gl::{Context, MatrixMode, Primitive, ShadeModel};
+        let (w, h) = (usize::from(self.width), usize::from(self.height));
+        let mut pixels = vec![Rgb565::BLACK; w * h];
+        let mut depth = vec![0u16; w * h];
+        {
+            let mut fb = Framebuffer::new(&mut pixels, self.width, self.height)
+                .map_err(|e| format!("{e:?}"))?;
+            let mut zb = DepthBuffer::new(&mut depth, self.width, 0..self.height)
+                .map_err(|e| format!("{e:?}"))?;
+            zb.clear();
+            let mut gl: Context<'_, '_, _, 8> =
+                Context::new(&mut fb, &mut zb, self.width, self.height);
+            let e = |r: Result<(), microshade::gl::GlError>| r.map_err(|e| format!("{e:?}"));
+            e(gl.matrix_mode(MatrixMode::Projection))?;
+            e(gl.load_matrix(self.projection))?;
+            e(gl.matrix_mode(MatrixMode::ModelView))?;
+            e(gl.load_identity())?;
+            for (i, l) in self.lights.iter().enumerate() {
+                e(gl.light(i, Some(*l)))?;
+            }
+            e(gl.load_matrix(self.modelview))?;
+            e(gl.light_model(self.model))?;
+            e(gl.material(self.material))?;
+            e(gl.set_lighting(true))?;
+            e(gl.set_depth_test(true))?;
+            e(gl.cull_face(self.cull))?;
+            e(gl.front_face(self.front_face))?;
+            e(gl.shade_model(match self.shading {
+                Shading::Flat => ShadeModel::Flat,
+                _ => ShadeModel::Smooth,
+            }))?;
+            e(gl.interpolation(Interpolation::Perspective { log2_step: 0 }))?;
+            e(gl.begin(Primitive::Triangles))?;
+            for t in &self.triangles {
+                for &i in t {
+                    let i = usize::from(i);
+                    gl.normal_v(self.normals[i]);
+                    e(gl.vertex_v(self.positions[i]))?;
+                }
+            }
+            e(gl.end())?;
+            if let Some(err) = gl.get_error() {
+                return Err(format!("{err:?}"));
+            }
+        }
+        Ok(Frame {
+            width: w,
+            height: h,
+            levels: pixels.iter().map(|p| [p.r(), p.g(), p.b()]).collect(),
+            covered: depth.iter().map(|&d| d != DepthBuffer::FAR).collect(),
+        })
+    }
+
     /// The most subpixel bits (up to llvmpipe's 8) that `Renderer::set_viewport` accepts for
     /// this image size.
     pub fn max_subpixel_bits(&self) -> u32 {

@@ -7,6 +7,10 @@
 //! moving a vertex by up to 1/32 pixel moves the colour interpolated at a pixel by that much of
 //! the colour gradient (several steps per pixel in a highlight).
 //!
+//! A third rendering goes through the immediate-mode context (`microshade::gl`), which snaps
+//! as finely as the size allows by itself: a GL program gets the fine figures (at least 99 %
+//! exact in every scene) without choosing anything.
+//!
 //! The thresholds sit a little below the figures measured when they were set (Mesa 22.3.6).
 //! `max steps` counts the worst pixel: flat shading, no culling and clipping have pixels that
 //! the two rasterizers give to different triangles (edges snapped differently, 16- against
@@ -45,8 +49,8 @@ fn scenes_match_mesa() {
     let dump = std::env::var_os("MICROSHADE_CONFORMANCE_DUMP").map(std::path::PathBuf::from);
     let all = scenes::all();
     assert_eq!(all.len(), LIMITS.len());
-    println!("| scene | common px | exact RGB565 | max steps | coverage diff | exact at 4 subpixel bits | coverage diff at 4 |");
-    println!("|---|--:|--:|--:|--:|--:|--:|");
+    println!("| scene | common px | exact RGB565 | max steps | coverage diff | exact at 4 subpixel bits | coverage diff at 4 | exact through gl::Context | coverage diff |");
+    println!("|---|--:|--:|--:|--:|--:|--:|--:|--:|");
     let mut failed = Vec::new();
     for (s, &(name, exact, steps, cov, exact4, cov4)) in all.iter().zip(&LIMITS) {
         assert_eq!(s.name, name);
@@ -55,22 +59,29 @@ fn scenes_match_mesa() {
             .render_microshade(s.max_subpixel_bits())
             .expect("microshade");
         let coarse = s.render_microshade(4).expect("microshade");
+        let via_gl = s.render_gl().expect("gl::Context");
         let (c, c4): (Comparison, Comparison) = (compare(&fine, &gl), compare(&coarse, &gl));
+        let cg = compare(&via_gl, &gl);
         println!(
-            "| {} | {} | {:.2} % | {} | {} | {:.2} % | {} |",
+            "| {} | {} | {:.2} % | {} | {} | {:.2} % | {} | {:.2} % | {} |",
             s.name,
             c.common,
             c.exact_pct(),
             c.max_steps,
             c.coverage_diff,
             c4.exact_pct(),
-            c4.coverage_diff
+            c4.coverage_diff,
+            cg.exact_pct(),
+            cg.coverage_diff
         );
         if c.exact_pct() < exact
             || c.max_steps > steps
             || c.coverage_diff > cov
             || c4.exact_pct() < exact4
             || c4.coverage_diff > cov4
+            || cg.exact_pct() < exact.max(99.0)
+            || cg.max_steps > steps
+            || cg.coverage_diff > cov
         {
             failed.push(s.name);
         }
