@@ -12,7 +12,8 @@ use core::ops::Range;
 /// Entries of the map.
 const GROUPS: usize = 256;
 
-/// A set of rows of one buffer (see the [module](self) for its granularity).
+/// A set of rows of one buffer: 256 entries of `2^shift` rows each, the smallest power of two
+/// for which 256 entries cover the buffer (one row per entry up to 256 rows).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Rows {
     bits: [u32; GROUPS / 32],
