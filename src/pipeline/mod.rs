@@ -855,7 +855,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     }
 
     /// Clips a triangle (clip coordinates and cached attributes) and draws the pieces. Only
-    /// the six attributes that shading reads are interpolated (`capture` adds the weights).
+    /// the six attributes that shading reads are interpolated.
     #[allow(clippy::too_many_arguments)]
     fn draw_clipped<T: Target>(
         &self,
@@ -866,36 +866,8 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         target: &mut T,
         depth: &mut DepthBuffer,
     ) -> (u32, u32, u32) {
-        let tri: [ClipVertex<6>; 3] = core::array::from_fn(|k| ClipVertex {
-            clip: clips[k],
-            attrs: attrs[k],
-        });
-        let mut poly = heapless::Vec::<ClipVertex<6>, MAX_POLY>::new();
-        let linear = self.config.interpolation() == Interpolation::Linear;
-        clip_polygon(&self.viewport, tri, codes & CLIP_PLANES, linear, &mut poly);
-        let mut s = heapless::Vec::<ScreenVertex<6>, MAX_POLY>::new();
-        for v in &poly {
-            match self.viewport.project(v) {
-                Some(p) => {
-                    let _ = s.push(p);
-                }
-                None => return (0, 0, 0),
-            }
-        }
-        if s.len() < 3 {
-            return (0, 0, 0);
-        }
-        // Facing from the clipped polygon on screen (as OpenGL does): its signed area.
-        let mut area = 0i64;
-        for i in 1..s.len() - 1 {
-            area += area2((s[0].x, s[0].y), (s[i].x, s[i].y), (s[i + 1].x, s[i + 1].y));
-        }
-        let Some(back) = self.facing(area) else {
-            return (0, 1, 0);
-        };
-        let (mut drawn, mut quadratic) = (0, 0);
-        for i in 1..s.len() - 1 {
-            let t = [s[0], s[i], s[i + 1]];
+        let mut quadratic = 0;
+        let (drawn, culled) = self.clip_pieces(clips, attrs, codes, |t, back| {
             let sv = t.map(|v| ScreenVertex::<0> {
                 x: v.x,
                 y: v.y,
@@ -905,72 +877,114 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             });
             let at = t.map(|v| v.attrs);
             quadratic += u32::from(self.draw_one(&sv, &at, source, back, target, depth));
+        });
+        (drawn, culled, quadratic)
+    }
+
+    /// Clips a triangle (clip coordinates and `N` attributes per corner) by the planes in
+    /// `codes`, projects the polygon, culls it by its signed area on screen (as OpenGL does)
+    /// and hands `piece` each triangle of its fan with the back-facing flag: the one copy of
+    /// this logic, which the draw path and [`Renderer::capture`] share. Returns the pieces
+    /// drawn and whether the polygon was culled (0 or 1); a polygon any of whose corners
+    /// cannot be projected is dropped whole.
+    fn clip_pieces<const N: usize>(
+        &self,
+        clips: [[i64; 4]; 3],
+        attrs: [[i32; N]; 3],
+        codes: u8,
+        mut piece: impl FnMut(&[ScreenVertex<N>; 3], bool),
+    ) -> (u32, u32) {
+        let tri: [ClipVertex<N>; 3] = core::array::from_fn(|k| ClipVertex {
+            clip: clips[k],
+            attrs: attrs[k],
+        });
+        let mut poly = heapless::Vec::<ClipVertex<N>, MAX_POLY>::new();
+        let linear = self.config.interpolation() == Interpolation::Linear;
+        clip_polygon(&self.viewport, tri, codes & CLIP_PLANES, linear, &mut poly);
+        let mut s = heapless::Vec::<ScreenVertex<N>, MAX_POLY>::new();
+        for v in &poly {
+            match self.viewport.project(v) {
+                Some(p) => {
+                    let _ = s.push(p);
+                }
+                None => return (0, 0),
+            }
+        }
+        if s.len() < 3 {
+            return (0, 0);
+        }
+        // Facing from the clipped polygon on screen (as OpenGL does): its signed area.
+        let mut area = 0i64;
+        for i in 1..s.len() - 1 {
+            area += area2((s[0].x, s[0].y), (s[i].x, s[i].y), (s[i + 1].x, s[i + 1].y));
+        }
+        let Some(back) = self.facing(area) else {
+            return (0, 1);
+        };
+        let mut drawn = 0;
+        for i in 1..s.len() - 1 {
+            piece(&[s[0], s[i], s[i + 1]], back);
             drawn += 1;
         }
-        (drawn, 0, quadratic)
+        (drawn, 0)
     }
 
     /// Reports every triangle of `mesh` as the rasterizer would receive it, after culling,
-    /// clipping and projection (the colour work is skipped). For tests and host tools.
+    /// clipping and projection (the colour work is skipped). For tests and host tools. It
+    /// takes the draw path's own steps: the vertex stage's positions ([`Renderer::process`]'s
+    /// transform, projection and outcodes), the draw loop's classification, and for
+    /// triangles that cross a clipping plane the draw path's clipper (`clip_pieces`), with
+    /// each piece's barycentric weights of the source triangle as its attributes.
     pub fn capture(&self, mesh: &Mesh, mut f: impl FnMut(&CapturedTriangle)) {
-        let corner = |v: &ScreenVertex<9>| CapturedCorner {
-            x: v.x,
-            y: v.y,
-            z: v.z,
-            w: v.w,
-            weights: [v.attrs[6], v.attrs[7], v.attrs[8]],
+        let corner = |x: i32, y: i32, z: i32, w: i32, weights: [i32; 3]| CapturedCorner {
+            x,
+            y,
+            z,
+            w,
+            weights,
         };
+        let plan = VertexPlan::new(&self.modelview, &self.projection);
+        let facing = self.facing_rule();
+        let clipping = self.config.clipping() && cfg!(feature = "clip");
+        let p = mesh.positions();
         for (t, tri) in mesh.triangles().iter().enumerate() {
             let idx = tri.map(usize::from);
-            let pts = idx.map(|i| mesh.positions()[i]);
-            let clips = pts.map(|p| self.eye_clip(p).1);
-            let codes = clips.map(|c| self.viewport.outcode(&c));
-            if codes[0] & codes[1] & codes[2] != 0 {
+            let (Some(&pa), Some(&pb), Some(&pc)) = (p.get(idx[0]), p.get(idx[1]), p.get(idx[2]))
+            else {
                 continue;
-            }
-            let mut tri9 = [ClipVertex {
-                clip: [0; 4],
-                attrs: [0i32; 9],
-            }; 3];
-            for k in 0..3 {
-                tri9[k].clip = clips[k];
-                tri9[k].attrs[6 + k] = 1 << 16;
-            }
-            let or = codes[0] | codes[1] | codes[2];
-            if or & CLIP_PLANES == 0 {
-                let s = tri9.map(|v| self.viewport.project(&v).unwrap_or_default());
-                let ar = area2((s[0].x, s[0].y), (s[1].x, s[1].y), (s[2].x, s[2].y));
-                if let Some(back) = self.facing(ar) {
-                    f(&CapturedTriangle {
-                        source: t,
-                        corners: s.map(|v| corner(&v)),
-                        back_facing: back,
+            };
+            let v = [pa, pb, pc].map(|q| {
+                let (code, screen) = self.screen_of(self.eye_of(q.bits(), plan), plan);
+                CachedVertex {
+                    screen,
+                    code,
+                    attrs: [0; 6],
+                }
+            });
+            let unit = |k: usize| core::array::from_fn(|j| if j == k { 1 << 16 } else { 0 });
+            match facing.classify(&v[0], &v[1], &v[2]) {
+                Kept::Rejected | Kept::Culled => {}
+                Kept::Front(back) => f(&CapturedTriangle {
+                    source: t,
+                    corners: core::array::from_fn(|k| {
+                        let s = &v[k].screen;
+                        corner(s.x, s.y, s.z, s.w, unit(k))
+                    }),
+                    back_facing: back,
+                }),
+                Kept::Clip if clipping => {
+                    let clips = [pa, pb, pc].map(|q| self.eye_clip(q).1);
+                    let codes = v[0].code | v[1].code | v[2].code;
+                    let weights: [[i32; 3]; 3] = core::array::from_fn(unit);
+                    self.clip_pieces(clips, weights, codes, |s, back| {
+                        f(&CapturedTriangle {
+                            source: t,
+                            corners: s.map(|c| corner(c.x, c.y, c.z, c.w, c.attrs)),
+                            back_facing: back,
+                        })
                     });
                 }
-                continue;
-            }
-            let mut poly = heapless::Vec::<ClipVertex<9>, MAX_POLY>::new();
-            let linear = self.config.interpolation() == Interpolation::Linear;
-            clip_polygon(&self.viewport, tri9, or & CLIP_PLANES, linear, &mut poly);
-            let s: heapless::Vec<ScreenVertex<9>, MAX_POLY> = poly
-                .iter()
-                .filter_map(|v| self.viewport.project(v))
-                .collect();
-            if s.len() < 3 || s.len() != poly.len() {
-                continue;
-            }
-            let mut area = 0i64;
-            for i in 1..s.len() - 1 {
-                area += area2((s[0].x, s[0].y), (s[i].x, s[i].y), (s[i + 1].x, s[i + 1].y));
-            }
-            if let Some(back) = self.facing(area) {
-                for i in 1..s.len() - 1 {
-                    f(&CapturedTriangle {
-                        source: t,
-                        corners: [corner(&s[0]), corner(&s[i]), corner(&s[i + 1])],
-                        back_facing: back,
-                    });
-                }
+                Kept::Clip => {}
             }
         }
     }
