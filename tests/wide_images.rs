@@ -4,7 +4,8 @@
 //!
 //! Requirement, as for the demo scenes (tests/render_accuracy.rs): coverage identical, within
 //! 1 level at every pixel, mean below 0.013. (Before the clipper interpolated guard-band
-//! crossings at the projected parameter, Gouraud here was up to 6 levels off at 2 048 pixels.)
+//! crossings at the projected parameter, this test failed: screen-linear Gouraud 5 levels off
+//! at 1 024 pixels with the floor clipped, measured on bcfaa18.)
 //!
 //! One known exception, measured and bounded here: perspective-correct Phong on the 2 048-pixel
 //! image with the floor clipped at the guard band is up to 3 levels off at a few pixels
