@@ -132,6 +132,14 @@ pub trait Target {
     fn span_mut(&mut self, y: u16, x0: u16, x1: u16) -> Option<&mut [Self::Pixel]> {
         self.row(y)?.get_mut(usize::from(x0)..usize::from(x1))
     }
+    /// Every held row as one row-major slice, [`Target::width`] pixels a row from row
+    /// [`Target::rows`]`.start`, for a target that keeps its pixels so and needs no notice of
+    /// which spans are written: the rasterizer then takes each span from it with one bounds
+    /// check, rather than asking [`Target::span_mut`] row by row. `None` (the default): spans
+    /// are asked for one by one.
+    fn pixels_mut(&mut self) -> Option<&mut [Self::Pixel]> {
+        None
+    }
     /// `len` pixels of one colour from `(x, y)`.
     fn fill_run(&mut self, y: u16, x: u16, len: u16, pixel: Self::Pixel);
     /// Pixels from `(x, y)` rightwards.
@@ -322,6 +330,15 @@ impl<P: Pixel, const TRACK: bool> Target for Framebuffer<'_, P, TRACK> {
         self.drawn.mark(y.wrapping_sub(self.rows.start));
         Some(s)
     }
+    /// The held rows, unless rows written are recorded (`TRACK`): that takes a mark per span.
+    #[inline]
+    fn pixels_mut(&mut self) -> Option<&mut [P]> {
+        if TRACK {
+            return None;
+        }
+        let n = usize::from(self.width) * usize::from(self.rows.end - self.rows.start);
+        self.data.get_mut(..n)
+    }
     fn fill_run(&mut self, y: u16, x: u16, len: u16, pixel: P) {
         if let Some(r) = self.row(y) {
             let x = usize::from(x);
@@ -459,6 +476,17 @@ impl<'a> DepthBuffer<'a> {
         }
         let i = usize::from(y - self.rows.start) * usize::from(self.stride) + usize::from(x);
         self.data.get(i).copied()
+    }
+
+    /// Every held row, row-major, [`DepthBuffer::width`] values a row; `None` for a buffer
+    /// whose rows share one ([`DepthBuffer::shared_row`]) or that has no memory.
+    #[inline]
+    pub(crate) fn rows_mut(&mut self) -> Option<&mut [u16]> {
+        if self.stride == 0 {
+            return None;
+        }
+        let n = usize::from(self.width) * usize::from(self.rows.end - self.rows.start);
+        self.data.get_mut(..n)
     }
 
     /// Values `x0..x1` of row `y`.
