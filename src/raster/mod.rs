@@ -17,6 +17,7 @@ mod quadratic;
 mod resume;
 mod setup;
 mod span;
+mod walk;
 
 pub(crate) use quadratic::triangle_quadratic;
 pub(crate) use resume::{setup_walk, Walk};
@@ -26,7 +27,7 @@ pub(crate) use span::{
 
 use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Pixel, Target};
-use plane::{Linear, Perspective, Plane};
+use plane::Perspective;
 use setup::{setup, Setup};
 use span::rows_loop;
 
@@ -56,7 +57,8 @@ pub(crate) trait Shade<const N: usize, P: Pixel> {
     /// A span of values linear along it, into memory: out of line, so that its loop has the
     /// registers to itself (inlined into the triangle's row loop, LLVM spilled the stepped
     /// values and reloaded them per pixel), every value in a register and one addition per
-    /// value and pixel. `DEPTH`: the depth test is on.
+    /// value and pixel. `DEPTH`: the depth test is on (without it, `zrow` may be empty and
+    /// is not to be read).
     // Inline on ARMv6-M, whose eight low registers spill the loop either way, so that a
     // short span does not pay for a call (measured: S1 +3% out of line on the M0).
     #[cfg_attr(
@@ -72,6 +74,24 @@ pub(crate) trait Shade<const N: usize, P: Pixel> {
         Self: Sized,
     {
         span::plain_linear_span::<N, P, Self, DEPTH>(self, row, zrow, sp);
+    }
+    /// The span of row `y` from pixel `x0` whose values are the planes of `planes` (the span
+    /// writer of a batch of rows, [`walk`]): by default their values there, packed, to
+    /// [`Shade::linear_span`]. A shading whose loop is small does it all in one function out of
+    /// line, so that the span's state never passes through memory.
+    #[inline(always)]
+    fn plane_span<const DEPTH: bool>(
+        &self,
+        row: &mut [P],
+        zrow: &mut [u16],
+        planes: &walk::Spans<'_, N>,
+        y: i32,
+        x0: u16,
+    ) where
+        Self: Sized,
+    {
+        let sp = planes.linear_span(self, y, x0);
+        self.linear_span::<DEPTH>(row, zrow, &sp);
     }
 }
 
@@ -89,8 +109,60 @@ pub(crate) trait RasterCfg: Copy {
 
 /// Draws one triangle of screen vertices (any winding; degenerate ones draw nothing) with its
 /// attributes interpolated linearly (screen-space or perspective-correct).
+///
+/// Screen-linear triangles are walked by [`walk::walk_linear`], which is the same for every
+/// target and shading: what depends on them is the span writer only.
 #[inline(never)]
 pub(crate) fn triangle<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::Pixel>>(
+    cfg: &R,
+    v: [&ScreenVertex<N>; 3],
+    target: &mut T,
+    depth: &mut DepthBuffer,
+    shade: &S,
+) {
+    if N > 0 && cfg.perspective().is_some() {
+        return triangle_perspective(cfg, v, target, depth, shade);
+    }
+    let (tr, dr) = (target.rows(), depth.rows());
+    let rows = (
+        i64::from(tr.start.max(dr.start)),
+        i64::from(tr.end.min(dr.end)),
+    );
+    let (tw, dw) = (target.width(), depth.width());
+    let width = i32::from(tw.min(dw));
+    let depth_test = cfg.depth_test();
+    if T::HAS_MEMORY && (!depth_test || depth.rows_mut().is_some()) {
+        if let Some(color) = target.pixels_mut() {
+            let zs = if depth_test {
+                depth.rows_mut().unwrap_or_default()
+            } else {
+                &mut []
+            };
+            let mut sink = walk::Direct {
+                color,
+                cw: usize::from(tw),
+                c0: i32::from(tr.start),
+                depth: zs,
+                dw: usize::from(dw),
+                d0: i32::from(dr.start),
+                depth_test,
+                shade,
+            };
+            return walk::walk_linear(cfg, v, rows, width, &mut sink);
+        }
+    }
+    let mut sink = walk::Each {
+        cfg,
+        target,
+        depth,
+        shade,
+    };
+    walk::walk_linear(cfg, v, rows, width, &mut sink);
+}
+
+/// [`triangle`] with perspective-correct attributes.
+#[inline(never)]
+fn triangle_perspective<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::Pixel>>(
     cfg: &R,
     v: [&ScreenVertex<N>; 3],
     target: &mut T,
@@ -109,24 +181,11 @@ pub(crate) fn triangle<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::P
     else {
         return;
     };
-    match cfg.perspective() {
-        Some(log2) if N > 0 => {
-            let w = order.map(|i| v[i].w);
-            let raw = order.map(|i| v[i].attrs.map(i64::from));
-            let mut st = Perspective::new(p, w, raw, &recip, cfg.sub_bits(), log2);
-            rows_loop(
-                cfg, row_lo, width, &halves, &zplane, &mut st, target, depth, shade,
-            );
-        }
-        _ => {
-            let planes: [Plane; N] = core::array::from_fn(|k| {
-                let a = order.map(|i| i64::from(v[i].attrs[k]));
-                Plane::new(p, a, &recip, cfg.sub_bits())
-            });
-            let mut st = Linear::new(&planes);
-            rows_loop(
-                cfg, row_lo, width, &halves, &zplane, &mut st, target, depth, shade,
-            );
-        }
-    }
+    let log2 = cfg.perspective().unwrap_or(0);
+    let w = order.map(|i| v[i].w);
+    let raw = order.map(|i| v[i].attrs.map(i64::from));
+    let mut st = Perspective::new(p, w, raw, &recip, cfg.sub_bits(), log2);
+    rows_loop(
+        cfg, row_lo, width, &halves, &zplane, &mut st, target, depth, shade,
+    );
 }

@@ -36,6 +36,75 @@ impl Plane {
         }
     }
 
+    /// [`Plane::new`]'s low words ([`Wrap`]), from its value at the pixel holding the first
+    /// corner rather than at pixel (0, 0): the same plane modulo 2³², in smaller products.
+    ///
+    /// `V(px, py) = C + Gx·px + Gy·py` with `C = a0·2^F + floor((Gx·(S/2 − x0) + Gy·(S/2 −
+    /// y0)) / S)`; Gx·S·px and Gy·S·py are multiples of S, so `V(px, py) = a0·2^F + floor((Gx·(px·S
+    /// + S/2 − x0) + Gy·(py·S + S/2 − y0)) / S)`. At `(px, py) = (floor(x0 / S), floor(y0 / S))`
+    /// both offsets lie in (−S/2, S/2]; `C` modulo 2³² follows by two wrapping products.
+    #[inline(always)]
+    pub(super) fn new_wrap(p: [(i64, i64); 3], a: [i64; 3], recip: &Recip, sub_bits: u32) -> Wrap {
+        let (x0, y0) = p[0];
+        let (dx1, dy1) = (p[1].0 - x0, p[1].1 - y0);
+        let (dx2, dy2) = (p[2].0 - x0, p[2].1 - y0);
+        let (da1, da2) = (a[1] - a[0], a[2] - a[0]);
+        // Where the corners are within 2^14 subpixels of each other and the values within
+        // 2^16, every product is below 2^30 and the numerators fit i32 (where 64-bit
+        // products are library calls, as on the M0, most planes then take none).
+        let near = |v: i64| v.unsigned_abs() < 1 << 14;
+        let small = |v: i64| v.unsigned_abs() < 1 << 16;
+        let (nx, ny) =
+            if near(dx1) && near(dy1) && near(dx2) && near(dy2) && small(da1) && small(da2) {
+                let [dx1, dy1, dx2, dy2, da1, da2] =
+                    [dx1, dy1, dx2, dy2, da1, da2].map(|v| v as i32);
+                (
+                    i64::from(da1 * dy2 - da2 * dy1),
+                    i64::from(da2 * dx1 - da1 * dx2),
+                )
+            } else {
+                (
+                    mul64(da1, dy2) - mul64(da2, dy1),
+                    mul64(da2, dx1) - mul64(da1, dx2),
+                )
+            };
+        let gx = recip.scaled(nx, F + sub_bits);
+        let gy = recip.scaled(ny, F + sub_bits);
+        let half = i64::from(1i32 << (sub_bits - 1));
+        let (px, py) = (x0 >> sub_bits, y0 >> sub_bits);
+        let (ex, ey) = (
+            half - (x0 - (px << sub_bits)),
+            half - (y0 - (py << sub_bits)),
+        );
+        // |ex|, |ey| ≤ S/2: with gradients below 2^30 / S the sum is below 2^30, and the
+        // floor division a shift in i32. Only the low word of `vr` is needed.
+        let lim = 1u64 << (30 - sub_bits.min(30));
+        let frac = if gx.unsigned_abs() < lim && gy.unsigned_abs() < lim {
+            ((gx as i32) * (ex as i32) + (gy as i32) * (ey as i32)) >> sub_bits
+        } else {
+            sar64(mul64(gx, ex) + mul64(gy, ey), sub_bits) as i32
+        };
+        let vr = (a[0] as i32).wrapping_shl(F).wrapping_add(frac);
+        let (gx, gy) = (gx as i32, gy as i32);
+        Wrap {
+            c: vr
+                .wrapping_sub(gx.wrapping_mul(px as i32))
+                .wrapping_sub(gy.wrapping_mul(py as i32)),
+            gx,
+            gy,
+        }
+    }
+
+    /// The plane's low words (see [`Wrap`]).
+    #[inline(always)]
+    pub(super) fn wrap(&self) -> Wrap {
+        Wrap {
+            c: self.c as i32,
+            gx: self.gx_exact as i32,
+            gy: self.gy as i32,
+        }
+    }
+
     /// The value at a pixel modulo 2³² (see [`Track`]).
     fn at_wrapping(&self, px: i32, py: i32) -> i32 {
         // The low words of the coefficients give the low word of the value.
@@ -48,6 +117,40 @@ impl Plane {
     fn at(&self, px: i32, py: i32) -> i32 {
         let v = self.c + self.gx_exact * i64::from(px) + self.gy * i64::from(py);
         v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
+    }
+}
+
+/// A plane's coefficients modulo 2³²: its value at any pixel, `c + gx·px + gy·py` in
+/// wrapping arithmetic, is exact wherever the true value fits 32 bits (as for [`Track`]), so a
+/// span's first value is two multiply-adds from its row and column, with no state carried
+/// from row to row.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Wrap {
+    pub(super) c: i32,
+    pub(super) gx: i32,
+    pub(super) gy: i32,
+}
+
+impl From<Wrap> for Plane {
+    /// A plane with the low words only: the same wherever it is used modulo 2³² (through
+    /// [`Track`] or [`Wrap`]), not for [`Plane::at`].
+    #[inline(always)]
+    fn from(w: Wrap) -> Plane {
+        Plane {
+            c: i64::from(w.c),
+            gx_exact: i64::from(w.gx),
+            gy: i64::from(w.gy),
+        }
+    }
+}
+
+impl Wrap {
+    /// The value at pixel `(px, py)` modulo 2³².
+    #[inline(always)]
+    pub(super) fn at(&self, px: i32, py: i32) -> i32 {
+        self.c
+            .wrapping_add(self.gx.wrapping_mul(px))
+            .wrapping_add(self.gy.wrapping_mul(py))
     }
 }
 
@@ -98,52 +201,6 @@ impl Track {
                 .wrapping_add(self.gy)
                 .wrapping_add(self.gx.wrapping_mul(dx))
         };
-    }
-}
-
-/// Screen-space linear: plane equations stepped by their gradients.
-pub(super) struct Linear<'a, const N: usize> {
-    planes: &'a [Plane; N],
-    t: [Track; N],
-    a: [i32; N],
-}
-
-impl<'a, const N: usize> Linear<'a, N> {
-    pub(super) fn new(planes: &'a [Plane; N]) -> Self {
-        Linear {
-            planes,
-            t: planes.map(|p| Track::new(&p)),
-            a: [0; N],
-        }
-    }
-}
-
-impl<const N: usize> Stepper<N> for Linear<'_, N> {
-    #[inline(always)]
-    fn row(&mut self, x: i32, y: i32, dx: i32, first: bool) {
-        for k in 0..N {
-            self.t[k].row(&self.planes[k], x, y, dx, first);
-        }
-    }
-    #[inline(always)]
-    fn begin_span(&mut self, _len: i32) {
-        for k in 0..N {
-            self.a[k] = self.t[k].row;
-        }
-    }
-    #[inline(always)]
-    fn current(&self) -> &[i32; N] {
-        &self.a
-    }
-    #[inline(always)]
-    fn step(&mut self) {
-        for k in 0..N {
-            self.a[k] = self.a[k].wrapping_add(self.t[k].gx);
-        }
-    }
-    #[inline(always)]
-    fn linear_step(&self) -> Option<[i32; N]> {
-        Some(self.t.map(|t| t.gx))
     }
 }
 
@@ -259,5 +316,65 @@ impl<const N: usize> Stepper<N> for Perspective<N> {
                 self.cur[k] = self.cur[k].wrapping_add(self.inc[k]);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::test_rng::Rng;
+
+    /// [`Plane::new_wrap`] is [`Plane::new`] modulo 2³², at pixel (0, 0) and wherever a row
+    /// walk reaches, over coordinates out to the guard band (±2^17 subpixels), attribute
+    /// ranges of depth (2^22) and beyond, slivers whose gradients clamp, and every subpixel
+    /// precision.
+    #[test]
+    fn wrap_is_the_plane_modulo_2_32() {
+        let mut rng = Rng(0x6a09_e667_f3bc_c908);
+        let mut checked = 0;
+        for i in 0..300_000u32 {
+            let sub_bits = [4, 4, 1, 2, 6, 8, 15][i as usize % 7];
+            let reach = [1i64 << 8, 1 << 12, 1 << 16, 1 << 17][i as usize / 7 % 4];
+            let mut c = || rng.range(-reach, reach + 1);
+            let mut p = [(c(), c()), (c(), c()), (c(), c())];
+            if i % 5 == 0 {
+                // A sliver: the third corner near the line through the first two.
+                p[2] = (
+                    p[1].0 + (p[1].0 - p[0].0) / 3 + i64::from(i % 3),
+                    p[1].1 + (p[1].1 - p[0].1) / 3,
+                );
+            }
+            let area =
+                (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[2].0 - p[0].0) * (p[1].1 - p[0].1);
+            if area == 0 {
+                continue;
+            }
+            let arange = [1i64 << 8, 1 << 20, 1 << 22, 1 << 30][i as usize / 3 % 4];
+            let a = [0; 3].map(|_| rng.range(-arange, arange + 1));
+            let recip = Recip::new(area);
+            let full = Plane::new(p, a, &recip, sub_bits);
+            let w = Plane::new_wrap(p, a, &recip, sub_bits);
+            let want = full.wrap();
+            assert_eq!(
+                (w.gx, w.gy),
+                (want.gx, want.gy),
+                "{p:?} {a:?} sub {sub_bits}"
+            );
+            for (px, py) in [
+                (0, 0),
+                (1, -1),
+                (239, 239),
+                (-5000, 3),
+                (i as i32 % 70_000, 17),
+            ] {
+                assert_eq!(
+                    w.at(px, py),
+                    full.at_wrapping(px, py),
+                    "{p:?} {a:?} at {px} {py}"
+                );
+            }
+            checked += 1;
+        }
+        assert!(checked > 250_000);
     }
 }

@@ -107,7 +107,7 @@ impl Edge {
         let (top, sdx, d) = if dy > 0 { (a, dx, dy) } else { (b, -dx, -dy) };
         let t = yc - i64::from(top.1);
         if sub_bits <= 15 && within(sdx, 14) && d < 1 << 14 && (0..1 << 15).contains(&t) {
-            return Edge::small(top.0, sdx as i32, d as i32, t as i32, sub_bits);
+            return Edge::small::<false>(top.0, sdx as i32, d as i32, t as i32, sub_bits);
         }
         let t = yc - i64::from(a.1);
         let sub = 1i64 << sub_bits;
@@ -149,20 +149,34 @@ impl Edge {
         }
     }
 
+    /// [`Edge::new`] for corners within ±2^13 subpixels (every coordinate), as nearly all
+    /// triangles on a small display have: the same edge, from 32-bit arithmetic throughout
+    /// (there `|dx|, d < 2^14`, so the only condition left for [`Edge::small`] is `t`'s).
+    #[inline(always)]
+    pub(super) fn new_small(a: (i32, i32), b: (i32, i32), yc: i32, sub_bits: u32) -> Edge {
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let (top, sdx, d) = if dy > 0 { (a, dx, dy) } else { (b, -dx, -dy) };
+        let t = yc.wrapping_sub(top.1);
+        if sub_bits <= 15 && (0..1 << 15).contains(&t) {
+            return Edge::small::<true>(top.0, sdx, d, t, sub_bits);
+        }
+        Edge::new(a, b, i64::from(yc), sub_bits)
+    }
+
     /// [`Edge::new`] from the upper end `(x, y_top)` of an edge `dx` subpixels wide and `d`
     /// high, at `t = yc − y_top`, for `|dx|, d < 2^14`, `t` in `[0, 2^15)`, `sub_bits ≤ 15`, in
     /// 32 bits and one division. With `dx = a·D + b` (b in [0, D)) and `M = a·t + ax − S/2 =
     /// Mh·S + Ml` (Ml in [0, S)), the numerator of `new` is `num = dx·t + D·(ax − S/2) =
     /// den·Mh + R` with `R = D·Ml + b·t` in `[0, D·(S + t))`: for `t < S`, `R < 2·den` and
-    /// `ceil(R / den)` is 0, 1 or 2. Every term stays below 2^30.
+    /// `ceil(R / den)` is 0, 1 or 2. Every term stays below 2^30. `NEAR`: `|x| < 2^13`, so
+    /// that `|q| < 2^15` needs no clamp.
     #[inline(always)]
-    fn small(x: i32, dx: i32, d: i32, t: i32, sub_bits: u32) -> Edge {
+    fn small<const NEAR: bool>(x: i32, dx: i32, d: i32, t: i32, sub_bits: u32) -> Edge {
         let sub = 1i32 << sub_bits;
         let ox = x & !(sub - 1);
         let ax = x.wrapping_sub(ox);
         let den = d << sub_bits;
-        let a = dx.div_euclid(d);
-        let b = dx - a * d;
+        let (a, b) = div_steep::<ARMV6M>(dx, d);
         let m = a * t + ax - sub / 2;
         let rr = d * (m & (sub - 1)) + b * t;
         let (c, r) = if t < sub {
@@ -178,6 +192,16 @@ impl Edge {
             let c = fl + i32::from(fl * den != rr);
             (c, c * den - rr)
         };
+        if NEAR {
+            // |m| < 2^29 + 2^14 and |ox| < 2^13 + S: the sum is within the clamp's bounds.
+            return Edge {
+                q: (m >> sub_bits) + c + (ox >> sub_bits),
+                r,
+                den,
+                step_q: a,
+                step_r: b << sub_bits,
+            };
+        }
         // |q| < 2^30 / S and |ox / S| ≤ 2^31 / S: the sum fits i64 and is clamped as in `new`.
         let q = i64::from((m >> sub_bits) + c) + i64::from(ox >> sub_bits);
         Edge {
@@ -197,6 +221,20 @@ impl Edge {
             self.r += self.den;
             self.q = self.q.wrapping_add(1);
         }
+    }
+}
+
+/// `dx = a·d + b` with `b` in `[0, d)`, for `d > 0`. `SHORTCUT`: where a division is a
+/// library call (ARMv6-M), an edge steeper than 45° (`|dx| < d`) takes none.
+#[inline(always)]
+fn div_steep<const SHORTCUT: bool>(dx: i32, d: i32) -> (i32, i32) {
+    if SHORTCUT && (0..d).contains(&dx) {
+        (0, dx)
+    } else if SHORTCUT && (-d..0).contains(&dx) {
+        (-1, dx + d)
+    } else {
+        let a = dx.div_euclid(d);
+        (a, dx - a * d)
     }
 }
 
@@ -280,6 +318,16 @@ impl Recip {
             return 0;
         }
         let an = n.unsigned_abs();
+        // The common case, in 32-bit steps: a numerator below 2^31 (no cut) and a shift of
+        // 33 to 63 bits, which leaves only the product's high word (below 2^30: no clamp).
+        // floor((p + 2^(s−1)) / 2^s) = floor((floor(p / 2^(s−1)) + 1) / 2), and with s − 1 ≥ 32,
+        // floor(p / 2^(s−1)) = floor(hi / 2^(s−33)).
+        let sh = self.e - k as i32;
+        if an < 1 << 31 && (33..64).contains(&sh) {
+            let hi = (mul_wide(an as i32, self.m as i32) >> 32) as u32;
+            let v = i64::from(((hi >> (sh - 33) as u32) + 1) >> 1);
+            return if n < 0 { -v } else { v };
+        }
         // Most numerators have 31 bits or fewer: no count of leading zeros (a library call on
         // the M0) for them.
         let sn = if an < 1 << 31 {
@@ -318,6 +366,7 @@ pub(super) struct Setup {
     pub(super) row_lo: i64,
     pub(super) width: i32,
     pub(super) halves: [(i64, i64, Option<Edge>, Option<Edge>); 2],
+    /// The depth plane, exact modulo 2³² only (its low words, see [`Plane::new_wrap`]).
     pub(super) zplane: Plane,
 }
 
@@ -384,6 +433,19 @@ pub(super) fn setup_in<R: RasterCfg, const N: usize>(
     // up once (below the middle vertex, `None` means "keep stepping the upper half's edge").
     // Edges of an empty half are not set up, except that one.
     let (mut upper, mut lower) = ([None, None], [None, None]);
+    let near = p
+        .iter()
+        .all(|q| q.0.unsigned_abs() < 1 << 13 && q.1.unsigned_abs() < 1 << 13);
+    let edge = |a: (i32, i32), b: (i32, i32), row: i64| {
+        let yc = row * sub + half;
+        // With every corner within ±2^13, the rows lie within ±(2^13 / S + 1) and `yc`
+        // within ±(2^13 + S): it fits i32.
+        if near && sub <= 1 << 15 {
+            Edge::new_small(a, b, yc as i32, cfg.sub_bits())
+        } else {
+            Edge::new(a, b, yc, cfg.sub_bits())
+        }
+    };
     for i in 0..3 {
         let (a, b) = (p[i], p[(i + 1) % 3]);
         if a.1 == b.1 {
@@ -394,20 +456,10 @@ pub(super) fn setup_in<R: RasterCfg, const N: usize>(
         let ends = ((a.0 as i32, a.1 as i32), (b.0 as i32, b.1 as i32));
         if lo == y_top {
             if row_lo < row_mid || hi == y_bot {
-                upper[side] = Some(Edge::new(
-                    ends.0,
-                    ends.1,
-                    row_lo * sub + half,
-                    cfg.sub_bits(),
-                ));
+                upper[side] = Some(edge(ends.0, ends.1, row_lo));
             }
         } else if hi == y_bot && row_mid < row_hi {
-            lower[side] = Some(Edge::new(
-                ends.0,
-                ends.1,
-                row_mid * sub + half,
-                cfg.sub_bits(),
-            ));
+            lower[side] = Some(edge(ends.0, ends.1, row_mid));
         }
     }
     let halves = [
@@ -416,7 +468,8 @@ pub(super) fn setup_in<R: RasterCfg, const N: usize>(
     ];
     let recip = Recip::new(area);
     let zs = order.map(|i| i64::from(v[i].z));
-    let zplane = Plane::new(p, zs, &recip, cfg.sub_bits());
+    // The depth plane is stepped modulo 2³² only.
+    let zplane = Plane::from(Plane::new_wrap(p, zs, &recip, cfg.sub_bits()));
     Some(Setup {
         p,
         order,
@@ -533,6 +586,62 @@ mod tests {
                 );
                 e.step();
             }
+        }
+    }
+
+    /// [`Edge::new_small`] is [`Edge::new`] for corners within ±2^13, at scanlines from the
+    /// upper end down, near it and far (where it falls back), for every subpixel precision.
+    #[test]
+    fn near_edges_equal_edges() {
+        let mut rng = Rng(0x3c6e_f372_fe94_f82b);
+        for i in 0..300_000u32 {
+            let sub_bits = [4, 4, 1, 2, 6, 8, 15][i as usize % 7];
+            let c = |rng: &mut Rng| rng.range(-(1 << 13) + 1, 1 << 13) as i32;
+            let (a, b) = ((c(&mut rng), c(&mut rng)), (c(&mut rng), c(&mut rng)));
+            if a.1 == b.1 {
+                continue;
+            }
+            let ylo = i64::from(a.1.min(b.1));
+            let first = ceil_shr(ylo - (1 << sub_bits) / 2, sub_bits).max(0);
+            let row = first + if i % 4 == 0 { rng.range(0, 3000) } else { 0 };
+            let yc = (row << sub_bits) + (1 << sub_bits) / 2;
+            if yc >= 1 << 31 {
+                continue;
+            }
+            let (mut e, mut f) = (
+                Edge::new(a, b, yc, sub_bits),
+                Edge::new_small(a, b, yc as i32, sub_bits),
+            );
+            for k in 0..3 {
+                assert_eq!(
+                    (e.q, e.r, e.den, e.step_q, e.step_r),
+                    (f.q, f.r, f.den, f.step_q, f.step_r),
+                    "{a:?} {b:?} yc {yc} sub {sub_bits} row +{k}"
+                );
+                e.step();
+                f.step();
+            }
+        }
+    }
+
+    /// The ARMv6-M form of the edge's step split, which the host does not otherwise run.
+    #[test]
+    fn steep_split_is_the_division() {
+        let mut rng = Rng(0x1f83_d9ab_fb41_bd6b);
+        for i in 0..200_000u32 {
+            let d = rng.range(1, 1 << (1 + i % 14)) as i32;
+            let dx = rng.range(-(1 << 14) + 1, 1 << 14) as i32 >> (i % 12);
+            assert_eq!(
+                div_steep::<true>(dx, d),
+                div_steep::<false>(dx, d),
+                "{dx} / {d}"
+            );
+        }
+        for (dx, d) in [(0, 1), (-1, 1), (5, 6), (-6, 6), (-7, 6), (6, 6)] {
+            assert_eq!(
+                div_steep::<true>(dx, d),
+                (dx.div_euclid(d), dx.rem_euclid(d))
+            );
         }
     }
 

@@ -3,6 +3,7 @@
 
 use super::plane::{Plane, Stepper, Track};
 use super::setup::Edge;
+use super::walk::Spans;
 use super::{RasterCfg, Shade, F};
 use crate::clip::Z_FRAC;
 use crate::target::{DepthBuffer, Pixel, Target};
@@ -362,6 +363,71 @@ fn depth_loop<P, const N: usize, const CLAMP: bool>(
     }
 }
 
+/// [`depth_span`] for a pixel that costs a few instructions (Gouraud's): on the M4 the pixel
+/// is made before the depth test, so that only the two stores and the depth's shift depend on
+/// it (one IT block; made inside it, the pixel took a second: 17 instructions a pixel
+/// against 15). The pixels drawn are the same. On ARMv6-M, which has no IT blocks and
+/// branches over the stores either way, [`depth_span`] itself.
+#[inline(always)]
+pub(super) fn eager_depth_span<P: Copy, const N: usize>(
+    row: &mut [P],
+    zrow: &mut [u16],
+    sp: &LinearSpan<N>,
+    mut px: impl FnMut(&[i32; N], u16) -> P,
+) {
+    if crate::math::ARMV6M {
+        return depth_span::<P, N, false>(row, zrow, sp, px);
+    }
+    let n = row.len().min(zrow.len());
+    let (row, zrow) = (&mut row[..n], &mut zrow[..n]);
+    let Some(k) = n.checked_sub(1) else {
+        return;
+    };
+    let k = k as i32;
+    let z = sp.z.wrapping_add(sp.dz.wrapping_mul(k));
+    let v: [i32; N] = core::array::from_fn(|j| sp.v[j].wrapping_add(sp.d[j].wrapping_mul(k)));
+    let at = (z, sp.dz, v, sp.d, sp.x0);
+    let last = if sp.z >= 0 && z >= 0 {
+        eager_loop::<P, N, false>(row, zrow, at, &mut px)
+    } else {
+        eager_loop::<P, N, true>(row, zrow, at, &mut px)
+    };
+    // The last pixel made is used: else LLVM makes each pixel only where it is stored.
+    core::hint::black_box(last);
+}
+
+/// [`eager_depth_span`]'s loop (as [`depth_loop`]'s, the pixel made first); returns the last
+/// pixel made. `row` and `zrow` have the same length, at least 1.
+#[inline(always)]
+fn eager_loop<P: Copy, const N: usize, const CLAMP: bool>(
+    row: &mut [P],
+    zrow: &mut [u16],
+    (mut z, dz, mut v, d, x0): (i32, i32, [i32; N], [i32; N], u16),
+    px: &mut impl FnMut(&[i32; N], u16) -> P,
+) -> Option<P> {
+    let mut i = row.len().min(zrow.len());
+    let mut last = None;
+    while i > 0 {
+        i -= 1;
+        let zz = if CLAMP { z.max(0) } else { z } as u32 >> (Z_FRAC + F);
+        let p = px(&v, x0.wrapping_add(i as u16));
+        if zz < u32::from(zrow[i]) {
+            zrow[i] = zz as u16;
+            row[i] = p;
+        } else {
+            // Aside, so that a drawn pixel runs straight on to the steps (one branch fewer).
+            cold();
+        }
+        last = Some(p);
+        core::hint::black_box(());
+        z = z.wrapping_sub(dz);
+        for k in 0..N {
+            v[k] = v[k].wrapping_sub(d[k]);
+        }
+    }
+    last
+}
+
 /// Marks the branch that calls it as the unlikely one (a stable `core::hint::cold_path`).
 #[cold]
 #[inline(always)]
@@ -413,7 +479,42 @@ impl<P: Pixel> Shade<0, P> for Flat {
         inline(never)
     )]
     fn linear_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<0>) {
-        match self.constant() {
+        self.flat_span::<P, DEPTH>(row, zrow, sp);
+    }
+
+    // One function out of line but on ARMv6-M (see `linear_span`), from the planes to the
+    // pixels: the span's values stay in registers (measured on the M4F, S1: inlined into the
+    // span writer, the pixel loop reloaded its steps from memory, 22 instructions a pixel).
+    #[cfg_attr(
+        all(target_arch = "arm", not(target_has_atomic = "32")),
+        inline(always)
+    )]
+    #[cfg_attr(
+        not(all(target_arch = "arm", not(target_has_atomic = "32"))),
+        inline(never)
+    )]
+    fn plane_span<const DEPTH: bool>(
+        &self,
+        row: &mut [P],
+        zrow: &mut [u16],
+        planes: &Spans<'_, 0>,
+        y: i32,
+        x0: u16,
+    ) {
+        let sp = planes.linear_span::<P, Self>(self, y, x0);
+        self.flat_span::<P, DEPTH>(row, zrow, &sp);
+    }
+}
+
+impl Flat {
+    #[inline(always)]
+    fn flat_span<P: Pixel, const DEPTH: bool>(
+        &self,
+        row: &mut [P],
+        zrow: &mut [u16],
+        sp: &LinearSpan<0>,
+    ) {
+        match Shade::<0, P>::constant(self) {
             Some(c) if DEPTH => depth_span::<P, 0, false>(row, zrow, sp, |_, _| c),
             Some(c) => row.fill(c),
             None => plain_linear_span::<0, P, Self, DEPTH>(self, row, zrow, sp),
@@ -517,6 +618,41 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
         inline(never)
     )]
     fn linear_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<3>) {
+        self.gouraud_span::<P, DEPTH>(row, zrow, sp);
+    }
+
+    // One function out of line but on ARMv6-M (see `linear_span`), from the planes to the
+    // pixels: the span's values stay in registers (measured on the M4F, S1: inlined into the
+    // span writer, the pixel loop reloaded its steps from memory, 22 instructions a pixel).
+    #[cfg_attr(
+        all(target_arch = "arm", not(target_has_atomic = "32")),
+        inline(always)
+    )]
+    #[cfg_attr(
+        not(all(target_arch = "arm", not(target_has_atomic = "32"))),
+        inline(never)
+    )]
+    fn plane_span<const DEPTH: bool>(
+        &self,
+        row: &mut [P],
+        zrow: &mut [u16],
+        planes: &Spans<'_, 3>,
+        y: i32,
+        x0: u16,
+    ) {
+        let sp = planes.linear_span::<P, Self>(self, y, x0);
+        self.gouraud_span::<P, DEPTH>(row, zrow, &sp);
+    }
+}
+
+impl Gouraud {
+    #[inline(always)]
+    fn gouraud_span<P: Pixel, const DEPTH: bool>(
+        &self,
+        row: &mut [P],
+        zrow: &mut [u16],
+        sp: &LinearSpan<3>,
+    ) {
         if !packs::<P>() {
             return plain_linear_span::<3, P, Self, DEPTH>(self, row, zrow, sp);
         }
@@ -529,8 +665,8 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
                 x0: sp.x0,
                 y: sp.y,
             };
-            depth_span::<P, 2, false>(row, zrow, &sp2, |v, x| {
-                self.pixel_packed(&[v[0], v[1], 0], x, sp.y)
+            eager_depth_span::<P, 2>(row, zrow, &sp2, |v, x| {
+                Shade::<3, P>::pixel_packed(self, &[v[0], v[1], 0], x, sp.y)
             });
         } else {
             plain_linear_span::<3, P, Self, DEPTH>(self, row, zrow, sp);
@@ -543,8 +679,9 @@ mod tests {
     use super::*;
     use crate::math::test_rng::Rng;
 
-    /// The back walk of [`depth_span`] draws what a forward walk with the clamped depth of
-    /// every pixel draws, including spans whose depth dips below 0 at one end.
+    /// The back walk of [`depth_span`] (and [`eager_depth_span`]'s) draws what a forward walk
+    /// with the clamped depth of every pixel draws, including spans whose depth dips below 0
+    /// at one end.
     #[test]
     fn back_walk_equals_forward_walk() {
         let mut rng = Rng(11);
@@ -600,6 +737,12 @@ mod tests {
                 row == want && zrow == wz,
                 "case {case}: {n} pixels from z {}",
                 sp.z
+            );
+            let (mut row3, mut zrow3) = ([0u32; 300], zinit);
+            eager_depth_span::<u32, 2>(&mut row3[..n], &mut zrow3[..n], &sp, px);
+            assert!(
+                row3 == want && zrow3 == wz,
+                "case {case}: the eager loop differs"
             );
         }
     }

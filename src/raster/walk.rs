@@ -1,0 +1,273 @@
+//! The row walk of a screen-linear triangle, split from the span writing: the walker steps the
+//! edges and records each row's span, a batch of rows at a time, and hands the batch with the
+//! triangle's planes to a span writer ([`SpanSink`]) behind one indirect call.
+//!
+//! The walker depends on the attribute count only, not on the pixel format, the target or the
+//! shading: one walker serves every format, and only the span writers are instantiated per
+//! format. Split so, each loop has the registers to itself: the edge walk keeps both edges in
+//! registers, and the span writer computes a span's first values from the planes' low words
+//! ([`Wrap`]) with two multiply-adds each, so no value is stepped from row to row.
+
+use super::plane::{Plane, Stepper, Wrap};
+use super::setup::{setup_in, Setup};
+use super::span::{span, LinearSpan};
+use super::{RasterCfg, Shade};
+use crate::clip::ScreenVertex;
+use crate::target::{DepthBuffer, Pixel, Target};
+
+/// Rows per batch: S1's triangles span about 18 rows. (32 rows cleared the buffer with a
+/// library call per triangle.)
+const BATCH: usize = 16;
+
+/// A batch of a triangle's rows, for a span writer.
+pub(crate) struct Spans<'a, const N: usize> {
+    /// The first row.
+    pub(super) y0: i32,
+    /// Per row from `y0`: the first pixel in the low half, one past the last in the high
+    /// half; 0 for a row with no pixel.
+    pub(super) spans: &'a [u32],
+    /// The depth plane.
+    pub(super) z: Wrap,
+    /// The attribute planes.
+    pub(super) a: &'a [Wrap; N],
+}
+
+impl<const N: usize> Spans<'_, N> {
+    /// The span of row `y` from pixel `x0`: the planes' values there, packed by `shade`.
+    #[inline(always)]
+    pub(super) fn linear_span<P: Pixel, S: Shade<N, P>>(
+        &self,
+        shade: &S,
+        y: i32,
+        x0: u16,
+    ) -> LinearSpan<N> {
+        let x = i32::from(x0);
+        let (v, d) = shade.pack(self.a.map(|p| p.at(x, y)), self.a.map(|p| p.gx));
+        LinearSpan {
+            z: self.z.at(x, y),
+            dz: self.z.gx,
+            v,
+            d,
+            x0,
+            y: y as u16,
+        }
+    }
+}
+
+/// Writes the spans of a batch of rows.
+pub(super) trait SpanSink<const N: usize> {
+    fn spans(&mut self, s: &Spans<'_, N>);
+}
+
+/// Sets up a triangle (screen-linear attributes) within the rows `rows.0..rows.1` of an image
+/// `width` pixels wide and walks its rows into `sink`.
+#[inline(never)]
+pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
+    cfg: &R,
+    v: [&ScreenVertex<N>; 3],
+    rows: (i64, i64),
+    width: i32,
+    sink: &mut dyn SpanSink<N>,
+) {
+    let Some(Setup {
+        p,
+        order,
+        recip,
+        halves,
+        zplane,
+        ..
+    }) = setup_in(cfg, v, rows, width)
+    else {
+        return;
+    };
+    let a: [Wrap; N] = core::array::from_fn(|k| {
+        let a = order.map(|i| i64::from(v[i].attrs[k]));
+        Plane::new_wrap(p, a, &recip, cfg.sub_bits())
+    });
+    let z = zplane.wrap();
+    let mut buf = [0u32; BATCH];
+    let mut n = 0usize;
+    let mut y0 = 0i32;
+    let (mut cur_l, mut cur_r) = (None, None);
+    for &(from, to, left, right) in &halves {
+        cur_l = left.or(cur_l);
+        cur_r = right.or(cur_r);
+        // A half without both edges draws nothing (as in `rows_loop`); the halves are
+        // adjacent, so a batch begun in the upper one runs on into the lower.
+        let (Some(l), Some(r)) = (cur_l.as_mut(), cur_r.as_mut()) else {
+            continue;
+        };
+        if n == 0 {
+            y0 = from as i32;
+        }
+        let (mut el, mut er) = (*l, *r);
+        let (mut y, to) = (from as i32, to as i32);
+        while y < to {
+            // Rows up to the batch's end, in a loop of their own: no index to check per row.
+            let k = ((to - y) as usize).min(BATCH - n);
+            for b in buf[n..].iter_mut().take(k) {
+                let (lo, hi) = (el.q.max(0), er.q.min(width));
+                // Both within `0..=width`, which is a u16, when the span has a pixel.
+                *b = if lo < hi {
+                    lo as u32 | (hi as u32) << 16
+                } else {
+                    0
+                };
+                el.step();
+                er.step();
+            }
+            n += k;
+            y += k as i32;
+            if n == BATCH {
+                sink.spans(&Spans {
+                    y0,
+                    spans: &buf,
+                    z,
+                    a: &a,
+                });
+                y0 += BATCH as i32;
+                n = 0;
+            }
+        }
+        (*l, *r) = (el, er);
+    }
+    if n > 0 {
+        sink.spans(&Spans {
+            y0,
+            spans: &buf[..n.min(BATCH)],
+            z,
+            a: &a,
+        });
+    }
+}
+
+/// The span of a batch entry, if it has pixels.
+#[inline(always)]
+fn span_of(s: u32) -> Option<(u16, u16)> {
+    let (lo, hi) = (s as u16, (s >> 16) as u16);
+    (lo < hi).then_some((lo, hi))
+}
+
+/// Writes spans straight into a target's memory ([`Target::pixels_mut`]) and a depth
+/// buffer's ([`DepthBuffer::rows_mut`]): per row, one slice of each, bounds checked once.
+pub(super) struct Direct<'t, 's, P, S> {
+    pub(super) color: &'t mut [P],
+    /// The target's width and first row.
+    pub(super) cw: usize,
+    pub(super) c0: i32,
+    /// Without the depth test: empty.
+    pub(super) depth: &'t mut [u16],
+    pub(super) dw: usize,
+    pub(super) d0: i32,
+    pub(super) depth_test: bool,
+    pub(super) shade: &'s S,
+}
+
+impl<P: Pixel, S, const N: usize> SpanSink<N> for Direct<'_, '_, P, S>
+where
+    S: Shade<N, P>,
+{
+    fn spans(&mut self, s: &Spans<'_, N>) {
+        if self.depth_test {
+            self.write::<N, true>(s);
+        } else {
+            self.write::<N, false>(s);
+        }
+    }
+}
+
+impl<P: Pixel, S> Direct<'_, '_, P, S> {
+    #[inline(always)]
+    fn write<const N: usize, const DEPTH: bool>(&mut self, s: &Spans<'_, N>)
+    where
+        S: Shade<N, P>,
+    {
+        // The set-up keeps rows within both buffers'.
+        let (Ok(rc), Ok(rd)) = (
+            usize::try_from(s.y0 - self.c0),
+            usize::try_from(s.y0 - self.d0),
+        ) else {
+            return;
+        };
+        let (mut co, mut zo) = (rc * self.cw, rd * self.dw);
+        for (y, &e) in (s.y0..).zip(s.spans) {
+            if let Some((lo, hi)) = span_of(e) {
+                let (l, h) = (usize::from(lo), usize::from(hi));
+                let zrow = if DEPTH {
+                    self.depth.get_mut(zo + l..zo + h)
+                } else {
+                    Some(&mut [][..])
+                };
+                if let (Some(row), Some(zrow)) = (self.color.get_mut(co + l..co + h), zrow) {
+                    self.shade.plane_span::<DEPTH>(row, zrow, s, y, lo);
+                }
+            }
+            co += self.cw;
+            zo += self.dw;
+        }
+    }
+}
+
+/// Writes spans through the [`Target`] methods, one row at a time ([`span`]): targets without
+/// memory, or that record the rows written.
+pub(super) struct Each<'a, 'd, R, T, S> {
+    pub(super) cfg: &'a R,
+    pub(super) target: &'a mut T,
+    pub(super) depth: &'a mut DepthBuffer<'d>,
+    pub(super) shade: &'a S,
+}
+
+impl<R: RasterCfg, T: Target, S, const N: usize> SpanSink<N> for Each<'_, '_, R, T, S>
+where
+    S: Shade<N, T::Pixel>,
+{
+    fn spans(&mut self, s: &Spans<'_, N>) {
+        let d = s.a.map(|p| p.gx);
+        for (y, &e) in (s.y0..).zip(s.spans) {
+            if let Some((lo, hi)) = span_of(e) {
+                let x = i32::from(lo);
+                let mut st = Fixed {
+                    v: s.a.map(|p| p.at(x, y)),
+                    d,
+                };
+                span(
+                    self.cfg,
+                    y as u16,
+                    lo,
+                    hi,
+                    s.z.at(x, y),
+                    s.z.gx,
+                    &mut st,
+                    self.target,
+                    self.depth,
+                    self.shade,
+                );
+            }
+        }
+    }
+}
+
+/// A span's values from its first pixel, stepped by constant increments.
+struct Fixed<const N: usize> {
+    v: [i32; N],
+    d: [i32; N],
+}
+
+impl<const N: usize> Stepper<N> for Fixed<N> {
+    fn row(&mut self, _x: i32, _y: i32, _dx: i32, _first: bool) {}
+    fn begin_span(&mut self, _len: i32) {}
+    #[inline(always)]
+    fn current(&self) -> &[i32; N] {
+        &self.v
+    }
+    #[inline(always)]
+    fn step(&mut self) {
+        for k in 0..N {
+            self.v[k] = self.v[k].wrapping_add(self.d[k]);
+        }
+    }
+    #[inline(always)]
+    fn linear_step(&self) -> Option<[i32; N]> {
+        Some(self.d)
+    }
+}
