@@ -128,22 +128,23 @@ pub(crate) fn triangle<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::P
         i64::from(tr.start.max(dr.start)),
         i64::from(tr.end.min(dr.end)),
     );
-    let (tw, dw) = (target.width(), depth.width());
-    let width = i32::from(tw.min(dw));
+    let tw = target.width();
+    let width = i32::from(tw.min(depth.width()));
     let depth_test = cfg.depth_test();
-    if T::HAS_MEMORY && (!depth_test || depth.rows_mut().is_some()) {
+    if T::HAS_MEMORY {
         if let Some(color) = target.pixels_mut() {
-            let zs = if depth_test {
-                depth.rows_mut().unwrap_or_default()
+            // Without the depth test no depth is read: an empty row (see `linear_span`).
+            let (zs, stride) = if depth_test {
+                depth.rows_mut()
             } else {
-                &mut []
+                (&mut [][..], 0)
             };
             let mut sink = walk::Direct {
                 color,
                 cw: usize::from(tw),
                 c0: i32::from(tr.start),
                 depth: zs,
-                dw: usize::from(dw),
+                dw: stride,
                 d0: i32::from(dr.start),
                 depth_test,
                 shade,

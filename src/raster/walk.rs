@@ -157,6 +157,8 @@ pub(super) struct Direct<'t, 's, P, S> {
     pub(super) c0: i32,
     /// Without the depth test: empty.
     pub(super) depth: &'t mut [u16],
+    /// Its stride: 0 where every row shares one ([`DepthBuffer::shared_row`]), as
+    /// [`DepthBuffer::span_mut`] has it.
     pub(super) dw: usize,
     pub(super) d0: i32,
     pub(super) depth_test: bool,

@@ -331,13 +331,15 @@ impl<P: Pixel, const TRACK: bool> Target for Framebuffer<'_, P, TRACK> {
         Some(s)
     }
     /// The held rows, unless rows written are recorded (`TRACK`): that takes a mark per span.
+    /// (Always `Some` otherwise, so that the row-by-row path is not linked.)
     #[inline]
     fn pixels_mut(&mut self) -> Option<&mut [P]> {
         if TRACK {
             return None;
         }
         let n = usize::from(self.width) * usize::from(self.rows.end - self.rows.start);
-        self.data.get_mut(..n)
+        let len = self.data.len();
+        Some(&mut self.data[..n.min(len)])
     }
     fn fill_run(&mut self, y: u16, x: u16, len: u16, pixel: P) {
         if let Some(r) = self.row(y) {
@@ -478,15 +480,19 @@ impl<'a> DepthBuffer<'a> {
         self.data.get(i).copied()
     }
 
-    /// Every held row, row-major, [`DepthBuffer::width`] values a row; `None` for a buffer
-    /// whose rows share one ([`DepthBuffer::shared_row`]) or that has no memory.
+    /// Every held row, row-major, and the elements from one row to the next: the stride
+    /// (0 for [`DepthBuffer::shared_row`], whose rows are its one row; an empty slice for a
+    /// buffer without memory).
     #[inline]
-    pub(crate) fn rows_mut(&mut self) -> Option<&mut [u16]> {
-        if self.stride == 0 {
-            return None;
-        }
-        let n = usize::from(self.width) * usize::from(self.rows.end - self.rows.start);
-        self.data.get_mut(..n)
+    pub(crate) fn rows_mut(&mut self) -> (&mut [u16], usize) {
+        let h = if self.stride == 0 {
+            1
+        } else {
+            self.rows.end - self.rows.start
+        };
+        let n = usize::from(self.width) * usize::from(h);
+        let len = self.data.len();
+        (&mut self.data[..n.min(len)], usize::from(self.stride))
     }
 
     /// Values `x0..x1` of row `y`.
