@@ -39,6 +39,9 @@ use embedded_graphics_core::pixelcolor::{IntoStorage, Rgb565, RgbColor};
 use microshade::geometry::Mesh;
 use microshade::light::{Attenuation, Light, LightModel, Lighting, Material, Spot};
 use microshade::math::{Rgb, Vec3};
+use microshade::pipeline::config::{
+    Config as PipelineConfig, Depth, DepthLess, Directional, Fixed, Gouraud, Linear, NoDepth,
+};
 use microshade::pipeline::{
     ActiveTriangle, BandWalker, CachedVertex, Cull, DrawStats, FrameVertex, GouraudVertex,
     GouraudVertexNoDepth, Interpolation, PhongEval, Renderer, Shading,
@@ -75,7 +78,7 @@ pub const FILL_TRIANGLES: [[u16; 3]; 2] = [[0, 1, 2], [0, 2, 3]];
 /// definition's own generator (`ref/s1_mesh.py`) so that the firmware reads them from flash:
 /// [`spheres::S1_POSITIONS`] and [`spheres::S1_TRIANGLES`] are S1 (the host tests compare them
 /// with `ref/S1_sphere.obj` and with `microshade::geometry::shapes::uv_sphere`);
-/// `COARSE_*` (12 × 6) is the small sphere of the 16 KiB `microbit` harness.
+/// `COARSE_*` (12 × 6) is the small sphere of the `coarse` scenes (the old band path).
 #[allow(clippy::large_const_arrays)]
 pub mod spheres {
     use microshade::math::Vec3;
@@ -154,7 +157,8 @@ pub enum Scene {
     /// S1's scene with the coarse 12 × 6 sphere, whole frame (the reference of
     /// [`Scene::CoarseBand4`]).
     Coarse,
-    /// The coarse sphere in 60 bands of 4 rows: the scene of the `microbit` harness.
+    /// The coarse sphere in 60 bands of 4 rows through `draw_processed` per band (the old band
+    /// path, which re-culls every triangle in every band).
     CoarseBand4,
     /// A two-triangle quad filling the screen, flat (variants only): the span loop's cost per
     /// pixel, with the set-up spread over 57 600 pixels.
@@ -595,7 +599,7 @@ pub struct Buffers<'a> {
     pub frame_cache_nodepth: &'a mut [GouraudVertexNoDepth],
     /// The prepared frames' bins: [`S1_BIN_ENTRIES`] for 8-row bands.
     pub bins: &'a mut [u16],
-    /// The triangles a band walker carries: [`S1_ACTIVE`] for 8-row bands.
+    /// The triangles a band walker holds: [`S1_ACTIVE_SLOTS`] for S1's bands.
     pub active: &'a mut [ActiveTriangle],
 }
 
@@ -605,8 +609,14 @@ pub const S1_VISIBLE: usize = 264;
 /// Bin entries of S1 prepared for 8-row bands: one per visible triangle, two per band, one.
 pub const S1_BIN_ENTRIES: usize = S1_VISIBLE + 2 * (HEIGHT as usize).div_ceil(8) + 1;
 
-/// The most triangles S1 carries across an 8-row band boundary (60-row bands: 23).
+/// The most triangles a band walker holds at once for S1 in 8-row bands
+/// (`BandWalker::peak`: those carried across a band boundary and the one being set up), as
+/// measured; the host tests pin it.
 pub const S1_ACTIVE: usize = 26;
+
+/// The walker entries the firmware gives S1's bands: the measured [`S1_ACTIVE`] and a margin
+/// of four (15 %); past them `draw_band` fails with `ActiveFull` (the scene's `Draw` error).
+pub const S1_ACTIVE_SLOTS: usize = S1_ACTIVE + 4;
 
 /// The bytes of `pixels` colour and depth values and `vertices` cache entries.
 fn buffer_bytes(pixels: usize, vertices: usize) -> u32 {
@@ -625,6 +635,30 @@ pub fn run<C: Clock>(
     buf: &mut Buffers<'_>,
     clock: &mut C,
 ) -> Result<Measure, BenchError> {
+    run_in::<false, C>(scene, buf, clock)
+}
+
+/// [`run`], but the scenes drawn from a prepared frame through a renderer of fixed
+/// configuration, `Fixed<Gouraud, Linear, D, Directional>` (`D`: the scene's depth test), as a
+/// 16 KiB firmware would draw them: it links and stacks only that path, with the same pixels
+/// as the run-time renderer (`tests/config.rs` of the library). The `microbit` harness runs
+/// [`Scene::S1Band8NoDepth`] so.
+#[inline(never)]
+pub fn run_fixed<C: Clock>(
+    scene: Scene,
+    buf: &mut Buffers<'_>,
+    clock: &mut C,
+) -> Result<Measure, BenchError> {
+    run_in::<true, C>(scene, buf, clock)
+}
+
+/// [`run`] (`FIXED`: [`run_fixed`]).
+#[inline(always)]
+fn run_in<const FIXED: bool, C: Clock>(
+    scene: Scene,
+    buf: &mut Buffers<'_>,
+    clock: &mut C,
+) -> Result<Measure, BenchError> {
     let (positions, triangles) = scene.sphere();
     // The cost of reading the clock, subtracted from every region.
     let overhead = {
@@ -632,8 +666,25 @@ pub fn run<C: Clock>(
         let b = clock.now();
         b - a
     };
-    let mut m = Measure::default();
     let mesh = Mesh::new(positions, positions, triangles).map_err(|_| BenchError::Mesh)?;
+    match scene.prepared() {
+        Some(with_depth) => run_prepared::<FIXED, C>(scene, with_depth, mesh, buf, clock, overhead),
+        None => run_whole(scene, mesh, buf, clock, overhead),
+    }
+}
+
+/// A scene drawn through `process` and `draw_processed`: whole, or in bands that re-cull
+/// every triangle. Out of line, as [`run_prepared`] is.
+#[inline(never)]
+fn run_whole<C: Clock>(
+    scene: Scene,
+    mesh: Mesh<'_>,
+    buf: &mut Buffers<'_>,
+    clock: &mut C,
+    overhead: u64,
+) -> Result<Measure, BenchError> {
+    let positions = mesh.positions();
+    let mut m = Measure::default();
 
     let (model, lights, material) = (light_model(), [light()], material());
     let t0 = clock.now();
@@ -643,41 +694,13 @@ pub fn run<C: Clock>(
     let lighting = lighting.map_err(|_| BenchError::Lighting)?;
 
     let t0 = clock.now();
-    let r = Renderer::new(&lighting, WIDTH, HEIGHT).map(|mut r| {
-        r.set_modelview(Mat4::translate(Vec3::from_bits(0, 0, -3 << 16)));
-        r.projection = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
-        r.shading = scene.shading();
-        r
-    });
+    let r = renderer(&lighting, scene);
     let t1 = clock.now();
     m.setup = (t1 - t0).saturating_sub(overhead);
     let r = r.map_err(|_| BenchError::Renderer)?;
 
     let mut covered = 0u32;
     let mut hash = FNV_OFFSET;
-    if let Some(with_depth) = scene.prepared() {
-        let mut r = r;
-        r.depth_test = with_depth;
-        let rows = scene.band_rows().unwrap_or(HEIGHT);
-        let n = positions.len();
-        let b = Band {
-            color: &mut *buf.color,
-            depth: &mut *buf.depth,
-            bins: &mut *buf.bins,
-            active: &mut *buf.active,
-        };
-        let m = if with_depth {
-            let cache = buf.frame_cache.get_mut(..n).ok_or(BenchError::Buffer)?;
-            banded(&r, mesh, rows, cache, b, clock, overhead, m)?
-        } else {
-            let cache = buf
-                .frame_cache_nodepth
-                .get_mut(..n)
-                .ok_or(BenchError::Buffer)?;
-            banded(&r, mesh, rows, cache, b, clock, overhead, m)?
-        };
-        return Ok(m);
-    }
     let cache = buf
         .cache
         .get_mut(..positions.len())
@@ -741,6 +764,123 @@ pub fn run<C: Clock>(
     Ok(m)
 }
 
+/// The scenes' renderer: S1's camera and viewport, `scene`'s shading, the run-time
+/// configuration.
+fn renderer<'l>(
+    lighting: &'l Lighting<LIGHTS>,
+    scene: Scene,
+) -> Result<Renderer<'l, LIGHTS>, microshade::pipeline::RenderError> {
+    Renderer::new(lighting, WIDTH, HEIGHT).map(|mut r| {
+        r.set_modelview(Mat4::translate(Vec3::from_bits(0, 0, -3 << 16)));
+        r.projection = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
+        r.shading = scene.shading();
+        r
+    })
+}
+
+/// `Lighting::prepare_into`, out of line: the light being prepared then takes stack only
+/// while it is.
+#[inline(never)]
+fn prepare_into(
+    lighting: &mut Lighting<LIGHTS>,
+    model: &LightModel,
+    lights: &[Light],
+    material: &Material,
+) -> Result<(), microshade::light::LightError> {
+    lighting.prepare_into(model, lights, material)
+}
+
+/// A scene drawn from a prepared frame ([`Scene::prepared`]), out of line so that the
+/// whole-frame path's values take none of its stack. The lighting is prepared in place
+/// (`prepare_into`: one `Lighting` on the stack, no moves of it).
+#[inline(never)]
+fn run_prepared<const FIXED: bool, C: Clock>(
+    scene: Scene,
+    with_depth: bool,
+    mesh: Mesh<'_>,
+    buf: &mut Buffers<'_>,
+    clock: &mut C,
+    overhead: u64,
+) -> Result<Measure, BenchError> {
+    let mut m = Measure::default();
+    let (model, lights, material) = (light_model(), [light()], material());
+    let mut lighting = Lighting::<LIGHTS>::empty();
+    let t0 = clock.now();
+    let done = prepare_into(&mut lighting, &model, &lights, &material);
+    let t1 = clock.now();
+    m.prepare = (t1 - t0).saturating_sub(overhead);
+    done.map_err(|_| BenchError::Lighting)?;
+    let rows = scene.band_rows().unwrap_or(HEIGHT);
+    let n = mesh.positions().len();
+    let b = Band {
+        color: &mut *buf.color,
+        depth: &mut *buf.depth,
+        bins: &mut *buf.bins,
+        active: &mut *buf.active,
+    };
+    if FIXED {
+        return if with_depth {
+            let cache = buf.frame_cache.get_mut(..n).ok_or(BenchError::Buffer)?;
+            banded_fixed::<DepthLess, _, _>(&lighting, mesh, rows, cache, b, clock, overhead, m)
+        } else {
+            let cache = buf
+                .frame_cache_nodepth
+                .get_mut(..n)
+                .ok_or(BenchError::Buffer)?;
+            banded_fixed::<NoDepth, _, _>(&lighting, mesh, rows, cache, b, clock, overhead, m)
+        };
+    }
+    let t0 = clock.now();
+    let r = renderer(&lighting, scene).map(|mut r| {
+        r.depth_test = with_depth;
+        r
+    });
+    let t1 = clock.now();
+    m.setup = (t1 - t0).saturating_sub(overhead);
+    let r = r.map_err(|_| BenchError::Renderer)?;
+    if with_depth {
+        let cache = buf.frame_cache.get_mut(..n).ok_or(BenchError::Buffer)?;
+        banded(&r, true, mesh, rows, cache, b, clock, overhead, m)
+    } else {
+        let cache = buf
+            .frame_cache_nodepth
+            .get_mut(..n)
+            .ok_or(BenchError::Buffer)?;
+        banded(&r, false, mesh, rows, cache, b, clock, overhead, m)
+    }
+}
+
+/// [`banded`] through `Fixed<Gouraud, Linear, D, Directional>` (S1's configuration, depth
+/// test `D`), the renderer made in place.
+#[allow(clippy::too_many_arguments)]
+fn banded_fixed<D: Depth, V: FrameVertex, C: Clock>(
+    lighting: &Lighting<LIGHTS>,
+    mesh: Mesh<'_>,
+    rows: u16,
+    cache: &mut [V],
+    b: Band<'_>,
+    clock: &mut C,
+    overhead: u64,
+    mut m: Measure,
+) -> Result<Measure, BenchError> {
+    let t0 = clock.now();
+    let f = Renderer::with_config(
+        lighting,
+        WIDTH,
+        HEIGHT,
+        Fixed::<Gouraud, Linear, D, Directional>::NEW,
+    );
+    let mut f = match f {
+        Ok(f) => f,
+        Err(_) => return Err(BenchError::Renderer),
+    };
+    f.set_modelview(Mat4::translate(Vec3::from_bits(0, 0, -3 << 16)));
+    f.projection = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
+    let t1 = clock.now();
+    m.setup = (t1 - t0).saturating_sub(overhead);
+    banded(&f, D::TEST, mesh, rows, cache, b, clock, overhead, m)
+}
+
 /// The buffers of a banded frame besides its vertex cache.
 struct Band<'a> {
     color: &'a mut [Rgb565],
@@ -754,8 +894,9 @@ struct Band<'a> {
 /// depth test is on.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
-fn banded<V: FrameVertex, C: Clock>(
-    r: &Renderer<'_, LIGHTS>,
+fn banded<V: FrameVertex, C: Clock, K: PipelineConfig>(
+    r: &Renderer<'_, LIGHTS, 128, K>,
+    depth_test: bool,
     mesh: Mesh<'_>,
     rows: u16,
     cache: &mut [V],
@@ -767,7 +908,7 @@ fn banded<V: FrameVertex, C: Clock>(
     let pixels = usize::from(WIDTH) * usize::from(rows);
     let color = buf.color.get_mut(..pixels).ok_or(BenchError::Buffer)?;
     let mut fb = Framebuffer::band(color, WIDTH, 0..rows).map_err(|_| BenchError::Buffer)?;
-    let mut zb = if r.depth_test {
+    let mut zb = if depth_test {
         let depth = buf.depth.get_mut(..pixels).ok_or(BenchError::Buffer)?;
         Some(DepthBuffer::new(depth, WIDTH, 0..rows).map_err(|_| BenchError::Buffer)?)
     } else {
@@ -802,7 +943,7 @@ fn banded<V: FrameVertex, C: Clock>(
     m.frame = m.clear + m.vertex + m.raster;
     m.stats = frame.stats();
     m.active = walker.peak() as u32;
-    let depth_bytes = if r.depth_test { pixels * 2 } else { 0 };
+    let depth_bytes = if depth_test { pixels * 2 } else { 0 };
     let bytes = pixels * core::mem::size_of::<Rgb565>()
         + depth_bytes
         + cache_bytes

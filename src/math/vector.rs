@@ -63,8 +63,9 @@ impl V3 {
     }
 }
 
-/// Intervals of the inverse square root table over μ in [1, 4].
-const ISQRT_STEPS: usize = 192;
+/// Intervals of the inverse square root table over μ in [1, 4], and 16 beyond, to 4.25,
+/// for [`inv_len_near_unit`].
+const ISQRT_STEPS: usize = 192 + 16;
 
 /// `1/√μ` in Q24 at μ = 1 + i/64.
 static ISQRT: [u32; ISQRT_STEPS + 1] = isqrt_table();
@@ -136,6 +137,27 @@ fn inv_len(sq: u32) -> u32 {
     (g + (1 << (7 + j))) >> (8 + j)
 }
 
+/// Squared lengths (Q30) up to which [`inv_len_near_unit`] applies: 2³⁰ + 2²⁶ (`|v|` just
+/// above 1.03).
+pub(crate) const NEAR_UNIT_MAX: u32 = (1 << 30) + (1 << 26);
+
+/// `2³⁰/√sq` for the squared lengths of interpolated unit normals, `sq` in
+/// [2²⁸, [`NEAR_UNIT_MAX`]) (the caller checks; 0 outside): [`inv_len`]'s value below 2³⁰,
+/// and above it the same interpolation carried on over the table's last entries rather than
+/// the coarser scaled branch. One path without selects: interpolated unit normals are never
+/// longer than 1 but by rounding, and those at a triangle's corners often are, just.
+#[inline(always)]
+pub(crate) fn inv_len_near_unit(sq: u32) -> u32 {
+    let idx = ((sq >> 22) as usize).wrapping_sub(64);
+    let frac = (sq >> 8) & 0x3FFF;
+    let (a, b) = match ISQRT.get(idx..idx.wrapping_add(2)) {
+        Some(&[a, b]) => (a, b),
+        _ => return 0,
+    };
+    let g = a - (((a - b) * frac + (1 << 13)) >> 14);
+    (g + (1 << 7)) >> 8
+}
+
 #[inline(always)]
 fn unit(sc: &Scaled, r: u32) -> V3 {
     // |v_i| ≤ |v| and r ≈ 2^30/|v|: every product is at most 2^30.
@@ -190,6 +212,44 @@ pub(crate) fn normalize_with_length(v: V3) -> (V3, Fx, Fx) {
     }
 }
 
+/// [`normalize`] as a `const fn`, for preparation in `const` context (the lighting of a scene
+/// fixed at build time): the same steps with `const` operations, kept apart so that the
+/// per-point code is not touched (`normalize_const_equals_normalize` compares the two).
+pub(crate) const fn normalize_const(v: V3) -> V3 {
+    let (ax, ay, az) = (v.x.unsigned_abs(), v.y.unsigned_abs(), v.z.unsigned_abs());
+    let m = if ax > ay { ax } else { ay };
+    let m = if m > az { m } else { az };
+    if m == 0 {
+        return V3::ZERO;
+    }
+    let s = bit_length(m) as i32 - 15;
+    let v = if s > 0 {
+        let s = s as u32;
+        V3::new(shr_round(v.x, s), shr_round(v.y, s), shr_round(v.z, s))
+    } else {
+        let s = (-s) as u32;
+        V3::new(v.x << s, v.y << s, v.z << s)
+    };
+    let sq = (v.x * v.x) as u32 + (v.y * v.y) as u32 + (v.z * v.z) as u32;
+    // inv_len
+    let j = (sq >> 30 != 0) as u32;
+    let mm = sq >> (2 * j);
+    let idx = ((mm >> 22) - 64) as usize;
+    let frac = (mm >> 8) & 0x3FFF;
+    let r = if idx >= ISQRT_STEPS {
+        0
+    } else {
+        let (a, b) = (ISQRT[idx], ISQRT[idx + 1]);
+        let g = a - (((a - b) * frac + (1 << 13)) >> 14);
+        (g + (1 << (7 + j))) >> (8 + j)
+    } as i32;
+    V3::new(
+        (v.x * r + (1 << 14)) >> 15,
+        (v.y * r + (1 << 14)) >> 15,
+        (v.z * r + (1 << 14)) >> 15,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -210,6 +270,25 @@ mod tests {
             worst = worst.max((r / exact - 1.0).abs());
         }
         assert!(worst < 4e-5, "worst relative error {worst}");
+    }
+
+    #[test]
+    fn near_unit_inverse_length_is_inv_len_below_one() {
+        let mut worst = 0f64;
+        for sq in ((1u32 << 28)..NEAR_UNIT_MAX)
+            .step_by(997)
+            .chain([(1 << 30) - 1])
+        {
+            let r = inv_len_near_unit(sq);
+            if sq < 1 << 30 {
+                assert_eq!(r, inv_len(sq), "{sq}");
+            }
+            let exact = 2f64.powi(30) / (sq as f64).sqrt();
+            worst = worst.max((r as f64 / exact - 1.0).abs());
+        }
+        assert!(worst < 4e-5, "worst relative error {worst}");
+        assert_eq!(inv_len_near_unit((1 << 28) - 1), 0);
+        assert_eq!(inv_len_near_unit(NEAR_UNIT_MAX), 0);
     }
 
     #[test]
@@ -242,6 +321,35 @@ mod tests {
         }
         assert!(worst_len < 8e-5, "length error {worst_len}");
         assert!(worst_dir < 8e-5, "direction error {worst_dir}");
+    }
+
+    #[test]
+    fn normalize_const_equals_normalize() {
+        let mut st = 0x5eed_u64;
+        let check = |v: V3| assert_eq!(normalize_const(v), normalize(v), "{v:?}");
+        for e in [
+            i32::MIN,
+            i32::MAX,
+            0,
+            1,
+            -1,
+            1 << 15,
+            -(1 << 15),
+            3,
+            46341,
+            -46341,
+        ] {
+            check(V3::new(e, 0, 0));
+            check(V3::new(e, e, e));
+            check(V3::new(1, e, e.wrapping_neg()));
+        }
+        for _ in 0..200_000 {
+            let r = next(&mut st);
+            // Every scale: components cut to a random bit length.
+            let b = (r % 32) as u32;
+            let mut c = |k: u32| ((next(&mut st) as i32) >> (31 - b)) ^ (k as i32 & 1);
+            check(V3::new(c(1), c(2), c(3)));
+        }
     }
 
     #[test]

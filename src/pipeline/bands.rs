@@ -40,6 +40,13 @@ pub trait FrameVertex: Copy + Default {
     fn corner(&self) -> Option<(i32, i32)>;
     /// Back to the vertex stage's form (what the form does not hold is zero).
     fn unpack(&self) -> CachedVertex;
+    /// Sets the vertex stage's attributes of the vertex (its colours, for Gouraud).
+    fn set_attrs(&mut self, attrs: &[i32; 6]);
+    /// Marks the vertex as used by no drawn triangle (yet), with a value no vertex stage
+    /// gives; [`FrameVertex::set_attrs`] clears the mark.
+    fn mark_unused(&mut self);
+    /// Whether the vertex carries the mark of [`FrameVertex::mark_unused`].
+    fn unused(&self) -> bool;
 }
 
 impl FrameVertex for CachedVertex {
@@ -58,7 +65,25 @@ impl FrameVertex for CachedVertex {
     fn unpack(&self) -> CachedVertex {
         *self
     }
+    #[inline(always)]
+    fn set_attrs(&mut self, attrs: &[i32; 6]) {
+        self.attrs = *attrs;
+    }
+    #[inline(always)]
+    fn mark_unused(&mut self) {
+        // Lit colours are Q15 levels, never negative.
+        self.attrs[0] = UNUSED_ATTR;
+    }
+    #[inline(always)]
+    fn unused(&self) -> bool {
+        self.attrs[0] == UNUSED_ATTR
+    }
 }
+
+/// The mark of an unused general vertex (a lit colour is never negative).
+const UNUSED_ATTR: i32 = i32::MIN;
+/// The mark of an unused compact vertex (a Q15 colour is at most 2¹⁵).
+const UNUSED_C: u16 = u16::MAX;
 
 /// A Gouraud vertex in 14 bytes: screen position (16 bits each), depth (22 bits) and the
 /// front colour (Q15, 16 bits a channel), for one-sided lighting and screen-linear
@@ -117,8 +142,8 @@ fn corner16(v: &CachedVertex) -> Option<(i16, i16)> {
 }
 
 /// The front colour in 16 bits a channel (Q15 colours lie in `0..=2¹⁵`).
-fn colour16(v: &CachedVertex) -> [u16; 3] {
-    [0, 1, 2].map(|i| v.attrs[i].clamp(0, 1 << 15) as u16)
+fn colour16(attrs: &[i32; 6]) -> [u16; 3] {
+    [0, 1, 2].map(|i| attrs[i].clamp(0, 1 << 15) as u16)
 }
 
 /// A vertex with `(x, y, z)` on screen and front colour `c`, lit one-sided.
@@ -156,7 +181,7 @@ impl FrameVertex for GouraudVertex {
                 y,
                 z_lo: z as u16,
                 z_hi: (z >> 16) as u16,
-                c: colour16(v),
+                c: colour16(&v.attrs),
             },
             _ => GouraudVertex {
                 z_hi: 1 << 15,
@@ -173,6 +198,18 @@ impl FrameVertex for GouraudVertex {
         let z = i32::from(self.z_hi & 63) << 16 | i32::from(self.z_lo);
         gouraud_cached(self.x, self.y, z, self.c)
     }
+    #[inline(always)]
+    fn set_attrs(&mut self, attrs: &[i32; 6]) {
+        self.c = colour16(attrs);
+    }
+    #[inline(always)]
+    fn mark_unused(&mut self) {
+        self.c[0] = UNUSED_C;
+    }
+    #[inline(always)]
+    fn unused(&self) -> bool {
+        self.c[0] == UNUSED_C
+    }
 }
 
 impl FrameVertex for GouraudVertexNoDepth {
@@ -185,7 +222,7 @@ impl FrameVertex for GouraudVertexNoDepth {
             Some((x, y)) => GouraudVertexNoDepth {
                 x,
                 y,
-                c: colour16(v),
+                c: colour16(&v.attrs),
             },
             None => GouraudVertexNoDepth {
                 x: i16::MIN,
@@ -200,6 +237,18 @@ impl FrameVertex for GouraudVertexNoDepth {
     #[inline(always)]
     fn unpack(&self) -> CachedVertex {
         gouraud_cached(self.x, self.y, 0, self.c)
+    }
+    #[inline(always)]
+    fn set_attrs(&mut self, attrs: &[i32; 6]) {
+        self.c = colour16(attrs);
+    }
+    #[inline(always)]
+    fn mark_unused(&mut self) {
+        self.c[0] = UNUSED_C;
+    }
+    #[inline(always)]
+    fn unused(&self) -> bool {
+        self.c[0] == UNUSED_C
     }
 }
 
@@ -293,7 +342,9 @@ impl ActiveTriangle {
 const NIL: u16 = u16::MAX;
 
 /// The state of one core drawing bands of a [`Frame`]: the triangles that continue below the
-/// band last drawn, in mesh order, in a caller-provided buffer (at most 65 535 entries).
+/// band last drawn, in mesh order, in a caller-provided buffer (at most 65 535 entries). A
+/// triangle is set up in place in a free entry, so the buffer holds those carried from the
+/// band above and one more, the triangle being set up.
 pub struct BandWalker<'s> {
     slots: &'s mut [ActiveTriangle],
     head: u16,
@@ -304,7 +355,8 @@ pub struct BandWalker<'s> {
 }
 
 impl<'s> BandWalker<'s> {
-    /// A walker holding up to `slots.len()` triangles at a time between bands.
+    /// A walker holding up to `slots.len()` triangles at a time (carried between bands, or
+    /// being set up).
     pub fn new(slots: &'s mut [ActiveTriangle]) -> Self {
         let n = slots.len().min(usize::from(NIL));
         let slots = &mut slots[..n];
@@ -332,7 +384,8 @@ impl<'s> BandWalker<'s> {
         self.next_band = 0;
     }
 
-    /// The most triangles held at once since the walker was made: the buffer a frame needs.
+    /// The most triangles held at once since the walker was made (those carried and the one
+    /// being set up): the buffer a frame needs.
     pub fn peak(&self) -> usize {
         usize::from(self.peak)
     }
@@ -390,11 +443,10 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         let Some(cache) = cache.get_mut(..n) else {
             return Err(RenderError::CacheTooSmall { needed: n, given });
         };
-        let plan = VertexPlan::new(&self.modelview, &self.projection);
-        for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
-            *c = V::pack(&self.vertex(p, nr, plan));
-        }
-        let verts: &'f [V] = cache;
+        // With Gouraud lighting, positions first and only the vertices of binned triangles
+        // lit (as `process` does for the whole frame): the others are never read.
+        let light_later = !self.config.unlit() && self.config.shading() == Shading::Gouraud;
+        self.pack_vertices(mesh, cache, light_later);
 
         // Culling, and a count per band.
         let nb = usize::from(bands) + 1;
@@ -405,7 +457,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         let mut count = 0usize;
         for (t, tri) in mesh.triangles().iter().enumerate() {
             stats.triangles += 1;
-            let Some((band, back)) = self.classify(verts, *tri, band_rows, &mut stats) else {
+            let Some((band, back)) = self.classify(cache, *tri, band_rows, &mut stats) else {
                 continue;
             };
             if let Some(e) = entries.get_mut(count) {
@@ -420,6 +472,10 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         if needed > given {
             return Err(RenderError::BinsTooSmall { needed, given });
         }
+        if light_later {
+            self.light_binned(mesh, cache, &entries[..count]);
+        }
+        let verts: &'f [V] = cache;
         // Counts to offsets (`starts[b]`: the first entry of band `b`).
         let mut sum = 0u16;
         for s in starts.iter_mut() {
@@ -465,6 +521,60 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             height,
             stats,
         })
+    }
+
+    /// The vertex stage of a prepared frame, into `cache`.
+    // Out of line: the vertex stage's stack (lighting included) is then not part of the frame
+    // that draws the bands.
+    #[inline(never)]
+    fn pack_vertices<V: FrameVertex>(&self, mesh: Mesh<'_>, cache: &mut [V], positions: bool) {
+        let plan = VertexPlan::new(&self.modelview, &self.projection);
+        if positions {
+            for (c, &p) in cache.iter_mut().zip(mesh.positions()) {
+                let (code, screen) = self.screen_of(self.eye_of(p.bits(), plan), plan);
+                let v = CachedVertex {
+                    screen,
+                    code,
+                    attrs: [0; 6],
+                };
+                *c = V::pack(&v);
+                c.mark_unused();
+            }
+            return;
+        }
+        for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
+            *c = V::pack(&self.vertex(p, nr, plan));
+        }
+    }
+
+    /// Lights the vertices of the binned triangles `entries` (their marks cleared first), and
+    /// gives the others zero colours, as the vertex stage of [`Renderer::process`] does.
+    #[inline(never)]
+    fn light_binned<V: FrameVertex>(&self, mesh: Mesh<'_>, cache: &mut [V], entries: &[u16]) {
+        for &e in entries {
+            let Some(tri) = mesh.triangles().get(usize::from(e & !BACK)) else {
+                continue;
+            };
+            for &i in tri {
+                if let Some(v) = cache.get_mut(usize::from(i)) {
+                    v.set_attrs(&[0; 6]);
+                }
+            }
+        }
+        let plan = VertexPlan::new(&self.modelview, &self.projection);
+        let uses_eye = self.lighting.needs_position();
+        for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
+            if c.unused() {
+                c.set_attrs(&[0; 6]);
+                continue;
+            }
+            let eye = if uses_eye {
+                self.eye_of(p.bits(), plan)
+            } else {
+                crate::math::V3::ZERO
+            };
+            c.set_attrs(&self.attrs_of(eye, self.normals.apply(nr.bits())));
+        }
     }
 
     /// Culls one triangle of a prepared frame: its band and whether it is back-facing, or
@@ -530,8 +640,9 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
     /// the bands above. Both must hold the band's rows ([`Frame::rows`]), and every band must
     /// be drawn with the same renderer state and pixel format. A walker draws bands in
     /// increasing order, stepping the rows of any it skips; a band above the last one drawn
-    /// starts the walk again from the top. `Err(RenderError::ActiveFull)` if more triangles
-    /// continue below a band than the walker holds (the band is then incomplete).
+    /// starts the walk again from the top. `Err(RenderError::ActiveFull)` if a triangle is to be
+    /// set up while every entry of the walker holds one carried from above (the band is then
+    /// incomplete).
     pub fn draw_band<V: FrameVertex, T: Target>(
         &self,
         frame: &Frame<'_, V>,
@@ -573,6 +684,9 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
     }
 
     /// One band: the active triangles and the band's own, merged in mesh order.
+    // Out of line, once per band: the caller's values (the frame's preparation among them)
+    // then take none of the stack below it.
+    #[inline(never)]
     fn band_pass<V: FrameVertex, T: Target>(
         &self,
         frame: &Frame<'_, V>,
@@ -594,27 +708,29 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             };
             if take_new {
                 let Some(e) = new.next() else { break };
-                let Some(mut a) = self.start(frame, e, out) else {
-                    continue;
-                };
-                if self.resume(frame, &mut a, rows, out) {
-                    continue;
-                }
-                // It continues below the band: into a free slot, before `cur`.
+                // Set up in a free slot, in place: no triangle is moved, and the stack holds
+                // none. So a walker needs a free slot for every triangle it sets up.
                 let s = w.free;
-                let next_free = w.next_of(s);
-                let Some(slot) = w.slot(s) else {
+                let Some(slot) = w.slots.get_mut(usize::from(s)) else {
                     return Err(RenderError::ActiveFull {
                         given: w.slots.len(),
                     });
                 };
-                a.next = cur;
-                *slot = a;
+                let next_free = slot.next;
+                w.peak = w.peak.max(w.used + 1);
+                let carried =
+                    self.start(frame, e, out, slot) && !self.resume(frame, slot, rows, out);
+                if !carried {
+                    // Done within the band (or nothing to draw): the slot stays free.
+                    slot.next = next_free;
+                    continue;
+                }
+                // It continues below the band: the slot joins the list, before `cur`.
+                slot.next = cur;
                 w.free = next_free;
                 w.set_next(prev, s);
                 prev = s;
                 w.used += 1;
-                w.peak = w.peak.max(w.used);
             } else {
                 let next = w.next_of(cur);
                 let Some(a) = w.slots.get_mut(usize::from(cur)) else {
@@ -637,27 +753,32 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         Ok(())
     }
 
-    /// Sets up a binned triangle (`e`: its bin entry), or `None` if it covers no row.
+    /// Sets up a binned triangle (`e`: its bin entry) in place into `slot`; `false` if it
+    /// covers no row (`slot` then holds nothing of use: the caller keeps it free).
     #[inline(never)]
     fn start<V: FrameVertex, T: Target>(
         &self,
         frame: &Frame<'_, V>,
         e: u16,
         out: &Out<'_, '_, T>,
-    ) -> Option<ActiveTriangle> {
+        slot: &mut ActiveTriangle,
+    ) -> bool {
         let t = e & !BACK;
         let back = e & BACK != 0;
-        let tri = frame.mesh.triangles().get(usize::from(t))?;
+        let Some(tri) = frame.mesh.triangles().get(usize::from(t)) else {
+            return false;
+        };
         let v = tri.map(|i| frame.verts.get(usize::from(i)).map(|v| v.unpack()));
         let (Some(a), Some(b), Some(c)) = (v[0], v[1], v[2]) else {
-            return None;
+            return false;
         };
-        let active = |kind| {
-            Some(ActiveTriangle {
+        let mut active = |kind| {
+            *slot = ActiveTriangle {
                 tri: t,
                 next: NIL,
                 kind,
-            })
+            };
+            true
         };
         let held = tri.map(|i| {
             frame
@@ -685,14 +806,27 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         match shading {
             Shading::Flat if linear => {
                 let sh = self.flat_levels::<T::Pixel>([&a.attrs, &b.attrs, &c.attrs], back);
-                let walk = setup_walk(&cfg, [&s[0], &s[1], &s[2]], rows, out.width)?;
-                active(Kind::Flat(walk, sh))
+                if !matches!(slot.kind, Kind::Flat(..)) {
+                    slot.kind = Kind::Flat(Walk::default(), sh);
+                }
+                let Kind::Flat(walk, lv) = &mut slot.kind else {
+                    return false;
+                };
+                *lv = sh;
+                (slot.tri, slot.next) = (t, NIL);
+                setup_walk(&cfg, [&s[0], &s[1], &s[2]], rows, out.width, walk)
             }
             Shading::Gouraud if linear => {
                 let flip = back && self.lighting.two_sided() && !self.config.unlit();
                 let v = gouraud_vertices::<T::Pixel>(&s, &[a.attrs, b.attrs, c.attrs], flip);
-                let walk = setup_walk(&cfg, [&v[0], &v[1], &v[2]], rows, out.width)?;
-                active(Kind::Gouraud(walk))
+                if !matches!(slot.kind, Kind::Gouraud(_)) {
+                    slot.kind = Kind::Gouraud(Walk::default());
+                }
+                let Kind::Gouraud(walk) = &mut slot.kind else {
+                    return false;
+                };
+                (slot.tri, slot.next) = (t, NIL);
+                setup_walk(&cfg, [&v[0], &v[1], &v[2]], rows, out.width, walk)
             }
             _ => active(Kind::Redo { end, clip: false }),
         }
@@ -717,6 +851,13 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
     ) -> bool {
         let cfg = self.raster_cfg();
         let from = if out.draw { rows.0 } else { rows.1 };
+        let t = a.tri;
+        // The corners, for a walk entering its lower half (asked for once per triangle).
+        let corners = || {
+            let tri = frame.mesh.triangles().get(usize::from(t))?;
+            let c = |i: u16| frame.verts.get(usize::from(i))?.corner();
+            Some([c(tri[0])?, c(tri[1])?, c(tri[2])?])
+        };
         match &mut a.kind {
             Kind::Gouraud(walk) => walk.walk(
                 &cfg,
@@ -725,10 +866,19 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                 out.target,
                 out.depth,
                 &Gouraud,
+                &corners,
             ),
             Kind::Flat(walk, lv) => {
                 let sh = Flat(lv.map(u32::from));
-                walk.walk(&cfg, (from, rows.1), out.width, out.target, out.depth, &sh)
+                walk.walk(
+                    &cfg,
+                    (from, rows.1),
+                    out.width,
+                    out.target,
+                    out.depth,
+                    &sh,
+                    &corners,
+                )
             }
             Kind::Redo { end, clip } => {
                 if out.draw {
