@@ -132,6 +132,14 @@ pub trait Target {
     fn span_mut(&mut self, y: u16, x0: u16, x1: u16) -> Option<&mut [Self::Pixel]> {
         self.row(y)?.get_mut(usize::from(x0)..usize::from(x1))
     }
+    /// Every held row as one row-major slice, [`Target::width`] pixels a row from row
+    /// [`Target::rows`]`.start`, for a target that keeps its pixels so and needs no notice of
+    /// which spans are written: the rasterizer then takes each span from it with one bounds
+    /// check, rather than asking [`Target::span_mut`] row by row. `None` (the default): spans
+    /// are asked for one by one.
+    fn pixels_mut(&mut self) -> Option<&mut [Self::Pixel]> {
+        None
+    }
     /// `len` pixels of one colour from `(x, y)`.
     fn fill_run(&mut self, y: u16, x: u16, len: u16, pixel: Self::Pixel);
     /// Pixels from `(x, y)` rightwards.
@@ -322,6 +330,17 @@ impl<P: Pixel, const TRACK: bool> Target for Framebuffer<'_, P, TRACK> {
         self.drawn.mark(y.wrapping_sub(self.rows.start));
         Some(s)
     }
+    /// The held rows, unless rows written are recorded (`TRACK`): that takes a mark per span.
+    /// (Always `Some` otherwise, so that the row-by-row path is not linked.)
+    #[inline]
+    fn pixels_mut(&mut self) -> Option<&mut [P]> {
+        if TRACK {
+            return None;
+        }
+        let n = usize::from(self.width) * usize::from(self.rows.end - self.rows.start);
+        let len = self.data.len();
+        Some(&mut self.data[..n.min(len)])
+    }
     fn fill_run(&mut self, y: u16, x: u16, len: u16, pixel: P) {
         if let Some(r) = self.row(y) {
             let x = usize::from(x);
@@ -459,6 +478,21 @@ impl<'a> DepthBuffer<'a> {
         }
         let i = usize::from(y - self.rows.start) * usize::from(self.stride) + usize::from(x);
         self.data.get(i).copied()
+    }
+
+    /// Every held row, row-major, and the elements from one row to the next: the stride
+    /// (0 for [`DepthBuffer::shared_row`], whose rows are its one row; an empty slice for a
+    /// buffer without memory).
+    #[inline]
+    pub(crate) fn rows_mut(&mut self) -> (&mut [u16], usize) {
+        let h = if self.stride == 0 {
+            1
+        } else {
+            self.rows.end - self.rows.start
+        };
+        let n = usize::from(self.width) * usize::from(h);
+        let len = self.data.len();
+        (&mut self.data[..n.min(len)], usize::from(self.stride))
     }
 
     /// Values `x0..x1` of row `y`.
