@@ -1,0 +1,123 @@
+//! The specular power through `Lighting::shade`, exponent by exponent, against `cos^n` in f64:
+//! 400 normals for each exponent 0..=128 in a fraction of a second, so that the `cargo mutants`
+//! runs on src/light/pow.rs (docs/mutants.md) can check every mutant through the public API
+//! (tests/lighting_accuracy.rs covers far more cases but takes seconds a run).
+//!
+//! One directional light, specular only, infinite viewer, half vector: the reference is
+//! OpenGL's `ks·ls·max(N·H, 0)^n` where `N·L > 0`, else 0, written here from the definition.
+
+use microshade::light::{Facing, Light, LightModel, Lighting, Material, Specular, Viewer};
+use microshade::math::{Rgb, Vec3};
+
+/// A seeded generator (SplitMix64), so that every run samples the same normals.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    fn f(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn norm(v: [f64; 3]) -> [f64; 3] {
+    let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    v.map(|c| c / l)
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+const L: [f64; 3] = [0.3, 0.4, 0.866];
+/// Per-channel products `ks·ls`, all different so that no channel stands in for another.
+const KS: [f32; 3] = [1.0, 0.8, 0.5];
+const LS: [f32; 3] = [0.9, 1.0, 0.6];
+
+fn lighting(n: u8) -> Lighting {
+    let mut light = Light::directional(Vec3::from_f32(0.3, 0.4, 0.866).expect("direction"));
+    light.ambient = Rgb::BLACK;
+    light.diffuse = Rgb::BLACK;
+    light.specular = Rgb::from_f32(LS[0], LS[1], LS[2]).expect("colour");
+    let model = LightModel {
+        global_ambient: Rgb::BLACK,
+        viewer: Viewer::Infinite,
+        specular: Specular::HalfVector,
+        ..LightModel::opengl()
+    };
+    let material = Material {
+        emission: Rgb::BLACK,
+        ambient: Rgb::BLACK,
+        diffuse: Rgb::BLACK,
+        specular: Rgb::from_f32(KS[0], KS[1], KS[2]).expect("colour"),
+        shininess: n,
+    };
+    Lighting::new(&model, &[light], &material).expect("lighting")
+}
+
+/// Normals around the half vector: half of them within the highlight's width `~1/√n`, the
+/// rest anywhere in the hemisphere of `H` (with the `N·L` gate and the tail).
+fn normals(rng: &mut Rng, n: u8, count: usize) -> Vec<[f64; 3]> {
+    let h = norm([L[0], L[1], L[2] + 1.0]);
+    let width = 1.5 / f64::from(n.max(1)).sqrt();
+    (0..count)
+        .map(|i| {
+            let spread = if i % 2 == 0 { width } else { 1.2 };
+            let d = [0, 1, 2].map(|_| (rng.f() * 2.0 - 1.0) * spread);
+            norm([h[0] + d[0], h[1] + d[1], h[2] + d[2]])
+        })
+        .collect()
+}
+
+/// Every exponent 0..=128: each channel within 0.5 of a level (in 1/255) of the f64 value at
+/// every sampled normal, and the mean error below 0.03 level. Measured: max 0.222 (n = 127),
+/// mean 0.0148 (`cargo test --test mutants_lighting -- --nocapture`): margins of 2.25x and 2x.
+#[test]
+fn specular_power_follows_cos_to_the_n_for_every_exponent() {
+    let mut rng = Rng(12);
+    let h = norm([L[0], L[1], L[2] + 1.0]);
+    let l = norm(L);
+    let (mut worst, mut sum, mut count, mut lit) = (0f64, 0f64, 0u64, 0u64);
+    let mut worst_at = (0u8, [0f64; 3]);
+    for n in 0..=128u8 {
+        let lighting = lighting(n);
+        for nv in normals(&mut rng, n, 400) {
+            let nl = dot(nv, l);
+            // The gate itself is checked elsewhere: its Q15 rounding decides ties.
+            if nl.abs() < 2e-3 {
+                continue;
+            }
+            let p = Vec3::from_f32(0.0, 0.0, -3.0).expect("point");
+            let nf = Vec3::from_f32(nv[0] as f32, nv[1] as f32, nv[2] as f32).expect("n");
+            let got = lighting.shade(p, nf, Facing::Front).to_f32();
+            let base = if nl > 0.0 {
+                dot(nv, h).max(0.0).powi(i32::from(n))
+            } else {
+                0.0
+            };
+            for c in 0..3 {
+                let want = f64::from(KS[c]) * f64::from(LS[c]) * base;
+                let e = (f64::from(got[c]) - want).abs() * 255.0;
+                if e > worst {
+                    worst = e;
+                    worst_at = (n, nv);
+                }
+                sum += e;
+                count += 1;
+                lit += u64::from(want > 0.1);
+            }
+        }
+    }
+    let mean = sum / count as f64;
+    println!("max {worst:.3} level at {worst_at:?}, mean {mean:.4}, {lit} lit of {count}");
+    // The highlight is sampled, not only the dark tail.
+    assert!(lit > count / 4, "{lit} of {count}");
+    assert!(worst <= 0.5, "max {worst:.3} level at {worst_at:?}");
+    assert!(mean <= 0.03, "mean {mean:.4}");
+}
