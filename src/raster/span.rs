@@ -96,13 +96,21 @@ pub(super) fn span<
         None => return,
     };
     if let Some(d) = a.linear_step() {
-        let (v, d) = shade.pack(*a.current(), d);
+        let v = *a.current();
         let sp = LinearSpan { z, dz, v, d, x0, y };
         match row {
             Some(row) if cfg.depth_test() => shade.linear_span::<true>(row, zrow, &sp),
             Some(row) => shade.linear_span::<false>(row, zrow, &sp),
             None if T::SENDS_RUNS => {
-                let mut src = Packed { v, d, shade };
+                let (pv, pd) = shade.pack(v, d);
+                let mut src = Packed {
+                    v: pv,
+                    d: pd,
+                    exact: v,
+                    dx: d,
+                    left: PACK_RUN,
+                    shade,
+                };
                 runs(cfg.depth_test(), target, zrow, (z, dz, x0, y), &mut src);
             }
             None => {}
@@ -163,11 +171,17 @@ impl<const N: usize, P: Pixel, A: Stepper<N>, S: Shade<N, P>> Values<P> for Step
 }
 
 /// Linear values in the shading's packed form ([`Shade::pack`]), stepped as
-/// [`Shade::linear_span`] steps them, so that a target without memory receives the same
-/// pixels as a framebuffer.
+/// [`Shade::linear_span`] steps them (packed afresh from the exact values every
+/// [`PACK_RUN`] pixels), so that a target without memory receives the same pixels as a
+/// framebuffer.
 struct Packed<'a, const N: usize, S> {
     v: [i32; N],
     d: [i32; N],
+    /// The exact values at the current run's first pixel, and their steps.
+    exact: [i32; N],
+    dx: [i32; N],
+    /// Pixels left in the current run.
+    left: usize,
     shade: &'a S,
 }
 
@@ -183,6 +197,15 @@ impl<const N: usize, P: Pixel, S: Shade<N, P>> Values<P> for Packed<'_, N, S> {
     fn step(&mut self) {
         for k in 0..N {
             self.v[k] = self.v[k].wrapping_add(self.d[k]);
+        }
+        self.left -= 1;
+        if self.left == 0 {
+            for k in 0..N {
+                let run = self.dx[k].wrapping_mul(PACK_RUN as i32);
+                self.exact[k] = self.exact[k].wrapping_add(run);
+            }
+            (self.v, self.d) = Shade::<N, P>::pack(self.shade, self.exact, self.dx);
+            self.left = PACK_RUN;
         }
     }
 }
@@ -288,9 +311,9 @@ pub(crate) fn depth_span<P, const N: usize, const HEAVY: bool>(
     sp: &LinearSpan<N>,
     mut px: impl FnMut(&[i32; N], u16) -> P,
 ) {
-    if crate::math::ARMV6M && N > 0 {
+    if crate::math::ARMV6M && HEAVY {
         // Forward and clamped on ARMv6-M: there the back walk's set-up (a multiply per value
-        // and span) outweighed its gain per pixel on S1's short spans (measured: S1 +1.6%).
+        // and span) outweighed its gain per pixel of a large pixel.
         let (mut z, mut v, mut x) = (sp.z, sp.v, sp.x0);
         for (p, zd) in row.iter_mut().zip(zrow.iter_mut()) {
             let zz = depth_of(z);
@@ -322,9 +345,26 @@ pub(crate) fn depth_span<P, const N: usize, const HEAVY: bool>(
         depth_loop::<P, N, true>(row, zrow, at, px);
     } else if sp.z >= 0 && z >= 0 {
         depth_loop::<P, N, false>(row, zrow, at, px);
+    } else if crate::math::ARMV6M {
+        clamped_loop::<P, N>(row, zrow, at, px);
     } else {
         depth_loop::<P, N, true>(row, zrow, at, px);
     }
+}
+
+/// [`depth_loop`] with the clamp, in a function of its own on ARMv6-M: with both loops in
+/// one function, LLVM hoisted the pixel's masks (no Thumb-1 immediates) out of both and
+/// reloaded them from the stack in each (measured on the M0, Gouraud: 25 instructions a
+/// drawn pixel against 23); alone, the loop makes them with two shifts.
+#[cold]
+#[inline(never)]
+fn clamped_loop<P, const N: usize>(
+    row: &mut [P],
+    zrow: &mut [u16],
+    at: (i32, i32, [i32; N], [i32; N], u16),
+    px: impl FnMut(&[i32; N], u16) -> P,
+) {
+    depth_loop::<P, N, true>(row, zrow, at, px);
 }
 
 /// [`depth_span`]'s loop, from the values `(z, dz, v, d, x0)` at the last pixel; `CLAMP`:
@@ -349,11 +389,14 @@ fn depth_loop<P, const N: usize, const CLAMP: bool>(
             // Laid out aside, so that a drawn pixel runs straight through (one branch fewer).
             cold();
         }
-        if !crate::math::ARMV6M {
+        if !crate::math::ARMV6M || N > 0 {
             // Not unrolled: unrolled, LLVM kept a copy of every step per lane and spilled
-            // them (measured on the M4F, Gouraud: 35 instructions a pixel against 24). An
-            // empty asm statement costs no instruction and, being a call, keeps LLVM's
-            // ARM unroller off the loop.
+            // them (measured on the M4F, Gouraud: 35 instructions a pixel against 24; on
+            // the M0, whose seven free low registers hold the loop only just, 4 lanes
+            // spilled every value). An empty asm statement costs no instruction and, being
+            // a call, keeps LLVM's ARM unroller off the loop. The M0's flat loop, which
+            // steps the depth only, gains from unrolling (measured: fill-flat 12.75
+            // instructions a pixel unrolled, 13.5 not).
             core::hint::black_box(());
         }
         z = z.wrapping_sub(dz);
@@ -535,25 +578,35 @@ pub(crate) const LEVEL_BIAS: i32 = 1 << (LEVEL_FRAC - 1);
 
 /// Whether Gouraud spans into `P` pack red and blue into one word: where those channels have
 /// at most 5 bits, which leaves 11 fractional bits in each half (8-bit channels would keep
-/// only 8, and drift by up to a fifth of a level over a long span).
+/// only 8).
 const fn packs<P: Pixel>() -> bool {
     P::SCALE[0] < 32 && P::SCALE[2] < 32
 }
 
+/// Bits of a channel with `scale + 1` levels.
+const fn bits(scale: u32) -> u32 {
+    32 - scale.leading_zeros()
+}
+
 /// Fractional bits of a channel with `scale + 1` levels in a 16-bit half word.
 const fn half_frac(scale: u32) -> u32 {
-    16 - (32 - scale.leading_zeros())
+    16 - bits(scale)
 }
 
 /// `v` (with [`GOURAUD_FRAC`] fractional bits) to `frac` bits, rounded to nearest.
 #[inline(always)]
 fn to_frac(v: i32, frac: u32) -> i32 {
     let s = GOURAUD_FRAC - frac;
-    (v + (1 << (s - 1))) >> s
+    v.wrapping_add(1 << (s - 1)) >> s
 }
 
 /// Fractional bits of the Gouraud levels in the span (vertex levels plus the planes' `F`).
 const GOURAUD_FRAC: u32 = LEVEL_FRAC + F;
+
+/// Longest run of pixels stepped from one packing ([`Shade::pack`]): a longer span is packed
+/// afresh from its exact values every `PACK_RUN` pixels, which bounds the packed channels'
+/// drift (see [`Gouraud`]'s `linear_span`) whatever the span's length.
+pub(crate) const PACK_RUN: usize = 256;
 
 impl<P: Pixel> Shade<3, P> for Gouraud {
     #[inline(always)]
@@ -571,16 +624,21 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
         )
     }
 
+    /// Red and blue in one word (`b·2¹⁶ + r`, 11 fractional bits each, the values
+    /// truncated, which keeps their integer parts, and the steps rounded); green in the other
+    /// with its integer part in the top bits (exact: shifted left, the sum's top bits are the
+    /// unshifted sum's integer part modulo the channel's range), so that one shift takes it.
     #[inline(always)]
     fn pack(&self, v: [i32; 3], d: [i32; 3]) -> ([i32; 3], [i32; 3]) {
         if !packs::<P>() {
             return (v, d);
         }
         let (fr, fb) = (half_frac(P::SCALE[0]), half_frac(P::SCALE[2]));
+        let gs = 32 - GOURAUD_FRAC - bits(P::SCALE[1]);
         let pack = |r: i32, b: i32| (b << 16).wrapping_add(r);
         let rb = pack(v[0] >> (GOURAUD_FRAC - fr), v[2] >> (GOURAUD_FRAC - fb));
         let drb = pack(to_frac(d[0], fr), to_frac(d[2], fb));
-        ([rb, v[1], 0], [drb, d[1], 0])
+        ([rb, v[1] << gs, 0], [drb, d[1] << gs, 0])
     }
 
     #[inline(always)]
@@ -588,16 +646,16 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
         if !packs::<P>() {
             return self.pixel(a, x, y);
         }
-        let (rb, g) = (a[0] as u32, a[1] as u32);
+        let (rb, g) = (a[0] as u32, a[1] as u32 >> (32 - bits(P::SCALE[1])));
         if P::SCALE[0] == 31 && P::SCALE[1] == 63 && P::SCALE[2] == 31 {
             // Red's integer part already sits in bits 15–11 of the word, blue's in 31–27:
             // two operations and green's field make the RGB565 word.
-            let bits = (rb & 0xF800) | (rb >> 27) | (((g >> GOURAUD_FRAC) & 0x3F) << 5);
+            let bits = (rb & 0xF800) | (rb >> 27) | (g << 5);
             return P::from_rgb565(bits, x, y);
         }
         let (fr, fb) = (half_frac(P::SCALE[0]), half_frac(P::SCALE[2]));
         let rmask = (1u32 << (16 - fr)) - 1;
-        P::from_levels((rb >> fr) & rmask, g >> GOURAUD_FRAC, rb >> (16 + fb), x, y)
+        P::from_levels((rb >> fr) & rmask, g, rb >> (16 + fb), x, y)
     }
 
     /// Linear spans into formats with 5-bit red and blue ([`packs`]) step them in one word
@@ -605,33 +663,28 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
     /// the word is the integer `b·2¹⁶ + r`, exact, and since both stay within
     /// `[0, 2¹⁶)` at covered pixels (the half-level bias keeps them above 0, clamped colours
     /// below the top) each half is its channel. Green keeps its own word at full precision.
-    /// The span starts from the exact values, truncated (which keeps their integer parts);
-    /// the shortened steps drift by at most 2⁻¹² level a pixel, 0.06 level over 240 pixels.
-    // Inline on ARMv6-M, whose eight low registers spill the loop either way, so that a
-    // short span does not pay for a call (measured: S1 +3% out of line on the M0).
-    #[cfg_attr(
-        all(target_arch = "arm", not(target_has_atomic = "32")),
-        inline(always)
-    )]
-    #[cfg_attr(
-        not(all(target_arch = "arm", not(target_has_atomic = "32"))),
-        inline(never)
-    )]
+    ///
+    /// The bound on the packed channels: a run starts from the exact values truncated (less
+    /// than 2⁻¹¹ level below them, integer parts kept) and its steps, rounded, are within
+    /// 2⁻¹² level of the exact ones; runs are at most [`PACK_RUN`] (256) pixels, so red and
+    /// blue stay within 257·2⁻¹² ≈ 0.063 level of their exact values over a span of any
+    /// length (a pixel differs from the exact one, by one level, only where the exact value
+    /// is that close to a level's boundary; `tests::long_packed_spans_stay_near_exact`).
+    /// Green is exact.
+    // Out of line on every target: inlined into the span writer on ARMv6-M, the loop
+    // kept its counter, depth and green in memory and reloaded two masks (32 instructions
+    // a drawn pixel, against 23 out of line).
+    #[inline(never)]
     fn linear_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<3>) {
         self.gouraud_span::<P, DEPTH>(row, zrow, sp);
     }
 
-    // One function out of line but on ARMv6-M (see `linear_span`), from the planes to the
-    // pixels: the span's values stay in registers (measured on the M4F, S1: inlined into the
-    // span writer, the pixel loop reloaded its steps from memory, 22 instructions a pixel).
-    #[cfg_attr(
-        all(target_arch = "arm", not(target_has_atomic = "32")),
-        inline(always)
-    )]
-    #[cfg_attr(
-        not(all(target_arch = "arm", not(target_has_atomic = "32"))),
-        inline(never)
-    )]
+    // One function out of line (see `linear_span`), from the planes to the pixels: the
+    // span's values stay in registers (measured on the M4F, S1: inlined into the span
+    // writer, the pixel loop reloaded its steps from memory, 22 instructions a pixel). The
+    // planes' exact values (not `Spans::linear_span`'s packed ones): `gouraud_span` packs
+    // them.
+    #[inline(never)]
     fn plane_span<const DEPTH: bool>(
         &self,
         row: &mut [P],
@@ -640,12 +693,36 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
         y: i32,
         x0: u16,
     ) {
-        let sp = planes.linear_span::<P, Self>(self, y, x0);
-        self.gouraud_span::<P, DEPTH>(row, zrow, &sp);
+        let n = if DEPTH {
+            row.len().min(zrow.len())
+        } else {
+            row.len()
+        };
+        if packs::<P>() && n > PACK_RUN {
+            // Apart, so that a short span's values never pass through memory.
+            return self.long_span::<P>(row, zrow, &exact_span(planes, y, x0), n, DEPTH);
+        }
+        self.gouraud_span::<P, DEPTH>(row, zrow, &exact_span(planes, y, x0));
+    }
+}
+
+/// The exact values of the planes of `planes` along row `y` from pixel `x0`.
+#[inline(always)]
+fn exact_span<const N: usize>(planes: &Spans<'_, N>, y: i32, x0: u16) -> LinearSpan<N> {
+    let x = i32::from(x0);
+    LinearSpan {
+        z: planes.z.at(x, y),
+        dz: planes.z.gx,
+        v: planes.a.map(|p| p.at(x, y)),
+        d: planes.a.map(|p| p.gx),
+        x0,
+        y: y as u16,
     }
 }
 
 impl Gouraud {
+    /// A span from its exact values (`sp`), packed; longer than [`PACK_RUN`] pixels, in runs
+    /// of that length, each packed from the exact values at its first pixel.
     #[inline(always)]
     fn gouraud_span<P: Pixel, const DEPTH: bool>(
         &self,
@@ -656,20 +733,80 @@ impl Gouraud {
         if !packs::<P>() {
             return plain_linear_span::<3, P, Self, DEPTH>(self, row, zrow, sp);
         }
+        let n = if DEPTH {
+            row.len().min(zrow.len())
+        } else {
+            row.len()
+        };
+        if n > PACK_RUN {
+            return self.long_span::<P>(row, zrow, sp, n, DEPTH);
+        }
+        let (v, d) = Shade::<3, P>::pack(self, sp.v, sp.d);
+        let run = LinearSpan {
+            z: sp.z,
+            dz: sp.dz,
+            v: [v[0], v[1]],
+            d: [d[0], d[1]],
+            x0: sp.x0,
+            y: sp.y,
+        };
+        let y = sp.y;
+        let px = |v: &[i32; 2], x: u16| Shade::<3, P>::pixel_packed(self, &[v[0], v[1], 0], x, y);
         if DEPTH {
-            let sp2 = LinearSpan {
-                z: sp.z,
+            eager_depth_span::<P, 2>(row, zrow, &run, px);
+        } else {
+            let (mut v, mut x) = (run.v, run.x0);
+            for p in row.iter_mut() {
+                *p = px(&v, x);
+                // Not unrolled (see `depth_loop`): on the M0, unrolled four times, the loop
+                // kept its green and steps in memory.
+                core::hint::black_box(());
+                v[0] = v[0].wrapping_add(run.d[0]);
+                v[1] = v[1].wrapping_add(run.d[1]);
+                x = x.wrapping_add(1);
+            }
+        }
+    }
+
+    /// A span of `n` (more than [`PACK_RUN`]) pixels, in runs of at most `PACK_RUN`, each
+    /// from the exact values at its first pixel. Apart, so that the short spans' path carries
+    /// no state across runs (with the runs' loop inline, the M4F's span took 40 instructions
+    /// more to set up). `depth`: the depth test is on; an argument rather than a constant,
+    /// so that one function serves both.
+    #[cold]
+    #[inline(never)]
+    fn long_span<P: Pixel>(
+        &self,
+        row: &mut [P],
+        zrow: &mut [u16],
+        sp: &LinearSpan<3>,
+        n: usize,
+        depth: bool,
+    ) {
+        let mut at = 0usize;
+        while at < n {
+            let len = (n - at).min(PACK_RUN);
+            let k = at as i32;
+            let run = LinearSpan {
+                z: sp.z.wrapping_add(sp.dz.wrapping_mul(k)),
                 dz: sp.dz,
-                v: [sp.v[0], sp.v[1]],
-                d: [sp.d[0], sp.d[1]],
-                x0: sp.x0,
+                v: core::array::from_fn(|j| sp.v[j].wrapping_add(sp.d[j].wrapping_mul(k))),
+                d: sp.d,
+                x0: sp.x0.wrapping_add(at as u16),
                 y: sp.y,
             };
-            eager_depth_span::<P, 2>(row, zrow, &sp2, |v, x| {
-                Shade::<3, P>::pixel_packed(self, &[v[0], v[1], 0], x, sp.y)
-            });
-        } else {
-            plain_linear_span::<3, P, Self, DEPTH>(self, row, zrow, sp);
+            let Some(row) = row.get_mut(at..at + len) else {
+                return;
+            };
+            if depth {
+                let Some(zrow) = zrow.get_mut(at..at + len) else {
+                    return;
+                };
+                Shade::<3, P>::linear_span::<true>(self, row, zrow, &run);
+            } else {
+                Shade::<3, P>::linear_span::<false>(self, row, &mut [], &run);
+            }
+            at += len;
         }
     }
 }
@@ -744,6 +881,153 @@ mod tests {
                 row3 == want && zrow3 == wz,
                 "case {case}: the eager loop differs"
             );
+        }
+    }
+
+    /// One Gouraud span of `n` pixels from level `a` to level `b` per channel (RGB565 scales,
+    /// half-level bias included, as the set-up makes them), with its exact values.
+    fn long_span(rng: &mut Rng, n: usize) -> LinearSpan<3> {
+        const ONE: i64 = 1 << GOURAUD_FRAC;
+        let mut v = [0i32; 3];
+        let mut d = [0i32; 3];
+        for (c, scale) in [31i64, 63, 31].into_iter().enumerate() {
+            // Levels within [0, scale] at both ends, plus the bias: every pixel's value is
+            // within [bias, scale + bias], below the channel's 2^bits.
+            let bias = i64::from(LEVEL_BIAS) << F;
+            let a = rng.range(0, scale * ONE) + bias;
+            let b = rng.range(0, scale * ONE) + bias;
+            // Truncated towards `a`: the last pixel stays between the ends.
+            d[c] = ((b - a) / (n as i64 - 1)) as i32;
+            v[c] = a as i32;
+        }
+        LinearSpan {
+            z: 0,
+            dz: 0,
+            v,
+            d,
+            x0: 0,
+            y: 0,
+        }
+    }
+
+    /// Drift bound of the packed red and blue, in units of 2^-20 level: 257·2^-12 level (see
+    /// Gouraud's `linear_span`).
+    const DRIFT: i64 = 257 << (GOURAUD_FRAC - 12);
+
+    /// Spans of 1025 to 4096 pixels, drawn by the packed Gouraud span (with and without the
+    /// depth test), against the exact values `v + k·d`: green exact, red and blue within the
+    /// documented drift of the exact value (a level off only where the exact value is that
+    /// close to a level's boundary). The same spans stepped from a single packing (no
+    /// re-packing every `PACK_RUN` pixels) do leave that bound: the spans are long enough to
+    /// tell.
+    #[test]
+    fn long_packed_spans_stay_near_exact() {
+        use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+        let mut rng = Rng(0x10_2048);
+        let (mut off, mut unrepacked_off, mut total) = (0u64, 0u64, 0u64);
+        let mut row = [Rgb565::BLACK; 4096];
+        let mut zrow = [0u16; 4096];
+        for case in 0..300 {
+            let n = rng.range(1025, 4097) as usize;
+            let sp = long_span(&mut rng, n);
+            for depth in [false, true] {
+                zrow[..n].fill(u16::MAX);
+                if depth {
+                    Shade::<3, Rgb565>::linear_span::<true>(
+                        &Gouraud,
+                        &mut row[..n],
+                        &mut zrow[..n],
+                        &sp,
+                    );
+                } else {
+                    Shade::<3, Rgb565>::linear_span::<false>(&Gouraud, &mut row[..n], &mut [], &sp);
+                }
+                let (pv, pd) = Shade::<3, Rgb565>::pack(&Gouraud, sp.v, sp.d);
+                for (k, p) in row[..n].iter().enumerate() {
+                    let exact = |c: usize| i64::from(sp.v[c]) + i64::from(sp.d[c]) * k as i64;
+                    let near = |c: usize, got: u8| {
+                        let (lo, hi) = (exact(c) - DRIFT, exact(c) + DRIFT);
+                        (lo >> GOURAUD_FRAC..=hi >> GOURAUD_FRAC).contains(&i64::from(got))
+                    };
+                    assert_eq!(
+                        i64::from(p.g()),
+                        exact(1) >> GOURAUD_FRAC,
+                        "case {case}, pixel {k} of {n}: green"
+                    );
+                    assert!(
+                        near(0, p.r()) && near(2, p.b()),
+                        "case {case}, pixel {k} of {n}: {p:?}, exact {:?}",
+                        [0, 1, 2].map(|c| exact(c) as f64 / (1u64 << GOURAUD_FRAC) as f64)
+                    );
+                    let want = |c: usize| exact(c) >> GOURAUD_FRAC;
+                    off += u64::from(i64::from(p.r()) != want(0))
+                        + u64::from(i64::from(p.b()) != want(2));
+                    total += 2;
+                    // The single packing's value at this pixel.
+                    let rb = (pv[0] as u32).wrapping_add((pd[0] as u32).wrapping_mul(k as u32));
+                    let one =
+                        Shade::<3, Rgb565>::pixel_packed(&Gouraud, &[rb as i32, pv[1], 0], 0, 0);
+                    unrepacked_off += u64::from(!(near(0, one.r()) && near(2, one.b())));
+                }
+            }
+        }
+        // A level is off where the exact value lies within the drift of a boundary: about
+        // the mean drift, 128·2⁻¹³ (measured: 1.56 % of these levels).
+        assert!(off * 50 < total, "{off} of {total} levels off");
+        assert!(
+            unrepacked_off > 0,
+            "no span drifts without re-packing: too short to test"
+        );
+    }
+
+    /// A target without memory receives a long Gouraud span as runs ([`runs`] over
+    /// [`Packed`]), packed afresh every `PACK_RUN` pixels as the framebuffer's span is: the
+    /// same pixels.
+    #[test]
+    fn long_runs_equal_the_framebuffer_span() {
+        use crate::target::Target;
+        use core::ops::Range;
+        use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+        struct Runs {
+            row: [Rgb565; 4096],
+        }
+        impl Target for Runs {
+            type Pixel = Rgb565;
+            const HAS_MEMORY: bool = false;
+            fn width(&self) -> u16 {
+                4096
+            }
+            fn rows(&self) -> Range<u16> {
+                0..1
+            }
+            fn fill_run(&mut self, _: u16, x: u16, len: u16, p: Rgb565) {
+                self.row[usize::from(x)..][..usize::from(len)].fill(p);
+            }
+            fn write_run(&mut self, _: u16, x: u16, pixels: &[Rgb565]) {
+                self.row[usize::from(x)..][..pixels.len()].copy_from_slice(pixels);
+            }
+        }
+        let mut rng = Rng(0x10_4096);
+        let mut row = [Rgb565::BLACK; 4096];
+        let mut target = Runs {
+            row: [Rgb565::BLACK; 4096],
+        };
+        for case in 0..40 {
+            let n = rng.range(300, 4097) as usize;
+            let sp = long_span(&mut rng, n);
+            Shade::<3, Rgb565>::linear_span::<false>(&Gouraud, &mut row[..n], &mut [], &sp);
+            let (v, d) = Shade::<3, Rgb565>::pack(&Gouraud, sp.v, sp.d);
+            let mut src = Packed {
+                v,
+                d,
+                exact: sp.v,
+                dx: sp.d,
+                left: PACK_RUN,
+                shade: &Gouraud,
+            };
+            let mut zrow = [u16::MAX; 4096];
+            runs(false, &mut target, &mut zrow[..n], (0, 0, 0, 0), &mut src);
+            assert!(row[..n] == target.row[..n], "case {case}: {n} pixels");
         }
     }
 }
