@@ -1,7 +1,7 @@
 //! Plane equations over pixels and the steppers that follow attributes along rows and spans:
 //! screen-linear (additions only) and perspective-correct (exact every `2^k` pixels).
 
-use super::setup::{mul64, sar64, Recip};
+use super::setup::{mul64, sar64, Near, Recip};
 use super::F;
 
 /// A plane equation `V(px, py) = C + Gx·px + Gy·py` over pixel indices, values with `F` extra
@@ -45,29 +45,25 @@ impl Plane {
     /// both offsets lie in (−S/2, S/2]; `C` modulo 2³² follows by two wrapping products.
     #[inline(always)]
     pub(super) fn new_wrap(p: [(i64, i64); 3], a: [i64; 3], recip: &Recip, sub_bits: u32) -> Wrap {
+        if let Some(t) = &recip.near {
+            if let Some(w) = Plane::new_wrap_near(t, a, recip, sub_bits) {
+                return w;
+            }
+        }
+        Plane::new_wrap_wide(p, a, recip, sub_bits)
+    }
+
+    /// [`Plane::new_wrap`] in 64-bit arithmetic, for the triangles and values beyond the
+    /// 32-bit bounds: rare, so out of line (inlined, its terms were computed ahead of the
+    /// test that skips them) and in plain 64-bit operations, which are short calls.
+    #[inline(never)]
+    fn new_wrap_wide(p: [(i64, i64); 3], a: [i64; 3], recip: &Recip, sub_bits: u32) -> Wrap {
+        let (da1, da2) = (a[1] - a[0], a[2] - a[0]);
         let (x0, y0) = p[0];
         let (dx1, dy1) = (p[1].0 - x0, p[1].1 - y0);
         let (dx2, dy2) = (p[2].0 - x0, p[2].1 - y0);
-        let (da1, da2) = (a[1] - a[0], a[2] - a[0]);
-        // Where the corners are within 2^14 subpixels of each other and the values within
-        // 2^16, every product is below 2^30 and the numerators fit i32 (where 64-bit
-        // products are library calls, as on the M0, most planes then take none).
-        let near = |v: i64| v.unsigned_abs() < 1 << 14;
-        let small = |v: i64| v.unsigned_abs() < 1 << 16;
-        let (nx, ny) =
-            if near(dx1) && near(dy1) && near(dx2) && near(dy2) && small(da1) && small(da2) {
-                let [dx1, dy1, dx2, dy2, da1, da2] =
-                    [dx1, dy1, dx2, dy2, da1, da2].map(|v| v as i32);
-                (
-                    i64::from(da1 * dy2 - da2 * dy1),
-                    i64::from(da2 * dx1 - da1 * dx2),
-                )
-            } else {
-                (
-                    mul64(da1, dy2) - mul64(da2, dy1),
-                    mul64(da2, dx1) - mul64(da1, dx2),
-                )
-            };
+        let nx = da1 * dy2 - da2 * dy1;
+        let ny = da2 * dx1 - da1 * dx2;
         let gx = recip.scaled(nx, F + sub_bits);
         let gy = recip.scaled(ny, F + sub_bits);
         let half = i64::from(1i32 << (sub_bits - 1));
@@ -76,23 +72,42 @@ impl Plane {
             half - (x0 - (px << sub_bits)),
             half - (y0 - (py << sub_bits)),
         );
-        // |ex|, |ey| ≤ S/2: with gradients below 2^30 / S the sum is below 2^30, and the
-        // floor division a shift in i32. Only the low word of `vr` is needed.
-        let lim = 1u64 << (30 - sub_bits.min(30));
-        let frac = if gx.unsigned_abs() < lim && gy.unsigned_abs() < lim {
-            ((gx as i32) * (ex as i32) + (gy as i32) * (ey as i32)) >> sub_bits
-        } else {
-            sar64(mul64(gx, ex) + mul64(gy, ey), sub_bits) as i32
-        };
-        let vr = (a[0] as i32).wrapping_shl(F).wrapping_add(frac);
-        let (gx, gy) = (gx as i32, gy as i32);
-        Wrap {
-            c: vr
-                .wrapping_sub(gx.wrapping_mul(px as i32))
-                .wrapping_sub(gy.wrapping_mul(py as i32)),
-            gx,
-            gy,
+        Wrap::at_corner(a[0], gx, gy, ex, ey, px as i32, py as i32, sub_bits)
+    }
+
+    /// [`Plane::new_wrap`] of a triangle set up in 32 bits ([`Near`]) whose value differences
+    /// and gradient numerators fit i32 (every plane of a small triangle, depth included);
+    /// `None` for the others. Out of line: one copy serves every plane of every triangle.
+    #[inline(never)]
+    fn new_wrap_near(t: &Near, a: [i64; 3], recip: &Recip, sub_bits: u32) -> Option<Wrap> {
+        let da1 = i32::try_from(a[1] - a[0]).ok()?;
+        let da2 = i32::try_from(a[2] - a[0]).ok()?;
+        let (nx, ny) = t.numerators(da1, da2)?;
+        if let (Some(gx), Some(gy)) = (recip.grad32(nx, t), recip.grad32(ny, t)) {
+            // As in `at_corner`, all in 32 bits.
+            let lim = 1i32 << (30 - sub_bits);
+            if gx.unsigned_abs() < lim as u32 && gy.unsigned_abs() < lim as u32 {
+                let frac = (gx * t.ex + gy * t.ey) >> sub_bits;
+                let vr = (a[0] as i32).wrapping_shl(F).wrapping_add(frac);
+                return Some(Wrap {
+                    c: vr
+                        .wrapping_sub(gx.wrapping_mul(t.px))
+                        .wrapping_sub(gy.wrapping_mul(t.py)),
+                    gx,
+                    gy,
+                });
+            }
         }
+        Some(Wrap::at_corner(
+            a[0],
+            recip.grad(nx, t),
+            recip.grad(ny, t),
+            i64::from(t.ex),
+            i64::from(t.ey),
+            t.px,
+            t.py,
+            sub_bits,
+        ))
     }
 
     /// The plane's low words (see [`Wrap`]).
@@ -145,6 +160,42 @@ impl From<Wrap> for Plane {
 }
 
 impl Wrap {
+    /// The plane of value `a0` at a corner, gradients `gx, gy` (per pixel, `F` extra bits),
+    /// whose pixel `(px, py)` has its centre `(ex, ey)` subpixels from it (each in
+    /// `(−S/2, S/2]`); see [`Plane::new_wrap`]. Out of line: the triangles that take it
+    /// (small or beyond the 32-bit bounds) are few.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
+    fn at_corner(
+        a0: i64,
+        gx: i64,
+        gy: i64,
+        ex: i64,
+        ey: i64,
+        px: i32,
+        py: i32,
+        sub_bits: u32,
+    ) -> Wrap {
+        // |ex|, |ey| ≤ S/2: with gradients below 2^30 / S the sum is below 2^30, and the
+        // floor division a shift in i32. Only the low word of `vr` is needed.
+        let lim = 1u64 << (30 - sub_bits.min(30));
+        let frac = if gx.unsigned_abs() < lim && gy.unsigned_abs() < lim {
+            ((gx as i32) * (ex as i32) + (gy as i32) * (ey as i32)) >> sub_bits
+        } else {
+            // Slivers only: plain 64-bit operations (short calls on the M0).
+            ((gx * ex + gy * ey) >> sub_bits) as i32
+        };
+        let vr = (a0 as i32).wrapping_shl(F).wrapping_add(frac);
+        let (gx, gy) = (gx as i32, gy as i32);
+        Wrap {
+            c: vr
+                .wrapping_sub(gx.wrapping_mul(px))
+                .wrapping_sub(gy.wrapping_mul(py)),
+            gx,
+            gy,
+        }
+    }
+
     /// The value at pixel `(px, py)` modulo 2³².
     #[inline(always)]
     pub(super) fn at(&self, px: i32, py: i32) -> i32 {

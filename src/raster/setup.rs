@@ -2,7 +2,7 @@
 //! area, and the coverage set-up that splits a triangle at its middle vertex.
 
 use super::plane::Plane;
-use super::RasterCfg;
+use super::{RasterCfg, F};
 use crate::clip::ScreenVertex;
 use crate::math::{mul_wide, to_i32, ARMV6M, SLOW_MUL64};
 use crate::target::{DepthBuffer, Target};
@@ -73,6 +73,51 @@ fn mul_u32_split(a: u32, b: u32) -> u64 {
     let (ah, al, bh, bl) = (a >> 16, a & 0xFFFF, b >> 16, b & 0xFFFF);
     let mid = u64::from(ah * bl) + u64::from(al * bh);
     (u64::from(ah * bh) << 32) + (mid << 16) + u64::from(al * bl)
+}
+
+/// The high word of `a · b` for `a, b < 2^31`, from 16-bit halves: with `ah, bh < 2^15`,
+/// `ah·bl + al·bh ≤ 2^32 − 3·2^16 + 2`, so that adding `(al·bl) >> 16` (below 2^16) cannot
+/// carry out of 32 bits, and the low half of `al·bl` cannot reach the high word.
+#[inline(always)]
+fn mul_hi_split(a: u32, b: u32) -> u32 {
+    let (ah, al, bh, bl) = (a >> 16, a & 0xFFFF, b >> 16, b & 0xFFFF);
+    ah * bh + ((ah * bl + al * bh + ((al * bl) >> 16)) >> 16)
+}
+
+/// `floor((a · b / 2^(sh − 1) + 1) / 2)`, `a · b / 2^sh` rounded half up, for `a, b < 2^31`
+/// and `sh` in `1..64`: the product and shift of every gradient. A shift past the low word
+/// needs only the high one; where 64-bit products and shifts are calls, the low word is one
+/// 32-bit product more and the shift is done in halves.
+#[inline(always)]
+fn round_shr(a: u32, b: u32, sh: u32) -> u64 {
+    round_shr_with::<SLOW_MUL64>(a, b, sh)
+}
+
+/// [`round_shr`] in 32-bit halves (`SPLIT`) or from the 64-bit product.
+#[inline(always)]
+fn round_shr_with<const SPLIT: bool>(a: u32, b: u32, sh: u32) -> u64 {
+    let hi = if SPLIT {
+        mul_hi_split(a, b)
+    } else {
+        ((u64::from(a) * u64::from(b)) >> 32) as u32
+    };
+    if sh > 32 {
+        // floor(p / 2^(sh − 1)) = floor(hi / 2^(sh − 33)): below 2^30, no carry out.
+        return u64::from(((hi >> (sh - 33)) + 1) >> 1);
+    }
+    if SPLIT {
+        let (s, lo) = (sh - 1, a.wrapping_mul(b));
+        let (h, l) = if s == 0 {
+            (hi, lo)
+        } else {
+            (hi >> s, (lo >> s) | (hi << (32 - s)))
+        };
+        // h·2^32 + l < 2^62: the increment carries into h at most once.
+        let (l, c) = l.overflowing_add(1);
+        (u64::from(h + u32::from(c)) << 31) | u64::from(l >> 1)
+    } else {
+        (((u64::from(a) * u64::from(b)) >> (sh - 1)) + 1) >> 1
+    }
 }
 
 /// Whether `|v| < 2^k` (for `k` below 62).
@@ -225,7 +270,9 @@ impl Edge {
 }
 
 /// `dx = a·d + b` with `b` in `[0, d)`, for `d > 0`. `SHORTCUT`: where a division is a
-/// library call (ARMv6-M), an edge steeper than 45° (`|dx| < d`) takes none.
+/// library call (ARMv6-M), an edge steeper than 45° (`|dx| < d`) takes none. (A shift and
+/// subtract per quotient bit for the others saved only some 20 instructions per triangle on
+/// S1, whose flatter edges have quotients of several bits, for 100 bytes of flash.)
 #[inline(always)]
 fn div_steep<const SHORTCUT: bool>(dx: i32, d: i32) -> (i32, i32) {
     if SHORTCUT && (0..d).contains(&dx) {
@@ -239,11 +286,74 @@ fn div_steep<const SHORTCUT: bool>(dx: i32, d: i32) -> (i32, i32) {
 }
 
 /// `1/A` for a triangle's doubled area `A > 0` as `m · 2^-e` with `m` below 2³¹: the one
-/// division of the triangle setup; every gradient is then a multiplication.
+/// division of the triangle setup; every gradient is then a multiplication. For a triangle
+/// that [`setup_in`] set up in 32 bits, also what every plane of it shares ([`Near`]).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Recip {
-    m: i64,
+    m: u32,
     e: i32,
+    pub(super) near: Option<Near>,
+}
+
+/// A triangle with every corner within ±2^13 subpixels (and `sub_bits ≤ 15`), in the 32-bit
+/// terms its planes are set up from ([`super::plane::Plane::new_wrap`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct Near {
+    /// Corners 1 and 2 less corner 0 (coverage order), `dx1, dy1, dx2, dy2`: below 2^14 in
+    /// magnitude.
+    pub(super) d: [i32; 4],
+    /// Their magnitudes ORed: at least each, below 2^14.
+    pub(super) o: u32,
+    /// The pixel holding corner 0, and its centre less corner 0 (each in `(−S/2, S/2]`).
+    pub(super) px: i32,
+    pub(super) py: i32,
+    pub(super) ex: i32,
+    pub(super) ey: i32,
+    /// The gradients' shift `e − F − sub_bits`: with `A < 2^29`, `e` is at least 30 and at
+    /// most 59, so it lies in `7..60` for `sub_bits ≤ 15`.
+    sh: u32,
+}
+
+impl Near {
+    /// A plane's gradient numerators `(da1·dy2 − da2·dy1, da2·dx1 − da1·dx2)` from its value
+    /// differences, if both fit i32 (`None` otherwise): exact, in 32-bit products where
+    /// 64-bit ones are calls.
+    #[inline(always)]
+    pub(super) fn numerators(&self, da1: i32, da2: i32) -> Option<(i32, i32)> {
+        self.numerators_with::<SLOW_MUL64>(da1, da2)
+    }
+
+    /// [`Near::numerators`] in 32-bit products (`SPLIT`) or 64-bit ones.
+    #[inline(always)]
+    fn numerators_with<const SPLIT: bool>(&self, da1: i32, da2: i32) -> Option<(i32, i32)> {
+        let [dx1, dy1, dx2, dy2] = self.d;
+        if !SPLIT {
+            // Each product below 2^45.
+            let n = |a: i32, u: i32, b: i32, v: i32| to_i32(mul_wide(a, u) - mul_wide(b, v));
+            return Some((n(da1, dy2, da2, dy1)?, n(da2, dx1, da1, dx2)?));
+        }
+        // |da| < 2^17 and every |d| ≤ o < 2^14: the magnitudes' OR times `o` is below 2^31
+        // and at least each |da·d|; below 2^30, so is each product, and each numerator below
+        // 2^31.
+        let oa = da1.unsigned_abs() | da2.unsigned_abs();
+        if oa < 1 << 17 && oa * self.o < 1 << 30 {
+            return Some((da1 * dy2 - da2 * dy1, da2 * dx1 - da1 * dx2));
+        }
+        Some((
+            cross_split(da1, dy2, da2, dy1)?,
+            cross_split(da2, dx1, da1, dx2)?,
+        ))
+    }
+}
+
+/// `a·u − b·v` if it fits i32, for `|u|, |v| < 2^14`, in 32-bit products: with `a = ah·2^16 +
+/// al` (`al` in `[0, 2^16)`, `|ah| ≤ 2^15`), `ah·u − bh·v` is below 2^30 in magnitude and
+/// `al·u − bl·v` below 2^31.
+#[inline(always)]
+fn cross_split(a: i32, u: i32, b: i32, v: i32) -> Option<i32> {
+    let hi = (a >> 16) * u - (b >> 16) * v;
+    let lo = (a & 0xFFFF) * u - (b & 0xFFFF) * v;
+    to_i32((i64::from(hi) << 16) + i64::from(lo))
 }
 
 /// Gradients are bounded: slivers of tiny area have huge ones, and bounded, every product
@@ -286,29 +396,31 @@ impl Recip {
     pub(super) fn new(area: i64) -> Recip {
         let a = area.unsigned_abs().max(1);
         if let Ok(a) = u32::try_from(a) {
-            // floor(2⁶²/a) to 31 significant bits: with a normalized to [2³¹, 2³²) by z
-            // bits, that is floor(2⁶²/(a·2^z)) and the exponent 62 − z; a power of two
-            // has one bit more in its quotient, so one shift more.
-            let z = a.leading_zeros();
-            let an = a << z;
-            return if an == 1 << 31 {
-                Recip {
-                    m: 1 << 30,
-                    e: 61 - z as i32,
-                }
-            } else {
-                Recip {
-                    m: i64::from(div_2_62(an)),
-                    e: 62 - z as i32,
-                }
-            };
+            return Recip::new32(a);
         }
         let inv = (1u64 << 62) / a;
         let s = (64 - inv.leading_zeros()).saturating_sub(31);
         Recip {
-            m: (inv >> s) as i64,
+            m: (inv >> s) as u32,
             e: 62 - s as i32,
+            near: None,
         }
+    }
+
+    /// [`Recip::new`] of an area `a` in `1..2^32`.
+    #[inline(always)]
+    fn new32(a: u32) -> Recip {
+        // floor(2⁶²/a) to 31 significant bits: with a normalized to [2³¹, 2³²) by z bits,
+        // that is floor(2⁶²/(a·2^z)) and the exponent 62 − z; a power of two has one bit
+        // more in its quotient, so one shift more.
+        let z = a.leading_zeros();
+        let an = a << z;
+        let (m, e) = if an == 1 << 31 {
+            (1 << 30, 61 - z as i32)
+        } else {
+            (div_2_62(an), 62 - z as i32)
+        };
+        Recip { m, e, near: None }
     }
 
     /// `round(n · 2^k / A)`, clamped to ±`G`. Both factors are cut to 31 significant bits:
@@ -318,16 +430,6 @@ impl Recip {
             return 0;
         }
         let an = n.unsigned_abs();
-        // The common case, in 32-bit steps: a numerator below 2^31 (no cut) and a shift of
-        // 33 to 63 bits, which leaves only the product's high word (below 2^30: no clamp).
-        // floor((p + 2^(s−1)) / 2^s) = floor((floor(p / 2^(s−1)) + 1) / 2), and with s − 1 ≥ 32,
-        // floor(p / 2^(s−1)) = floor(hi / 2^(s−33)).
-        let sh = self.e - k as i32;
-        if an < 1 << 31 && (33..64).contains(&sh) {
-            let hi = (mul_wide(an as i32, self.m as i32) >> 32) as u32;
-            let v = i64::from(((hi >> (sh - 33) as u32) + 1) >> 1);
-            return if n < 0 { -v } else { v };
-        }
         // Most numerators have 31 bits or fewer: no count of leading zeros (a library call on
         // the M0) for them.
         let sn = if an < 1 << 31 {
@@ -335,23 +437,65 @@ impl Recip {
         } else {
             (64 - an.leading_zeros()) - 31
         };
-        // Both factors are below 2^31.
-        let prod = mul_wide(sar64(an as i64, sn) as i32, self.m as i32);
+        // Both factors are below 2^31; `e` is at most 62, so a positive shift is below 64.
+        let a = sar64(an as i64, sn) as u32;
         let sh = self.e - sn as i32 - k as i32;
         let v = if sh > 0 {
-            // floor((p + 2^(s−1)) / 2^s) = floor((floor(p / 2^(s−1)) + 1) / 2).
-            (sar64(prod, sh as u32 - 1) + 1) >> 1
-        } else if sh > -18 && prod < (G >> -sh) {
-            prod << -sh
+            return round_signed(n < 0, a, self.m, sh as u32);
         } else {
-            G
+            let prod = mul_u32(a, self.m);
+            if sh > -18 && prod < (G >> -sh) as u64 {
+                prod << -sh
+            } else {
+                G as u64
+            }
         };
-        let v = v.min(G);
-        if n < 0 {
-            -v
-        } else {
-            v
+        signed(n < 0, v)
+    }
+
+    /// [`Recip::grad`] where the shift drops the product's low word (`sh > 32`, every
+    /// triangle of more than a few dozen pixels at 4 subpixel bits), in 32 bits: the value is
+    /// below 2^30 (no clamp); `None` for the other triangles.
+    #[inline(always)]
+    pub(super) fn grad32(&self, n: i32, near: &Near) -> Option<i32> {
+        if near.sh <= 32 {
+            return None;
         }
+        let hi = if SLOW_MUL64 {
+            mul_hi_split(n.unsigned_abs(), self.m)
+        } else {
+            ((u64::from(n.unsigned_abs()) * u64::from(self.m)) >> 32) as u32
+        };
+        let v = (((hi >> (near.sh - 33)) + 1) >> 1) as i32;
+        Some(if n < 0 { -v } else { v })
+    }
+
+    /// [`Recip::scaled`]`(n, F + sub_bits)` for the triangle `near` of this reciprocal, and
+    /// `|n| < 2^31`: no cut, and a shift within `1..64`.
+    #[inline(always)]
+    pub(super) fn grad(&self, n: i32, near: &Near) -> i64 {
+        if n == 0 {
+            return 0;
+        }
+        round_signed(n < 0, n.unsigned_abs(), self.m, near.sh)
+    }
+}
+
+/// `±min(round_shr(a, b, sh), G)`: one copy for [`Recip::scaled`] and [`Recip::grad`], which
+/// serve rare triangles now (those past the 32-bit bounds, and small ones).
+#[inline(never)]
+fn round_signed(neg: bool, a: u32, b: u32, sh: u32) -> i64 {
+    signed(neg, round_shr(a, b, sh))
+}
+
+/// `±min(v, G)`.
+#[inline(always)]
+fn signed(neg: bool, v: u64) -> i64 {
+    let v = v.min(G as u64) as i64;
+    if neg {
+        -v
+    } else {
+        v
     }
 }
 
@@ -390,6 +534,9 @@ pub(super) fn setup<R: RasterCfg, const N: usize, T: Target>(
 
 /// [`setup`] within the rows `rows.0..rows.1` of a target `width` pixels wide: the coverage
 /// set-up of a triangle drawn in pieces ([`super::resume`]) spans the whole image.
+///
+/// In 32-bit arithmetic where every corner lies within ±2^13 subpixels (a display up to 512
+/// pixels a side at 4 subpixel bits, and nearly every triangle of larger ones), else in 64.
 #[inline(always)]
 pub(super) fn setup_in<R: RasterCfg, const N: usize>(
     cfg: &R,
@@ -397,25 +544,150 @@ pub(super) fn setup_in<R: RasterCfg, const N: usize>(
     rows: (i64, i64),
     width: i32,
 ) -> Option<Setup> {
-    let pt = |v: &ScreenVertex<N>| (i64::from(v.x), i64::from(v.y));
-    let (mut p, mut order) = ([pt(v[0]), pt(v[1]), pt(v[2])], [0usize, 1, 2]);
-    let mut area =
-        mul64(p[1].0 - p[0].0, p[2].1 - p[0].1) - mul64(p[2].0 - p[0].0, p[1].1 - p[0].1);
+    let c = v.map(|v| (v.x, v.y));
+    let z = v.map(|v| v.z);
+    let sb = cfg.sub_bits();
+    let near = |v: i32| v.unsigned_abs() < 1 << 13;
+    if sb <= 15 && c.iter().all(|&(x, y)| near(x) && near(y)) {
+        setup_near(c, z, rows, width, sb)
+    } else {
+        // Rebuilt field by field: passed on whole, the callee wrote it where the caller's
+        // set-up lives, which the caller then copied as a whole (some 120 instructions per
+        // triangle on the M0, whichever path had built it).
+        let w = setup_wide(c, z, rows, width, sb)?;
+        Some(Setup {
+            p: w.p,
+            order: w.order,
+            recip: w.recip,
+            row_lo: w.row_lo,
+            width: w.width,
+            halves: w.halves,
+            zplane: w.zplane,
+        })
+    }
+}
+
+/// [`setup_in`] of the corners `c` (subpixels, within ±2^13) with depths `z`, for
+/// `sub_bits ≤ 15`, in 32-bit arithmetic: the same set-up as [`setup_wide`]'s. Inlined: out
+/// of line, the caller copied the set-up it returned (some 120 instructions on the M0).
+#[inline(always)]
+fn setup_near(
+    c: [(i32, i32); 3],
+    mut z: [i32; 3],
+    rows: (i64, i64),
+    width: i32,
+    sb: u32,
+) -> Option<Setup> {
+    let (mut c, mut order) = (c, [0usize, 1, 2]);
+    // |dx|, |dy| < 2^14: each product is below 2^28 and the doubled area below 2^29.
+    let [dx1, dy1, dx2, dy2] = [
+        c[1].0 - c[0].0,
+        c[1].1 - c[0].1,
+        c[2].0 - c[0].0,
+        c[2].1 - c[0].1,
+    ];
+    let mut area = dx1 * dy2 - dx2 * dy1;
+    let mut d = [dx1, dy1, dx2, dy2];
+    if area == 0 {
+        return None;
+    }
+    if area < 0 {
+        c.swap(1, 2);
+        order.swap(1, 2);
+        z.swap(1, 2);
+        area = -area;
+        d = [dx2, dy2, dx1, dy1];
+    }
+    let half = (1i32 << sb) / 2;
+    let y_top = c[0].1.min(c[1].1).min(c[2].1);
+    let y_bot = c[0].1.max(c[1].1).max(c[2].1);
+    let y_mid = c[0].1 + c[1].1 + c[2].1 - y_top - y_bot;
+    // `ceil_shr(y − S/2)`: |y − S/2| < 2^13 + 2^14, so rows are within ±2^15 / S.
+    let row = |y: i32| -((half - y) >> sb);
+    let row_lo = i64::from(row(y_top)).max(rows.0);
+    let row_hi = i64::from(row(y_bot)).min(rows.1);
+    if row_lo >= row_hi {
+        return None;
+    }
+    let row_mid = i64::from(row(y_mid)).clamp(row_lo, row_hi);
+    // Both between the corners' rows: `yc = row·S + S/2` stays within ±(2^15 + 2^14).
+    let (lo, mid) = (row_lo as i32, row_mid as i32);
+    let edge = |a, b, row: i32| Edge::new_small(a, b, (row << sb) + half, sb);
+    // As in `setup_wide`.
+    let (mut upper, mut lower) = ([None, None], [None, None]);
+    for i in 0..3 {
+        let (a, b) = (c[i], c[(i + 1) % 3]);
+        if a.1 == b.1 {
+            continue;
+        }
+        let side = usize::from(b.1 >= a.1);
+        if a.1.min(b.1) == y_top {
+            if row_lo < row_mid || a.1.max(b.1) == y_bot {
+                upper[side] = Some(edge(a, b, lo));
+            }
+        } else if a.1.max(b.1) == y_bot && row_mid < row_hi {
+            lower[side] = Some(edge(a, b, mid));
+        }
+    }
+    let mut recip = Recip::new32(area as u32);
+    let (px, py) = (c[0].0 >> sb, c[0].1 >> sb);
+    recip.near = Some(Near {
+        d,
+        o: d.iter().fold(0, |o, v| o | v.unsigned_abs()),
+        px,
+        py,
+        ex: half - (c[0].0 - (px << sb)),
+        ey: half - (c[0].1 - (py << sb)),
+        // See `Near::sh`.
+        sh: (recip.e - (F + sb) as i32) as u32,
+    });
+    let p = c.map(|(x, y)| (i64::from(x), i64::from(y)));
+    let zs = z.map(i64::from);
+    let zplane = Plane::from(Plane::new_wrap(p, zs, &recip, sb));
+    Some(Setup {
+        p,
+        order,
+        recip,
+        row_lo,
+        width,
+        halves: [
+            (row_lo, row_mid, upper[0], upper[1]),
+            (row_mid, row_hi, lower[0], lower[1]),
+        ],
+        zplane,
+    })
+}
+
+/// [`setup_in`] of the corners `c` (subpixels) with depths `z`, in 64-bit arithmetic: one
+/// copy for every configuration and attribute count.
+#[inline(never)]
+fn setup_wide(
+    c: [(i32, i32); 3],
+    mut z: [i32; 3],
+    rows: (i64, i64),
+    width: i32,
+    sb: u32,
+) -> Option<Setup> {
+    let (mut p, mut order) = (c.map(|(x, y)| (i64::from(x), i64::from(y))), [0usize, 1, 2]);
+    // Rare (guard-band triangles, or more than 15 subpixel bits): plain 64-bit operations,
+    // short calls on the M0.
+    let mut area = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[2].0 - p[0].0) * (p[1].1 - p[0].1);
     if area == 0 {
         return None;
     }
     if area < 0 {
         p.swap(1, 2);
         order.swap(1, 2);
+        z.swap(1, 2);
         area = -area;
     }
-    let sub = 1i64 << cfg.sub_bits();
+    let sub = 1i64 << sb;
     let half = sub / 2;
     // Rows whose centre lies in [ymin, ymax), clipped to the target's band.
     let ymin = p.iter().map(|q| q.1).min().unwrap_or(0);
     let ymax = p.iter().map(|q| q.1).max().unwrap_or(0);
-    let row_lo = ceil_shr(ymin - half, cfg.sub_bits()).max(rows.0);
-    let row_hi = ceil_shr(ymax - half, cfg.sub_bits()).min(rows.1);
+    let row_lo = ceil_shr(ymin - half, sb).max(rows.0);
+    let row_hi = ceil_shr(ymax - half, sb).min(rows.1);
     if row_lo >= row_hi {
         return None;
     }
@@ -423,29 +695,16 @@ pub(super) fn setup_in<R: RasterCfg, const N: usize>(
     // Split at the middle vertex: above it and below it each side is one edge, so a row
     // costs two edge steps. (For a convex triangle, the edge spanning a row is the one that
     // bounds it: the other edge of that side lies outside there.)
-    let mut ys = [p[0].1, p[1].1, p[2].1];
-    ys.sort_unstable();
-    let (y_top, y_mid, y_bot) = (ys[0], ys[1], ys[2]);
-    let row_mid = ceil_shr(y_mid - half, cfg.sub_bits()).clamp(row_lo, row_hi);
+    let (y_top, y_bot) = (ymin, ymax);
+    let y_mid = p[0].1 + p[1].1 + p[2].1 - y_top - y_bot;
+    let row_mid = ceil_shr(y_mid - half, sb).clamp(row_lo, row_hi);
     // One pass over the edges: each non-horizontal one bounds the upper half (it starts at
     // the top) or the lower one, on the left (it runs upwards: the corners are clockwise on
     // screen) or the right. An edge spanning the whole height serves both halves: it is set
     // up once (below the middle vertex, `None` means "keep stepping the upper half's edge").
     // Edges of an empty half are not set up, except that one.
     let (mut upper, mut lower) = ([None, None], [None, None]);
-    let near = p
-        .iter()
-        .all(|q| q.0.unsigned_abs() < 1 << 13 && q.1.unsigned_abs() < 1 << 13);
-    let edge = |a: (i32, i32), b: (i32, i32), row: i64| {
-        let yc = row * sub + half;
-        // With every corner within ±2^13, the rows lie within ±(2^13 / S + 1) and `yc`
-        // within ±(2^13 + S): it fits i32.
-        if near && sub <= 1 << 15 {
-            Edge::new_small(a, b, yc as i32, cfg.sub_bits())
-        } else {
-            Edge::new(a, b, yc, cfg.sub_bits())
-        }
-    };
+    let edge = |a: (i32, i32), b: (i32, i32), row: i64| Edge::new(a, b, row * sub + half, sb);
     for i in 0..3 {
         let (a, b) = (p[i], p[(i + 1) % 3]);
         if a.1 == b.1 {
@@ -467,9 +726,9 @@ pub(super) fn setup_in<R: RasterCfg, const N: usize>(
         (row_mid, row_hi, lower[0], lower[1]),
     ];
     let recip = Recip::new(area);
-    let zs = order.map(|i| i64::from(v[i].z));
+    let zs = z.map(i64::from);
     // The depth plane is stepped modulo 2³² only.
-    let zplane = Plane::from(Plane::new_wrap(p, zs, &recip, cfg.sub_bits()));
+    let zplane = Plane::from(Plane::new_wrap(p, zs, &recip, sb));
     Some(Setup {
         p,
         order,
@@ -637,7 +896,25 @@ mod tests {
                 "{dx} / {d}"
             );
         }
-        for (dx, d) in [(0, 1), (-1, 1), (5, 6), (-6, 6), (-7, 6), (6, 6)] {
+        let m = (1 << 14) - 1;
+        for (dx, d) in [
+            (0, 1),
+            (-1, 1),
+            (5, 6),
+            (-6, 6),
+            (-7, 6),
+            (6, 6),
+            (m, 1),
+            (-m, 1),
+            (m, m),
+            (-m, m),
+            (m - 1, m),
+            (m, 2),
+            (-m, 2),
+            (-m, 3),
+            (1 << 13, 1),
+            (-(1 << 13), 1 << 12),
+        ] {
             assert_eq!(
                 div_steep::<true>(dx, d),
                 (dx.div_euclid(d), dx.rem_euclid(d))
@@ -669,7 +946,314 @@ mod tests {
             .chain([0, 1, 2, 3, u32::MAX as i64, -7])
         {
             let r = Recip::new(a);
-            assert_eq!((r.m, r.e), reference(a), "area {a}");
+            assert_eq!((i64::from(r.m), r.e), reference(a), "area {a}");
         }
+    }
+
+    /// The products and shifts of the gradients in 32-bit halves (the M0's form) and from the
+    /// 64-bit product, against the definition in 128 bits, over the whole domain: factors
+    /// below 2^31 (random, at every bit length, and the extremes), every shift in `1..64`.
+    #[test]
+    fn rounded_shift_equals_its_definition() {
+        let check = |a: u32, b: u32, sh: u32| {
+            let want = ((u128::from(a) * u128::from(b) + (1 << (sh - 1))) >> sh) as u64;
+            assert_eq!(round_shr_with::<true>(a, b, sh), want, "{a} {b} >> {sh}");
+            assert_eq!(round_shr_with::<false>(a, b, sh), want, "{a} {b} >> {sh}");
+            let hi = ((u64::from(a) * u64::from(b)) >> 32) as u32;
+            assert_eq!(mul_hi_split(a, b), hi, "{a} {b}");
+        };
+        let edge = [
+            0u32,
+            1,
+            2,
+            0xFFFF,
+            0x1_0000,
+            0x1_0001,
+            0x7FFF_0000,
+            (1 << 30) - 1,
+            1 << 30,
+            i32::MAX as u32,
+        ];
+        for a in edge {
+            for b in edge {
+                for sh in 1..64 {
+                    check(a, b, sh);
+                }
+            }
+        }
+        let mut rng = Rng(0x8c3a_51e2_07d9_b46f);
+        for i in 0..300_000u32 {
+            let a = rng.range(0, 1 << 31) as u32 >> (i % 31);
+            let b = rng.range(0, 1 << 31) as u32 >> (i / 31 % 31);
+            check(a, b, 1 + i % 63);
+            check(a, b, [1, 2, 31, 32, 33, 34, 63][i as usize % 7]);
+        }
+    }
+
+    #[derive(Clone, Copy)]
+    struct Cfg(u32);
+
+    impl RasterCfg for Cfg {
+        fn sub_bits(&self) -> u32 {
+            self.0
+        }
+        fn depth_test(&self) -> bool {
+            true
+        }
+        fn perspective(&self) -> Option<u32> {
+            None
+        }
+    }
+
+    type EdgeKey = Option<(i32, i32, i32, i32, i32)>;
+
+    fn key(e: &Option<Edge>) -> EdgeKey {
+        e.map(|e| (e.q, e.r, e.den, e.step_q, e.step_r))
+    }
+
+    /// Everything of a set-up but its reciprocal's shared terms ([`Near`]).
+    #[allow(clippy::type_complexity)]
+    fn setup_key(
+        s: &Setup,
+    ) -> (
+        [(i64, i64); 3],
+        [usize; 3],
+        (u32, i32),
+        i64,
+        i32,
+        [(i64, i64, EdgeKey, EdgeKey); 2],
+        (i32, i32, i32),
+    ) {
+        let z = s.zplane.wrap();
+        (
+            s.p,
+            s.order,
+            (s.recip.m, s.recip.e),
+            s.row_lo,
+            s.width,
+            s.halves.map(|(a, b, l, r)| (a, b, key(&l), key(&r))),
+            (z.c, z.gx, z.gy),
+        )
+    }
+
+    /// Random triangles within ±2^13 (the 32-bit set-up's domain): spread over the whole
+    /// domain or within a few pixels, corners at its limits, slivers, degenerate ones (no
+    /// area), flat tops and bottoms.
+    fn near_triangle(rng: &mut Rng, i: u32) -> [(i32, i32); 3] {
+        const M: i64 = (1 << 13) - 1;
+        let reach = [M, 64, 1 << 10, 8][i as usize % 4];
+        let (cx, cy) = (rng.range(-M, M + 1), rng.range(-M, M + 1));
+        let c = |rng: &mut Rng, o: i64| (o + rng.range(-reach, reach + 1)).clamp(-M, M) as i32;
+        let mut t = [0; 3].map(|_| (c(rng, cx), c(rng, cy)));
+        match i / 4 % 8 {
+            // Corners at the limits.
+            0 => {
+                t[0] = (
+                    [-M, M][rng.range(0, 2) as usize] as i32,
+                    [-M, M][rng.range(0, 2) as usize] as i32,
+                )
+            }
+            1 => {
+                t = [0; 3].map(|_| {
+                    let v = [-M, M, 0, -M + 1];
+                    (
+                        v[rng.range(0, 4) as usize] as i32,
+                        v[rng.range(0, 4) as usize] as i32,
+                    )
+                })
+            }
+            // A sliver: the third corner near the line through the first two.
+            2 => {
+                let k = rng.range(1, 5) as i32;
+                t[2] = (
+                    (t[0].0 + (t[1].0 - t[0].0) / k + rng.range(-1, 2) as i32)
+                        .clamp(-M as i32, M as i32),
+                    (t[0].1 + (t[1].1 - t[0].1) / k).clamp(-M as i32, M as i32),
+                );
+            }
+            // Degenerate: on one line.
+            3 => t[2] = t[0],
+            4 => t[1].1 = t[0].1,
+            5 => t[2].1 = t[1].1,
+            _ => {}
+        }
+        t
+    }
+
+    /// The 32-bit set-up is the 64-bit one over its whole domain: the same corners, order,
+    /// reciprocal, rows, edges and depth plane, for every subpixel precision and row window
+    /// (whole image, band cuts, windows the triangle misses), and the same attribute planes
+    /// from its shared terms as from the general ones (values of every range: the 32-bit
+    /// gradients where their bound holds, the general path beyond).
+    #[test]
+    fn near_setup_equals_wide() {
+        let mut rng = Rng(0x7b3f_0e19_c4a2_5d86);
+        let (mut near_planes, mut checked) = (0, 0);
+        for i in 0..300_000u32 {
+            let sb = 1 + i % 15;
+            let c = near_triangle(&mut rng, i);
+            let z = [0; 3].map(|_| rng.range(0, 1 << 22) as i32);
+            let rows = match i % 5 {
+                0 => (0, 240),
+                1 => (-(1 << 20), 1 << 20),
+                2 => {
+                    let r = rng.range(-600, 600);
+                    (r, r + rng.range(1, 9))
+                }
+                3 => (i64::MIN / 2, i64::MAX / 2),
+                _ => (0, 1 << 13),
+            };
+            let (a, b) = (
+                setup_near(c, z, rows, 240, sb),
+                setup_wide(c, z, rows, 240, sb),
+            );
+            let (a, b) = match (a, b) {
+                (Some(a), Some(b)) => (a, b),
+                (None, None) => continue,
+                _ => panic!("{c:?} sub {sb} rows {rows:?}: one set-up draws, the other not"),
+            };
+            assert_eq!(
+                setup_key(&a),
+                setup_key(&b),
+                "{c:?} {z:?} sub {sb} rows {rows:?}"
+            );
+            // The dispatch takes the 32-bit set-up here.
+            let sv = [0, 1, 2].map(|k| ScreenVertex::<0> {
+                x: c[k].0,
+                y: c[k].1,
+                z: z[k],
+                ..Default::default()
+            });
+            let d = setup_in(&Cfg(sb), [&sv[0], &sv[1], &sv[2]], rows, 240).unwrap();
+            assert_eq!(setup_key(&d), setup_key(&a));
+            assert_eq!(d.recip.near, a.recip.near);
+            let t = a.recip.near.expect("a near set-up keeps its terms");
+            let arange = [1i64 << 8, 1 << 16, 1 << 17, 1 << 22, 1 << 31][i as usize / 3 % 5];
+            for _ in 0..3 {
+                let v = [0; 3].map(|_| rng.range(-arange, arange));
+                let (pa, pb) = (
+                    Plane::new_wrap(a.p, v, &a.recip, sb),
+                    Plane::new_wrap(b.p, v, &b.recip, sb),
+                );
+                let full = Plane::new(a.p, v, &b.recip, sb).wrap();
+                assert_eq!(
+                    (pa.c, pa.gx, pa.gy),
+                    (pb.c, pb.gx, pb.gy),
+                    "{c:?} {v:?} sub {sb}"
+                );
+                assert_eq!((pa.c, pa.gx, pa.gy), (full.c, full.gx, full.gy));
+                let da = [v[1] - v[0], v[2] - v[0]].map(|d| i32::try_from(d).ok());
+                let n = da[0].zip(da[1]).and_then(|(a, b)| t.numerators(a, b));
+                near_planes += usize::from(n.is_some());
+            }
+            checked += 1;
+        }
+        // Both paths of the planes, and most set-ups, are exercised.
+        assert!(checked > 80_000, "{checked}");
+        assert!(
+            near_planes > 120_000 && near_planes < 3 * checked - 50_000,
+            "{near_planes}"
+        );
+    }
+
+    /// [`Recip::grad`] is [`Recip::scaled`] for every numerator a near triangle's planes
+    /// give it (below 2^31), over areas of the whole domain and every subpixel precision.
+    #[test]
+    fn near_gradients_equal_scaled() {
+        let mut rng = Rng(0x1d8e_4c6b_a357_9f02);
+        for i in 0..300_000u32 {
+            let sb = 1 + i % 15;
+            let area = match i % 4 {
+                0 => 1i64 << rng.range(0, 29),
+                1 => rng.range(1, 1 << 29),
+                _ => {
+                    let bits = rng.range(1, 30);
+                    rng.range(1, 1 << bits)
+                }
+            };
+            let mut r = Recip::new32(area as u32);
+            let sh = (r.e - (F + sb) as i32) as u32;
+            assert!((7..60).contains(&sh), "area {area} sub {sb}: {sh}");
+            r.near = Some(Near {
+                d: [0; 4],
+                o: 0,
+                px: 0,
+                py: 0,
+                ex: 0,
+                ey: 0,
+                sh,
+            });
+            let n = match i % 3 {
+                0 => [i32::MAX, -i32::MAX, 0, 1, -1][rng.range(0, 5) as usize],
+                _ => rng.range(-(1i64 << 31) + 1, 1 << 31) as i32 >> (i % 31),
+            };
+            let t = r.near.unwrap();
+            let want = r.scaled(i64::from(n), F + sb);
+            assert_eq!(r.grad(n, &t), want, "{n} area {area} sub {sb}");
+            match r.grad32(n, &t) {
+                Some(g) => assert_eq!(i64::from(g), want, "{n} area {area} sub {sb}"),
+                None => assert!(sh <= 32),
+            }
+        }
+    }
+
+    /// The numerators of a near triangle's planes, in 32-bit products (the M0's form: the
+    /// bounded products, the split ones beyond) and from 64-bit ones, against the i64
+    /// definition over the whole domain: coordinate differences below 2^14, value differences
+    /// of every size up to the limits of i32.
+    #[test]
+    fn numerators_equal_their_definition() {
+        let mut rng = Rng(0x4f1b_6a2d_93c8_e705);
+        let dl = (1i64 << 14) - 1;
+        let (mut fits, mut split) = (0, 0);
+        for i in 0..400_000u32 {
+            let d = [0; 4].map(|_| match i % 5 {
+                0 => [dl, -dl, 0, 1, -1][rng.range(0, 5) as usize],
+                _ => rng.range(-dl, dl + 1) >> (i % 14),
+            } as i32);
+            let da = [0; 2].map(|_| match i % 7 {
+                0 => {
+                    [i32::MAX, i32::MIN, 0, 1 << 16, -(1 << 17), 1 << 17][rng.range(0, 6) as usize]
+                }
+                _ => rng.range(i32::MIN.into(), i64::from(i32::MAX) + 1) as i32 >> (i % 31),
+            });
+            let t = Near {
+                d,
+                o: d.iter().fold(0, |o, v| o | v.unsigned_abs()),
+                px: 0,
+                py: 0,
+                ex: 0,
+                ey: 0,
+                sh: 1,
+            };
+            let [dx1, dy1, dx2, dy2] = d.map(i64::from);
+            let (a1, a2) = (i64::from(da[0]), i64::from(da[1]));
+            let want = |n: i64| i32::try_from(n).ok();
+            let (nx, ny) = (want(a1 * dy2 - a2 * dy1), want(a2 * dx1 - a1 * dx2));
+            let want = nx.zip(ny);
+            assert_eq!(
+                t.numerators_with::<true>(da[0], da[1]),
+                want,
+                "{d:?} {da:?}"
+            );
+            assert_eq!(
+                t.numerators_with::<false>(da[0], da[1]),
+                want,
+                "{d:?} {da:?}"
+            );
+            for (a, u, b, v) in [(da[0], d[3], da[1], d[1]), (da[1], d[0], da[0], d[2])] {
+                let n = i64::from(a) * i64::from(u) - i64::from(b) * i64::from(v);
+                assert_eq!(
+                    cross_split(a, u, b, v),
+                    i32::try_from(n).ok(),
+                    "{a} {u} {b} {v}"
+                );
+            }
+            let oa = u64::from(da[0].unsigned_abs() | da[1].unsigned_abs());
+            fits += usize::from(want.is_some());
+            split +=
+                usize::from(want.is_some() && (oa >= 1 << 17 || oa * u64::from(t.o) >= 1 << 30));
+        }
+        assert!(fits > 100_000 && split > 20_000, "{fits} {split}");
     }
 }
