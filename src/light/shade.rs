@@ -220,6 +220,8 @@ pub struct Lighting<const L: usize = 8, const K: usize = 128> {
     /// Every light's specular product `ls·ks` is zero: the specular power is not evaluated
     /// (its product would be 0 whatever it is).
     no_specular: bool,
+    /// The material's specular exponent (as the power table takes it, at most 128).
+    shininess: u8,
 }
 
 const fn mul_rgb(a: Rgb, b: Rgb) -> [u32; 3] {
@@ -309,6 +311,7 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
             normal_only: true,
             directional: true,
             no_specular: true,
+            shininess: 0,
         }
     }
 
@@ -439,6 +442,11 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
         self.no_specular = skip && all.no_specular;
         self.base = [ke[0] + ga_ka[0], ke[1] + ga_ka[1], ke[2] + ga_ka[2]];
         self.shine = PowTable::new(material.shininess);
+        self.shininess = if material.shininess < 128 {
+            material.shininess
+        } else {
+            128
+        };
         self.local_viewer = local_viewer;
         self.two_sided = model.two_sided;
         self.half_vector = half_vector;
@@ -794,6 +802,47 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
         sum.map(|c| c.min(ONE as u32))
     }
 
+    /// For lightings that depend on the normal alone: how fast the colour (Q15, the largest
+    /// channel) can change with the unit normal, per unit of its change, over normals whose
+    /// cosine with light `j`'s axis ([`Lighting::quadratic_axis`]) is at most `peak(axis)`
+    /// (Q15). Per light `dif` for `N·L` (slope 1), and `spe` times the slope of the power
+    /// `c^n` of the specular cosine: `n·c_max^(n−1)` (the power is convex on [0, 1]), `c_max`
+    /// from the peak (for the reflection form `R·V ≤ max(N·A, 0)²·(1 + L·V) − L·V`), and the
+    /// cosine changes as fast as the normal for the half vector, at most four times as fast for
+    /// the reflection form (`R = 2(N·L)N − L`). The clamp to 1 only slows it; the `N·L > 0`
+    /// gate is a discontinuity, not a slope. A light without an axis takes the slope `n`.
+    pub(crate) fn normal_gain(&self, peak: impl Fn(V3) -> i32) -> u64 {
+        let kf: u64 = if self.half_vector { 1 } else { 4 };
+        let n = u32::from(self.shininess);
+        let one = ONE as u64;
+        (0..self.lights.len())
+            .map(|j| {
+                let l = &self.lights[j];
+                // Q15 slope of the power at the peak cosine.
+                let slope = match (n, self.quadratic_axis(j)) {
+                    (0, _) => 0,
+                    (_, None) => u64::from(n) * one,
+                    (_, Some((a, lv))) => {
+                        let c = i64::from(peak(a).clamp(0, ONE));
+                        let c = match lv {
+                            None => c,
+                            Some(lv) => {
+                                let (lv, o) = (i64::from(lv), i64::from(ONE));
+                                let c2 = (c * c + o - 1) >> 15;
+                                ((c2 * (o + lv) + o - 1) >> 15) - lv
+                            }
+                        };
+                        u64::from(n) * pow_up(c.clamp(0, i64::from(ONE)) as u64, n - 1)
+                    }
+                };
+                (0..3)
+                    .map(|i| (u64::from(l.dif[i]) << 15) + u64::from(l.spe[i]) * slope * kf)
+                    .max()
+                    .map_or(0, |g| (g >> 15) + 1)
+            })
+            .sum()
+    }
+
     /// Whether preparation found every specular product `ls·ks` zero, so that the specular
     /// power is never evaluated.
     pub fn skips_specular(&self) -> bool {
@@ -1050,4 +1099,18 @@ impl<const K: usize, const M: usize> QuadShade<'_, K, M> {
         }
         [0, 1, 2].map(|i| (acc[i] >> 21).clamp(0, scale[i] as i32) as u32)
     }
+}
+
+/// `c^e` for `c` in Q15 (at most 1), rounded up at every step: an upper bound.
+fn pow_up(c: u64, mut e: u32) -> u64 {
+    let one = ONE as u64;
+    let (mut r, mut b) = (one, c.min(one));
+    while e > 0 {
+        if e & 1 == 1 {
+            r = (r * b + one - 1) >> 15;
+        }
+        b = (b * b + one - 1) >> 15;
+        e >>= 1;
+    }
+    r
 }

@@ -102,7 +102,7 @@ fn isqrt(v: u128) -> u64 {
 /// The largest `N·A` (Q15) over the unit normals spanned by the corner normals `n` (their
 /// positive combinations, normalized): 1 where `A` lies in their cone, else the largest over
 /// the three great-circle arcs between the corners.
-fn max_cosine(n: &[V3; 3], a: V3) -> i32 {
+pub(super) fn max_cosine(n: &[V3; 3], a: V3) -> i32 {
     let d = det3(n[0], n[1], n[2]);
     if d != 0 {
         let s = d.signum();

@@ -58,6 +58,41 @@ impl<P: Pixel, const L: usize, const K: usize, const DIR: bool> Shade<3, P>
         pixel_from_q15(c, x, y)
     }
 
+    /// The normal's components: a colour change of `gain` (Q15 per unit, see
+    /// [`Lighting::normal_gain`], at the triangle's peak specular cosine) per unit change of
+    /// the unit normal, which changes by at most `|δ|/|a|` for a change `δ` of the interpolated
+    /// vector `a` (projection onto the sphere of radius `|a|` is 1-Lipschitz), `|δ| ≤ √3·e`
+    /// for an error `e` per component. Over the triangle `|a|² = Σ βi·βj·ni·nj ≥ min ni·nj`
+    /// (weights `β` summing to 1, `i = j` included), and `|a| ≥ min(|a|², 1)`. A quarter of a
+    /// level of the format at `e ≤ |a|·2^(15+F) / (4√3·gain·scale)` (4√3 < 7). The peak is
+    /// taken over the corner normals' spherical triangle plus 2⁻⁹ in cosine, and `e` is held
+    /// to `|a|·2^(5+F)/2` so that the stepped normal moves less than 2⁻¹⁰ from the exact one:
+    /// it stays within that margin of the triangle.
+    fn interval_tolerance(&self, c: &[[i64; 3]; 3]) -> [u64; 3] {
+        let dot = |i: usize, j: usize| (0..3).map(|k| c[i][k] * c[j][k]).sum::<i64>();
+        let m = [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2)]
+            .map(|(i, j)| dot(i, j))
+            .into_iter()
+            .min()
+            .unwrap_or(0);
+        let amin = (m.max(0) >> 15).min(1 << 15) as u64;
+        if amin == 0 {
+            return [0; 3];
+        }
+        // The corners in the lighting's frame: the turn is its own inverse.
+        let n = c.map(|v| {
+            let v = [0, 1, 2].map(|k| v[k].clamp(-(1 << 16), 1 << 16) as i32);
+            let v = self.corner(v);
+            V3::new(v[0], v[1], v[2])
+        });
+        let gain = self
+            .lighting
+            .normal_gain(|a| super::quad_bound::max_cosine(&n, a).saturating_add(1 << 6));
+        let scale = u64::from(P::SCALE[0].max(P::SCALE[1]).max(P::SCALE[2]).max(1));
+        let e = ((amin << (15 + F)) / (7 * gain.max(1) * scale)).min((amin << (5 + F)) / 2);
+        [e; 3]
+    }
+
     // Out of line on every target: the lighting per pixel dwarfs a call.
     #[inline(never)]
     fn linear_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<3>) {
@@ -438,5 +473,120 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         } else {
             n.neg()
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::light::{Light, LightModel, Material, Specular};
+    use crate::math::test_rng::Rng;
+    use crate::math::{Rgb, Vec3};
+    use embedded_graphics_core::pixelcolor::Rgb888;
+
+    fn unit(rng: &mut Rng) -> [f64; 3] {
+        loop {
+            let v = [0; 3].map(|_| rng.range(-1000, 1001) as f64 / 1000.0);
+            let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            if l > 0.2 && l <= 1.0 {
+                return v.map(|c| c / l);
+            }
+        }
+    }
+
+    fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+        a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    }
+
+    fn norm(a: [f64; 3]) -> [f64; 3] {
+        let l = dot(a, a).sqrt();
+        a.map(|c| c / l)
+    }
+
+    /// The Phong interval tolerance means what it says: moving the interpolated normal by it
+    /// in every component moves the colour by at most a quarter of a level, in an f64 model of
+    /// the lighting written from `docs/lighting-model.md` (one or two white directional lights,
+    /// infinite viewer, either specular form, shininess up to 128), at random points of
+    /// random triangles of nearby corner normals, away from the `N·L` gate. And not vacuously:
+    /// the largest change found is 0.246 level (a normal near the specular peak, where the
+    /// slope the tolerance assumes is reached).
+    #[test]
+    fn phong_tolerance_bounds_the_colour_change() {
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        let mut worst = 0f64;
+        for i in 0..400 {
+            let nl = 1 + i % 2;
+            let all = [unit(&mut rng), unit(&mut rng)];
+            let dirs = &all[..nl];
+            let lights = all.map(|d| {
+                Light::directional(
+                    Vec3::from_f32(d[0] as f32, d[1] as f32, d[2] as f32).expect("v"),
+                )
+            });
+            let lights = &lights[..nl];
+            let shininess = [1u8, 8, 32, 64, 128][i % 5];
+            let reflection = i % 3 == 0;
+            let mut model = LightModel::opengl();
+            if reflection {
+                model.specular = Specular::Reflection;
+            }
+            let material = Material {
+                specular: Rgb::WHITE,
+                shininess,
+                ..Material::DEFAULT
+            };
+            let lighting: Lighting<2, 128> =
+                Lighting::new(&model, lights, &material).expect("lighting");
+            let sh = PhongDir::<Rgb888, 2, 128, true>::new(&lighting);
+            // Corner normals near a centre (closer for the higher exponents' tests).
+            let centre = unit(&mut rng);
+            let spread = [0.05, 0.2, 0.5][i % 3];
+            let n: [[f64; 3]; 3] = [0; 3].map(|_| {
+                let d = unit(&mut rng);
+                norm([0, 1, 2].map(|k| centre[k] + spread * d[k]))
+            });
+            let q15 = n.map(|v| v.map(|c| (c * 32768.0).round() as i32));
+            let corners = q15.map(|v| sh.corner(v).map(i64::from));
+            let [e, _, _] = Shade::<3, Rgb888>::interval_tolerance(&sh, &corners);
+            let e = e as f64 / f64::from(1u32 << (15 + F));
+            let nf = q15.map(|v| v.map(|c| f64::from(c) / 32768.0));
+            let v = [0.0, 0.0, 1.0];
+            // The lighting's own constants: global ambient 0.2 times ambient 0.2, diffuse 0.8,
+            // white specular.
+            let colour = |m: [f64; 3]| -> Option<f64> {
+                let m = norm(m);
+                let mut c = 0.04;
+                for l in dirs {
+                    let ndl = dot(m, *l);
+                    if ndl.abs() < 1e-3 {
+                        return None;
+                    }
+                    if ndl <= 0.0 {
+                        continue;
+                    }
+                    let s = if reflection {
+                        let r = [0, 1, 2].map(|k| 2.0 * ndl * m[k] - l[k]);
+                        dot(r, v)
+                    } else {
+                        dot(m, norm([l[0] + v[0], l[1] + v[1], l[2] + v[2]]))
+                    };
+                    c += 0.8 * ndl + s.max(0.0).powi(i32::from(shininess));
+                }
+                Some(c.min(1.0) * 255.0)
+            };
+            for _ in 0..200 {
+                let b = [0; 3].map(|_| rng.range(0, 1001) as f64);
+                let s = b[0] + b[1] + b[2] + 1e-9;
+                let a = [0, 1, 2].map(|k| (0..3).map(|j| b[j] * nf[j][k]).sum::<f64>() / s);
+                let sign = [0; 3].map(|_| if rng.range(0, 2) == 0 { -e } else { e });
+                let a2 = [0, 1, 2].map(|k| a[k] + sign[k]);
+                if let (Some(c1), Some(c2)) = (colour(a), colour(a2)) {
+                    let d = (c1 - c2).abs();
+                    assert!(d <= 0.25 + 1e-9, "{dirs:?} n {shininess} {n:?}: {d}");
+                    worst = worst.max(d);
+                }
+            }
+        }
+        assert!(worst > 0.1, "largest change {worst}");
     }
 }

@@ -12,6 +12,7 @@
 //! The span loop is generic over the shading (`Shade`) and the pixel format, so each
 //! combination is its own loop with no per-pixel branch on the mode.
 
+mod interval;
 mod plane;
 mod quadratic;
 mod resume;
@@ -42,6 +43,14 @@ pub(crate) trait Shade<const N: usize, P: Pixel> {
     /// to targets without memory then go out as one-colour runs.
     fn constant(&self) -> Option<P> {
         None
+    }
+    /// How far (in the interpolated units, with `F` extra bits) each attribute may stray from
+    /// its perspective-correct value for the pixel to stay within a quarter level of what
+    /// exact interpolation gives, over the triangle with these corner attributes: what bounds
+    /// perspective correction's intervals. By default 0: exact at every pixel wherever `w`
+    /// varies along the rows.
+    fn interval_tolerance(&self, _corners: &[[i64; N]; 3]) -> [u64; N] {
+        [0; N]
     }
     /// The values a linear span steps, from the exact values at its first pixel and their
     /// exact steps (by default these themselves): a shading may pack them.
@@ -185,7 +194,13 @@ fn triangle_perspective<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::
     let log2 = cfg.perspective().unwrap_or(0);
     let w = order.map(|i| v[i].w);
     let raw = order.map(|i| v[i].attrs.map(i64::from));
-    let mut st = Perspective::new(p, w, raw, &recip, cfg.sub_bits(), log2);
+    // Exact at every pixel needs no tolerance (and its per-triangle cost).
+    let tol = if log2 > 0 {
+        shade.interval_tolerance(&raw)
+    } else {
+        [0; N]
+    };
+    let mut st = Perspective::new(p, w, raw, tol, &recip, cfg.sub_bits(), log2);
     rows_loop(
         cfg, row_lo, width, &halves, &zplane, &mut st, target, depth, shade,
     );

@@ -1,6 +1,7 @@
 //! Plane equations over pixels and the steppers that follow attributes along rows and spans:
 //! screen-linear (additions only) and perspective-correct (exact every `2^k` pixels).
 
+use super::interval::Interval;
 use super::setup::{mul64, sar64, Recip};
 use super::F;
 
@@ -205,31 +206,38 @@ impl Track {
 }
 
 /// Perspective-correct: the barycentric weights `λi·qi / Σ λj·qj` (`qi ∝ 1/wi`) are exact at
-/// the ends of `2^log2`-pixel segments (one division each, per segment, not per pixel) and the
-/// attributes linear between them.
+/// the ends of segments of at most `2^log2` pixels (one division each, per segment, not per
+/// pixel) and the attributes linear between them; each segment is as long as
+/// [`Interval`]'s bound allows for the attributes' tolerances.
 pub(super) struct Perspective<const N: usize> {
     /// Planes of `λi·qi`.
     lq: [Plane; 3],
     a0: [i64; N],
     d1: [i64; N],
     d2: [i64; N],
-    log2: u32,
+    iv: Interval,
     x: i32,
     y: i32,
     end: i32,
     seg: i32,
     left: u32,
+    /// `Σ λi·qi` at the current segment's start and end (see [`Perspective::at`]).
+    s_cur: i64,
+    s_next: i64,
     cur: [i32; N],
     next: [i32; N],
     inc: [i32; N],
 }
 
 impl<const N: usize> Perspective<N> {
-    /// For the corners `p` (coverage order) with their clip-space `w` and attributes.
+    /// For the corners `p` (coverage order) with their clip-space `w` and attributes, each
+    /// attribute to stay within `tol` (in the stepped units: `F` extra bits) of its value
+    /// exact at every pixel.
     pub(super) fn new(
         p: [(i64, i64); 3],
         w: [i32; 3],
         raw: [[i64; N]; 3],
+        tol: [u64; N],
         recip: &Recip,
         sub_bits: u32,
         log2: u32,
@@ -243,43 +251,57 @@ impl<const N: usize> Perspective<N> {
             vals[j] = q[j];
             Plane::new(p, vals, recip, sub_bits)
         });
+        let range = core::array::from_fn(|k| {
+            let (a, b, c) = (raw[0][k], raw[1][k], raw[2][k]);
+            (a.max(b).max(c) - a.min(b).min(c)).unsigned_abs() << F
+        });
+        let iv = Interval::new(lq.map(|pl| pl.gx_exact), range, tol, log2.min(8));
         Perspective {
             lq,
             a0: raw[0],
             d1: core::array::from_fn(|k| raw[1][k] - raw[0][k]),
             d2: core::array::from_fn(|k| raw[2][k] - raw[0][k]),
-            log2: log2.min(8),
+            iv,
             x: 0,
             y: 0,
             end: 0,
             seg: 1,
             left: 1,
+            s_cur: 0,
+            s_next: 0,
             cur: [0; N],
             next: [0; N],
             inc: [0; N],
         }
     }
 
-    fn at(&self, x: i32) -> [i32; N] {
-        let p = self.lq.map(|pl| i64::from(pl.at(x, self.y)).max(0));
+    /// The values at pixel `x` of the row, and `Σ λi·qi` there before the weights are clamped
+    /// (linear along the row, as [`Interval`] takes it).
+    fn at(&self, x: i32) -> ([i32; N], i64) {
+        let p = self.lq.map(|pl| i64::from(pl.at(x, self.y)));
+        let lin = p[0] + p[1] + p[2];
+        let p = p.map(|v| v.max(0));
         let s = (p[0] + p[1] + p[2]).max(1);
         let b1 = (p[1] << 16) / s;
         let b2 = (p[2] << 16) / s;
-        core::array::from_fn(|k| {
+        let v = core::array::from_fn(|k| {
             let v = (self.a0[k] << F) + (((b1 * self.d1[k] + b2 * self.d2[k]) << F) >> 16);
             v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
-        })
+        });
+        (v, lin)
     }
 
-    /// The next exact point: `2^log2` pixels on, or the span's last pixel if nearer, so that
-    /// no segment reaches outside the triangle (where the weights extrapolate badly).
+    /// The next exact point: as far on as the bound allows from here, or the span's last pixel
+    /// if nearer, so that no segment reaches outside the triangle (where the weights
+    /// extrapolate badly).
     fn segment(&mut self) {
-        let n = (self.end - self.x).clamp(1, 1 << self.log2);
-        self.next = self.at(self.x + n);
+        let log2 = self.iv.log2_at(self.s_cur);
+        let n = (self.end - self.x).clamp(1, 1 << log2);
+        (self.next, self.s_next) = self.at(self.x + n);
         for k in 0..N {
             let d = i64::from(self.next[k]) - i64::from(self.cur[k]);
-            self.inc[k] = if n == 1 << self.log2 {
-                d >> self.log2
+            self.inc[k] = if n == 1 << log2 {
+                d >> log2
             } else {
                 d / i64::from(n)
             } as i32;
@@ -297,7 +319,7 @@ impl<const N: usize> Stepper<N> for Perspective<N> {
     fn begin_span(&mut self, len: i32) {
         // The last pixel: segments end there at the latest.
         self.end = self.x + len - 1;
-        self.cur = self.at(self.x);
+        (self.cur, self.s_cur) = self.at(self.x);
         self.segment();
     }
     #[inline(always)]
@@ -310,6 +332,7 @@ impl<const N: usize> Stepper<N> for Perspective<N> {
         if self.left == 0 {
             self.x += self.seg;
             self.cur = self.next;
+            self.s_cur = self.s_next;
             self.segment();
         } else {
             for k in 0..N {
@@ -376,5 +399,75 @@ mod tests {
             checked += 1;
         }
         assert!(checked > 250_000);
+    }
+
+    /// Perspective correction's segments keep every attribute within its tolerance of the
+    /// values exact at every pixel ([`Interval`]'s bound), plus the rounding of the two
+    /// exact points, over random triangles with `w` ratios up to 1000, grazing slivers and
+    /// attribute ranges of levels and normals; and the bound is not so loose that it buys
+    /// nothing: over a third of the spans start with a segment longer than a pixel (measured
+    /// 34 %, with tolerances down to 16 units and `w` ratios up to 1000), and the worst error
+    /// found is 30 % of the tolerance (the curvature's half of it 60 %).
+    #[test]
+    fn segments_stay_within_the_tolerance() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let (mut worst, mut long, mut spans) = (0f64, 0u64, 0u64);
+        for i in 0..3000u32 {
+            let sub_bits = 4;
+            let reach = [1i64 << 8, 1 << 10, 1 << 12][i as usize % 3];
+            let mut c = || rng.range(0, reach);
+            let p = [(c(), c()), (c(), c()), (c(), c())];
+            let area =
+                (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[2].0 - p[0].0) * (p[1].1 - p[0].1);
+            if area == 0 {
+                continue;
+            }
+            let wr = [2i64, 10, 100, 1000][i as usize / 3 % 4];
+            let w = [0; 3].map(|_| rng.range(1 << 12, (1 << 12) * wr) as i32);
+            let arange = [1i64 << 12, 1 << 15, 1 << 20][i as usize / 12 % 3];
+            let raw = [0; 3].map(|_| [0; 3].map(|_| rng.range(-arange, arange + 1)));
+            let tol = [1u64 << rng.range(4, 20); 3];
+            let recip = Recip::new(area);
+            let mut st = Perspective::<3>::new(p, w, raw, tol, &recip, sub_bits, 8);
+            let eps: [i64; 3] = core::array::from_fn(|k| {
+                let d = (raw[1][k] - raw[0][k]).abs() + (raw[2][k] - raw[0][k]).abs();
+                (d >> (16 - F)) + 4
+            });
+            let side = (reach >> sub_bits) as i32 + 1;
+            for y in 0..side {
+                st.y = y;
+                let inside = |st: &Perspective<3>, x: i32| st.lq.iter().all(|pl| pl.at(x, y) > 0);
+                let Some(x0) = (0..side).find(|&x| inside(&st, x)) else {
+                    continue;
+                };
+                let x1 = (x0..side)
+                    .take_while(|&x| inside(&st, x))
+                    .last()
+                    .unwrap_or(x0);
+                st.row(x0, y, 0, true);
+                st.begin_span(x1 - x0 + 1);
+                spans += 1;
+                long += u64::from(st.seg > 1);
+                for x in x0..=x1 {
+                    let (exact, _) = st.at(x);
+                    for k in 0..3 {
+                        let e = (i64::from(st.current()[k]) - i64::from(exact[k])).abs();
+                        assert!(
+                            e <= tol[k] as i64 + 2 * eps[k],
+                            "{p:?} {w:?} {raw:?} tol {tol:?} at {x} {y}: {e}"
+                        );
+                        worst = worst.max((e - 2 * eps[k]) as f64 / tol[k] as f64);
+                    }
+                    if x < x1 {
+                        st.step();
+                    }
+                }
+            }
+        }
+        assert!(
+            long * 4 > spans,
+            "{long} of {spans} spans with long segments"
+        );
+        assert!(worst > 0.1, "worst error {worst} of the tolerance");
     }
 }

@@ -556,6 +556,11 @@ fn to_frac(v: i32, frac: u32) -> i32 {
 const GOURAUD_FRAC: u32 = LEVEL_FRAC + F;
 
 impl<P: Pixel> Shade<3, P> for Gouraud {
+    /// A quarter of a level of the format: the interpolated values are the levels.
+    fn interval_tolerance(&self, _corners: &[[i64; 3]; 3]) -> [u64; 3] {
+        [1 << (GOURAUD_FRAC - 2); 3]
+    }
+
     #[inline(always)]
     fn pixel(&self, a: &[i32; 3], x: u16, y: u16) -> P {
         // The vertex levels carry half a level (see `LEVEL_BIAS`), so truncation rounds. At
