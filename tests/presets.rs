@@ -19,7 +19,7 @@ fn presets_set_interpolation_and_phong() {
         (
             Preset::PerspectiveCorrect,
             (
-                Interpolation::Perspective { log2_step: 0 },
+                Interpolation::Perspective { log2_step: 4 },
                 PhongEval::Exact,
             ),
         ),

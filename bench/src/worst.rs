@@ -60,8 +60,9 @@ impl Mode {
 /// Quadratic Phong tolerances measured (eighths of a level; `u8::MAX` unchecked).
 pub const QUADRATIC_TOLERANCES: [u8; 4] = [0, 4, 16, u8::MAX];
 
-/// Every mode measured: Gouraud and exact Phong, screen-linear and perspective-correct every
-/// 1, 2, 4, 8 and 16 pixels; quadratic Phong at each tolerance and unchecked (screen-linear).
+/// Every mode measured: Gouraud and exact Phong, screen-linear and perspective-correct with
+/// exact points at most 1, 2, 4, 8, 16 and 256 pixels apart (closer where the interval bound
+/// requires); quadratic Phong at each tolerance and unchecked (screen-linear).
 pub fn modes() -> Vec<Mode> {
     let mut v = Vec::new();
     for (shading, base) in [(Shading::Gouraud, "gouraud"), (Shading::Phong, "phong")] {
@@ -69,7 +70,7 @@ pub fn modes() -> Vec<Mode> {
             name: base.into(),
             config: Config::defaults(shading),
         });
-        for log2_step in 0..=4u8 {
+        for log2_step in [0, 1, 2, 3, 4, 8u8] {
             v.push(Mode {
                 name: format!("{base}-persp{}", 1u32 << log2_step),
                 config: Config {

@@ -46,7 +46,20 @@ fn exact_modes_hold_one_level_on_random_hard_scenes() {
     // the N·L gate, at every pixel of these scenes (docs/raster-model.md: the reference takes
     // the library's rounding of a corner only within the 16.16 precision; that happened, so
     // the sliver corners that made the old worst cases are in these scenes too).
-    for name in ["gouraud", "gouraud-persp1", "phong", "phong-persp1"] {
+    // Perspective correction at every interval too: the interval bound
+    // (docs/raster-model.md) shortens the segments where the chord would stray.
+    for name in [
+        "gouraud",
+        "gouraud-persp1",
+        "gouraud-persp4",
+        "gouraud-persp16",
+        "gouraud-persp256",
+        "phong",
+        "phong-persp1",
+        "phong-persp4",
+        "phong-persp16",
+        "phong-persp256",
+    ] {
         let r = row(rows, name);
         assert!(
             r.max_away <= 1,
@@ -137,8 +150,8 @@ fn figures_match_the_document() {
 
 /// The presets hold the maxima their documentation states (`pipeline::Preset`, the
 /// presets table of docs/worst-cases.md): `Fast` (quadratic Phong at half a level) 2,
-/// `Balanced` and `PerspectiveCorrect` (exact at every pixel) 1. Perspective-correct every 4
-/// pixels is no preset: it fails on grazing close-ups (the document's persp4 rows).
+/// `Balanced` and `PerspectiveCorrect` (exact points at most 16 pixels apart, closer where
+/// the interval bound requires) 1.
 #[test]
 fn presets_meet_their_documented_bounds() {
     let rows = rows();
@@ -146,8 +159,8 @@ fn presets_meet_their_documented_bounds() {
         ("quad4", 2),
         ("gouraud", 1),
         ("phong", 1),
-        ("gouraud-persp1", 1),
-        ("phong-persp1", 1),
+        ("gouraud-persp16", 1),
+        ("phong-persp16", 1),
     ] {
         let r = row(rows, name);
         assert!(r.max_away <= max, "{name}: {r:?}");

@@ -163,7 +163,8 @@ pub trait Interp {
 /// Screen-space linear interpolation.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Linear;
-/// Perspective-correct interpolation, exact every `2^LOG2_STEP` pixels (0..=8).
+/// Perspective-correct interpolation, exact at points at most `2^LOG2_STEP` pixels apart
+/// (0..=8), closer where the interval bound requires (see [`Interpolation::Perspective`]).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Perspective<const LOG2_STEP: u8 = 0>;
 

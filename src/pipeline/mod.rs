@@ -60,10 +60,15 @@ pub enum FrontFace {
 pub enum Interpolation {
     /// Screen-space linear (the classical scanline method): additions only.
     Linear,
-    /// Perspective-correct (OpenGL's behaviour), exact every `2^log2_step` pixels (0..=8) and
-    /// linear between; each exact point costs two divisions.
+    /// Perspective-correct (OpenGL's behaviour): exact at points at most `2^log2_step` pixels
+    /// apart (0..=8) and linear between; each exact point costs two divisions. The points
+    /// are closer where linear interpolation between them could leave a pixel more than a
+    /// quarter of a level from exact-at-every-pixel (a bound on the change of `1/w` per
+    /// triangle, `docs/raster-model.md`): for Gouraud and for Phong with a directional
+    /// lighting; Phong with a local viewer or local lights is exact at every pixel where `w`
+    /// varies along the rows.
     Perspective {
-        /// Log2 of the correction interval in pixels.
+        /// Log2 of the longest correction interval in pixels.
         log2_step: u8,
     },
 }
@@ -120,11 +125,13 @@ pub enum Preset {
     /// [`Renderer::new`]'s settings: exact Phong, screen-linear, 4 subpixel bits: within one
     /// level of the screen-linear reference in every mode (mean ≤ 0.016).
     Balanced,
-    /// Perspective-correct interpolation exact at every pixel and exact Phong: within one level
-    /// of the perspective-correct reference away from the spot and `N·L` discontinuities over
-    /// the 1 000 random hard scenes of `docs/worst-cases.md` (mean 0.0055), for several times
-    /// the frame cost (two divisions per pixel). Exact every 4 pixels costs less but is not a
-    /// preset: on grazing close-ups it is up to 6 levels off in Gouraud and 122 in Phong there.
+    /// Perspective-correct interpolation with exact points at most 16 pixels apart, closer
+    /// where the interval bound requires (`docs/raster-model.md`: a quarter of a level for
+    /// Gouraud and for Phong with a directional lighting; Phong with a local viewer or local
+    /// lights is exact at every pixel where `w` varies), and exact Phong: within one level of
+    /// the perspective-correct reference away from the spot and `N·L` discontinuities over the
+    /// 1 000 random hard scenes of `docs/worst-cases.md`, for several times the frame cost of
+    /// screen-linear interpolation (two divisions per exact point).
     PerspectiveCorrect,
 }
 
@@ -402,7 +409,7 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K, Dynamic> {
             Preset::Fast => (Interpolation::Linear, PhongEval::QUADRATIC),
             Preset::Balanced => (Interpolation::Linear, PhongEval::Exact),
             Preset::PerspectiveCorrect => (
-                Interpolation::Perspective { log2_step: 0 },
+                Interpolation::Perspective { log2_step: 4 },
                 PhongEval::Exact,
             ),
         };

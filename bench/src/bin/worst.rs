@@ -91,7 +91,13 @@ fn markdown(rows: &[Summary], ci: Option<&[Summary]>, args: &Args) -> String {
         args.images, args.seed, args.images
     ));
     s.push_str(&format!(
-        "Errors are per pixel, the largest channel difference in 8-bit levels. *max* is raw; \
+        "A `-perspN` mode is perspective-correct with exact points at most N pixels apart \
+         (`log2_step`), closer wherever the interval bound of `docs/raster-model.md` requires \
+         it for a quarter of a level (Gouraud: the levels themselves; Phong with a \
+         directional lighting: the normal, through the lighting's slope at the triangle's \
+         specular peak; Phong with positions, a local viewer or local lights: exact at every \
+         pixel wherever `w` varies along the rows). \
+         Errors are per pixel, the largest channel difference in 8-bit levels. *max* is raw; \
          *max away* accepts either side of the model's two discontinuities (spot cutoff, \
          `N·L > 0` gate) within {GATE_BIAS} rad in angle (Gouraud, which evaluates them at \
          the corners: each corner on either side independently). *> 1* counts the pixels \
@@ -205,13 +211,14 @@ fn presets(rows: &[Summary]) -> String {
 
 /// The presets' rows and documented maxima: `Fast` quadratic Phong at half a level ("max
 /// 1–2"), `Balanced` exact screen-linear ("within one level in every mode"),
-/// `PerspectiveCorrect` exact at every pixel ("within one level").
+/// `PerspectiveCorrect` with exact points at most 16 pixels apart, closer where the interval
+/// bound requires ("within one level").
 const PRESET_ROWS: &[(&str, &str, u8)] = &[
     ("Fast", "quad4", 2),
     ("Balanced", "gouraud", 1),
     ("Balanced", "phong", 1),
-    ("PerspectiveCorrect", "gouraud-persp1", 1),
-    ("PerspectiveCorrect", "phong-persp1", 1),
+    ("PerspectiveCorrect", "gouraud-persp16", 1),
+    ("PerspectiveCorrect", "phong-persp16", 1),
 ];
 
 /// How often the reference took the library's rounding of a corner.
