@@ -7,7 +7,7 @@
 //! off-screen the input. Triangles wholly outside one plane, or wholly beside the screen, are
 //! rejected.
 
-use crate::math::{mul_wide, recip_q24, to_i32, SLOW_MUL64};
+use crate::math::{bit_length, mul_wide, recip_q24, to_i32, SLOW_MUL64};
 
 /// Outcode bits, one per plane.
 pub(crate) const NEAR: u8 = 1;
@@ -74,6 +74,10 @@ pub(crate) struct Viewport {
     /// Bound on `w` for the fast projection: below it, and below 2^27, `(guard + 1)·w` fits
     /// 31 bits.
     fast_w: i64,
+    /// Bound on `w` below which the fast projection's x and y numerators, at most
+    /// `(2k + 1)·w` for `k` the width or height in subpixels, fit 32 bits; 0 where
+    /// `k ≥ 2^14` (its 16-bit reciprocal path needs `2k < 2^15`).
+    fast32_w: u32,
 }
 
 impl Viewport {
@@ -90,6 +94,14 @@ impl Viewport {
             sub_bits,
             guard,
             fast_w: ((1i64 << 31) / (guard + 2)).min(1 << 27),
+            fast32_w: {
+                let k = u64::from(width.max(height)) << sub_bits;
+                if k < 1 << 14 {
+                    ((1u64 << 32) / (2 * k + 1)) as u32
+                } else {
+                    0
+                }
+            },
         }
     }
 
@@ -160,6 +172,29 @@ impl Viewport {
                 return (0, s);
             }
         }
+        self.code_and_screen_slow(c)
+    }
+
+    /// [`Viewport::code_and_screen`] of clip coordinates that fit `i32` (from
+    /// [`Mat4::perspective_clip32`](crate::transform::Mat4::perspective_clip32)): the same
+    /// tests in 32-bit operations.
+    #[inline(always)]
+    pub fn code_and_screen32(&self, c: [i32; 4]) -> (u8, ScreenVertex<0>) {
+        let [x, y, z, w] = c;
+        let within = |v: i32| (v.wrapping_add(w) as u32) <= (w.wrapping_mul(2)) as u32;
+        let fast = (w.wrapping_sub(2) as u32) < (self.fast_w - 2) as u32;
+        if fast && within(x) && within(y) && within(z) {
+            if let Some(s) = self.project_on_screen(x, y, z, w) {
+                return (0, s);
+            }
+        }
+        self.code_and_screen_slow(&c.map(i64::from))
+    }
+
+    /// [`Viewport::code_and_screen`] of a point that its fast path does not take: out of line,
+    /// so that its callers (one per vertex-stage loop) share one copy.
+    #[inline(never)]
+    pub(crate) fn code_and_screen_slow(&self, c: &[i64; 4]) -> (u8, ScreenVertex<0>) {
         let code = self.outcode(c);
         if code & CLIP_PLANES != 0 {
             return (code, ScreenVertex::default());
@@ -193,7 +228,7 @@ impl Viewport {
         // (2^29, 2^30] (w ≥ 2 keeps b ≥ 3). The estimate floor((n >> t)·r / 2^32) is off
         // floor(n/D) by at most one either way: dropping the t low bits of n costs less than
         // 1/4, the truncation of r less than 1/2 (|n >> t| < 2^31).
-        let b = 32 - d.leading_zeros();
+        let b = bit_length(d);
         let t = b - 3;
         let r = recip_pow2(d, b)?;
         let div = |n: i64| -> Option<i32> {
@@ -239,7 +274,7 @@ impl Viewport {
         let hw = u32::from(self.width) << self.sub_bits;
         let hh = u32::from(self.height) << self.sub_bits;
         let d = (2 * w) as u32;
-        let b = 32 - d.leading_zeros();
+        let b = bit_length(d);
         let t = b - 3;
         let r = recip_near(d, b);
         let w = w as u32;
@@ -262,8 +297,24 @@ impl Viewport {
             (w as i32 - y) as u32,
             (z + w as i32) as u32,
         );
-        let sx = div(mul_u16(ax, hw) + u64::from(w))?;
-        let sy = div(mul_u16(ay, hh) + u64::from(w))?;
+        let (sx, sy) = if w < self.fast32_w && !SLOW_MUL64 {
+            // One hardware division each (a single instruction on the M4 and RV32IM).
+            (((ax * hw + w) / d) as i32, ((ay * hh + w) / d) as i32)
+        } else if w < self.fast32_w {
+            // a·k + w ≤ (2k + 1)·w < 2^32: 32-bit numerators, and quotients below 2^14 from
+            // a 16-bit reciprocal: r within 16 units of 2^(b+29)/d makes r16 at most
+            // 2^(b+15)/d and less than one below it. With a' = n >> (b − 1) ≤ 2k < 2^15 the
+            // estimate (a'·r16) >> 16 is below n/d by less than 2^(b−1)/d + a'/2^16 + 1 < 2.6:
+            // two remainder steps settle it (the check below stands guard).
+            let r16 = r.saturating_sub(16) >> 14;
+            let div32 = |n: u32| div_r16(n, d, b, r16).map(|q| q as i32);
+            (div32(ax * hw + w)?, div32(ay * hh + w)?)
+        } else {
+            (
+                div(mul_u16(ax, hw) + u64::from(w))?,
+                div(mul_u16(ay, hh) + u64::from(w))?,
+            )
+        };
         // In [0, Z_MAX] already: no clamp.
         let zz = div(mul_u32(az, Z_MAX as u32) + u64::from(w))?;
         Some(ScreenVertex {
@@ -331,6 +382,22 @@ fn shr_low(v: i64, s: u32) -> i32 {
     let (lo, hi) = (v as u32, (v >> 32) as u32);
     // (hi << 1) << (31 − s) is hi << (32 − s), and 0 for s = 0.
     ((lo >> s) | ((hi << 1) << (31 - s))) as i32
+}
+
+/// `floor(n / d)` for `d` of `b` bits and `n / 2^(b−1) < 2^15`, from `r16`, at most
+/// `2^(b+15)/d` and less than one below it (see `project_on_screen`); `None` if two
+/// remainder steps do not settle the estimate (they do within that domain).
+#[inline(always)]
+fn div_r16(n: u32, d: u32, b: u32, r16: u32) -> Option<u32> {
+    let mut q = ((n >> (b - 1)) * r16) >> 16;
+    let mut rem = n.wrapping_sub(q.wrapping_mul(d));
+    for _ in 0..2 {
+        if rem >= d {
+            rem -= d;
+            q += 1;
+        }
+    }
+    (rem < d).then_some(q)
 }
 
 /// `a · b` for `b < 2^16`, exact; two 32-bit products where 64-bit ones are calls.
@@ -419,7 +486,14 @@ fn recip_near_with<const SPLIT: bool>(d: u32, b: u32) -> u32 {
         ((u64::from(dn) * u64::from(x0)) >> 31) as u32
     };
     let e = (1u32 << 30).wrapping_sub(p) as i32;
-    (x0 as i32).wrapping_add((mul_wide(x0 as i32, e) >> 30) as i32) as u32
+    let step = if SPLIT {
+        // x0·e/2^30 from x0's top 15 bits and e/2: x0 ≤ 2^30 and |e| < 2^17 keep the product
+        // below 2^31, and the dropped bits cost under 5 units (a 64-bit product is a call).
+        ((x0 >> 15) as i32 * (e >> 1)) >> 14
+    } else {
+        (mul_wide(x0 as i32, e) >> 30) as i32
+    };
+    (x0 as i32).wrapping_add(step) as u32
 }
 
 /// `floor(a · b / 2^31)` for `b ≤ 2^30` and a product below 2^62, to within one, from 16-bit
@@ -761,6 +835,30 @@ mod tests {
         }
     }
 
+    /// The 16-bit reciprocal division of the M0's fast projection settles every numerator
+    /// of its domain, from the M0's reciprocal, at every scale of `w` and every size.
+    #[test]
+    fn small_division_settles() {
+        let mut st = 21u64;
+        for k in [1u32, 239, 3840, 5120, (1 << 14) - 1] {
+            let fast32_w = ((1u64 << 32) / (2 * u64::from(k) + 1)) as u32;
+            for i in 0..200_000u32 {
+                let w = (2 + (next(&mut st) >> (34 + i % 30)) as u32).min(fast32_w - 1);
+                let w = if i % 5 == 0 { fast32_w - 1 - i % 3 } else { w };
+                let d = 2 * w;
+                let b = 32 - d.leading_zeros();
+                let r16 = recip_near_with::<true>(d, b).saturating_sub(16) >> 14;
+                let a = match i % 3 {
+                    0 => 0,
+                    1 => d,
+                    _ => (next(&mut st) % (u64::from(d) + 1)) as u32,
+                };
+                let n = a * k + w;
+                assert_eq!(div_r16(n, d, b, r16), Some(n / d), "{n} {d} {k}");
+            }
+        }
+    }
+
     #[test]
     fn reciprocal_is_exact() {
         let mut st = 3u64;
@@ -816,6 +914,10 @@ mod tests {
                     ScreenVertex::default()
                 };
                 assert_eq!(vp.code_and_screen(&c), (code, want), "{c:?} {vp:?}");
+                if c.iter().all(|&v| i32::try_from(v).is_ok()) {
+                    let c32 = c.map(|v| v as i32);
+                    assert_eq!(vp.code_and_screen32(c32), (code, want), "{c:?} {vp:?}");
+                }
             }
             // The corners of the guard band and the depth range, at every scale of w and
             // around the fast path's limit.
@@ -837,6 +939,10 @@ mod tests {
                             .project(&ClipVertex { clip: c, attrs: [] })
                             .unwrap_or_default();
                         assert_eq!(vp.code_and_screen(&c), (vp.outcode(&c), want), "{c:?}");
+                        if c.iter().all(|&v| i32::try_from(v).is_ok()) {
+                            let c32 = c.map(|v| v as i32);
+                            assert_eq!(vp.code_and_screen32(c32), (vp.outcode(&c), want));
+                        }
                     }
                 }
             }

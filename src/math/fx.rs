@@ -47,8 +47,36 @@ pub(crate) const fn recip_q24(m: u32) -> u32 {
     a - (((a - b) * frac + 256) >> 9)
 }
 
+/// The number of significant bits of `x` (0 for 0).
+#[inline(always)]
 pub(crate) const fn bit_length(x: u32) -> u32 {
-    32 - x.leading_zeros()
+    if super::ARMV6M {
+        bit_length_soft(x)
+    } else {
+        32 - x.leading_zeros()
+    }
+}
+
+/// [`bit_length`] where there is no `CLZ` (ARMv6-M, on which `leading_zeros` is a call of
+/// about 45 instructions): three halving steps and a table of the last four bits, about 15
+/// instructions inline.
+#[inline(always)]
+const fn bit_length_soft(x: u32) -> u32 {
+    const NIBBLE: [u8; 16] = [0, 1, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 4, 4, 4, 4];
+    let (mut x, mut b) = (x, 0);
+    if x >> 16 != 0 {
+        x >>= 16;
+        b += 16;
+    }
+    if x >> 8 != 0 {
+        x >>= 8;
+        b += 8;
+    }
+    if x >> 4 != 0 {
+        x >>= 4;
+        b += 4;
+    }
+    b + NIBBLE[x as usize] as u32
 }
 
 impl Fx {
@@ -191,6 +219,24 @@ mod tests {
 
     fn close(a: f64, b: f64, rel: f64) -> bool {
         (a - b).abs() <= rel * b.abs().max(1e-300)
+    }
+
+    #[test]
+    fn soft_bit_length_is_the_hardware_one() {
+        let mut x = 1u64;
+        for _ in 0..2_000_000 {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let v = (x >> 32) as u32 >> (x % 33).min(31);
+            assert_eq!(bit_length_soft(v), 32 - v.leading_zeros(), "{v}");
+        }
+        for k in 0..32 {
+            for v in [1u32 << k, (1 << k) - 1, (1 << k) + 1, u32::MAX >> k] {
+                assert_eq!(bit_length_soft(v), 32 - v.leading_zeros(), "{v}");
+            }
+        }
+        assert_eq!(bit_length_soft(0), 0);
     }
 
     #[test]

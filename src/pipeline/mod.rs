@@ -542,12 +542,30 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     /// The outcode and screen position of an eye-space point.
     #[inline(always)]
     fn screen_of(&self, eye: V3, plan: VertexPlan) -> (u8, ScreenVertex<0>) {
-        let clip = if plan.perspective {
-            self.projection.perspective_clip(eye)
-        } else {
-            clip_of(&self.projection, eye)
+        let clip = |eye| {
+            if plan.perspective {
+                self.projection.perspective_clip(eye)
+            } else {
+                clip_of(&self.projection, eye)
+            }
         };
-        self.viewport.code_and_screen(&clip)
+        if SLOW_MUL64 {
+            // Where 64-bit products are calls, points within the plan's bound take 32-bit clip
+            // coordinates (the same values), and every point whose clip coordinates fit `i32`
+            // the 32-bit tests: one copy of the projection per caller.
+            let c = match self.projection.perspective_clip32(eye, plan.clip32) {
+                Some(c) => c,
+                None => {
+                    let c = clip(eye);
+                    match c.map(crate::math::to_i32) {
+                        [Some(x), Some(y), Some(z), Some(w)] => [x, y, z, w],
+                        _ => return self.viewport.code_and_screen_slow(&c),
+                    }
+                }
+            };
+            return self.viewport.code_and_screen32(c);
+        }
+        self.viewport.code_and_screen(&clip(eye))
     }
 
     /// The cached attributes of a vertex at `eye` with the eye-space unit normal `n`.

@@ -16,7 +16,7 @@
 
 #[cfg(test)]
 use crate::math::mul_wide_split;
-use crate::math::{mul_wide, normalize, row_point, Scalar, Vec3, Wide, V3};
+use crate::math::{mul_wide, normalize, row_point, Scalar, Vec3, Wide, SLOW_MUL64, V3};
 
 /// A 4 × 4 matrix of 16.16 entries, `m[row][col]`, acting on column vectors.
 ///
@@ -288,6 +288,36 @@ impl Mat4 {
         ]
     }
 
+    /// [`Mat4::perspective_clip`] in 32-bit operations, for points with every component in
+    /// `[−bound, bound)` ([`VertexPlan::clip32`]; `None` outside, and always for `bound = 0`),
+    /// where 64-bit products are calls. With `m = mh·2^16 + ml` and `e = eh·2^16 + el`
+    /// (`ml`, `el` in `[0, 2^16)`), `(m·e + 2^15) >> 16 = mh·e + ml·eh + ((ml·el + 2^15) >> 16)`
+    /// exactly (the first two terms are whole multiples of 2^16), the last term's sum below
+    /// 2^32: three 32-bit products. Evaluated with wrapping, the sum is exact whenever the
+    /// value fits `i32`, which `bound` guarantees for every row.
+    #[inline(always)]
+    pub(crate) fn perspective_clip32(&self, e: V3, bound: u32) -> Option<[i32; 4]> {
+        let o = |c: i32| (c as u32).wrapping_add(bound);
+        // bound = 0: every unsigned value is ≥ 0, so None.
+        if (o(e.x) | o(e.y) | o(e.z)) >= bound.wrapping_mul(2) {
+            return None;
+        }
+        let m = &self.m;
+        let round16 = |m: i32, e: i32| {
+            let (mh, ml) = (m >> 16, (m & 0xFFFF) as u32);
+            let (eh, el) = (e >> 16, (e & 0xFFFF) as u32);
+            mh.wrapping_mul(e)
+                .wrapping_add((ml as i32).wrapping_mul(eh))
+                .wrapping_add(((ml * el + (1 << 15)) >> 16) as i32)
+        };
+        Some([
+            round16(m[0][0], e.x),
+            round16(m[1][1], e.y),
+            round16(m[2][2], e.z).wrapping_add(m[2][3]),
+            e.z.wrapping_neg(),
+        ])
+    }
+
     /// The matrix that maps normals: the cofactor matrix of the upper 3 × 3 (the inverse
     /// transpose times the determinant; normals are renormalized, so the factor does not
     /// matter, and no division is needed). Rows scaled so the largest entry fits 16.16.
@@ -334,6 +364,10 @@ pub(crate) struct VertexPlan {
     pub translation: bool,
     /// [`Mat4::is_perspective`] of the projection matrix.
     pub perspective: bool,
+    /// A power of two below which every eye coordinate gives clip coordinates within `i32`
+    /// through a projection of that shape (the domain of [`Mat4::perspective_clip32`]); 0
+    /// where there is none or where 64-bit products are cheap.
+    pub clip32: u32,
 }
 
 impl VertexPlan {
@@ -341,14 +375,30 @@ impl VertexPlan {
     pub const GENERAL: VertexPlan = VertexPlan {
         translation: false,
         perspective: false,
+        clip32: 0,
     };
 
     pub fn new(modelview: &Mat4, projection: &Mat4) -> VertexPlan {
+        let perspective = projection.is_perspective();
         VertexPlan {
             translation: modelview.is_translation(),
-            perspective: projection.is_perspective(),
+            perspective,
+            clip32: if perspective && SLOW_MUL64 {
+                clip32_bound(projection)
+            } else {
+                0
+            },
         }
     }
+}
+
+/// The largest `2^k` (k ≤ 30) such that for `|e| ≤ 2^k` each row of a perspective-shaped
+/// `p` gives `|round16(m·e) + t| < 2^31`: `|m|·2^k/2^16 + 1 + |t| < 2^31` (0 if none).
+fn clip32_bound(p: &Mat4) -> u32 {
+    let m = [p.m[0][0], p.m[1][1], p.m[2][2]].map(|v| i64::from(v).abs());
+    let t = i64::from(p.m[2][3]).abs();
+    let fits = |k: u32| m.iter().all(|&m| (m << k >> 16) + 1 + t < 1 << 31);
+    (1..=30).rev().find(|&k| fits(k)).map_or(0, |k| 1 << k)
 }
 
 /// Maps model-space normals to eye space (see [`Mat4::normal_matrix`]).
@@ -599,6 +649,47 @@ mod tests {
                     >> 16
             });
             assert_eq!(proj.perspective_clip(v), general, "{v:?}");
+        }
+    }
+
+    /// The 32-bit clip coordinates are the general product's, inside the bound, for any
+    /// perspective-shaped matrix (scales up to the ends of 16.16), and refused outside it.
+    #[test]
+    fn clip32_equals_general_products_within_its_bound() {
+        let mut st = 11u64;
+        let base = Mat4::perspective(45.0, 1.3, 0.5, 100.0);
+        let mut wide = base;
+        (wide.m[0][0], wide.m[1][1], wide.m[2][2]) = (i32::MIN, i32::MAX, -(1 << 30));
+        wide.m[2][3] = -(1 << 29);
+        let mats = [
+            base,
+            Mat4::perspective(45.0, 1.0, 1.0, 10.0),
+            Mat4::frustum(-0.01, 0.01, -0.02, 0.02, 0.01, 1000.0),
+            wide,
+        ];
+        assert!(clip32_bound(&base) >= 1 << 28);
+        assert_eq!(clip32_bound(&wide), 1 << 15);
+        for p in &mats {
+            assert!(p.is_perspective());
+            let bound = clip32_bound(p);
+            for i in 0..200_000 {
+                let s = (next(&mut st) % 32) as u32;
+                let mut c = || match i % 3 {
+                    0 => any(&mut st),
+                    _ => any(&mut st) >> s,
+                };
+                let v = V3::new(c(), c(), c());
+                let inside = [v.x, v.y, v.z]
+                    .iter()
+                    .all(|&c| (-i64::from(bound)..i64::from(bound)).contains(&i64::from(c)));
+                let general = p.perspective_clip(v);
+                let want = inside.then(|| general.map(|c| c as i32));
+                assert_eq!(p.perspective_clip32(v, bound), want, "{v:?} {bound}");
+                if inside {
+                    assert!(general.iter().all(|&c| i32::try_from(c).is_ok()), "{v:?}");
+                }
+                assert_eq!(p.perspective_clip32(v, 0), None);
+            }
         }
     }
 
