@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Tables for run.sh: results per scene and target against the host, sizes, budgets.
 
-Usage: report.py [--check] [--results FILE] HOST_OUT FW_OUT...
+Usage: report.py [--check] [--results FILE] [--json FILE] HOST_OUT FW_OUT...
 
 HOST_OUT is the host renderer's output; each FW_OUT a firmware's semihosting output, preceded
 by a line "elf TARGET PATH" (run.sh writes it) naming the target and its ELF for the sizes,
@@ -12,7 +12,12 @@ configuration variants of lib.rs, printed in a table of their own).
 target, frame, clear, vertex, raster, prepare, setup, pixels, checksum, and whether the target
 agrees with the host (ok, DIFF; "-" on the host's lines).
 
-Exit status 1 with --check if the host did not render every normative scene (S1, S2, S3,
+--json FILE writes everything the tables show, for programs (.ci/readme-figures): "results",
+one object per scene and target with the result line's fields and the "#" line's (stack_peak,
+buffers, active, ...); "sizes", one object per firmware ELF (the code and memory table);
+"mesa", S1 against Mesa's image; "failures", the check's.
+
+Exit status 1 with --check if there is no firmware output, if the host did not render every normative scene (S1, S2, S3,
 S1-bands) or its S1 falls below the agreement with Mesa's image (host line "mesa S1 ..."; the
 thresholds below), or if any target: has no passing counter calibration (two "calib ... ok=1"
 lines, each loop measured to within 16 instructions), names no suite ("suite" line), misses a
@@ -124,13 +129,22 @@ def main(argv):
     args = list(argv)
     check = "--check" in args
     args = [a for a in args if a != "--check"]
-    results_path = None
+    results_path = json_path = None
     if "--results" in args:
         i = args.index("--results")
         results_path = args[i + 1]
         del args[i:i + 2]
+    if "--json" in args:
+        i = args.index("--json")
+        json_path = args[i + 1]
+        del args[i:i + 2]
     host, hdetail, _, herr, _, _, _, _, _, mesa = parse(args[0])
     failures = list(herr)
+    machine = {"results": [], "sizes": [], "mesa": mesa, "failures": []}
+    for scene, h in host.items():
+        machine["results"].append(dict(hdetail.get(scene, {}), **h, scene=scene, target="host-ns"))
+    if len(args) < 2:
+        failures.append("no firmware output: nothing to compare with the host")
     for scene in NORMATIVE:
         if scene not in host:
             failures.append(f"host: {scene} missing (did the host renderer run?)")
@@ -154,6 +168,11 @@ def main(argv):
         by_target[target] = res
         for scene, d in detail.items():
             band_detail[(target, scene)] = d
+        for scene, r in res.items():
+            h = host.get(scene)
+            agrees = h is not None and (r["checksum"], r["pixels"]) == (h["checksum"], h["pixels"])
+            machine["results"].append(dict(detail.get(scene, {}), **r, scene=scene, target=target,
+                                           variant=scene in variants, agrees=agrees))
         failures += [f"{target}: {e}" for e in errors]
         # Two calibration lines per binary run.
         runs = 1 + (velf is not None)
@@ -207,6 +226,12 @@ def main(argv):
             size_rows.append([name, text, groups["microshade"], groups["runtime"], groups["core"],
                               groups["fixed"], groups["bench"] + groups["other"],
                               sec.get(".rodata", 0), rodata_ms, ram, peak])
+            machine["sizes"].append(dict(
+                target=target, binary="variants" if path_ == velf else "normative", text=text,
+                microshade=groups["microshade"], runtime=groups["runtime"], core=groups["core"],
+                fixed=groups["fixed"], other=groups["bench"] + groups["other"],
+                rodata=sec.get(".rodata", 0), microshade_rodata=rodata_ms, static_ram=ram,
+                peak_stack=peak, ram_limit=RAM_LIMIT.get(target)))
         if target in BUDGETS and "S1" in res:
             f = int(res["S1"]["frame"])
             budget_rows.append([target, MACHINES[target], f, BUDGETS[target],
@@ -303,6 +328,12 @@ def main(argv):
                                  "setup", "pixels", "checksum", "agrees"]) + "\n")
             for r in tsv:
                 out.write("\t".join(str(x) for x in r) + "\n")
+    if json_path:
+        import json
+        machine["failures"] = failures
+        with open(json_path, "w") as out:
+            json.dump(machine, out, indent=1)
+            out.write("\n")
     if check:
         print()
         print("check: " + ("FAILED" if failures else
@@ -346,6 +377,7 @@ def self_test():
         "Mesa agreement too low": (
             host[:-1] + ["mesa S1 host-ns exact=70.00 max_steps=3 coverage_difference=8"], fw, 1),
         "firmware printed nothing": (host, [], 1),
+        "no firmware at all": (host, None, 1),
         "checksum differs": (host, fw[:3] + scene_lines("t", NORMATIVE, "0x00000002"), 1),
         "scene missing": (host, fw[:3] + scene_lines("t", NORMATIVE[:-1]), 1),
         "calibration 64x": (host, [calib[0], calib[1].replace("measured=2000006",
@@ -371,7 +403,8 @@ def self_test():
             with open(hp, "w") as o:
                 o.write("\n".join(h) + "\n")
             fps = []
-            for i, out in enumerate(f if f and isinstance(f[0], list) else [f]):
+            for i, out in enumerate([] if f is None else f if f and isinstance(f[0], list)
+                                    else [f]):
                 fps.append(os.path.join(d, f"t{i}.out"))
                 with open(fps[-1], "w") as o:
                     o.write("\n".join(out) + "\n")

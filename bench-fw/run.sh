@@ -13,7 +13,9 @@
 #                     (firmware built with --features profile; see profile.py)
 #
 # Every run also writes the results as tab-separated values (one line per scene and target,
-# host included) to target/results.tsv, or to BENCH_RESULTS.
+# host included) to target/results.tsv, or to BENCH_RESULTS, everything the tables show as JSON
+# to target/results.json (BENCH_JSON; .ci/readme-figures reads it), and the raw outputs of the
+# host and the firmware to target/raw/ (BENCH_RAW).
 #
 # With thumbv6m among the targets, the 16 KiB firmware (bench-fw-microbit, --features microbit)
 # also runs on QEMU's microbit machine, as the target "microbit".
@@ -37,7 +39,7 @@ case "${1:-}" in
   "") ;;
   --check) mode=check ;;
   --profile) mode=profile; scene=${2:-S1} ;;
-  -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
+  -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
   *) echo "usage: $0 [--check | --profile [S1|S2|S3]]" >&2; exit 2 ;;
 esac
 case "$scene" in S1|S2|S3) ;; *) echo "profile: whole-frame scenes only (S1, S2, S3)" >&2; exit 2 ;; esac
@@ -46,6 +48,7 @@ timeout_s=${BENCH_TIMEOUT:-120}
 variants=${BENCH_VARIANTS:-1}
 microbit=${BENCH_MICROBIT:-1}
 results=${BENCH_RESULTS:-$here/target/results.tsv}
+json=${BENCH_JSON:-$here/target/results.json}
 read -r -a targets <<< "${BENCH_TARGETS:-thumbv6m-none-eabi thumbv7em-none-eabihf riscv32imc-unknown-none-elf}"
 
 apt_install() {
@@ -203,6 +206,11 @@ if [ "$microbit" != 0 ]; then
 fi
 wait
 done_at=$(date +%s)
+# The raw outputs too, for tools that read more than the TSV (report.py --json can re-read them).
+raw=${BENCH_RAW:-$here/target/raw}
+rm -rf "$raw"
+mkdir -p "$raw"
+cp "$out"/*.out "$raw"/
 
 commit=$(git -C .. rev-parse --short HEAD 2>/dev/null || echo unknown)
 dirty=$( (git -C .. status --porcelain -- src 2>/dev/null || true) | sed -n 1p)
@@ -211,9 +219,9 @@ echo
 rc=0
 if [ "$mode" = check ]; then
   python3 report.py --self-test >/dev/null || { python3 report.py --self-test; exit 1; }
-  python3 report.py --check --results "$results" "$out/host.out" "${outs[@]}" || rc=$?
+  python3 report.py --check --results "$results" --json "$json" "$out/host.out" "${outs[@]}" || rc=$?
 else
-  python3 report.py --results "$results" "$out/host.out" "${outs[@]}" || rc=$?
+  python3 report.py --results "$results" --json "$json" "$out/host.out" "${outs[@]}" || rc=$?
 fi
 echo
 echo "time: build $((built - start)) s, runs $((done_at - built)) s"

@@ -18,6 +18,9 @@ without a Rust name go to compiler_builtins (`__aeabi_*`, `mem*`), cortex_m_rt (
 handlers) or `(unnamed)`. With LTO whatever is inlined counts for the function it lands in.
 `.text` bytes outside any sized symbol are `(padding)`.
 
+Every run also writes the first table as tab-separated values to target/size.tsv (or SIZE_RESULTS),
+for programs (.ci/readme-figures).
+
 --limit KEY=BYTES fails (exit 1) when a configuration exceeds it; KEY is a crate (`microshade`),
 `text` (total .text), `ram` (static RAM + peak stack) or `stack`; `CONFIG:` (`opt-s:` or
 `opt-3:`) restricts it to one configuration. --no-build uses the ELFs of an earlier run.
@@ -209,6 +212,12 @@ def main(argv):
     order = sorted(crate_rows, key=lambda c: -max(crate_rows[c].values()))
     table(["crate"] + [c for c, _ in CONFIGS],
           [[c] + [crate_rows[c].get(k, 0) for k, _ in CONFIGS] for c in order])
+    results = os.environ.get("SIZE_RESULTS", os.path.join(HERE, "target", "size.tsv"))
+    with open(results, "w") as out:
+        out.write("config\tmicroshade_text\tother_text\ttotal_text\tstatic_ram\tpeak_stack"
+                  "\tbuffers\ts1_frame\n")
+        for r in rows:
+            out.write("\t".join(str(x) for x in r) + "\n")
     failures = []
     for cfg, key, lim in limits:
         for config, v in values.items():

@@ -9,6 +9,10 @@ to the crate that its demangled name starts with (`<a::B as c::D>::f` counts for
 Probes in LEAN are built a second time with `--no-default-features` (the library without its
 optional subsystems) and reported as PROBE_lean.
 
+Every run also writes the table as tab-separated values (probe, target, profile, microshade
+.text, microshade .rodata, compiler builtins, other crates' .text) to target/measure.tsv, or to
+MEASURE_RESULTS, for programs (.ci/readme-figures).
+
 With --limit, exits 1 if microshade's .text in a probe exceeds its limit (CI's size check).
 Compiler builtins (`__aeabi_*`, `compiler_builtins`) are counted apart from the library.
 """
@@ -105,6 +109,11 @@ def main():
         if p in limits and lib["text"] > limits[p]:
             failed = True
             print(f"FAIL: {p}: microshade .text {lib['text']} B > limit {limits[p]} B", file=sys.stderr)
+    results = os.environ.get("MEASURE_RESULTS", os.path.join(target_dir, "measure.tsv"))
+    with open(results, "w") as out:
+        out.write("probe\ttarget\tprofile\ttext\trodata\tbuiltins\tother\n")
+        for p, text, rodata, builtins, other in rows:
+            out.write(f"{p}\t{a.target}\t{a.profile}\t{text}\t{rodata}\t{builtins}\t{other}\n")
     if a.markdown:
         print(f"| probe ({a.target}, {a.profile}) | microshade .text | microshade .rodata | compiler builtins | other crates' .text |")
         print("|---|--:|--:|--:|--:|")
