@@ -10,6 +10,8 @@
 //!   each S1 configuration corresponds to.
 //! - [`fw_results`]: the results file `bench-fw/run.sh` writes (instructions per frame).
 //! - [`report`]: the Markdown table and the SVG plot.
+//! - [`worst`], [`worst_tsv`]: the randomized worst-case suite and its figures per mode;
+//!   [`worst_front`]: the section `docs/tradeoff.md` leads with (max error against cost).
 //! - [`fw`]: the emulator benchmark's scenes (`bench-fw/src/lib.rs`, compiled here from the
 //!   same source), for the S1 sphere, its light and material, and the variants' definitions.
 //!
@@ -31,5 +33,7 @@ pub mod pareto;
 pub mod render;
 pub mod report;
 pub mod worst;
+pub mod worst_front;
 pub mod worst_probe;
 pub mod worst_snap;
+pub mod worst_tsv;

@@ -331,9 +331,10 @@ fn method(w: &mut String, rows: &[Row], meta: &Meta) {
          second-order forward-difference Phong in the style of Bishop and Weimer \
          (`PhongEval::Quadratic {{ tolerance }}`: per triangle and light, N·L and the specular \
          argument are fitted by the quadratic through their exact values at the corners and \
-         the edge midpoints and stepped by two additions per pixel; the fit is checked against \
-         the exact lighting at four points and the triangle is evaluated exactly instead where \
-         it is off by more than `tolerance` eighths of a level). Tolerances {}, against the \
+         the edge midpoints and stepped by two additions per pixel; each triangle's error is \
+         bounded before it is drawn, the fit's remainder estimated at ten more points and \
+         amplified by the highlight's slope at the triangle's peak, and the triangle is \
+         evaluated exactly instead where the bound exceeds `tolerance` eighths of a level). Tolerances {}, against the \
          screen-linear reference. Quadratic Phong applies to directional lights with an \
          infinite viewer only (other lightings silently take the exact path), so the sweep is \
          on S1 (one directional light) and on {}: the demo scenes with every positional light \

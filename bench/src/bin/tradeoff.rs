@@ -11,6 +11,8 @@
 //!   --no-fw             no emulator counts (host time is the cost everywhere)
 //!   --out DIR           where to write tradeoff.md and tradeoff.svg (default: docs/)
 //!   --scenes A,B        only these scenes (for a quick look; the report says so)
+//!   --worst FILE        the worst-case suite's figures the report leads with (default
+//!                       docs/worst-cases.tsv, written by the `worst` program)
 //! ```
 //!
 //! By default it runs `bench-fw/run.sh --check` first (Cortex-M0 and M4F only), which builds
@@ -28,6 +30,7 @@ use microshade_bench::fw_results::{FwResults, M0, M4F};
 use microshade_bench::metrics::{compare, coverage_difference};
 use microshade_bench::render::{self, Config, BACKGROUND, FINEST_SUBPIXEL_BITS};
 use microshade_bench::report::{self, Meta, Row};
+use microshade_bench::{worst_front, worst_tsv};
 
 const SIZE: u16 = 240;
 
@@ -36,6 +39,7 @@ struct Args {
     fw: FwSource,
     out: PathBuf,
     scenes: Option<Vec<String>>,
+    worst: PathBuf,
 }
 
 enum FwSource {
@@ -57,6 +61,7 @@ fn parse_args() -> Result<Args, String> {
         fw: FwSource::Run,
         out: root().join("docs"),
         scenes: None,
+        worst: root().join("docs/worst-cases.tsv"),
     };
     let mut it = std::env::args().skip(1);
     while let Some(arg) = it.next() {
@@ -71,10 +76,11 @@ fn parse_args() -> Result<Args, String> {
             "--fw-results" => a.fw = FwSource::File(value()?.into()),
             "--no-fw" => a.fw = FwSource::None,
             "--out" => a.out = value()?.into(),
+            "--worst" => a.worst = value()?.into(),
             "--scenes" => a.scenes = Some(value()?.split(',').map(str::to_string).collect()),
             "-h" | "--help" => {
                 println!(
-                    "usage: tradeoff [--runs N] [--fw-results FILE | --no-fw] [--out DIR] [--scenes A,B]"
+                    "usage: tradeoff [--runs N] [--fw-results FILE | --no-fw] [--out DIR] [--scenes A,B] [--worst FILE]"
                 );
                 std::process::exit(0);
             }
@@ -165,6 +171,18 @@ fn run_fw() -> Result<(FwResults, String), String> {
     Ok((parsed, status))
 }
 
+/// The report with the worst-case suite's section first, before the method.
+fn lead_with(md: String, suite: &[worst_tsv::SuiteRow], fw: &FwResults, path: &Path) -> String {
+    let source = path
+        .strip_prefix(root())
+        .map_or_else(|_| path.display().to_string(), |p| p.display().to_string());
+    let section = worst_front::section(suite, fw, &format!("`{source}`"));
+    match md.find("## Method") {
+        Some(i) => format!("{}{section}{}", &md[..i], &md[i..]),
+        None => format!("{md}\n{section}"),
+    }
+}
+
 fn main() {
     let args = match parse_args() {
         Ok(a) => a,
@@ -174,6 +192,20 @@ fn main() {
         }
     };
     let start = Instant::now();
+    // The suite's figures first: without them the report would lead with the benchmark's.
+    let suite = match std::fs::read_to_string(&args.worst)
+        .map_err(|e| e.to_string())
+        .and_then(|t| worst_tsv::read(&t))
+    {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!(
+                "tradeoff: {}: {e} (`cargo run --release -p microshade-bench --bin worst` writes it)",
+                args.worst.display()
+            );
+            std::process::exit(1);
+        }
+    };
     let (fw, mut fw_status) = match &args.fw {
         FwSource::None => (
             FwResults::default(),
@@ -317,7 +349,10 @@ fn main() {
     let md = args.out.join("tradeoff.md");
     let svg = args.out.join("tradeoff.svg");
     for (path, text) in [
-        (&md, report::markdown(&rows, &meta)),
+        (
+            &md,
+            lead_with(report::markdown(&rows, &meta), &suite, &fw, &args.worst),
+        ),
         (&svg, report::svg(&rows)),
     ] {
         if let Err(e) = std::fs::write(path, text) {

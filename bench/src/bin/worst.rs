@@ -7,6 +7,9 @@
 //!   --images N   random scenes (default 1000), each rendered in every mode
 //!   --seed S     the suite's seed (default microshade_bench::worst::SEED)
 //!   --out FILE   where to write the report (default docs/worst-cases.md; `-` for stdout)
+//!   --tsv FILE   where to write the figures per mode as tab-separated values, which the
+//!                `tradeoff` report leads with (default docs/worst-cases.tsv; none with
+//!                `--out -` unless given)
 //!   --case N     instead: case N alone, its worst pixels in --mode NAME (default phong),
 //!                the --top K (default 3) of them with what the library and reference have
 //! ```
@@ -16,11 +19,13 @@ use std::path::Path;
 use microshade_bench::pareto::{front, Point};
 use microshade_bench::worst::{self, Summary, GATE_BIAS, SIZE};
 use microshade_bench::worst_snap;
+use microshade_bench::worst_tsv;
 
 struct Args {
     images: usize,
     seed: u64,
     out: String,
+    tsv: Option<String>,
     /// `--case N`: look at one case instead of running the suite.
     case: Option<usize>,
     mode: String,
@@ -35,6 +40,7 @@ fn parse_args() -> Result<Args, String> {
             .join("../docs/worst-cases.md")
             .display()
             .to_string(),
+        tsv: None,
         case: None,
         mode: "phong".into(),
         top: 3,
@@ -50,15 +56,24 @@ fn parse_args() -> Result<Args, String> {
                 a.seed = u64::from_str_radix(v, 16).map_err(|e| format!("--seed (hex): {e}"))?;
             }
             "--out" => a.out = value()?,
+            "--tsv" => a.tsv = Some(value()?),
             "--case" => a.case = Some(value()?.parse().map_err(|e| format!("--case: {e}"))?),
             "--mode" => a.mode = value()?,
             "--top" => a.top = value()?.parse().map_err(|e| format!("--top: {e}"))?,
             "-h" | "--help" => {
-                println!("usage: worst [--images N] [--seed HEX] [--out FILE|-] | --case N [--mode NAME] [--top K]");
+                println!("usage: worst [--images N] [--seed HEX] [--out FILE|-] [--tsv FILE] | --case N [--mode NAME] [--top K]");
                 std::process::exit(0);
             }
             other => return Err(format!("unknown argument {other}")),
         }
+    }
+    if a.tsv.is_none() && a.out != "-" {
+        a.tsv = Some(
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../docs/worst-cases.tsv")
+                .display()
+                .to_string(),
+        );
     }
     Ok(a)
 }
@@ -310,6 +325,14 @@ fn main() {
             std::process::exit(1);
         }
     };
+    if let Some(path) = &args.tsv {
+        let tsv = worst_tsv::write(args.seed, &rows);
+        if let Err(e) = std::fs::write(path, tsv) {
+            eprintln!("worst: {path}: {e}");
+            std::process::exit(1);
+        }
+        println!("wrote {path}");
+    }
     let md = markdown(&rows, ci.as_deref(), &args);
     if args.out == "-" {
         print!("{md}");
