@@ -7,7 +7,8 @@ SCENES = ["S1", "S2", "S3", "S2-quad", "S2-K128", "S1-K128", "S1-bands", "S1-ban
           "S1-band8-nodepth", "fill-flat", "fill-Gouraud", "fill-Phong", "fill-Phong-quad", "S4",
           "teapot", "bunny", "S1-spec0", "S1-spec0-general", "S2-spec0", "S2-spec0-general",
           "S1-nodepth", "S2-nodepth", "S1-frame2-full", "S1-frame2-drawn", "S1-persp4",
-          "S2-persp4", "S2-quad-unchecked", "S1-persp0", "S2-persp0", "S1-K256"]
+          "S2-persp4", "S2-quad-unchecked", "S1-persp0", "S2-persp0", "S1-K256",
+          "S1-sub2", "S1-sub3"]
 
 
 def made_up():
