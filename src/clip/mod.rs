@@ -72,7 +72,7 @@ pub(crate) struct Viewport {
     /// Guard band half-width in NDC units (an integer in [1, 2^15]).
     pub guard: i64,
     /// Bound on `w` for the fast projection: below it, and below 2^27, `(guard + 1)·w` fits
-    /// 31 bits.
+    /// 31 bits (and `2w < 2^28`, as `project_on_screen` requires).
     fast_w: i64,
     /// Bound on `w` below which the fast projection's x and y numerators, at most
     /// `(2k + 1)·w` for `k` the width or height in subpixels, fit 32 bits; 0 where
@@ -151,10 +151,9 @@ impl Viewport {
     /// The outcode of a clip-space point and, if it lies inside the guard band and the depth
     /// range, its [`Viewport::project`]ion (the default vertex where that gives `None`).
     ///
-    /// For `w` in `[2, fast_w)` the three quotients, which share their divisor `2w`, come from
-    /// one reciprocal: each estimate is off by at most one and is made exact by its remainder,
-    /// which then lies in `[−2w, 4w)` and is computed exactly in wrapping 32-bit arithmetic.
-    /// Being inside bounds every intermediate (see `fast_w`). Other points take `project`.
+    /// Points on the screen and in the depth range with `w` in `[2, fast_w)` take the 32-bit
+    /// [`Viewport::project_on_screen`]; the others (off the screen: a few per frame, none in
+    /// S1) the three divisions of `project`.
     #[inline(always)]
     pub fn code_and_screen(&self, c: &[i64; 4]) -> (u8, ScreenVertex<0>) {
         let [x, y, z, w] = *c;
@@ -192,71 +191,18 @@ impl Viewport {
     }
 
     /// [`Viewport::code_and_screen`] of a point that its fast path does not take: out of line,
-    /// so that its callers (one per vertex-stage loop) share one copy.
+    /// so that its callers (one per vertex-stage loop) share one copy. Its projection is the
+    /// clipper's (`project_clip`): a shared-reciprocal projection for off-screen points inside
+    /// the guard band, exact too, cost 1 KB of flash on the M0 for a few hundred instructions
+    /// per such vertex.
     #[inline(never)]
     pub(crate) fn code_and_screen_slow(&self, c: &[i64; 4]) -> (u8, ScreenVertex<0>) {
         let code = self.outcode(c);
         if code & CLIP_PLANES != 0 {
             return (code, ScreenVertex::default());
         }
-        let screen = self.project_inside(c).unwrap_or_else(|| {
-            self.project(&ClipVertex {
-                clip: *c,
-                attrs: [],
-            })
-            .unwrap_or_default()
-        });
+        let screen = self.project_clip(c).unwrap_or_default();
         (code, screen)
-    }
-
-    /// The fast projection of a point inside: `|x|, |y| ≤ guard·w`, `|z| ≤ w`.
-    #[inline(always)]
-    fn project_inside(&self, c: &[i64; 4]) -> Option<ScreenVertex<0>> {
-        let [x, y, z, w] = *c;
-        if !(2..self.fast_w).contains(&w) {
-            return None;
-        }
-        let hw = u32::from(self.width) << self.sub_bits;
-        let hh = u32::from(self.height) << self.sub_bits;
-        // The numerators of `project`, exact. Inside, |x + w| and |w − y| are at most
-        // (guard + 1)·w < 2^31, and 0 ≤ z + w ≤ 2w < 2^28.
-        let nx = mul_small((x + w) as i32, hw) + w;
-        let ny = mul_small((w - y) as i32, hh) + w;
-        let nz = times_z_max((z + w) as i32) + w;
-        let d = (2 * w) as u32;
-        // D = 2w has b bits; with t = b − 3, D/2^t lies in [4, 8) and r = 2^(32+t)/D in
-        // (2^29, 2^30] (w ≥ 2 keeps b ≥ 3). The estimate floor((n >> t)·r / 2^32) is off
-        // floor(n/D) by at most one either way: dropping the t low bits of n costs less than
-        // 1/4, the truncation of r less than 1/2 (|n >> t| < 2^31).
-        let b = bit_length(d);
-        let t = b - 3;
-        let r = recip_pow2(d, b)?;
-        let div = |n: i64| -> Option<i32> {
-            // Inside, |nx|, |ny| < 2^17·w < 2^(b+16) and nz < 2^(b+23): n >> t fits.
-            let e = (mul_wide(shr_low(n, t), r) >> 32) as i32;
-            // n − e·D lies in [−D, 2D): its low 32 bits, read signed, are exact.
-            let mut rem = (n as u32).wrapping_sub((e as u32).wrapping_mul(d)) as i32;
-            let mut q = e;
-            if rem < 0 {
-                rem = rem.wrapping_add(d as i32);
-                q -= 1;
-            }
-            if rem >= d as i32 {
-                rem -= d as i32;
-                q += 1;
-            }
-            (0..d as i32).contains(&rem).then_some(q)
-        };
-        let sx = div(nx)?;
-        let sy = div(ny)?;
-        let zz = div(nz)?.clamp(0, Z_MAX);
-        Some(ScreenVertex {
-            x: sx,
-            y: sy,
-            z: zz,
-            w: w as i32,
-            attrs: [],
-        })
     }
 
     /// [`Viewport::project`] of a point with `|x|, |y|, |z| ≤ w` and `w` in `[2, fast_w)`;
@@ -342,8 +288,23 @@ impl Viewport {
 
     /// Projects a clip-space point inside the guard band and depth range to the screen.
     /// `None` if `w ≤ 0` (possible only for degenerate projections).
+    #[inline(always)]
     pub fn project<const N: usize>(&self, v: &ClipVertex<N>) -> Option<ScreenVertex<N>> {
-        let [mut x, mut y, mut z, mut w] = v.clip;
+        let s = self.project_clip(&v.clip)?;
+        Some(ScreenVertex {
+            x: s.x,
+            y: s.y,
+            z: s.z,
+            w: s.w,
+            attrs: v.attrs,
+        })
+    }
+
+    /// [`Viewport::project`] of the position alone: out of line, so that the vertex stage's
+    /// slow path and the clipper share one copy of its three 64-bit divisions.
+    #[inline(never)]
+    fn project_clip(&self, c: &[i64; 4]) -> Option<ScreenVertex<0>> {
+        let [mut x, mut y, mut z, mut w] = *c;
         if w <= 0 {
             return None;
         }
@@ -369,8 +330,8 @@ impl Viewport {
             x: sx as i32,
             y: sy as i32,
             z: zz as i32,
-            w: v.clip[3].clamp(1, i64::from(i32::MAX)) as i32,
-            attrs: v.attrs,
+            w: c[3].clamp(1, i64::from(i32::MAX)) as i32,
+            attrs: [],
         })
     }
 }
@@ -416,16 +377,6 @@ fn mul_small_split(a: i32, b: u32) -> i64 {
     (i64::from((a >> 16) * b as i32) << 16) + i64::from((a & 0xFFFF) as u32 * b)
 }
 
-/// `v · Z_MAX` for `Z_MAX = (2^16 − 1)·2^6`: shifts where 64-bit products are calls.
-#[inline(always)]
-fn times_z_max(v: i32) -> i64 {
-    if SLOW_MUL64 {
-        (i64::from(v) << 22) - (i64::from(v) << 6)
-    } else {
-        i64::from(v) * i64::from(Z_MAX)
-    }
-}
-
 /// `a · b` for `a < 2^28`, `b < 2^23`, exact; from 16-bit halves where 64-bit products are
 /// calls (`ah < 2^12`, `bh < 2^7`: every partial product fits `u32`).
 #[inline(always)]
@@ -465,8 +416,8 @@ fn mul_hi(a: u32, b: u32) -> u32 {
     }
 }
 
-/// [`recip_pow2`] without its exact settling: the Newton step's value, a few units of
-/// 2^30 from `floor(2^(b + 29) / d)` (`project_on_screen` needs no more).
+/// `floor(2^(b + 29) / d)` for `d` of `b` bits (3..=28) to within a few units of 2^30: a
+/// table estimate and one Newton step, without a division (`project_on_screen` needs no more).
 #[inline(always)]
 fn recip_near(d: u32, b: u32) -> u32 {
     recip_near_with::<SLOW_MUL64>(d, b)
@@ -507,35 +458,6 @@ fn mul_hi31_split(a: u32, b: u32) -> u32 {
     ((ah * bh) << 1) + (m >> 14)
 }
 
-/// `floor(2^(b + 29) / d)` for `d` of `b` bits, `b` in 3..=28, without a division: a table
-/// estimate within 7·10⁻⁵, one Newton step (within a few units of 2^30), then exact by the
-/// remainder. `None` if the remainder does not settle (it does for every such `d`).
-#[inline(always)]
-fn recip_pow2(d: u32, b: u32) -> Option<i32> {
-    let k = b + 29;
-    let num = 1i64 << k;
-    // d·2^(32−b) = μ·2^31 with μ in [1, 2): 1/μ ≈ g/2^24, and 2^k/d = 2^30/μ ≈ g·2^6.
-    let x0 = (recip_q24((d << (32 - b)) >> 16) << 6) as i32;
-    // x1 = x0 + x0·e/2^k for e = 2^k − d·x0 (|e| < 2^(k−13)): e is taken to 2^(t+2) units.
-    let e = num - mul_wide(d as i32, x0);
-    // Should the estimate be off (it cannot), the check of the remainder below fails.
-    let x1 = x0 as i64 + (mul_wide(x0, shr_low(e, b - 1)) >> 30);
-    let mut x = x1 as i32;
-    let mut rem = num - mul_wide(d as i32, x);
-    for _ in 0..16 {
-        if rem < 0 {
-            rem += i64::from(d);
-            x = x.wrapping_sub(1);
-        } else if rem >= i64::from(d) {
-            rem -= i64::from(d);
-            x = x.wrapping_add(1);
-        } else {
-            return Some(x);
-        }
-    }
-    None
-}
-
 /// The most vertices a clipped triangle can have: 3 plus one per clipping plane.
 pub(crate) const MAX_POLY: usize = 9;
 
@@ -557,15 +479,48 @@ fn lerp<const N: usize>(a: &ClipVertex<N>, b: &ClipVertex<N>, da: i64, db: i64) 
     out
 }
 
-/// `va + (vb − va)·da/den`, the quotient exactly rounded; the product fits i64 because clip
-/// coordinates are at most 2^47 and da/den ≤ 1 is applied by division. Out of line: inlined
-/// for each of a vertex's values it was most of the clipper's flash (2 KB of the 4 a Gouraud
-/// firmware spent on clipping), for a call per value on the rare clipped triangle.
+/// `va + (vb − va)·da/den` for `0 ≤ da ≤ den`, `den > 0`, the quotient truncated as `i128`
+/// division truncates it; the product fits i64 because clip coordinates are at most 2^47
+/// and da/den ≤ 1 is applied by division. Out of line: inlined for each of a vertex's values
+/// it was most of the clipper's flash (2 KB of the 4 a Gouraud firmware spent on clipping),
+/// for a call per value on the rare clipped triangle.
 #[inline(never)]
 fn lerp_value(va: i64, vb: i64, da: i64, den: i64) -> i64 {
     let d = vb - va;
     let (q, r) = (d / den, d % den);
-    va + q * da + (r as i128 * da as i128 / den as i128) as i64
+    // |r| < den: the remainder's share, truncated towards zero like the quotient.
+    let f = mul_div(r.unsigned_abs(), da as u64, den as u64) as i64;
+    va + q * da + if r < 0 { -f } else { f }
+}
+
+/// `floor(a·b / c)` for `a < c`, `b ≤ c`, `0 < c < 2^63`, exactly (the result is below `c`).
+/// Where the product fits 64 bits (clip coordinates and colours almost always), one 64-bit
+/// division; else one remainder step per bit of the smaller factor, in 64-bit additions. This
+/// replaced `i128` arithmetic, whose inlined multiply and division were 700 bytes on the M0.
+fn mul_div(a: u64, b: u64, c: u64) -> u64 {
+    let (a, b) = if a < b { (b, a) } else { (a, b) };
+    if a.leading_zeros() + b.leading_zeros() >= 64 {
+        return a * b / c;
+    }
+    // Invariant: (the bits of b taken so far)·a = q·c + r with r < c; r + a and 2r stay below
+    // 2c < 2^64.
+    let (mut q, mut r) = (0u64, 0u64);
+    for i in (0..64 - b.leading_zeros()).rev() {
+        q <<= 1;
+        r <<= 1;
+        if r >= c {
+            r -= c;
+            q += 1;
+        }
+        if (b >> i) & 1 == 1 {
+            r += a;
+            if r >= c {
+                r -= c;
+                q += 1;
+            }
+        }
+    }
+    q
 }
 
 /// The attributes of a guard-band crossing for screen-linear interpolation: at the crossing's
@@ -588,8 +543,8 @@ fn screen_lerp<const N: usize>(
     }
     // Both products are below 2^94; brought to 62 bits together, their ratio stays within
     // 2^-60 of the exact one.
-    let num = i128::from(da) * i128::from(wb);
-    let den = num - i128::from(db) * i128::from(wa);
+    let num = wide_mul(da, wb);
+    let den = num - wide_mul(db, wa);
     if num < 0 || den <= 0 {
         return out;
     }
@@ -602,6 +557,12 @@ fn screen_lerp<const N: usize>(
         out.attrs[i] = lerp_value(i64::from(a.attrs[i]), i64::from(b.attrs[i]), num, den) as i32;
     }
     out
+}
+
+/// The exact product: out of line, so that the M0 links its four 64-bit products once.
+#[inline(never)]
+fn wide_mul(a: i64, b: i64) -> i128 {
+    i128::from(a) * i128::from(b)
 }
 
 /// Clips the triangle against the planes in `planes` (outcode bits); returns the polygon.
@@ -712,6 +673,44 @@ mod tests {
             let v = out.iter().find(|v| v.clip != a.clip).expect("a crossing");
             // z + w: 3 at a, −2 at c: t = 3/5.
             assert!((v.attrs[0] - (3 << 20) / 5).abs() <= 1, "{v:?}");
+        }
+    }
+
+    /// The clipper's product-quotient against `u128` arithmetic, at every scale of its three
+    /// operands (both of its paths) and at the ends of its domain, and the interpolated value
+    /// against the `i128` expression it replaced.
+    #[test]
+    fn mul_div_is_exact() {
+        let mut st = 5u64;
+        let want = |a: u64, b: u64, c: u64| (u128::from(a) * u128::from(b) / u128::from(c)) as u64;
+        let mut slow = 0;
+        for i in 0..400_000u32 {
+            let c = 1 + (next(&mut st) >> (1 + i % 63));
+            let a = next(&mut st) % (c + 1);
+            let b = (next(&mut st) >> (i % 64)) % (c + 1);
+            assert_eq!(mul_div(a, b, c), want(a, b, c), "{a} {b} {c}");
+            slow += usize::from(a.leading_zeros() + b.leading_zeros() < 64);
+        }
+        assert!(slow > 50_000, "{slow}");
+        let top = (1u64 << 63) - 1;
+        for (a, b, c) in [
+            (top, top, top),
+            (top - 1, top, top),
+            (1, 1, 1),
+            (0, top, top),
+            (top, 0, top),
+        ] {
+            assert_eq!(mul_div(a, b, c), want(a, b, c), "{a} {b} {c}");
+        }
+        for i in 0..200_000u32 {
+            let den = 1 + (next(&mut st) >> (1 + i % 63)) as i64;
+            let da = (next(&mut st) % (den as u64 + 1)) as i64;
+            let va = (next(&mut st) as i64) >> (16 + i % 48);
+            let vb = (next(&mut st) as i64) >> (16 + (i / 7) % 48);
+            let d = vb - va;
+            let (q, r) = (d / den, d % den);
+            let old = va + q * da + (r as i128 * da as i128 / den as i128) as i64;
+            assert_eq!(lerp_value(va, vb, da, den), old, "{va} {vb} {da} {den}");
         }
     }
 
@@ -859,23 +858,9 @@ mod tests {
         }
     }
 
-    #[test]
-    fn reciprocal_is_exact() {
-        let mut st = 3u64;
-        for i in 0..400_000u32 {
-            let b = 3 + i % 26;
-            let d = if i % 3 == 0 {
-                (1u32 << (b - 1)) + (i / 26) % (1 << (b - 1)).min(64)
-            } else {
-                (1u32 << (b - 1)) | (next(&mut st) as u32 & ((1 << (b - 1)) - 1))
-            };
-            let want = ((1u64 << (b + 29)) / u64::from(d)) as i32;
-            assert_eq!(recip_pow2(d, b), Some(want), "{d}");
-        }
-    }
-
-    /// The shared-reciprocal projection (of the points inside) against the three divisions, over every scale of `w`
-    /// and points across the guard band, the depth range and beyond them.
+    /// The outcode and projection (the on-screen fast path, else the three divisions) against
+    /// `outcode` and `project`, over every scale of `w` and points across the guard band, the
+    /// depth range and beyond them.
     #[test]
     fn project_point_equals_project() {
         let mut st = 11u64;

@@ -15,7 +15,7 @@ pub(crate) use vector::{
     inv_len_near_unit, normalize, normalize_const, normalize_near_unit, normalize_with_length,
     NEAR_UNIT_MAX, V3,
 };
-pub(crate) use wide::{row_point, Wide};
+pub(crate) use wide::{dot3, row_point, Wide};
 
 pub use fixed::types::{I16F16, U16F16, U1F15};
 

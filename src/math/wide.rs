@@ -97,16 +97,36 @@ pub(crate) fn narrow(v: V3) -> bool {
     (o(v.x) | o(v.y) | o(v.z)) >= 0
 }
 
+/// `a₀·v.x + a₁·v.y + a₂·v.z`, for sums that fit `i64` (every `a` below 2³⁰ in magnitude,
+/// or every component of `v`). Out of line on ARMv6-M (its nine 16-bit products are about
+/// 100 bytes there), shared by [`row_point`] and the general normal matrix.
+#[cfg_attr(all(target_arch = "arm", not(target_has_atomic = "32")), inline(never))]
+#[cfg_attr(
+    not(all(target_arch = "arm", not(target_has_atomic = "32"))),
+    inline(always)
+)]
+pub(crate) fn dot3(a: [i32; 3], v: V3) -> i64 {
+    mul_wide(a[0], v.x) + mul_wide(a[1], v.y) + mul_wide(a[2], v.z)
+}
+
 /// `floor((r₀·v.x + r₁·v.y + r₂·v.z + r₃·2¹⁶ + 2¹⁵) / 2¹⁶)`: one row of a 16.16 matrix times
 /// `(v, 1)`, rounded to nearest 16.16, exact for every input (below 2⁴⁸ in magnitude).
 ///
 /// Points within ±16384 (every mesh vertex, and every eye position of a sane scene) take
 /// the plain 64-bit sum; beyond, the [`Wide`] one. The test costs six to eight instructions.
-#[inline(always)]
+///
+/// Out of line on ARMv6-M, where its split products take 400 bytes: the model-view rows
+/// (`Mat4::eye_point`) and the projection's (`clip_of`) share one copy, for a call per row on
+/// the paths that a translated mesh under a perspective projection (S1) does not take.
+#[cfg_attr(all(target_arch = "arm", not(target_has_atomic = "32")), inline(never))]
+#[cfg_attr(
+    not(all(target_arch = "arm", not(target_has_atomic = "32"))),
+    inline(always)
+)]
 pub(crate) fn row_point(r: &[i32; 4], v: V3) -> i64 {
     let c = (i64::from(r[3]) << 16) + (1 << 15);
     if narrow(v) {
-        (mul_wide(r[0], v.x) + mul_wide(r[1], v.y) + mul_wide(r[2], v.z) + c) >> 16
+        (dot3([r[0], r[1], r[2]], v) + c) >> 16
     } else {
         dot_shr16([r[0], r[1], r[2]], [v.x, v.y, v.z], c)
     }

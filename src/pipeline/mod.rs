@@ -433,7 +433,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         let mut r = Renderer {
             lighting,
             modelview: Mat4::IDENTITY,
-            normals: Mat4::IDENTITY.normal_matrix(),
+            normals: NormalMatrix::IDENTITY,
             projection: Mat4::IDENTITY,
             viewport: Viewport::new(1, 1, 4),
             config,
@@ -559,11 +559,13 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         if SLOW_MUL64 {
             // Where 64-bit products are calls, points within the plan's bound take 32-bit clip
             // coordinates (the same values), and every point whose clip coordinates fit `i32`
-            // the 32-bit tests: one copy of the projection per caller.
+            // the 32-bit tests: one copy of the projection per caller. Beyond the bound (no
+            // point of a sane scene under a perspective projection) the general product
+            // gives the same values as `perspective_clip`, and is linked anyway.
             let c = match self.projection.perspective_clip32(eye, plan.clip32) {
                 Some(c) => c,
                 None => {
-                    let c = clip(eye);
+                    let c = clip_of(&self.projection, eye);
                     match c.map(crate::math::to_i32) {
                         [Some(x), Some(y), Some(z), Some(w)] => [x, y, z, w],
                         _ => return self.viewport.code_and_screen_slow(&c),
@@ -685,7 +687,8 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                 }
             }
         }
-        let uses_eye = self.lighting.needs_position();
+        // A directional configuration's lighting never reads the position (nor links it).
+        let uses_eye = !self.config.directional_only() && self.lighting.needs_position();
         for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
             if c.attrs[0] == NOT_DRAWN {
                 c.attrs[0] = 0;

@@ -16,7 +16,7 @@
 
 #[cfg(test)]
 use crate::math::mul_wide_split;
-use crate::math::{mul_wide, normalize, row_point, Scalar, Vec3, Wide, SLOW_MUL64, V3};
+use crate::math::{dot3, mul_wide, normalize, row_point, Scalar, Vec3, Wide, SLOW_MUL64, V3};
 
 /// A 4 × 4 matrix of 16.16 entries, `m[row][col]`, acting on column vectors.
 ///
@@ -411,6 +411,12 @@ pub struct NormalMatrix {
 }
 
 impl NormalMatrix {
+    /// The normal matrix of [`Mat4::IDENTITY`] (and of every translation).
+    pub(crate) const IDENTITY: NormalMatrix = NormalMatrix {
+        m: [[1 << 29, 0, 0], [0, 1 << 29, 0], [0, 0, 1 << 29]],
+        identity: true,
+    };
+
     /// The eye-space unit normal (Q15 internally) of a model-space normal of any length.
     /// Inline for the identity, which is a normalization alone; the products out of line.
     #[inline(always)]
@@ -431,9 +437,8 @@ impl NormalMatrix {
 
     #[inline(never)]
     fn apply_general(&self, n: V3) -> V3 {
-        let r = self
-            .m
-            .map(|r| mul_wide(r[0], n.x) + mul_wide(r[1], n.y) + mul_wide(r[2], n.z));
+        // Entries below 2^30 (see `normal_matrix`): each row's sum fits i64.
+        let r = self.m.map(|r| dot3(r, n));
         // Bring the 64-bit result to 31 bits before normalizing; direction is all that matters.
         let max = r.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
         let bits = 64 - max.leading_zeros() as i32;
@@ -609,6 +614,7 @@ mod tests {
         let mut st = 5u64;
         let nm = Mat4::IDENTITY.normal_matrix();
         assert!(nm.identity);
+        assert_eq!(nm, NormalMatrix::IDENTITY);
         let general = NormalMatrix {
             identity: false,
             ..nm
