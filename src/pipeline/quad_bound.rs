@@ -80,6 +80,13 @@ fn det3(a: V3, b: V3, c: V3) -> i64 {
         + a[2] * (b[0] * c[1] - b[1] * c[0])
 }
 
+/// `a · b`: out of line on ARMv6-M, where each inlined 128-bit product is about 100 bytes
+/// (`max_cosine` has eleven, per triangle and light).
+#[cfg_attr(all(target_arch = "arm", not(target_has_atomic = "32")), inline(never))]
+fn mul(a: i128, b: i128) -> i128 {
+    a * b
+}
+
 fn isqrt(v: u128) -> u64 {
     // Bit by bit: at most 64 steps, per triangle and light.
     let (mut rem, mut root) = (v, 0u128);
@@ -128,15 +135,15 @@ pub(super) fn max_cosine(n: &[V3; 3], a: V3) -> i32 {
         let (pp, qq) = (i128::from(dot(p, p)), i128::from(dot(q, q)));
         // The foot of A in the arc's plane lies between p and q: (p×A)·(p×q) ≥ 0 and
         // (A×q)·(p×q) ≥ 0 (Binet–Cauchy).
-        if pp * cq - g * cp < 0 || cp * qq - cq * g < 0 {
+        if mul(pp, cq) - mul(g, cp) < 0 || mul(cp, qq) - mul(cq, g) < 0 {
             continue;
         }
-        let den = pp * qq - g * g;
+        let den = mul(pp, qq) - mul(g, g);
         if den <= 0 {
             continue;
         }
         // |projection of A on span(p, q)|² = [cp cq] G⁻¹ [cp cq]ᵀ, in Q30 (Q60 / Q30).
-        let num = cp * cp * qq - 2 * g * cp * cq + cq * cq * pp;
+        let num = mul(mul(cp, cp), qq) - 2 * mul(mul(g, cp), cq) + mul(mul(cq, cq), pp);
         let sq = (num / den).clamp(0, 4 << 30);
         best = best.max(isqrt(sq as u128 * (1 << 30)) as i64);
     }

@@ -321,6 +321,9 @@ impl Mat4 {
     /// The matrix that maps normals: the cofactor matrix of the upper 3 × 3 (the inverse
     /// transpose times the determinant; normals are renormalized, so the factor does not
     /// matter, and no division is needed). Rows scaled so the largest entry fits 16.16.
+    // Out of line: a set-up step per model-view, kept out of its callers' frames (inlined
+    // into a firmware's one caller it was 98 bytes more in the gouraud probe).
+    #[inline(never)]
     pub fn normal_matrix(&self) -> NormalMatrix {
         // One loop over the nine cofactors, the largest magnitude kept as they come: made
         // once per model-view change, it is kept small rather than unrolled (638 bytes on the
