@@ -1010,10 +1010,14 @@ impl<const K: usize> DirectionalOne<'_, K> {
             // At most 2 here: only the lower clamp can apply.
             (ndl.max(0), 0)
         };
-        [0, 1, 2].map(|i| {
+        // Spelled out, not `[0, 1, 2].map`: LLVM called `array::map` out of line from the
+        // Phong span once a second span used this pixel (measured, S2 on the M4F: 8.42 M
+        // instructions against 5.42 M).
+        let ch = |i: usize| {
             let acc = self.base[i] + self.dif[i] * dif + self.spe[i] * spec;
             (acc >> 21).clamp(0, scale[i] as i32) as u32
-        })
+        };
+        [ch(0), ch(1), ch(2)]
     }
 
     /// `max(N·H, 0)^shininess` in Q15 at a unit turned normal: `N·H = −n_z`.

@@ -109,6 +109,17 @@ impl<P: Pixel, const L: usize, const K: usize, const DIR: bool> Shade<3, P>
                 let [r, g, b] = one.levels::<SPEC_ANY>(a, F, P::SCALE);
                 P::from_levels(r, g, b, x, y)
             }),
+            // Without depth the same pixel: through the general `pixel` the span dispatched
+            // per pixel, and S2 without depth took 1.48x the instructions of S2 (M4F).
+            Some(one) if one.is_cross() => {
+                let (mut a, mut x) = (sp.v, sp.x0);
+                for p in row.iter_mut() {
+                    let [r, g, b] = one.levels::<SPEC_CROSS>(&a, F, P::SCALE);
+                    *p = P::from_levels(r, g, b, x, y);
+                    a = core::array::from_fn(|k| a[k].wrapping_add(sp.d[k]));
+                    x = x.wrapping_add(1);
+                }
+            }
             _ => raster::plain_linear_span::<3, P, Self, DEPTH>(self, row, zrow, sp),
         }
     }
