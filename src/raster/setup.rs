@@ -4,7 +4,7 @@
 use super::plane::Plane;
 use super::{RasterCfg, F};
 use crate::clip::ScreenVertex;
-use crate::math::{mul_wide, to_i32, ARMV6M, SLOW_MUL64};
+use crate::math::{bit_length, mul_wide, recip_q24, to_i32, ARMV6M, SLOW_MUL64};
 use crate::target::{DepthBuffer, Target};
 
 /// One edge walked scanline by scanline: `q` is the first pixel at or right of the edge
@@ -361,9 +361,20 @@ fn cross_split(a: i32, u: i32, b: i32, v: i32) -> Option<i32> {
 pub(super) const G: i64 = 1 << 44;
 
 /// `floor(2⁶² / a)` for `a` in `(2³¹, 2³²)`, without a 64-bit division (a library call of
-/// some hundred instructions on the M0 and the M4 alike): a 32-bit division for 16 bits, one
-/// Newton step, and an exact correction by the remainder.
+/// some hundred instructions on the M0 and the M4 alike): where a 32-bit division is an
+/// instruction, one for 16 bits, one Newton step and an exact correction by the remainder;
+/// on ARMv6-M, no division at all ([`div_2_62_newton`]).
 pub(super) fn div_2_62(a: u32) -> u32 {
+    if ARMV6M {
+        div_2_62_newton(a)
+    } else {
+        div_2_62_div(a)
+    }
+}
+
+/// [`div_2_62`] where a 32-bit division is one instruction.
+#[inline(always)]
+fn div_2_62_div(a: u32) -> u32 {
     // An under-estimate of 2⁴⁸/a from the top 16 bits rounded up.
     let t = u32::MAX / ((a >> 16) + 1);
     let a64 = u64::from(a);
@@ -392,6 +403,39 @@ pub(super) fn div_2_62(a: u32) -> u32 {
     q as u32
 }
 
+/// [`div_2_62`] without any division, for ARMv6-M, whose 32-bit division is a library call
+/// of some 160 instructions: the reciprocal table's estimate ([`recip_q24`], already linked
+/// for the vertex stage), lowered to an under-estimate, then two Newton steps, each an
+/// under-estimate again, and the exact correction by the remainder.
+///
+/// With `m = a >> 16`, `recip_q24(m)` is `2^39/m` within a relative 7·10⁻⁵, and `2^62/a` lies
+/// in `(2^46/(m+1), 2^46/m]`: less a relative 2^-12, times 2^7, it is below `2^62/a` for every
+/// `a` (the tests check every `m`), short by a relative 3.6·10⁻⁴ at most. A Newton step
+/// `q + floor(r·q / 2^62)` with `r = 2^62 − q·a ≥ 0` stays at or below `2^62/a` (it adds
+/// `r/a · (1 − r/2^62)`, less its truncations) and leaves it short by `q·ε²` plus those
+/// truncations: some 300 after the first step (the product from the remainder's and the
+/// estimate's top 16 bits), at most 2 after the second. The factors are clamped to 16 bits,
+/// so that no bound is relied on for more than the number of corrections.
+#[inline(always)]
+fn div_2_62_newton(a: u32) -> u32 {
+    let y = recip_q24(a >> 16);
+    let q0 = (y - (y >> 12) - 1) << 7;
+    // Below 2^62 · 3.6·10⁻⁴ < 2^51: the top 16 bits from bit 35.
+    let r0 = (1u64 << 62) - mul_u32(q0, a);
+    let h0 = ((r0 >> 35) as u32).min(0xFFFF);
+    let q1 = q0 + ((h0 * (q0 >> 16)) >> 11);
+    // Short by 2^11 at most: below 2^43, from bit 28.
+    let r1 = (1u64 << 62) - mul_u32(q1, a);
+    let h1 = ((r1 >> 28) as u32).min(0xFFFF);
+    let mut q = q1 + ((h1 * (q1 >> 15)) >> 19);
+    let mut rem = (1u64 << 62) - mul_u32(q, a);
+    while rem >= u64::from(a) {
+        q += 1;
+        rem -= u64::from(a);
+    }
+    q
+}
+
 impl Recip {
     pub(super) fn new(area: i64) -> Recip {
         let a = area.unsigned_abs().max(1);
@@ -413,7 +457,8 @@ impl Recip {
         // floor(2⁶²/a) to 31 significant bits: with a normalized to [2³¹, 2³²) by z bits,
         // that is floor(2⁶²/(a·2^z)) and the exponent 62 − z; a power of two has one bit
         // more in its quotient, so one shift more.
-        let z = a.leading_zeros();
+        // `bit_length`: ARMv6-M has no count of leading zeros (a library call there).
+        let z = 32 - bit_length(a);
         let an = a << z;
         let (m, e) = if an == 1 << 31 {
             (1 << 30, 61 - z as i32)
@@ -919,6 +964,35 @@ mod tests {
                 div_steep::<true>(dx, d),
                 (dx.div_euclid(d), dx.rem_euclid(d))
             );
+        }
+    }
+
+    /// Both forms of `floor(2^62 / a)` against the division, at both ends of every 16-bit
+    /// prefix `m` of `a` (the table's estimate is lowest against the definition at the top
+    /// end) and at random within each.
+    #[test]
+    fn quotient_forms_equal_the_division() {
+        let mut rng = Rng(0x243f_6a88_85a3_08d3);
+        for m in 1u32 << 15..1 << 16 {
+            let lo = (m << 16).max((1 << 31) + 1);
+            for a in [
+                lo,
+                lo + 1,
+                m << 16 | 0xFFFF,
+                m << 16 | 0xFFFE,
+                m << 16 | 0x8000,
+            ]
+            .into_iter()
+            .chain((0..4).map(|_| m << 16 | rng.range(0, 1 << 16) as u32))
+            {
+                let want = ((1u64 << 62) / u64::from(a)) as u32;
+                assert_eq!(div_2_62_newton(a), want, "{a}");
+                assert_eq!(div_2_62_div(a), want, "{a}");
+            }
+            // The estimate is an under-estimate for every `a` with this prefix.
+            let y = recip_q24(m);
+            let q0 = u64::from((y - (y >> 12) - 1) << 7);
+            assert!(q0 * (u64::from(m + 1) << 16) <= 1 << 62, "m {m}");
         }
     }
 
