@@ -46,12 +46,40 @@ impl Plane {
     /// both offsets lie in (−S/2, S/2]; `C` modulo 2³² follows by two wrapping products.
     #[inline(always)]
     pub(super) fn new_wrap(p: [(i64, i64); 3], a: [i64; 3], recip: &Recip, sub_bits: u32) -> Wrap {
-        if let Some(t) = &recip.near {
-            if let Some(w) = Plane::new_wrap_near(t, a, recip, sub_bits) {
-                return w;
+        if let (Some(t), Ok(a0), Ok(da1), Ok(da2)) = (
+            &recip.near,
+            i32::try_from(a[0]),
+            i32::try_from(a[1] - a[0]),
+            i32::try_from(a[2] - a[0]),
+        ) {
+            match Plane::new_wrap_near(t, a0, da1, da2, recip, sub_bits) {
+                Ok(w) => return w,
+                Err(Some(n)) => return Plane::near_corner(t, a0, n, recip, sub_bits),
+                Err(None) => {}
             }
         }
         Plane::new_wrap_wide(p, a, recip, sub_bits)
+    }
+
+    /// [`Plane::new_wrap`] of 32-bit values, as every caller but the 64-bit set-up has them:
+    /// no 64-bit differences to check (on the M0, they took both registers and stack).
+    #[inline(always)]
+    pub(super) fn new_wrap32(
+        p: [(i64, i64); 3],
+        a: [i32; 3],
+        recip: &Recip,
+        sub_bits: u32,
+    ) -> Wrap {
+        if let (Some(t), Some(da1), Some(da2)) =
+            (&recip.near, a[1].checked_sub(a[0]), a[2].checked_sub(a[0]))
+        {
+            match Plane::new_wrap_near(t, a[0], da1, da2, recip, sub_bits) {
+                Ok(w) => return w,
+                Err(Some(n)) => return Plane::near_corner(t, a[0], n, recip, sub_bits),
+                Err(None) => {}
+            }
+        }
+        Plane::new_wrap_wide(p, a.map(i64::from), recip, sub_bits)
     }
 
     /// [`Plane::new_wrap`] in 64-bit arithmetic, for the triangles and values beyond the
@@ -77,20 +105,63 @@ impl Plane {
     }
 
     /// [`Plane::new_wrap`] of a triangle set up in 32 bits ([`Near`]) whose value differences
-    /// and gradient numerators fit i32 (every plane of a small triangle, depth included);
-    /// `None` for the others. Out of line: one copy serves every plane of every triangle.
+    /// and gradient numerators fit i32 (every plane of a small triangle, depth included), if
+    /// its gradients take [`Recip::grad32`] (all but small triangles); else the numerators, if
+    /// they fit, for [`Plane::near_corner`]. Out of line: one copy serves every attribute
+    /// plane. The other cases are not called from here but by the caller, so that their
+    /// frames do not add to this one (the 16 KiB firmware's stack peaks in a set-up).
     #[inline(never)]
-    fn new_wrap_near(t: &Near, a: [i64; 3], recip: &Recip, sub_bits: u32) -> Option<Wrap> {
-        let da1 = i32::try_from(a[1] - a[0]).ok()?;
-        let da2 = i32::try_from(a[2] - a[0]).ok()?;
-        let (nx, ny) = t.numerators(da1, da2)?;
+    fn new_wrap_near(
+        t: &Near,
+        a0: i32,
+        da1: i32,
+        da2: i32,
+        recip: &Recip,
+        sub_bits: u32,
+    ) -> Result<Wrap, Option<(i32, i32)>> {
+        Plane::near_inline(t, a0, da1, da2, recip, sub_bits)
+    }
+
+    /// [`Plane::new_wrap32`] with its 32-bit cases inline: for the band walker's depth plane
+    /// (the set-up's `INLINE_Z`), whose frame then has no call's on top of it (the 16 KiB
+    /// firmware's stack peaks in that set-up, 64 bytes lower so).
+    #[inline(always)]
+    pub(super) fn new_wrap32_inline(
+        p: [(i64, i64); 3],
+        a: [i32; 3],
+        recip: &Recip,
+        sub_bits: u32,
+    ) -> Wrap {
+        if let (Some(t), Some(da1), Some(da2)) =
+            (&recip.near, a[1].checked_sub(a[0]), a[2].checked_sub(a[0]))
+        {
+            match Plane::near_inline(t, a[0], da1, da2, recip, sub_bits) {
+                Ok(w) => return w,
+                Err(Some(n)) => return Plane::corner_inline(t, a[0], n, recip, sub_bits),
+                Err(None) => {}
+            }
+        }
+        Plane::new_wrap_wide(p, a.map(i64::from), recip, sub_bits)
+    }
+
+    /// [`Plane::new_wrap_near`] inline.
+    #[inline(always)]
+    fn near_inline(
+        t: &Near,
+        a0: i32,
+        da1: i32,
+        da2: i32,
+        recip: &Recip,
+        sub_bits: u32,
+    ) -> Result<Wrap, Option<(i32, i32)>> {
+        let (nx, ny) = t.numerators(da1, da2).ok_or(None)?;
         if let (Some(gx), Some(gy)) = (recip.grad32(nx, t), recip.grad32(ny, t)) {
             // As in `at_corner`, all in 32 bits.
             let lim = 1i32 << (30 - sub_bits);
             if gx.unsigned_abs() < lim as u32 && gy.unsigned_abs() < lim as u32 {
                 let frac = (gx * t.ex + gy * t.ey) >> sub_bits;
-                let vr = (a[0] as i32).wrapping_shl(F).wrapping_add(frac);
-                return Some(Wrap {
+                let vr = a0.wrapping_shl(F).wrapping_add(frac);
+                return Ok(Wrap {
                     c: vr
                         .wrapping_sub(gx.wrapping_mul(t.px))
                         .wrapping_sub(gy.wrapping_mul(t.py)),
@@ -99,16 +170,28 @@ impl Plane {
                 });
             }
         }
-        Some(Wrap::at_corner(
-            a[0],
-            recip.grad(nx, t),
-            recip.grad(ny, t),
+        Err(Some((nx, ny)))
+    }
+
+    /// [`Plane::new_wrap`] of a triangle set up in 32 bits from its gradient numerators.
+    #[inline(never)]
+    fn near_corner(t: &Near, a0: i32, n: (i32, i32), recip: &Recip, sub_bits: u32) -> Wrap {
+        Plane::corner_inline(t, a0, n, recip, sub_bits)
+    }
+
+    /// [`Plane::near_corner`] inline.
+    #[inline(always)]
+    fn corner_inline(t: &Near, a0: i32, n: (i32, i32), recip: &Recip, sub_bits: u32) -> Wrap {
+        Wrap::at_corner(
+            i64::from(a0),
+            recip.grad(n.0, t),
+            recip.grad(n.1, t),
             i64::from(t.ex),
             i64::from(t.ey),
             t.px,
             t.py,
             sub_bits,
-        ))
+        )
     }
 
     /// The plane's low words (see [`Wrap`]).
@@ -163,10 +246,11 @@ impl From<Wrap> for Plane {
 impl Wrap {
     /// The plane of value `a0` at a corner, gradients `gx, gy` (per pixel, `F` extra bits),
     /// whose pixel `(px, py)` has its centre `(ex, ey)` subpixels from it (each in
-    /// `(−S/2, S/2]`); see [`Plane::new_wrap`]. Out of line: the triangles that take it
-    /// (small or beyond the 32-bit bounds) are few.
+    /// `(−S/2, S/2]`); see [`Plane::new_wrap`]. Inline into its out-of-line callers (the
+    /// triangles that take it, small or beyond the 32-bit bounds, are few): with a frame of
+    /// its own on top of theirs, the 16 KiB firmware's stack peaked there.
     #[allow(clippy::too_many_arguments)]
-    #[inline(never)]
+    #[inline(always)]
     fn at_corner(
         a0: i64,
         gx: i64,

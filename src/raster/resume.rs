@@ -9,7 +9,7 @@
 //! planes, too large to carry from band to band.
 
 use super::plane::{Plane, Stepper, Track};
-use super::setup::{setup_in, Edge, Setup};
+use super::setup::{setup_in_with, Edge, Setup};
 use super::span::span;
 use super::{RasterCfg, Shade};
 use crate::clip::ScreenVertex;
@@ -78,7 +78,7 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
         width: _,
         halves,
         zplane,
-    }) = setup_in(cfg, v, rows, width)
+    }) = setup_in_with::<true, R, N>(cfg, v, rows, width)
     else {
         return false;
     };
@@ -120,11 +120,12 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
     let y = i32::from(w.py);
     w.zt = Track::new(&zplane);
     w.zt.row(&zplane, lo, y, 0, true);
-    for k in 0..N {
-        let a = order.map(|i| i64::from(v[i].attrs[k]));
-        let plane = Plane::new(p, a, &recip, cfg.sub_bits());
-        w.t[k] = Track::new(&plane);
-        w.t[k].row(&plane, lo, y, 0, true);
+    // The planes' low words are all a track steps: the 32-bit set-up's, where it applies.
+    for (k, t) in w.t.iter_mut().enumerate() {
+        let a = order.map(|i| v[i].attrs[k]);
+        let plane = Plane::from(Plane::new_wrap32(p, a, &recip, cfg.sub_bits()));
+        *t = Track::new(&plane);
+        t.row(&plane, lo, y, 0, true);
     }
     w.prev = lo;
     true
@@ -164,7 +165,7 @@ impl<const N: usize> Walk<N> {
 
     /// Enters the lower half from the middle of a walk: its new edge is set up from the
     /// triangle's input corners (subpixel positions, in the order given to [`setup_walk`])
-    /// as [`setup_in`] set it up, `Edge::new` of the same corners at the same row.
+    /// as [`setup_in`] set it up: the same edge of the same corners at the same row.
     fn descend<R: RasterCfg>(&mut self, cfg: &R, corners: &impl Fn() -> Option<[(i32, i32); 3]>) {
         if self.has & LOWER == 0 {
             return;
@@ -178,7 +179,7 @@ impl<const N: usize> Walk<N> {
             let i = usize::from(self.has >> LOWER_SHIFT & 3) % 3;
             let sub = 1i64 << cfg.sub_bits();
             let yc = i64::from(self.mid) * sub + sub / 2;
-            Edge::new(c[i], c[(i + 1) % 3], yc, cfg.sub_bits())
+            Edge::new_any(c[i], c[(i + 1) % 3], yc, cfg.sub_bits())
         });
         match e {
             Some(_) => self.install(e),

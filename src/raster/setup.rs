@@ -208,6 +208,18 @@ impl Edge {
         Edge::new(a, b, i64::from(yc), sub_bits)
     }
 
+    /// [`Edge::new`], through [`Edge::new_small`] where its bounds hold (as [`setup_in`]
+    /// decides for a whole triangle): for an edge set up apart from its triangle.
+    pub(super) fn new_any(a: (i32, i32), b: (i32, i32), yc: i64, sub_bits: u32) -> Edge {
+        let near = |v: i32| v.unsigned_abs() < 1 << 13;
+        match i32::try_from(yc) {
+            Ok(y) if sub_bits <= 15 && near(a.0) && near(a.1) && near(b.0) && near(b.1) => {
+                Edge::new_small(a, b, y, sub_bits)
+            }
+            _ => Edge::new(a, b, yc, sub_bits),
+        }
+    }
+
     /// [`Edge::new`] from the upper end `(x, y_top)` of an edge `dx` subpixels wide and `d`
     /// high, at `t = yc − y_top`, for `|dx|, d < 2^14`, `t` in `[0, 2^15)`, `sub_bits ≤ 15`, in
     /// 32 bits and one division. With `dx = a·D + b` (b in [0, D)) and `M = a·t + ax − S/2 =
@@ -589,12 +601,25 @@ pub(super) fn setup_in<R: RasterCfg, const N: usize>(
     rows: (i64, i64),
     width: i32,
 ) -> Option<Setup> {
+    setup_in_with::<false, R, N>(cfg, v, rows, width)
+}
+
+/// [`setup_in`], with the 32-bit depth plane's set-up inline (`INLINE_Z`) rather than a
+/// call: for the band walker, whose set-up frame is where the 16 KiB firmware's stack peaks
+/// (the call's frame added 64 bytes to it); the other set-ups keep the one shared copy.
+#[inline(always)]
+pub(super) fn setup_in_with<const INLINE_Z: bool, R: RasterCfg, const N: usize>(
+    cfg: &R,
+    v: [&ScreenVertex<N>; 3],
+    rows: (i64, i64),
+    width: i32,
+) -> Option<Setup> {
     let c = v.map(|v| (v.x, v.y));
     let z = v.map(|v| v.z);
     let sb = cfg.sub_bits();
     let near = |v: i32| v.unsigned_abs() < 1 << 13;
     if sb <= 15 && c.iter().all(|&(x, y)| near(x) && near(y)) {
-        setup_near(c, z, rows, width, sb)
+        setup_near::<INLINE_Z>(c, z, rows, width, sb)
     } else {
         // Rebuilt field by field: passed on whole, the callee wrote it where the caller's
         // set-up lives, which the caller then copied as a whole (some 120 instructions per
@@ -616,7 +641,7 @@ pub(super) fn setup_in<R: RasterCfg, const N: usize>(
 /// `sub_bits ≤ 15`, in 32-bit arithmetic: the same set-up as [`setup_wide`]'s. Inlined: out
 /// of line, the caller copied the set-up it returned (some 120 instructions on the M0).
 #[inline(always)]
-fn setup_near(
+fn setup_near<const INLINE_Z: bool>(
     c: [(i32, i32); 3],
     mut z: [i32; 3],
     rows: (i64, i64),
@@ -687,8 +712,11 @@ fn setup_near(
         sh: (recip.e - (F + sb) as i32) as u32,
     });
     let p = c.map(|(x, y)| (i64::from(x), i64::from(y)));
-    let zs = z.map(i64::from);
-    let zplane = Plane::from(Plane::new_wrap(p, zs, &recip, sb));
+    let zplane = Plane::from(if INLINE_Z {
+        Plane::new_wrap32_inline(p, z, &recip, sb)
+    } else {
+        Plane::new_wrap32(p, z, &recip, sb)
+    });
     Some(Setup {
         p,
         order,
@@ -890,6 +918,35 @@ mod tests {
                 );
                 e.step();
             }
+        }
+    }
+
+    /// [`Edge::new_any`] is [`Edge::new`] for corners on both sides of its ±2^13 bound, at
+    /// scanlines near the upper end and far below it, within and past 32 bits.
+    #[test]
+    fn any_edges_equal_edges() {
+        let mut rng = Rng(0x6a09_e667_f3bc_c908);
+        for i in 0..200_000u32 {
+            let sub_bits = [4, 4, 1, 2, 6, 8, 15, 16][i as usize % 8];
+            let reach = [1i64 << 13, (1 << 13) + 2, 1 << 15][i as usize / 8 % 3];
+            let c = |rng: &mut Rng| rng.range(-reach + 1, reach) as i32;
+            let (a, b) = ((c(&mut rng), c(&mut rng)), (c(&mut rng), c(&mut rng)));
+            if a.1 == b.1 {
+                continue;
+            }
+            let ylo = i64::from(a.1.min(b.1));
+            let first = ceil_shr(ylo - (1 << sub_bits) / 2, sub_bits);
+            let row = first + [0, 0, 1, rng.range(0, 3000), 1 << 20][i as usize / 24 % 5];
+            let yc = (row << sub_bits) + (1 << sub_bits) / 2;
+            let (e, f) = (
+                Edge::new(a, b, yc, sub_bits),
+                Edge::new_any(a, b, yc, sub_bits),
+            );
+            assert_eq!(
+                (e.q, e.r, e.den, e.step_q, e.step_r),
+                (f.q, f.r, f.den, f.step_q, f.step_r),
+                "{a:?} {b:?} yc {yc} sub {sub_bits}"
+            );
         }
     }
 
@@ -1178,7 +1235,7 @@ mod tests {
                 _ => (0, 1 << 13),
             };
             let (a, b) = (
-                setup_near(c, z, rows, 240, sb),
+                setup_near::<false>(c, z, rows, 240, sb),
                 setup_wide(c, z, rows, 240, sb),
             );
             let (a, b) = match (a, b) {
@@ -1203,8 +1260,14 @@ mod tests {
             assert_eq!(d.recip.near, a.recip.near);
             let t = a.recip.near.expect("a near set-up keeps its terms");
             let arange = [1i64 << 8, 1 << 16, 1 << 17, 1 << 22, 1 << 31][i as usize / 3 % 5];
-            for _ in 0..3 {
-                let v = [0; 3].map(|_| rng.range(-arange, arange));
+            for j in 0..4 {
+                let v = if j < 3 {
+                    [0; 3].map(|_| rng.range(-arange, arange))
+                } else {
+                    // The extremes of i32.
+                    let e = [i32::MIN, i32::MAX, 0, -1, 1 << 30];
+                    [0; 3].map(|_| i64::from(e[rng.range(0, 5) as usize]))
+                };
                 let (pa, pb) = (
                     Plane::new_wrap(a.p, v, &a.recip, sb),
                     Plane::new_wrap(b.p, v, &b.recip, sb),
@@ -1216,6 +1279,15 @@ mod tests {
                     "{c:?} {v:?} sub {sb}"
                 );
                 assert_eq!((pa.c, pa.gx, pa.gy), (full.c, full.gx, full.gy));
+                // The forms of 32-bit values, with differences past i32 among them.
+                let v32 = v.map(|v| v as i32);
+                let full = Plane::new(a.p, v32.map(i64::from), &b.recip, sb).wrap();
+                for w in [
+                    Plane::new_wrap32(a.p, v32, &a.recip, sb),
+                    Plane::new_wrap32_inline(a.p, v32, &a.recip, sb),
+                ] {
+                    assert_eq!((w.c, w.gx, w.gy), (full.c, full.gx, full.gy), "{v32:?}");
+                }
                 let da = [v[1] - v[0], v[2] - v[0]].map(|d| i32::try_from(d).ok());
                 let n = da[0].zip(da[1]).and_then(|(a, b)| t.numerators(a, b));
                 near_planes += usize::from(n.is_some());
@@ -1225,7 +1297,7 @@ mod tests {
         // Both paths of the planes, and most set-ups, are exercised.
         assert!(checked > 80_000, "{checked}");
         assert!(
-            near_planes > 120_000 && near_planes < 3 * checked - 50_000,
+            near_planes > 120_000 && near_planes < 4 * checked - 50_000,
             "{near_planes}"
         );
     }
