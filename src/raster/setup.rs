@@ -4,7 +4,7 @@
 use super::plane::Plane;
 use super::{RasterCfg, F};
 use crate::clip::ScreenVertex;
-use crate::math::{mul_wide, to_i32, ARMV6M, SLOW_MUL64};
+use crate::math::{bit_length, mul_wide, recip_q24, to_i32, ARMV6M, SLOW_MUL64};
 use crate::target::{DepthBuffer, Target};
 
 /// One edge walked scanline by scanline: `q` is the first pixel at or right of the edge
@@ -208,6 +208,18 @@ impl Edge {
         Edge::new(a, b, i64::from(yc), sub_bits)
     }
 
+    /// [`Edge::new`], through [`Edge::new_small`] where its bounds hold (as [`setup_in`]
+    /// decides for a whole triangle): for an edge set up apart from its triangle.
+    pub(super) fn new_any(a: (i32, i32), b: (i32, i32), yc: i64, sub_bits: u32) -> Edge {
+        let near = |v: i32| v.unsigned_abs() < 1 << 13;
+        match i32::try_from(yc) {
+            Ok(y) if sub_bits <= 15 && near(a.0) && near(a.1) && near(b.0) && near(b.1) => {
+                Edge::new_small(a, b, y, sub_bits)
+            }
+            _ => Edge::new(a, b, yc, sub_bits),
+        }
+    }
+
     /// [`Edge::new`] from the upper end `(x, y_top)` of an edge `dx` subpixels wide and `d`
     /// high, at `t = yc − y_top`, for `|dx|, d < 2^14`, `t` in `[0, 2^15)`, `sub_bits ≤ 15`, in
     /// 32 bits and one division. With `dx = a·D + b` (b in [0, D)) and `M = a·t + ax − S/2 =
@@ -361,9 +373,20 @@ fn cross_split(a: i32, u: i32, b: i32, v: i32) -> Option<i32> {
 pub(super) const G: i64 = 1 << 44;
 
 /// `floor(2⁶² / a)` for `a` in `(2³¹, 2³²)`, without a 64-bit division (a library call of
-/// some hundred instructions on the M0 and the M4 alike): a 32-bit division for 16 bits, one
-/// Newton step, and an exact correction by the remainder.
+/// some hundred instructions on the M0 and the M4 alike): where a 32-bit division is an
+/// instruction, one for 16 bits, one Newton step and an exact correction by the remainder;
+/// on ARMv6-M, no division at all ([`div_2_62_newton`]).
 pub(super) fn div_2_62(a: u32) -> u32 {
+    if ARMV6M {
+        div_2_62_newton(a)
+    } else {
+        div_2_62_div(a)
+    }
+}
+
+/// [`div_2_62`] where a 32-bit division is one instruction.
+#[inline(always)]
+fn div_2_62_div(a: u32) -> u32 {
     // An under-estimate of 2⁴⁸/a from the top 16 bits rounded up.
     let t = u32::MAX / ((a >> 16) + 1);
     let a64 = u64::from(a);
@@ -392,6 +415,39 @@ pub(super) fn div_2_62(a: u32) -> u32 {
     q as u32
 }
 
+/// [`div_2_62`] without any division, for ARMv6-M, whose 32-bit division is a library call
+/// of some 160 instructions: the reciprocal table's estimate ([`recip_q24`], already linked
+/// for the vertex stage), lowered to an under-estimate, then two Newton steps, each an
+/// under-estimate again, and the exact correction by the remainder.
+///
+/// With `m = a >> 16`, `recip_q24(m)` is `2^39/m` within a relative 7·10⁻⁵, and `2^62/a` lies
+/// in `(2^46/(m+1), 2^46/m]`: less a relative 2^-12, times 2^7, it is below `2^62/a` for every
+/// `a` (the tests check every `m`), short by a relative 3.6·10⁻⁴ at most. A Newton step
+/// `q + floor(r·q / 2^62)` with `r = 2^62 − q·a ≥ 0` stays at or below `2^62/a` (it adds
+/// `r/a · (1 − r/2^62)`, less its truncations) and leaves it short by `q·ε²` plus those
+/// truncations: some 300 after the first step (the product from the remainder's and the
+/// estimate's top 16 bits), at most 2 after the second. The factors are clamped to 16 bits,
+/// so that no bound is relied on for more than the number of corrections.
+#[inline(always)]
+fn div_2_62_newton(a: u32) -> u32 {
+    let y = recip_q24(a >> 16);
+    let q0 = (y - (y >> 12) - 1) << 7;
+    // Below 2^62 · 3.6·10⁻⁴ < 2^51: the top 16 bits from bit 35.
+    let r0 = (1u64 << 62) - mul_u32(q0, a);
+    let h0 = ((r0 >> 35) as u32).min(0xFFFF);
+    let q1 = q0 + ((h0 * (q0 >> 16)) >> 11);
+    // Short by 2^11 at most: below 2^43, from bit 28.
+    let r1 = (1u64 << 62) - mul_u32(q1, a);
+    let h1 = ((r1 >> 28) as u32).min(0xFFFF);
+    let mut q = q1 + ((h1 * (q1 >> 15)) >> 19);
+    let mut rem = (1u64 << 62) - mul_u32(q, a);
+    while rem >= u64::from(a) {
+        q += 1;
+        rem -= u64::from(a);
+    }
+    q
+}
+
 impl Recip {
     pub(super) fn new(area: i64) -> Recip {
         let a = area.unsigned_abs().max(1);
@@ -413,7 +469,8 @@ impl Recip {
         // floor(2⁶²/a) to 31 significant bits: with a normalized to [2³¹, 2³²) by z bits,
         // that is floor(2⁶²/(a·2^z)) and the exponent 62 − z; a power of two has one bit
         // more in its quotient, so one shift more.
-        let z = a.leading_zeros();
+        // `bit_length`: ARMv6-M has no count of leading zeros (a library call there).
+        let z = 32 - bit_length(a);
         let an = a << z;
         let (m, e) = if an == 1 << 31 {
             (1 << 30, 61 - z as i32)
@@ -544,12 +601,25 @@ pub(super) fn setup_in<R: RasterCfg, const N: usize>(
     rows: (i64, i64),
     width: i32,
 ) -> Option<Setup> {
+    setup_in_with::<false, R, N>(cfg, v, rows, width)
+}
+
+/// [`setup_in`], with the 32-bit depth plane's set-up inline (`INLINE_Z`) rather than a
+/// call: for the band walker, whose set-up frame is where the 16 KiB firmware's stack peaks
+/// (the call's frame added 64 bytes to it); the other set-ups keep the one shared copy.
+#[inline(always)]
+pub(super) fn setup_in_with<const INLINE_Z: bool, R: RasterCfg, const N: usize>(
+    cfg: &R,
+    v: [&ScreenVertex<N>; 3],
+    rows: (i64, i64),
+    width: i32,
+) -> Option<Setup> {
     let c = v.map(|v| (v.x, v.y));
     let z = v.map(|v| v.z);
     let sb = cfg.sub_bits();
     let near = |v: i32| v.unsigned_abs() < 1 << 13;
     if sb <= 15 && c.iter().all(|&(x, y)| near(x) && near(y)) {
-        setup_near(c, z, rows, width, sb)
+        setup_near::<INLINE_Z>(c, z, rows, width, sb)
     } else {
         // Rebuilt field by field: passed on whole, the callee wrote it where the caller's
         // set-up lives, which the caller then copied as a whole (some 120 instructions per
@@ -571,7 +641,7 @@ pub(super) fn setup_in<R: RasterCfg, const N: usize>(
 /// `sub_bits ≤ 15`, in 32-bit arithmetic: the same set-up as [`setup_wide`]'s. Inlined: out
 /// of line, the caller copied the set-up it returned (some 120 instructions on the M0).
 #[inline(always)]
-fn setup_near(
+fn setup_near<const INLINE_Z: bool>(
     c: [(i32, i32); 3],
     mut z: [i32; 3],
     rows: (i64, i64),
@@ -642,8 +712,11 @@ fn setup_near(
         sh: (recip.e - (F + sb) as i32) as u32,
     });
     let p = c.map(|(x, y)| (i64::from(x), i64::from(y)));
-    let zs = z.map(i64::from);
-    let zplane = Plane::from(Plane::new_wrap(p, zs, &recip, sb));
+    let zplane = Plane::from(if INLINE_Z {
+        Plane::new_wrap32_inline(p, z, &recip, sb)
+    } else {
+        Plane::new_wrap32(p, z, &recip, sb)
+    });
     Some(Setup {
         p,
         order,
@@ -848,6 +921,35 @@ mod tests {
         }
     }
 
+    /// [`Edge::new_any`] is [`Edge::new`] for corners on both sides of its ±2^13 bound, at
+    /// scanlines near the upper end and far below it, within and past 32 bits.
+    #[test]
+    fn any_edges_equal_edges() {
+        let mut rng = Rng(0x6a09_e667_f3bc_c908);
+        for i in 0..200_000u32 {
+            let sub_bits = [4, 4, 1, 2, 6, 8, 15, 16][i as usize % 8];
+            let reach = [1i64 << 13, (1 << 13) + 2, 1 << 15][i as usize / 8 % 3];
+            let c = |rng: &mut Rng| rng.range(-reach + 1, reach) as i32;
+            let (a, b) = ((c(&mut rng), c(&mut rng)), (c(&mut rng), c(&mut rng)));
+            if a.1 == b.1 {
+                continue;
+            }
+            let ylo = i64::from(a.1.min(b.1));
+            let first = ceil_shr(ylo - (1 << sub_bits) / 2, sub_bits);
+            let row = first + [0, 0, 1, rng.range(0, 3000), 1 << 20][i as usize / 24 % 5];
+            let yc = (row << sub_bits) + (1 << sub_bits) / 2;
+            let (e, f) = (
+                Edge::new(a, b, yc, sub_bits),
+                Edge::new_any(a, b, yc, sub_bits),
+            );
+            assert_eq!(
+                (e.q, e.r, e.den, e.step_q, e.step_r),
+                (f.q, f.r, f.den, f.step_q, f.step_r),
+                "{a:?} {b:?} yc {yc} sub {sub_bits}"
+            );
+        }
+    }
+
     /// [`Edge::new_small`] is [`Edge::new`] for corners within ±2^13, at scanlines from the
     /// upper end down, near it and far (where it falls back), for every subpixel precision.
     #[test]
@@ -919,6 +1021,35 @@ mod tests {
                 div_steep::<true>(dx, d),
                 (dx.div_euclid(d), dx.rem_euclid(d))
             );
+        }
+    }
+
+    /// Both forms of `floor(2^62 / a)` against the division, at both ends of every 16-bit
+    /// prefix `m` of `a` (the table's estimate is lowest against the definition at the top
+    /// end) and at random within each.
+    #[test]
+    fn quotient_forms_equal_the_division() {
+        let mut rng = Rng(0x243f_6a88_85a3_08d3);
+        for m in 1u32 << 15..1 << 16 {
+            let lo = (m << 16).max((1 << 31) + 1);
+            for a in [
+                lo,
+                lo + 1,
+                m << 16 | 0xFFFF,
+                m << 16 | 0xFFFE,
+                m << 16 | 0x8000,
+            ]
+            .into_iter()
+            .chain((0..4).map(|_| m << 16 | rng.range(0, 1 << 16) as u32))
+            {
+                let want = ((1u64 << 62) / u64::from(a)) as u32;
+                assert_eq!(div_2_62_newton(a), want, "{a}");
+                assert_eq!(div_2_62_div(a), want, "{a}");
+            }
+            // The estimate is an under-estimate for every `a` with this prefix.
+            let y = recip_q24(m);
+            let q0 = u64::from((y - (y >> 12) - 1) << 7);
+            assert!(q0 * (u64::from(m + 1) << 16) <= 1 << 62, "m {m}");
         }
     }
 
@@ -1104,7 +1235,7 @@ mod tests {
                 _ => (0, 1 << 13),
             };
             let (a, b) = (
-                setup_near(c, z, rows, 240, sb),
+                setup_near::<false>(c, z, rows, 240, sb),
                 setup_wide(c, z, rows, 240, sb),
             );
             let (a, b) = match (a, b) {
@@ -1129,8 +1260,14 @@ mod tests {
             assert_eq!(d.recip.near, a.recip.near);
             let t = a.recip.near.expect("a near set-up keeps its terms");
             let arange = [1i64 << 8, 1 << 16, 1 << 17, 1 << 22, 1 << 31][i as usize / 3 % 5];
-            for _ in 0..3 {
-                let v = [0; 3].map(|_| rng.range(-arange, arange));
+            for j in 0..4 {
+                let v = if j < 3 {
+                    [0; 3].map(|_| rng.range(-arange, arange))
+                } else {
+                    // The extremes of i32.
+                    let e = [i32::MIN, i32::MAX, 0, -1, 1 << 30];
+                    [0; 3].map(|_| i64::from(e[rng.range(0, 5) as usize]))
+                };
                 let (pa, pb) = (
                     Plane::new_wrap(a.p, v, &a.recip, sb),
                     Plane::new_wrap(b.p, v, &b.recip, sb),
@@ -1142,6 +1279,15 @@ mod tests {
                     "{c:?} {v:?} sub {sb}"
                 );
                 assert_eq!((pa.c, pa.gx, pa.gy), (full.c, full.gx, full.gy));
+                // The forms of 32-bit values, with differences past i32 among them.
+                let v32 = v.map(|v| v as i32);
+                let full = Plane::new(a.p, v32.map(i64::from), &b.recip, sb).wrap();
+                for w in [
+                    Plane::new_wrap32(a.p, v32, &a.recip, sb),
+                    Plane::new_wrap32_inline(a.p, v32, &a.recip, sb),
+                ] {
+                    assert_eq!((w.c, w.gx, w.gy), (full.c, full.gx, full.gy), "{v32:?}");
+                }
                 let da = [v[1] - v[0], v[2] - v[0]].map(|d| i32::try_from(d).ok());
                 let n = da[0].zip(da[1]).and_then(|(a, b)| t.numerators(a, b));
                 near_planes += usize::from(n.is_some());
@@ -1151,7 +1297,7 @@ mod tests {
         // Both paths of the planes, and most set-ups, are exercised.
         assert!(checked > 80_000, "{checked}");
         assert!(
-            near_planes > 120_000 && near_planes < 3 * checked - 50_000,
+            near_planes > 120_000 && near_planes < 4 * checked - 50_000,
             "{near_planes}"
         );
     }
