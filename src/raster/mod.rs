@@ -102,6 +102,17 @@ pub(crate) trait Shade<const N: usize, P: Pixel> {
         let sp = planes.linear_span(self, y, x0);
         self.linear_span::<DEPTH>(row, zrow, &sp);
     }
+    /// The spans of a batch of rows into memory: by default one [`Shade::plane_span`] each. A
+    /// shading may take the batch whole, to set up what its spans share once.
+    #[inline(always)]
+    fn plane_spans<const DEPTH: bool>(&self, mem: &mut walk::Memory<'_, P>, s: &walk::Spans<'_, N>)
+    where
+        Self: Sized,
+    {
+        mem.each::<N, DEPTH>(s, |row, zrow, y, x0| {
+            self.plane_span::<DEPTH>(row, zrow, s, y, x0)
+        });
+    }
 }
 
 /// Rasterization settings. A configuration fixed at compile time answers with constants, so
@@ -149,12 +160,14 @@ pub(crate) fn triangle<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::P
                 (&mut [][..], 0)
             };
             let mut sink = walk::Direct {
-                color,
-                cw: usize::from(tw),
-                c0: i32::from(tr.start),
-                depth: zs,
-                dw: stride,
-                d0: i32::from(dr.start),
+                mem: walk::Memory {
+                    color,
+                    cw: usize::from(tw),
+                    c0: i32::from(tr.start),
+                    depth: zs,
+                    dw: stride,
+                    d0: i32::from(dr.start),
+                },
                 depth_test,
                 shade,
             };

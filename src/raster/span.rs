@@ -3,7 +3,7 @@
 
 use super::plane::{Plane, Stepper, Track};
 use super::setup::Edge;
-use super::walk::Spans;
+use super::walk::{Memory, Spans, ARMV7M};
 use super::{RasterCfg, Shade, F};
 use crate::clip::Z_FRAC;
 use crate::target::{DepthBuffer, Pixel, Target};
@@ -709,6 +709,23 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
         }
         self.gouraud_span::<P, DEPTH>(row, zrow, &exact_span(planes, y, x0));
     }
+    /// A batch's spans, all in one function out of line, the pixel loop inline: the steps
+    /// are packed once per batch, and a span's values go from the planes to the loop
+    /// without a call (measured, S1 against a call of `plane_span` per span: M0 -5 %, RV32
+    /// -4 %). Not on the M4F, whose loop then no longer fits its registers (S1 +10 %; +5 %
+    /// with the loop out of line).
+    #[inline(never)]
+    fn plane_spans<const DEPTH: bool>(&self, mem: &mut Memory<'_, P>, s: &Spans<'_, 3>) {
+        if !packs::<P>() || ARMV7M {
+            return mem.each::<3, DEPTH>(s, |row, zrow, y, x0| {
+                Shade::<3, P>::plane_span::<DEPTH>(self, row, zrow, s, y, x0)
+            });
+        }
+        let (_, d) = Shade::<3, P>::pack(self, [0; 3], s.a.map(|p| p.gx));
+        mem.each::<3, DEPTH>(s, |row, zrow, y, x0| {
+            self.packed_span::<P, DEPTH>(row, zrow, s, [d[0], d[1]], y, x0)
+        });
+    }
 }
 
 /// The exact values of the planes of `planes` along row `y` from pixel `x0`.
@@ -726,6 +743,79 @@ fn exact_span<const N: usize>(planes: &Spans<'_, N>, y: i32, x0: u16) -> LinearS
 }
 
 impl Gouraud {
+    /// A span of `planes` along row `y` from pixel `x0`, into a format that packs
+    /// ([`packs`]): [`Gouraud::gouraud_span`]'s pixels, with its rare cases (a long span, a
+    /// depth that may dip below 0) out of line, so that the common one keeps its values in
+    /// registers.
+    #[inline(always)]
+    fn packed_span<P: Pixel, const DEPTH: bool>(
+        &self,
+        row: &mut [P],
+        zrow: &mut [u16],
+        planes: &Spans<'_, 3>,
+        d: [i32; 2],
+        y: i32,
+        x0: u16,
+    ) {
+        let n = if DEPTH {
+            row.len().min(zrow.len())
+        } else {
+            row.len()
+        };
+        if n > PACK_RUN {
+            return self.long_span::<P>(row, zrow, &exact_span(planes, y, x0), n, DEPTH);
+        }
+        let sp = exact_span(planes, y, x0);
+        let (v, _) = Shade::<3, P>::pack(self, sp.v, [0; 3]);
+        let yy = y as u16;
+        let px = |v: &[i32; 2], x: u16| Shade::<3, P>::pixel_packed(self, &[v[0], v[1], 0], x, yy);
+        if !DEPTH {
+            let (mut v, mut x) = ([v[0], v[1]], x0);
+            for p in row.iter_mut() {
+                *p = px(&v, x);
+                // Not unrolled (see `gouraud_span`).
+                core::hint::black_box(());
+                v[0] = v[0].wrapping_add(d[0]);
+                v[1] = v[1].wrapping_add(d[1]);
+                x = x.wrapping_add(1);
+            }
+            return;
+        }
+        let (row, zrow) = (&mut row[..n], &mut zrow[..n]);
+        let Some(k) = n.checked_sub(1) else {
+            return;
+        };
+        // As in `depth_span`: the values at the last pixel, walked back.
+        let k = k as i32;
+        let z = sp.z.wrapping_add(sp.dz.wrapping_mul(k));
+        let end = [0, 1].map(|j| v[j].wrapping_add(d[j].wrapping_mul(k)));
+        if sp.z < 0 || z < 0 {
+            return self.clamped_span::<P>(row, zrow, planes, y, x0);
+        }
+        let at = (z, sp.dz, end, [d[0], d[1]], x0);
+        if crate::math::ARMV6M {
+            depth_loop::<P, 2, false>(row, zrow, at, px);
+        } else {
+            let mut px = px;
+            let last = eager_loop::<P, 2, false>(row, zrow, at, &mut px);
+            core::hint::black_box(last);
+        }
+    }
+
+    /// [`Gouraud::packed_span`] where the depth may be below 0 at an end of the span.
+    #[cold]
+    #[inline(never)]
+    fn clamped_span<P: Pixel>(
+        &self,
+        row: &mut [P],
+        zrow: &mut [u16],
+        planes: &Spans<'_, 3>,
+        y: i32,
+        x0: u16,
+    ) {
+        self.gouraud_span::<P, true>(row, zrow, &exact_span(planes, y, x0));
+    }
+
     /// A span from its exact values (`sp`), packed; longer than [`PACK_RUN`] pixels, in runs
     /// of that length, each packed from the exact values at its first pixel.
     #[inline(always)]

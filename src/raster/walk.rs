@@ -19,6 +19,10 @@ use crate::target::{DepthBuffer, Pixel, Target};
 /// library call per triangle.)
 const BATCH: usize = 16;
 
+/// ARMv7-M (the M4F), told from ARMv6-M by its compare-and-swap atomics: its span writers
+/// take another shape (see [`Memory::each`] and Gouraud's `plane_spans`).
+pub(super) const ARMV7M: bool = cfg!(all(target_arch = "arm", target_has_atomic = "32"));
+
 /// A batch of a triangle's rows, for a span writer.
 pub(crate) struct Spans<'a, const N: usize> {
     /// The first row.
@@ -105,7 +109,11 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
         while y < to {
             // Rows up to the batch's end, in a loop of their own: no index to check per row.
             let k = ((to - y) as usize).min(BATCH - n);
-            for b in buf[n..].iter_mut().take(k) {
+            // A slice rather than `take(k)`: one pointer ends the loop, not two counters.
+            let Some(rows) = buf.get_mut(n..n + k) else {
+                break;
+            };
+            for b in rows {
                 let (lo, hi) = (el.q.max(0), er.q.min(width));
                 // Both within `0..=width`, which is a u16, when the span has a pixel.
                 *b = if lo < hi {
@@ -148,9 +156,9 @@ fn span_of(s: u32) -> Option<(u16, u16)> {
     (lo < hi).then_some((lo, hi))
 }
 
-/// Writes spans straight into a target's memory ([`Target::pixels_mut`]) and a depth
-/// buffer's ([`DepthBuffer::rows_mut`]): per row, one slice of each, bounds checked once.
-pub(super) struct Direct<'t, 's, P, S> {
+/// A target's memory ([`Target::pixels_mut`]) and a depth buffer's ([`DepthBuffer::rows_mut`]),
+/// for span writers.
+pub(crate) struct Memory<'t, P> {
     pub(super) color: &'t mut [P],
     /// The target's width and first row.
     pub(super) cw: usize,
@@ -161,6 +169,96 @@ pub(super) struct Direct<'t, 's, P, S> {
     /// [`DepthBuffer::span_mut`] has it.
     pub(super) dw: usize,
     pub(super) d0: i32,
+}
+
+impl<P> Memory<'_, P> {
+    /// Calls `f(row, zrow, y, x0)` with the pixels and depths of every span of `s` that has
+    /// pixels; `DEPTH`: the depth test is on (else `zrow` is empty).
+    #[inline(always)]
+    pub(super) fn each<const N: usize, const DEPTH: bool>(
+        &mut self,
+        s: &Spans<'_, N>,
+        mut f: impl FnMut(&mut [P], &mut [u16], i32, u16),
+    ) {
+        // The set-up keeps rows within both buffers'.
+        let (Ok(rc), Ok(rd)) = (
+            usize::try_from(s.y0 - self.c0),
+            usize::try_from(s.y0 - self.d0),
+        ) else {
+            return;
+        };
+        let (mut co, mut zo) = (rc * self.cw, rd * self.dw);
+        if ARMV7M {
+            // Both slices taken before either is tested: on the M4F the tests then merge
+            // into one conditional block (measured: S1 1.4 % fewer instructions than
+            // below; on the M0 2.4 % more).
+            for (y, &e) in (s.y0..).zip(s.spans) {
+                if let Some((lo, hi)) = span_of(e) {
+                    let (l, h) = (usize::from(lo), usize::from(hi));
+                    let zrow = if DEPTH {
+                        self.depth.get_mut(zo + l..zo + h)
+                    } else {
+                        Some(&mut [][..])
+                    };
+                    if let (Some(row), Some(zrow)) = (self.color.get_mut(co + l..co + h), zrow) {
+                        f(row, zrow, y, lo);
+                    }
+                }
+                co += self.cw;
+                zo += self.dw;
+            }
+            return;
+        }
+        for (y, &e) in (s.y0..).zip(s.spans) {
+            let (c, z) = (co, zo);
+            co += self.cw;
+            zo += self.dw;
+            let Some((lo, hi)) = span_of(e) else {
+                continue;
+            };
+            let (l, h) = (usize::from(lo), usize::from(hi));
+            // Both of one length, which the span writer then knows.
+            let n = usize::from(hi - lo);
+            let (row, zrow) = if crate::math::ARMV6M {
+                // Each slice as a tail and its head: tests that LLVM keeps as branches on
+                // ARMv6-M, where it turned the ranges' into flags in registers (measured:
+                // S1 4 % fewer instructions on the M0; on RV32 1.5 % more).
+                let Some(row) = self.color.get_mut(c + l..).and_then(|r| r.get_mut(..n)) else {
+                    continue;
+                };
+                let zrow = if DEPTH {
+                    let Some(zrow) = self.depth.get_mut(z + l..).and_then(|r| r.get_mut(..n))
+                    else {
+                        continue;
+                    };
+                    zrow
+                } else {
+                    &mut [][..]
+                };
+                (row, zrow)
+            } else {
+                let Some(row) = self.color.get_mut(c + l..c + h) else {
+                    continue;
+                };
+                let zrow = if DEPTH {
+                    let Some(zrow) = self.depth.get_mut(z + l..z + h) else {
+                        continue;
+                    };
+                    zrow
+                } else {
+                    &mut [][..]
+                };
+                (row, zrow)
+            };
+            f(row, zrow, y, lo);
+        }
+    }
+}
+
+/// Writes spans straight into a target's memory: per row, one slice of each buffer, bounds
+/// checked once.
+pub(super) struct Direct<'t, 's, P, S> {
+    pub(super) mem: Memory<'t, P>,
     pub(super) depth_test: bool,
     pub(super) shade: &'s S,
 }
@@ -171,41 +269,9 @@ where
 {
     fn spans(&mut self, s: &Spans<'_, N>) {
         if self.depth_test {
-            self.write::<N, true>(s);
+            self.shade.plane_spans::<true>(&mut self.mem, s);
         } else {
-            self.write::<N, false>(s);
-        }
-    }
-}
-
-impl<P: Pixel, S> Direct<'_, '_, P, S> {
-    #[inline(always)]
-    fn write<const N: usize, const DEPTH: bool>(&mut self, s: &Spans<'_, N>)
-    where
-        S: Shade<N, P>,
-    {
-        // The set-up keeps rows within both buffers'.
-        let (Ok(rc), Ok(rd)) = (
-            usize::try_from(s.y0 - self.c0),
-            usize::try_from(s.y0 - self.d0),
-        ) else {
-            return;
-        };
-        let (mut co, mut zo) = (rc * self.cw, rd * self.dw);
-        for (y, &e) in (s.y0..).zip(s.spans) {
-            if let Some((lo, hi)) = span_of(e) {
-                let (l, h) = (usize::from(lo), usize::from(hi));
-                let zrow = if DEPTH {
-                    self.depth.get_mut(zo + l..zo + h)
-                } else {
-                    Some(&mut [][..])
-                };
-                if let (Some(row), Some(zrow)) = (self.color.get_mut(co + l..co + h), zrow) {
-                    self.shade.plane_span::<DEPTH>(row, zrow, s, y, lo);
-                }
-            }
-            co += self.cw;
-            zo += self.dw;
+            self.shade.plane_spans::<false>(&mut self.mem, s);
         }
     }
 }
