@@ -109,7 +109,7 @@ pub(crate) trait Shade<const N: usize, P: Pixel> {
     where
         Self: Sized,
     {
-        mem.each::<N, DEPTH>(s, |row, zrow, y, x0| {
+        mem.each::<N, DEPTH, false>(s, |row, zrow, y, x0| {
             self.plane_span::<DEPTH>(row, zrow, s, y, x0)
         });
     }

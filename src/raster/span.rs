@@ -717,12 +717,12 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
     #[inline(never)]
     fn plane_spans<const DEPTH: bool>(&self, mem: &mut Memory<'_, P>, s: &Spans<'_, 3>) {
         if !packs::<P>() || ARMV7M {
-            return mem.each::<3, DEPTH>(s, |row, zrow, y, x0| {
+            return mem.each::<3, DEPTH, false>(s, |row, zrow, y, x0| {
                 Shade::<3, P>::plane_span::<DEPTH>(self, row, zrow, s, y, x0)
             });
         }
         let (_, d) = Shade::<3, P>::pack(self, [0; 3], s.a.map(|p| p.gx));
-        mem.each::<3, DEPTH>(s, |row, zrow, y, x0| {
+        mem.each::<3, DEPTH, true>(s, |row, zrow, y, x0| {
             self.packed_span::<P, DEPTH>(row, zrow, s, [d[0], d[1]], y, x0)
         });
     }

@@ -173,9 +173,12 @@ pub(crate) struct Memory<'t, P> {
 
 impl<P> Memory<'_, P> {
     /// Calls `f(row, zrow, y, x0)` with the pixels and depths of every span of `s` that has
-    /// pixels; `DEPTH`: the depth test is on (else `zrow` is empty).
+    /// pixels; `DEPTH`: the depth test is on (else `zrow` is empty). `TAILS`: the slices as
+    /// below for a writer whose loop is inline (Gouraud's `plane_spans`); else as on the M4F
+    /// (measured on the M0 with a call of `plane_span` per span, fill-flat: 13.1
+    /// instructions a pixel the other way, 11.7 this way).
     #[inline(always)]
-    pub(super) fn each<const N: usize, const DEPTH: bool>(
+    pub(super) fn each<const N: usize, const DEPTH: bool, const TAILS: bool>(
         &mut self,
         s: &Spans<'_, N>,
         mut f: impl FnMut(&mut [P], &mut [u16], i32, u16),
@@ -188,7 +191,7 @@ impl<P> Memory<'_, P> {
             return;
         };
         let (mut co, mut zo) = (rc * self.cw, rd * self.dw);
-        if ARMV7M {
+        if ARMV7M || !TAILS {
             // Both slices taken before either is tested: on the M4F the tests then merge
             // into one conditional block (measured: S1 1.4 % fewer instructions than
             // below; on the M0 2.4 % more).
