@@ -70,9 +70,9 @@ def self_test(tool):
     # A number that appears once in the written README: the S1 M0 frame.
     cases = {
         "written README agrees": (check(good), False),
-        "a count off by 16 (the calibration tolerance)": (check(edit("3 393 314", "3 393 330")),
-                                                            False),
-        "a count off by 17": (check(edit("3 393 314", "3 393 331")), True),
+        "a count off by 0.02 % (the checkout's path)": (check(edit("3 393 314", "3 393 992")),
+                                                          False),
+        "a count off by 0.03 %": (check(edit("3 393 314", "3 394 332")), True),
         "a decimal off by one in its last digit": (check(edit("| 88.7 |", "| 88.8 |")), False),
         "a decimal off by two": (check(edit("| 88.7 |", "| 88.9 |")), True),
         "a small figure off by 2": (check(edit("figures:microbit-margin -->196",
