@@ -26,6 +26,10 @@
 # normative scenes S1-S3 and S1-bands), BENCH_MICROBIT=0 (skip the microbit run),
 # BENCH_RESULTS (where to write the results).
 set -euo pipefail
+# Built from one fixed path whatever the checkout's (see .ci/stable-path for why).
+if [ "${MICROSHADE_STABLE:-}" != 1 ]; then
+  exec bash "$(dirname "$0")/../.ci/stable-path" bench-fw/run.sh "$@"
+fi
 cd "$(dirname "$0")"
 here=$(pwd)
 
@@ -137,8 +141,8 @@ for t in "${targets[@]}"; do target_flags+=(--target "$t"); done
 
 if [ "$mode" = profile ]; then
   echo "== build (profile feature)"
-  cargo build --release -p microshade-bench-fw --bin bench-fw --features profile \
-    --target-dir target/profile "${target_flags[@]}"
+  cargo build --manifest-path "$here/Cargo.toml" --release -p microshade-bench-fw --bin bench-fw --features profile \
+    --target-dir "$here/target/profile" "${target_flags[@]}"
   sel=$scene
   for t in "${targets[@]}"; do
     elf=target/profile/$t/release/bench-fw
@@ -161,15 +165,15 @@ if [ "$variants" != 0 ]; then
   bins+=(--bin bench-fw-variants)
   host_args=()
 fi
-cargo build --release -p microshade-bench-fw "${bins[@]}" "${target_flags[@]}"
+cargo build --manifest-path "$here/Cargo.toml" --release -p microshade-bench-fw "${bins[@]}" "${target_flags[@]}"
 if [ "$microbit" != 0 ] && [[ " ${targets[*]} " == *" thumbv6m-none-eabi "* ]]; then
   # Its own target folder: the feature changes the memory map of every binary it links.
-  cargo build --release -p microshade-bench-fw --bin bench-fw-microbit --features microbit \
-    --target thumbv6m-none-eabi --target-dir target/microbit
+  cargo build --manifest-path "$here/Cargo.toml" --release -p microshade-bench-fw --bin bench-fw-microbit --features microbit \
+    --target thumbv6m-none-eabi --target-dir "$here/target/microbit"
 else
   microbit=0
 fi
-cargo build --release -p microshade-bench-host
+cargo build --manifest-path "$here/Cargo.toml" --release -p microshade-bench-host
 built=$(date +%s)
 
 out=$(mktemp -d /tmp/bench-fw.XXXXXX)

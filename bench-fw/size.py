@@ -31,6 +31,13 @@ import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def from_stable_path():
+    """Re-runs this script from the fixed path of .ci/stable-path (see there for why)."""
+    if os.environ.get("MICROSHADE_STABLE") != "1":
+        wrapper = os.path.join(HERE, "..", ".ci", "stable-path")
+        os.execvp("bash", ["bash", wrapper, "bench-fw/size.py"] + sys.argv[1:])
 TARGET = "thumbv6m-none-eabi"
 BIN = "bench-fw-s1"
 CONFIGS = [("opt-s", "s"), ("opt-3", "3")]
@@ -47,7 +54,8 @@ def build(config, opt):
            if k not in ("RUSTFLAGS", "CARGO_ENCODED_RUSTFLAGS", "CARGO_BUILD_RUSTFLAGS",
                         "CARGO_TARGET_DIR", "CARGO_BUILD_TARGET")}
     env["CARGO_PROFILE_RELEASE_OPT_LEVEL"] = opt
-    subprocess.run(["cargo", "build", "--release", "-q", "-p", "microshade-bench-fw", "--bin", BIN,
+    subprocess.run(["cargo", "build", "--manifest-path", os.path.join(HERE, "Cargo.toml"),
+                    "--release", "-q", "-p", "microshade-bench-fw", "--bin", BIN,
                     "--target", TARGET, "--target-dir", os.path.join(HERE, "target", "size-" + config)],
                    cwd=HERE, env=env, check=True)
 
@@ -172,6 +180,7 @@ def table(head, rows):
 
 
 def main(argv):
+    from_stable_path()
     no_build = "--no-build" in argv
     limits = []
     it = iter([a for a in argv if a != "--no-build"])

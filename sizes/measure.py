@@ -23,6 +23,13 @@ import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def from_stable_path():
+    """Re-runs this script from the fixed path of .ci/stable-path (see there for why)."""
+    if os.environ.get("MICROSHADE_STABLE") != "1":
+        wrapper = os.path.join(HERE, "..", ".ci", "stable-path")
+        os.execvp("bash", ["bash", wrapper, "sizes/measure.py"] + sys.argv[1:])
 PROBES = ["gouraud", "gouraud_noclip", "flat", "flat_noclip", "dynamic565", "all"]
 # Built a second time without the library's optional features (`--no-default-features`), and
 # reported with this suffix.
@@ -67,6 +74,7 @@ def sizes(elf):
 
 
 def main():
+    from_stable_path()
     ap = argparse.ArgumentParser()
     ap.add_argument("--target", default="thumbv6m-none-eabi")
     ap.add_argument("--profile", default="release")
