@@ -118,9 +118,12 @@ impl PhongEval {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Preset {
     /// Quadratic Phong checked at half a level ([`PhongEval::QUADRATIC`]), screen-linear,
-    /// 4 subpixel bits: the cheap end of the Phong fronts. On the benchmark sphere it takes
-    /// 45 % fewer instructions than exact Phong on the Cortex-M4F (31 % on the M0) for a mean
-    /// error of 0.026 level instead of 0.004, max 1; on the coarser demo meshes max 1–2.
+    /// 4 subpixel bits. Its per-triangle bound holds it within one level over the 1 000
+    /// random hard scenes of `docs/worst-cases.md`, with a somewhat higher mean error.
+    /// It saves time only where triangles cover many pixels: on the benchmark sphere (about
+    /// 120 pixels a triangle) exact Phong's path for one directional light is cheaper on every
+    /// emulated target (the README's time-against-error table has the counts), so there
+    /// prefer [`Preset::Balanced`].
     Fast,
     /// [`Renderer::new`]'s settings: exact Phong, screen-linear, 4 subpixel bits: within one
     /// level of the screen-linear reference in every mode (mean ≤ 0.016).
