@@ -77,7 +77,7 @@ const MODES: &[(&str, Option<&str>, &str)] = &[
 /// The presets (`microshade::pipeline::Preset`), the suite modes they set and the max error
 /// their documentation states.
 pub const PRESETS: &[(&str, &str, u8)] = &[
-    ("Fast", "quad4", 2),
+    ("Fast", "quad4", 1),
     ("Balanced", "gouraud", 1),
     ("Balanced", "phong", 1),
     ("PerspectiveCorrect", "gouraud-persp16", 1),
@@ -321,10 +321,10 @@ mod tests {
         assert!(line("quad-unchecked").ends_with("| M m |"));
         assert!(line("phong").ends_with("| m |"), "{}", line("phong"));
         // Balanced (phong, bound 1): quad4 holds it for 40 % fewer instructions; Fast (quad4,
-        // bound 2) is the cheapest that holds 2.
+        // bound 1) is itself the cheapest that holds 1.
         assert!(s.contains("| Balanced | phong | 1 | 1 | yes |"));
         assert!(s.contains("quad4 (-40.0 % M4F) |"), "{s}");
-        assert!(s.contains("| Fast | quad4 | 2 | 1 | yes |") && s.contains("| this one |"));
+        assert!(s.contains("| Fast | quad4 | 1 | 1 | yes |") && s.contains("| this one |"));
         assert!(!s.contains("**Only"));
     }
 }

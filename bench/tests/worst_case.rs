@@ -149,14 +149,14 @@ fn figures_match_the_document() {
 }
 
 /// The presets hold the maxima their documentation states (`pipeline::Preset`, the
-/// presets table of docs/worst-cases.md): `Fast` (quadratic Phong at half a level) 2,
-/// `Balanced` and `PerspectiveCorrect` (exact points at most 16 pixels apart, closer where
-/// the interval bound requires) 1.
+/// presets table of docs/worst-cases.md): one level for `Fast` (quadratic Phong at half a
+/// level), `Balanced` and `PerspectiveCorrect` (exact points at most 16 pixels apart, closer
+/// where the interval bound requires).
 #[test]
 fn presets_meet_their_documented_bounds() {
     let rows = rows();
     for (name, max) in [
-        ("quad4", 2),
+        ("quad4", 1),
         ("gouraud", 1),
         ("phong", 1),
         ("gouraud-persp16", 1),

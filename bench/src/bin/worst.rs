@@ -224,12 +224,12 @@ fn presets(rows: &[Summary]) -> String {
     s
 }
 
-/// The presets' rows and documented maxima: `Fast` quadratic Phong at half a level ("max
-/// 1–2"), `Balanced` exact screen-linear ("within one level in every mode"),
+/// The presets' rows and documented maxima: `Fast` quadratic Phong at half a level ("within
+/// one level over the 1 000 random hard scenes"), `Balanced` exact screen-linear ("within one level in every mode"),
 /// `PerspectiveCorrect` with exact points at most 16 pixels apart, closer where the interval
 /// bound requires ("within one level").
 const PRESET_ROWS: &[(&str, &str, u8)] = &[
-    ("Fast", "quad4", 2),
+    ("Fast", "quad4", 1),
     ("Balanced", "gouraud", 1),
     ("Balanced", "phong", 1),
     ("PerspectiveCorrect", "gouraud-persp16", 1),
