@@ -58,7 +58,7 @@ impl Plane {
                 Err(None) => {}
             }
         }
-        Plane::new_wrap_wide(p, a, recip, sub_bits)
+        Plane::new_wrap_wide(&p, a, recip, sub_bits)
     }
 
     /// [`Plane::new_wrap`] of 32-bit values, as every caller but the 64-bit set-up has them:
@@ -66,6 +66,18 @@ impl Plane {
     #[inline(always)]
     pub(super) fn new_wrap32(
         p: [(i64, i64); 3],
+        a: [i32; 3],
+        recip: &Recip,
+        sub_bits: u32,
+    ) -> Wrap {
+        Plane::new_wrap32_ref(&p, a, recip, sub_bits)
+    }
+
+    /// [`Plane::new_wrap32`] of corners by reference: by value, each plane's set-up copied
+    /// them ahead of the test that skips their use (24 instructions a plane on the M4F).
+    #[inline(always)]
+    pub(super) fn new_wrap32_ref(
+        p: &[(i64, i64); 3],
         a: [i32; 3],
         recip: &Recip,
         sub_bits: u32,
@@ -85,8 +97,10 @@ impl Plane {
     /// [`Plane::new_wrap`] in 64-bit arithmetic, for the triangles and values beyond the
     /// 32-bit bounds: rare, so out of line (inlined, its terms were computed ahead of the
     /// test that skips them) and in plain 64-bit operations, which are short calls.
+    /// The corners by reference: by value, the caller built their copy ahead of the test
+    /// that skips this call (some 30 instructions a plane on the M4F).
     #[inline(never)]
-    fn new_wrap_wide(p: [(i64, i64); 3], a: [i64; 3], recip: &Recip, sub_bits: u32) -> Wrap {
+    fn new_wrap_wide(p: &[(i64, i64); 3], a: [i64; 3], recip: &Recip, sub_bits: u32) -> Wrap {
         let (da1, da2) = (a[1] - a[0], a[2] - a[0]);
         let (x0, y0) = p[0];
         let (dx1, dy1) = (p[1].0 - x0, p[1].1 - y0);
@@ -141,7 +155,7 @@ impl Plane {
                 Err(None) => {}
             }
         }
-        Plane::new_wrap_wide(p, a.map(i64::from), recip, sub_bits)
+        Plane::new_wrap_wide(&p, a.map(i64::from), recip, sub_bits)
     }
 
     /// [`Plane::new_wrap_near`] inline.

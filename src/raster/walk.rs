@@ -85,8 +85,8 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
         return;
     };
     let a: [Wrap; N] = core::array::from_fn(|k| {
-        let a = order.map(|i| i64::from(v[i].attrs[k]));
-        Plane::new_wrap(p, a, &recip, cfg.sub_bits())
+        // In 32 bits: no 64-bit differences to check.
+        Plane::new_wrap32_ref(&p, order.map(|i| v[i].attrs[k]), &recip, cfg.sub_bits())
     });
     let z = zplane.wrap();
     let mut buf = [0u32; BATCH];
