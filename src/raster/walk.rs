@@ -191,6 +191,12 @@ impl<P> Memory<'_, P> {
             return;
         };
         let (mut co, mut zo) = (rc * self.cw, rd * self.dw);
+        // On the M4F only, whose span writer calls the span out of line: where the writer
+        // has the span's loop inline, it then kept less in registers (measured, S1: M4F
+        // 1.6 % fewer instructions; M0 3.3 % and RV32 4 % more).
+        if ARMV7M && self.rows::<N, DEPTH>(s, co, zo, &mut f) {
+            return;
+        }
         if ARMV7M || !TAILS {
             // Both slices taken before either is tested: on the M4F the tests then merge
             // into one conditional block (measured: S1 1.4 % fewer instructions than
@@ -255,6 +261,54 @@ impl<P> Memory<'_, P> {
             };
             f(row, zrow, y, lo);
         }
+    }
+}
+
+impl<P> Memory<'_, P> {
+    /// [`Memory::each`] where both buffers have rows of one width (the depth buffer's not
+    /// shared): the batch's rows taken whole from each buffer, with one bounds check per
+    /// buffer, and each span from its rows with one more (the rows of one length, both
+    /// slices' checks are the same). `false`, doing nothing, for other buffers or rows out of
+    /// them.
+    #[inline(always)]
+    fn rows<const N: usize, const DEPTH: bool>(
+        &mut self,
+        s: &Spans<'_, N>,
+        co: usize,
+        zo: usize,
+        f: &mut impl FnMut(&mut [P], &mut [u16], i32, u16),
+    ) -> bool {
+        let w = self.cw;
+        if w == 0 || (DEPTH && self.dw != w) {
+            return false;
+        }
+        let len = s.spans.len() * w;
+        let Some(color) = self.color.get_mut(co..co + len) else {
+            return false;
+        };
+        let rows = (s.y0..).zip(s.spans).zip(color.chunks_exact_mut(w));
+        if !DEPTH {
+            for ((y, &e), row) in rows {
+                if let Some((lo, hi)) = span_of(e) {
+                    if let Some(row) = row.get_mut(usize::from(lo)..usize::from(hi)) {
+                        f(row, &mut [][..], y, lo);
+                    }
+                }
+            }
+            return true;
+        }
+        let Some(depth) = self.depth.get_mut(zo..zo + len) else {
+            return false;
+        };
+        for (((y, &e), row), zrow) in rows.zip(depth.chunks_exact_mut(w)) {
+            if let Some((lo, hi)) = span_of(e) {
+                let r = usize::from(lo)..usize::from(hi);
+                if let (Some(row), Some(zrow)) = (row.get_mut(r.clone()), zrow.get_mut(r)) {
+                    f(row, zrow, y, lo);
+                }
+            }
+        }
+        true
     }
 }
 
