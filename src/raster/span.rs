@@ -1,7 +1,7 @@
 //! Rows and spans: the loop over a triangle's rows and the per-pixel loops, with the shadings
 //! whose pixels need no lighting (flat and Gouraud).
 
-use super::plane::{Plane, Stepper, Track};
+use super::plane::{Plane, Stepper, Track, Wrap};
 use super::setup::Edge;
 use super::walk::{Memory, Spans, ARMV7M};
 use super::{RasterCfg, Shade, F};
@@ -716,6 +716,12 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
     /// with the loop out of line).
     #[inline(never)]
     fn plane_spans<const DEPTH: bool>(&self, mem: &mut Memory<'_, P>, s: &Spans<'_, 3>) {
+        if packs::<P>() && ARMV7M && DEPTH {
+            let b = Batch::new::<P>(self, s);
+            return mem.each::<3, true, false>(s, |row, zrow, y, x0| {
+                self.batch_span::<P>(row, zrow, &b, (y as u32) << 16 | u32::from(x0))
+            });
+        }
         if !packs::<P>() || ARMV7M {
             return mem.each::<3, DEPTH, false>(s, |row, zrow, y, x0| {
                 Shade::<3, P>::plane_span::<DEPTH>(self, row, zrow, s, y, x0)
@@ -742,7 +748,78 @@ fn exact_span<const N: usize>(planes: &Spans<'_, N>, y: i32, x0: u16) -> LinearS
     }
 }
 
+/// What the spans of a batch share, for [`Gouraud::batch_span`]: the planes, green's
+/// shifted as [`Shade::pack`] shifts it, and the packed steps.
+struct Batch<'a> {
+    s: &'a Spans<'a, 3>,
+    z: Wrap,
+    r: Wrap,
+    g: Wrap,
+    b: Wrap,
+    d: [i32; 2],
+}
+
+impl<'a> Batch<'a> {
+    #[inline(always)]
+    fn new<P: Pixel>(shade: &Gouraud, s: &'a Spans<'a, 3>) -> Batch<'a> {
+        let (_, d) = Shade::<3, P>::pack(shade, [0; 3], s.a.map(|p| p.gx));
+        // Green's packed value is its value shifted left: so are its coefficients, in
+        // wrapping arithmetic the same value at every pixel.
+        let gs = 32 - GOURAUD_FRAC - bits(P::SCALE[1]);
+        let g = s.a[1];
+        Batch {
+            s,
+            z: s.z,
+            r: s.a[0],
+            g: Wrap {
+                c: g.c << gs,
+                gx: g.gx << gs,
+                gy: g.gy << gs,
+            },
+            b: s.a[2],
+            d: [d[0], d[1]],
+        }
+    }
+}
+
 impl Gouraud {
+    /// A depth-tested span of a batch on the M4F (`yx`: its row in the high half, its first
+    /// pixel in the low), into a format that packs: the values at its last pixel, where
+    /// [`eager_loop`] starts, made from the planes there (depth, green) or from the first
+    /// pixel's packed value (red and blue, stepped packed as in [`Gouraud::gouraud_span`]).
+    /// The same pixels as [`Shade::plane_span`], in some 35 instructions a span fewer.
+    #[inline(never)]
+    fn batch_span<P: Pixel>(&self, row: &mut [P], zrow: &mut [u16], b: &Batch<'_>, yx: u32) {
+        let n = row.len();
+        let (y, x0) = ((yx >> 16) as i32, yx as u16);
+        let Some(zrow) = zrow.get_mut(..n) else {
+            return;
+        };
+        if n > PACK_RUN {
+            return self.long_span::<P>(row, zrow, &exact_span(b.s, y, x0), n, true);
+        }
+        let Some(k) = n.checked_sub(1) else {
+            return;
+        };
+        // At most `PACK_RUN` pixels.
+        let k = k as i32;
+        let (x, xl) = (i32::from(x0), i32::from(x0) + k);
+        let z = b.z.at(xl, y);
+        if z < 0 || z.wrapping_sub(b.z.gx.wrapping_mul(k)) < 0 {
+            return self.clamped_span::<P>(row, zrow, b.s, y, x0);
+        }
+        let (fr, fb) = (half_frac(P::SCALE[0]), half_frac(P::SCALE[2]));
+        let rb = (b.b.at(x, y) >> (GOURAUD_FRAC - fb) << 16)
+            .wrapping_add(b.r.at(x, y) >> (GOURAUD_FRAC - fr));
+        let v = [rb.wrapping_add(b.d[0].wrapping_mul(k)), b.g.at(xl, y)];
+        let yy = y as u16;
+        let mut px =
+            |v: &[i32; 2], x: u16| Shade::<3, P>::pixel_packed(self, &[v[0], v[1], 0], x, yy);
+        let last = eager_loop::<P, 2, false>(row, zrow, (z, b.z.gx, v, b.d, x0), &mut px);
+        // As in `eager_depth_span`.
+        core::hint::black_box(last);
+    }
+
     /// A span of `planes` along row `y` from pixel `x0`, into a format that packs
     /// ([`packs`]): [`Gouraud::gouraud_span`]'s pixels, with its rare cases (a long span, a
     /// depth that may dip below 0) out of line, so that the common one keeps its values in
