@@ -727,9 +727,9 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
                 Shade::<3, P>::plane_span::<DEPTH>(self, row, zrow, s, y, x0)
             });
         }
-        let (_, d) = Shade::<3, P>::pack(self, [0; 3], s.a.map(|p| p.gx));
+        let b = Batch::new::<P>(self, s);
         mem.each::<3, DEPTH, true>(s, |row, zrow, y, x0| {
-            self.packed_span::<P, DEPTH>(row, zrow, s, [d[0], d[1]], y, x0)
+            self.packed_span::<P, DEPTH>(row, zrow, &b, y, x0)
         });
     }
 }
@@ -780,6 +780,14 @@ impl<'a> Batch<'a> {
             d: [d[0], d[1]],
         }
     }
+
+    /// Red and blue packed ([`Shade::pack`]) at pixel `(x, y)`.
+    #[inline(always)]
+    fn rb<P: Pixel>(&self, x: i32, y: i32) -> i32 {
+        let (fr, fb) = (half_frac(P::SCALE[0]), half_frac(P::SCALE[2]));
+        (self.b.at(x, y) >> (GOURAUD_FRAC - fb) << 16)
+            .wrapping_add(self.r.at(x, y) >> (GOURAUD_FRAC - fr))
+    }
 }
 
 impl Gouraud {
@@ -808,10 +816,10 @@ impl Gouraud {
         if z < 0 || z.wrapping_sub(b.z.gx.wrapping_mul(k)) < 0 {
             return self.clamped_span::<P>(row, zrow, b.s, y, x0);
         }
-        let (fr, fb) = (half_frac(P::SCALE[0]), half_frac(P::SCALE[2]));
-        let rb = (b.b.at(x, y) >> (GOURAUD_FRAC - fb) << 16)
-            .wrapping_add(b.r.at(x, y) >> (GOURAUD_FRAC - fr));
-        let v = [rb.wrapping_add(b.d[0].wrapping_mul(k)), b.g.at(xl, y)];
+        let v = [
+            b.rb::<P>(x, y).wrapping_add(b.d[0].wrapping_mul(k)),
+            b.g.at(xl, y),
+        ];
         let yy = y as u16;
         let mut px =
             |v: &[i32; 2], x: u16| Shade::<3, P>::pixel_packed(self, &[v[0], v[1], 0], x, yy);
@@ -820,17 +828,17 @@ impl Gouraud {
         core::hint::black_box(last);
     }
 
-    /// A span of `planes` along row `y` from pixel `x0`, into a format that packs
+    /// A span of a batch along row `y` from pixel `x0`, into a format that packs
     /// ([`packs`]): [`Gouraud::gouraud_span`]'s pixels, with its rare cases (a long span, a
     /// depth that may dip below 0) out of line, so that the common one keeps its values in
-    /// registers.
+    /// registers. Depth-tested, the values are made at the span's last pixel, where the back
+    /// walk starts (see [`Gouraud::batch_span`]).
     #[inline(always)]
     fn packed_span<P: Pixel, const DEPTH: bool>(
         &self,
         row: &mut [P],
         zrow: &mut [u16],
-        planes: &Spans<'_, 3>,
-        d: [i32; 2],
+        b: &Batch<'_>,
         y: i32,
         x0: u16,
     ) {
@@ -840,14 +848,14 @@ impl Gouraud {
             row.len()
         };
         if n > PACK_RUN {
-            return self.long_span::<P>(row, zrow, &exact_span(planes, y, x0), n, DEPTH);
+            return self.long_span::<P>(row, zrow, &exact_span(b.s, y, x0), n, DEPTH);
         }
-        let sp = exact_span(planes, y, x0);
-        let (v, _) = Shade::<3, P>::pack(self, sp.v, [0; 3]);
         let yy = y as u16;
         let px = |v: &[i32; 2], x: u16| Shade::<3, P>::pixel_packed(self, &[v[0], v[1], 0], x, yy);
+        let x = i32::from(x0);
+        let d = b.d;
         if !DEPTH {
-            let (mut v, mut x) = ([v[0], v[1]], x0);
+            let (mut v, mut x) = ([b.rb::<P>(x, y), b.g.at(x, y)], x0);
             for p in row.iter_mut() {
                 *p = px(&v, x);
                 // Not unrolled (see `gouraud_span`).
@@ -862,14 +870,18 @@ impl Gouraud {
         let Some(k) = n.checked_sub(1) else {
             return;
         };
-        // As in `depth_span`: the values at the last pixel, walked back.
+        // At most `PACK_RUN` pixels.
         let k = k as i32;
-        let z = sp.z.wrapping_add(sp.dz.wrapping_mul(k));
-        let end = [0, 1].map(|j| v[j].wrapping_add(d[j].wrapping_mul(k)));
-        if sp.z < 0 || z < 0 {
-            return self.clamped_span::<P>(row, zrow, planes, y, x0);
+        let xl = x + k;
+        let z = b.z.at(xl, y);
+        if z < 0 || z.wrapping_sub(b.z.gx.wrapping_mul(k)) < 0 {
+            return self.clamped_span::<P>(row, zrow, b.s, y, x0);
         }
-        let at = (z, sp.dz, end, [d[0], d[1]], x0);
+        let end = [
+            b.rb::<P>(x, y).wrapping_add(d[0].wrapping_mul(k)),
+            b.g.at(xl, y),
+        ];
+        let at = (z, b.z.gx, end, d, x0);
         if crate::math::ARMV6M {
             depth_loop::<P, 2, false>(row, zrow, at, px);
         } else {
