@@ -113,16 +113,22 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
             let Some(rows) = buf.get_mut(n..n + k) else {
                 break;
             };
-            for b in rows {
-                let (lo, hi) = (el.q.max(0), er.q.min(width));
-                // Both within `0..=width`, which is a u16, when the span has a pixel.
-                *b = if lo < hi {
-                    lo as u32 | (hi as u32) << 16
-                } else {
-                    0
-                };
-                el.step();
-                er.step();
+            if !cfg!(target_arch = "arm") {
+                // Both edges in one loop where registers are many (measured, S1: RV32 1.1 %
+                // fewer instructions than below).
+                for b in rows {
+                    let (lo, hi) = (el.q.max(0), er.q.min(width));
+                    // Both within `0..=width`, which is a u16, when the span has a pixel.
+                    *b = if lo < hi {
+                        lo as u32 | (hi as u32) << 16
+                    } else {
+                        0
+                    };
+                    el.step();
+                    er.step();
+                }
+            } else {
+                rows_by_edge(rows, &mut el, &mut er, width);
             }
             n += k;
             y += k as i32;
@@ -146,6 +152,34 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
             z,
             a: &a,
         });
+    }
+}
+
+/// The batch entries `rows` of the rows the edges `el` (left) and `er` (right) cross next,
+/// stepping them, one edge at a time: each loop then keeps its edge in registers (both in one
+/// loop, ARMv6-M kept them in memory: measured, S1 on the M0 0.2 % fewer instructions this
+/// way, on the M4F 0.2 %).
+#[inline(always)]
+fn rows_by_edge(
+    rows: &mut [u32],
+    el: &mut super::setup::Edge,
+    er: &mut super::setup::Edge,
+    width: i32,
+) {
+    for b in rows.iter_mut() {
+        // Within `0..2^30`.
+        *b = el.q.max(0) as u32;
+        el.step();
+    }
+    for b in rows {
+        let (lo, hi) = (*b as i32, er.q.min(width));
+        // Both within `0..=width`, which is a u16, when the span has a pixel.
+        *b = if lo < hi {
+            lo as u32 | (hi as u32) << 16
+        } else {
+            0
+        };
+        er.step();
     }
 }
 
