@@ -85,8 +85,8 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
         return;
     };
     let a: [Wrap; N] = core::array::from_fn(|k| {
-        let a = order.map(|i| i64::from(v[i].attrs[k]));
-        Plane::new_wrap(p, a, &recip, cfg.sub_bits())
+        // In 32 bits: no 64-bit differences to check.
+        Plane::new_wrap32_ref(&p, order.map(|i| v[i].attrs[k]), &recip, cfg.sub_bits())
     });
     let z = zplane.wrap();
     let mut buf = [0u32; BATCH];
@@ -113,16 +113,22 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
             let Some(rows) = buf.get_mut(n..n + k) else {
                 break;
             };
-            for b in rows {
-                let (lo, hi) = (el.q.max(0), er.q.min(width));
-                // Both within `0..=width`, which is a u16, when the span has a pixel.
-                *b = if lo < hi {
-                    lo as u32 | (hi as u32) << 16
-                } else {
-                    0
-                };
-                el.step();
-                er.step();
+            if !cfg!(target_arch = "arm") {
+                // Both edges in one loop where registers are many (measured, S1: RV32 1.1 %
+                // fewer instructions than below).
+                for b in rows {
+                    let (lo, hi) = (el.q.max(0), er.q.min(width));
+                    // Both within `0..=width`, which is a u16, when the span has a pixel.
+                    *b = if lo < hi {
+                        lo as u32 | (hi as u32) << 16
+                    } else {
+                        0
+                    };
+                    el.step();
+                    er.step();
+                }
+            } else {
+                rows_by_edge(rows, &mut el, &mut er, width);
             }
             n += k;
             y += k as i32;
@@ -146,6 +152,34 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
             z,
             a: &a,
         });
+    }
+}
+
+/// The batch entries `rows` of the rows the edges `el` (left) and `er` (right) cross next,
+/// stepping them, one edge at a time: each loop then keeps its edge in registers (both in one
+/// loop, ARMv6-M kept them in memory: measured, S1 on the M0 0.2 % fewer instructions this
+/// way, on the M4F 0.2 %).
+#[inline(always)]
+fn rows_by_edge(
+    rows: &mut [u32],
+    el: &mut super::setup::Edge,
+    er: &mut super::setup::Edge,
+    width: i32,
+) {
+    for b in rows.iter_mut() {
+        // Within `0..2^30`.
+        *b = el.q.max(0) as u32;
+        el.step();
+    }
+    for b in rows {
+        let (lo, hi) = (*b as i32, er.q.min(width));
+        // Both within `0..=width`, which is a u16, when the span has a pixel.
+        *b = if lo < hi {
+            lo as u32 | (hi as u32) << 16
+        } else {
+            0
+        };
+        er.step();
     }
 }
 
@@ -191,6 +225,12 @@ impl<P> Memory<'_, P> {
             return;
         };
         let (mut co, mut zo) = (rc * self.cw, rd * self.dw);
+        // On the M4F only, whose span writer calls the span out of line: where the writer
+        // has the span's loop inline, it then kept less in registers (measured, S1: M4F
+        // 1.6 % fewer instructions; M0 3.3 % and RV32 4 % more).
+        if ARMV7M && self.rows::<N, DEPTH>(s, co, zo, &mut f) {
+            return;
+        }
         if ARMV7M || !TAILS {
             // Both slices taken before either is tested: on the M4F the tests then merge
             // into one conditional block (measured: S1 1.4 % fewer instructions than
@@ -255,6 +295,54 @@ impl<P> Memory<'_, P> {
             };
             f(row, zrow, y, lo);
         }
+    }
+}
+
+impl<P> Memory<'_, P> {
+    /// [`Memory::each`] where both buffers have rows of one width (the depth buffer's not
+    /// shared): the batch's rows taken whole from each buffer, with one bounds check per
+    /// buffer, and each span from its rows with one more (the rows of one length, both
+    /// slices' checks are the same). `false`, doing nothing, for other buffers or rows out of
+    /// them.
+    #[inline(always)]
+    fn rows<const N: usize, const DEPTH: bool>(
+        &mut self,
+        s: &Spans<'_, N>,
+        co: usize,
+        zo: usize,
+        f: &mut impl FnMut(&mut [P], &mut [u16], i32, u16),
+    ) -> bool {
+        let w = self.cw;
+        if w == 0 || (DEPTH && self.dw != w) {
+            return false;
+        }
+        let len = s.spans.len() * w;
+        let Some(color) = self.color.get_mut(co..co + len) else {
+            return false;
+        };
+        let rows = (s.y0..).zip(s.spans).zip(color.chunks_exact_mut(w));
+        if !DEPTH {
+            for ((y, &e), row) in rows {
+                if let Some((lo, hi)) = span_of(e) {
+                    if let Some(row) = row.get_mut(usize::from(lo)..usize::from(hi)) {
+                        f(row, &mut [][..], y, lo);
+                    }
+                }
+            }
+            return true;
+        }
+        let Some(depth) = self.depth.get_mut(zo..zo + len) else {
+            return false;
+        };
+        for (((y, &e), row), zrow) in rows.zip(depth.chunks_exact_mut(w)) {
+            if let Some((lo, hi)) = span_of(e) {
+                let r = usize::from(lo)..usize::from(hi);
+                if let (Some(row), Some(zrow)) = (row.get_mut(r.clone()), zrow.get_mut(r)) {
+                    f(row, zrow, y, lo);
+                }
+            }
+        }
+        true
     }
 }
 
