@@ -460,11 +460,14 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         self.config.flat_normal().unwrap_or(self.flat_normal)
     }
 
-    /// The lighting at a point through the path the configuration links.
+    /// The lighting at a point through the path the configuration links. Flat shading's one
+    /// call per triangle takes the directional path inline: a firmware's lighting prepared at
+    /// build time (a `static`) then folds into it, and an out-of-line copy keeps every
+    /// light-count and specular case (flat probe −80 B).
     #[inline(always)]
     fn shade_point(&self, p: V3, n: V3) -> [u32; 3] {
         if self.config.directional_only() {
-            self.lighting.shade_unit_directional(n)
+            self.lighting.shade_directional(n)
         } else {
             self.lighting.shade_unit(p, n)
         }
