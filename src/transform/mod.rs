@@ -421,36 +421,37 @@ impl NormalMatrix {
     };
 
     /// The eye-space unit normal (Q15 internally) of a model-space normal of any length.
-    /// Inline for the identity, which is a normalization alone; the products out of line.
+    /// Inline for the identity, which is a normalization alone; the products out of line, and
+    /// one normalization after either (inlined into both it was 330 bytes twice on the M0).
     #[inline(always)]
     pub(crate) fn apply(&self, n: V3) -> V3 {
-        if self.identity {
+        let v = if self.identity {
             // r = n·2^29 and s = max(bitlen(max|n|) − 2, 0) below: r >> s is n shifted left by
             // 29 − s ≥ 0, unless a component is i32::MIN (then s = 30: n >> 1). normalize()
             // brings its input to the same 15-bit range whatever power of two scales it, with
             // the same rounding, so the left shift may be left out.
             let min = |c: i32| c == i32::MIN;
             if min(n.x) || min(n.y) || min(n.z) {
-                return normalize(V3::new(n.x >> 1, n.y >> 1, n.z >> 1));
+                V3::new(n.x >> 1, n.y >> 1, n.z >> 1)
+            } else {
+                n
             }
-            return normalize(n);
-        }
-        self.apply_general(n)
+        } else {
+            self.product(n)
+        };
+        normalize(v)
     }
 
+    /// The product with a normal, brought to 31 bits for [`normalize`] (which keeps only the
+    /// direction).
     #[inline(never)]
-    fn apply_general(&self, n: V3) -> V3 {
+    fn product(&self, n: V3) -> V3 {
         // Entries below 2^30 (see `normal_matrix`): each row's sum fits i64.
         let r = self.m.map(|r| dot3(r, n));
-        // Bring the 64-bit result to 31 bits before normalizing; direction is all that matters.
         let max = r.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
         let bits = 64 - max.leading_zeros() as i32;
         let s = (bits - 31).max(0);
-        normalize(V3::new(
-            (r[0] >> s) as i32,
-            (r[1] >> s) as i32,
-            (r[2] >> s) as i32,
-        ))
+        V3::new((r[0] >> s) as i32, (r[1] >> s) as i32, (r[2] >> s) as i32)
     }
 
     /// The eye-space unit normal as a [`Vec3`] (for tests and host tools).
