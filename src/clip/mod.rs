@@ -256,10 +256,14 @@ impl Viewport {
             let div32 = |n: u32| div_r16(n, d, b, r16).map(|q| q as i32);
             (div32(ax * hw + w)?, div32(ay * hh + w)?)
         } else {
-            (
-                div(mul_u16(ax, hw) + u64::from(w))?,
-                div(mul_u16(ay, hh) + u64::from(w))?,
-            )
+            // One copy of the 64-bit division for both (a loop; unrolled it was 36 to 64
+            // bytes more on the M0): taken only beyond w = 2^32/(2k + 1) (8.5 at 240 pixels
+            // and 4 subpixel bits), for a few instructions of loop per such vertex.
+            let mut q = [0; 2];
+            for (q, (a, k)) in q.iter_mut().zip([(ax, hw), (ay, hh)]) {
+                *q = div(mul_u16(a, k) + u64::from(w))?;
+            }
+            (q[0], q[1])
         };
         // In [0, Z_MAX] already: no clamp.
         let zz = div(mul_u32(az, Z_MAX as u32) + u64::from(w))?;
