@@ -569,54 +569,76 @@ fn wide_mul(a: i64, b: i64) -> i128 {
     i128::from(a) * i128::from(b)
 }
 
-/// Clips the triangle against the planes in `planes` (outcode bits); returns the polygon.
-/// `screen_linear`: the attributes will be interpolated screen-linearly (see [`screen_lerp`]
-/// for what that changes at the guard band).
-pub(crate) fn clip_polygon<const N: usize>(
+/// Two polygons' room for [`clip_polygon`], which clips from one into the other.
+pub(crate) type ClipBuffers<const N: usize> = [[ClipVertex<N>; MAX_POLY]; 2];
+
+/// Room for [`clip_polygon`].
+pub(crate) fn clip_buffers<const N: usize>() -> ClipBuffers<N> {
+    let v = ClipVertex {
+        clip: [0; 4],
+        attrs: [0; N],
+    };
+    [[v; MAX_POLY]; 2]
+}
+
+/// Clips the triangle against the planes in `planes` (outcode bits); returns the polygon, in
+/// `bufs` (empty if fewer than three corners remain). `screen_linear`: the attributes will
+/// be interpolated screen-linearly (see [`screen_lerp`] for what that changes at the guard
+/// band). The planes clip from one buffer into the other, by index: with `heapless` vectors
+/// (a push's checks and its returned value, a vector's copy per plane) the clipper was about
+/// 300 bytes more on the M0.
+pub(crate) fn clip_polygon<'b, const N: usize>(
     vp: &Viewport,
     tri: [ClipVertex<N>; 3],
     planes: u8,
     screen_linear: bool,
-    out: &mut heapless::Vec<ClipVertex<N>, MAX_POLY>,
-) {
-    let mut a: heapless::Vec<ClipVertex<N>, MAX_POLY> = heapless::Vec::new();
-    for v in tri {
-        let _ = a.push(v);
-    }
+    bufs: &'b mut ClipBuffers<N>,
+) -> &'b [ClipVertex<N>] {
+    let [src, dst] = bufs;
+    let (mut src, mut dst) = (src, dst);
+    src[..3].copy_from_slice(&tri);
+    let mut n = 3;
     for bit in [NEAR, FAR, GUARD_LEFT, GUARD_RIGHT, GUARD_BOTTOM, GUARD_TOP] {
         if planes & bit == 0 {
             continue;
         }
-        let mut b: heapless::Vec<ClipVertex<N>, MAX_POLY> = heapless::Vec::new();
-        let n = a.len();
+        let screen = screen_linear && bit & (NEAR | FAR) == 0;
+        let cut = |a: &ClipVertex<N>, c: &ClipVertex<N>, da: i64, dc: i64| {
+            let v = lerp(a, c, da, dc);
+            if screen {
+                screen_lerp(a, c, da, dc, v)
+            } else {
+                v
+            }
+        };
+        // A convex polygon gains at most one corner per plane: `m` stays within MAX_POLY
+        // (n ≤ 3 + planes so far), and `get_mut` drops nothing in practice.
+        let mut m = 0;
+        let mut put = |v: ClipVertex<N>| {
+            if let Some(slot) = dst.get_mut(m) {
+                *slot = v;
+                m += 1;
+            }
+        };
         for i in 0..n {
-            let (p, q) = (&a[i], &a[(i + 1) % n]);
+            let (p, q) = (&src[i], &src[if i + 1 == n { 0 } else { i + 1 }]);
             let (dp, dq) = (vp.distance(&p.clip, bit), vp.distance(&q.clip, bit));
-            let screen = screen_linear && bit & (NEAR | FAR) == 0;
-            let cut = |a: &ClipVertex<N>, c: &ClipVertex<N>, da: i64, dc: i64| {
-                let v = lerp(a, c, da, dc);
-                if screen {
-                    screen_lerp(a, c, da, dc, v)
-                } else {
-                    v
-                }
-            };
             if dp >= 0 {
-                let _ = b.push(*p);
+                put(*p);
                 if dq < 0 {
-                    let _ = b.push(cut(p, q, dp, dq));
+                    put(cut(p, q, dp, dq));
                 }
             } else if dq >= 0 {
-                let _ = b.push(cut(q, p, dq, dp));
+                put(cut(q, p, dq, dp));
             }
         }
-        a = b;
-        if a.len() < 3 {
-            a.clear();
-            break;
+        if m < 3 {
+            return &[];
         }
+        n = m;
+        core::mem::swap(&mut src, &mut dst);
     }
-    *out = a;
+    &src[..n]
 }
 
 #[cfg(test)]
@@ -645,8 +667,8 @@ mod tests {
         };
         let tri = [a, b, a];
         let cut = |linear: bool| {
-            let mut out = heapless::Vec::new();
-            clip_polygon(&vp, tri, GUARD_RIGHT, linear, &mut out);
+            let mut bufs = clip_buffers();
+            let out = clip_polygon(&vp, tri, GUARD_RIGHT, linear, &mut bufs);
             let v = *out.iter().find(|v| v.clip != a.clip).expect("a crossing");
             (v, vp.project(&v).expect("in front"))
         };
@@ -672,8 +694,8 @@ mod tests {
             attrs: [1 << 20],
         };
         for linear in [true, false] {
-            let mut out = heapless::Vec::new();
-            clip_polygon(&vp, [a, c, a], NEAR, linear, &mut out);
+            let mut bufs = clip_buffers();
+            let out = clip_polygon(&vp, [a, c, a], NEAR, linear, &mut bufs);
             let v = out.iter().find(|v| v.clip != a.clip).expect("a crossing");
             // z + w: 3 at a, −2 at c: t = 3/5.
             assert!((v.attrs[0] - (3 << 20) / 5).abs() <= 1, "{v:?}");

@@ -15,7 +15,9 @@ pub use bands::{
     ActiveTriangle, BandWalker, Frame, FrameVertex, GouraudVertex, GouraudVertexNoDepth,
 };
 
-use crate::clip::{clip_polygon, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES, MAX_POLY};
+use crate::clip::{
+    clip_buffers, clip_polygon, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES, MAX_POLY,
+};
 use crate::geometry::Mesh;
 use crate::light::Lighting;
 use crate::math::{row_point, Vec3, SLOW_MUL64, V3};
@@ -929,18 +931,17 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             clip: clips[k],
             attrs: attrs[k],
         });
-        let mut poly = heapless::Vec::<ClipVertex<N>, MAX_POLY>::new();
+        let mut bufs = clip_buffers();
         let linear = self.config.interpolation() == Interpolation::Linear;
-        clip_polygon(&self.viewport, tri, codes & CLIP_PLANES, linear, &mut poly);
-        let mut s = heapless::Vec::<ScreenVertex<N>, MAX_POLY>::new();
-        for v in &poly {
+        let poly = clip_polygon(&self.viewport, tri, codes & CLIP_PLANES, linear, &mut bufs);
+        let mut s = [ScreenVertex::<N>::default(); MAX_POLY];
+        for (s, v) in s.iter_mut().zip(poly) {
             match self.viewport.project(v) {
-                Some(p) => {
-                    let _ = s.push(p);
-                }
+                Some(p) => *s = p,
                 None => return (0, 0),
             }
         }
+        let s = &s[..poly.len()];
         if s.len() < 3 {
             return (0, 0);
         }
