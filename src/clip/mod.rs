@@ -594,51 +594,69 @@ pub(crate) fn clip_polygon<'b, const N: usize>(
     screen_linear: bool,
     bufs: &'b mut ClipBuffers<N>,
 ) -> &'b [ClipVertex<N>] {
-    let [src, dst] = bufs;
-    let (mut src, mut dst) = (src, dst);
-    src[..3].copy_from_slice(&tri);
-    let mut n = 3;
+    let [a, b] = bufs;
+    a[..3].copy_from_slice(&tri);
+    let (mut n, mut in_a) = (3, true);
     for bit in [NEAR, FAR, GUARD_LEFT, GUARD_RIGHT, GUARD_BOTTOM, GUARD_TOP] {
         if planes & bit == 0 {
             continue;
         }
         let screen = screen_linear && bit & (NEAR | FAR) == 0;
-        let cut = |a: &ClipVertex<N>, c: &ClipVertex<N>, da: i64, dc: i64| {
-            let v = lerp(a, c, da, dc);
-            if screen {
-                screen_lerp(a, c, da, dc, v)
-            } else {
-                v
-            }
-        };
-        // A convex polygon gains at most one corner per plane: `m` stays within MAX_POLY
-        // (n ≤ 3 + planes so far), and `get_mut` drops nothing in practice.
-        let mut m = 0;
-        let mut put = |v: ClipVertex<N>| {
-            if let Some(slot) = dst.get_mut(m) {
-                *slot = v;
-                m += 1;
-            }
-        };
-        for i in 0..n {
-            let (p, q) = (&src[i], &src[if i + 1 == n { 0 } else { i + 1 }]);
-            let (dp, dq) = (vp.distance(&p.clip, bit), vp.distance(&q.clip, bit));
-            if dp >= 0 {
-                put(*p);
-                if dq < 0 {
-                    put(cut(p, q, dp, dq));
-                }
-            } else if dq >= 0 {
-                put(cut(q, p, dq, dp));
-            }
-        }
-        if m < 3 {
+        // n ≤ MAX_POLY (see `clip_plane`): `get` takes every corner.
+        let (src, dst) = if in_a { (&*a, &mut *b) } else { (&*b, &mut *a) };
+        n = clip_plane(vp, src.get(..n).unwrap_or(&[]), dst, bit, screen);
+        in_a = !in_a;
+        if n < 3 {
             return &[];
         }
-        n = m;
-        core::mem::swap(&mut src, &mut dst);
     }
-    &src[..n]
+    let out: &[ClipVertex<N>] = if in_a { a } else { b };
+    out.get(..n).unwrap_or(&[])
+}
+
+/// One plane of [`clip_polygon`]: the corners of `src` clipped by plane `bit` into `dst`;
+/// returns their number. Out of line, so that it is linked once for both directions, and
+/// with distinct buffers as arguments, which a corner's copy needs to be a `memcpy` (with the
+/// buffers swapped in place it was a `memmove`, 1.3 KB of builtins otherwise unlinked).
+#[inline(never)]
+fn clip_plane<const N: usize>(
+    vp: &Viewport,
+    src: &[ClipVertex<N>],
+    dst: &mut [ClipVertex<N>; MAX_POLY],
+    bit: u8,
+    screen: bool,
+) -> usize {
+    let cut = |a: &ClipVertex<N>, c: &ClipVertex<N>, da: i64, dc: i64| {
+        let v = lerp(a, c, da, dc);
+        if screen {
+            screen_lerp(a, c, da, dc, v)
+        } else {
+            v
+        }
+    };
+    // A convex polygon gains at most one corner per plane: `m` stays within MAX_POLY
+    // (3 + the planes so far), and `get_mut` drops nothing in practice.
+    let mut m = 0;
+    let mut put = |v: ClipVertex<N>| {
+        if let Some(slot) = dst.get_mut(m) {
+            *slot = v;
+            m += 1;
+        }
+    };
+    let n = src.len();
+    for (i, p) in src.iter().enumerate() {
+        let q = &src[if i + 1 == n { 0 } else { i + 1 }];
+        let (dp, dq) = (vp.distance(&p.clip, bit), vp.distance(&q.clip, bit));
+        if dp >= 0 {
+            put(*p);
+            if dq < 0 {
+                put(cut(p, q, dp, dq));
+            }
+        } else if dq >= 0 {
+            put(cut(q, p, dq, dp));
+        }
+    }
+    m
 }
 
 #[cfg(test)]
