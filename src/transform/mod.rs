@@ -397,11 +397,29 @@ impl VertexPlan {
 
 /// The largest `2^k` (k ≤ 30) such that for `|e| ≤ 2^k` each row of a perspective-shaped
 /// `p` gives `|round16(m·e) + t| < 2^31`: `|m|·2^k/2^16 + 1 + |t| < 2^31` (0 if none).
+///
+/// The condition is monotone in `|m|` and in `k`, so only the largest `|m|` = `mm` is tested,
+/// as `mm·2^k < (2^31 − 1 − |t|)·2^16` (the same for an integer bound): one short loop, made
+/// once per mesh (as a search over `k` of a test over the rows it was about 200 bytes on the
+/// M0, inline in every vertex stage).
 fn clip32_bound(p: &Mat4) -> u32 {
-    let m = [p.m[0][0], p.m[1][1], p.m[2][2]].map(|v| i64::from(v).abs());
-    let t = i64::from(p.m[2][3]).abs();
-    let fits = |k: u32| m.iter().all(|&m| (m << k >> 16) + 1 + t < 1 << 31);
-    (1..=30).rev().find(|&k| fits(k)).map_or(0, |k| 1 << k)
+    let mm = [p.m[0][0], p.m[1][1], p.m[2][2]]
+        .iter()
+        .fold(0, |a, &v| a.max(i64::from(v).abs()));
+    let r = (1i64 << 31) - 1 - i64::from(p.m[2][3]).abs();
+    if r <= 0 {
+        return 0;
+    }
+    // mm ≤ 2^31: mm·2^30 < 2^62; r·2^16 < 2^47.
+    let mut k = 30;
+    while k > 0 && mm << k >= r << 16 {
+        k -= 1;
+    }
+    if k == 0 {
+        0
+    } else {
+        1 << k
+    }
 }
 
 /// Maps model-space normals to eye space (see [`Mat4::normal_matrix`]).
@@ -701,6 +719,46 @@ mod tests {
                 assert_eq!(p.perspective_clip32(v, 0), None);
             }
         }
+    }
+
+    /// `clip32_bound` against its definition (the largest `2^k`, k in 1..=30, for which every
+    /// row's bound holds), at random scales and at the ends of 16.16.
+    #[test]
+    fn clip32_bound_is_its_definition() {
+        let definition = |p: &Mat4| {
+            let m = [p.m[0][0], p.m[1][1], p.m[2][2]].map(|v| i64::from(v).abs());
+            let t = i64::from(p.m[2][3]).abs();
+            let fits = |k: u32| m.iter().all(|&m| (m << k >> 16) + 1 + t < 1 << 31);
+            (1..=30).rev().find(|&k| fits(k)).map_or(0, |k| 1 << k)
+        };
+        let mut st = 21u64;
+        let ends = [
+            0,
+            1,
+            -1,
+            65535,
+            65536,
+            1 << 30,
+            i32::MAX,
+            i32::MIN,
+            i32::MIN + 1,
+        ];
+        let mut p = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
+        let mut seen = [0u32; 33];
+        for i in 0..300_000 {
+            let mut c = || match i % 4 {
+                0 => ends[(next(&mut st) % ends.len() as u64) as usize],
+                _ => any(&mut st) >> (next(&mut st) % 32),
+            };
+            (p.m[0][0], p.m[1][1], p.m[2][2], p.m[2][3]) = (c(), c(), c(), c());
+            let want = definition(&p);
+            assert_eq!(clip32_bound(&p), want, "{:?}", p.m);
+            seen[want.trailing_zeros() as usize] += 1;
+        }
+        // No bound (0), 2^30 and every scale down to 2^14 were reached (entries below 2^31
+        // allow no smaller one).
+        assert!(seen[32] > 0, "{seen:?}");
+        assert!(seen[14..=30].iter().all(|&n| n > 0), "{seen:?}");
     }
 
     #[test]
