@@ -651,46 +651,28 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             });
         };
         let plan = VertexPlan::new(&self.modelview, &self.projection);
-        // One pass of positions for every mode, then the normals (or Gouraud's lighting of
-        // the vertices that culling keeps): the projection and the lighting are linked once
-        // where the mode is chosen at run time (a loop per mode linked each twice, ~1.7 KB).
-        // Gouraud: the vertices of the triangles that culling keeps are marked (attrs[0] = 0,
-        // the others hold NOT_DRAWN), and only those are lit. A triangle is kept exactly as
-        // `draw_processed` draws it, so every colour it reads is the one the single pass
-        // computes; the others' attributes are left at zero. Without culling every vertex is
-        // lit (marked at once); Gouraud takes these passes whatever the culling, so that a
-        // configuration links its lighting once. The other modes keep the eye position.
+        if self.config.unlit() || self.config.shading() != Shading::Gouraud {
+            for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
+                *c = self.vertex(p, nr, plan);
+            }
+            return Ok(());
+        }
+        // Positions first; then the vertices of the triangles that culling keeps are marked
+        // (attrs[0] = 0, the others hold NOT_DRAWN), and only those are lit. A triangle is
+        // kept exactly as `draw_processed` draws it, so every colour it reads is the one the
+        // single pass computes; the others' attributes are left at zero.
+        // Without culling every vertex is lit (marked at once); Gouraud takes these passes
+        // whatever the culling, so that a configuration links its lighting once.
         const NOT_DRAWN: i32 = -1;
-        let unlit = self.config.unlit();
-        let gouraud = !unlit && self.config.shading() == Shading::Gouraud;
         let culling = self.cull != Cull::None;
         let mark = if culling { NOT_DRAWN } else { 0 };
         for (c, &p) in cache.iter_mut().zip(mesh.positions()) {
-            let eye = self.eye_of(p.bits(), plan);
-            let (code, screen) = self.screen_of(eye, plan);
-            let attrs = match (unlit, gouraud) {
-                (true, _) => [0; 6],
-                (false, true) => [mark, 0, 0, 0, 0, 0],
-                (false, false) => [eye.x, eye.y, eye.z, 0, 0, 0],
-            };
+            let (code, screen) = self.screen_of(self.eye_of(p.bits(), plan), plan);
             *c = CachedVertex {
                 screen,
                 code,
-                attrs,
+                attrs: [mark, 0, 0, 0, 0, 0],
             };
-        }
-        if !gouraud {
-            // Face normals come from the eye positions: a flat renderer that uses them links
-            // no per-vertex normal (nor its normalization), and the cache holds zeros there.
-            let flat_face =
-                self.config.shading() == Shading::Flat && self.flat_normal() == FlatNormal::Face;
-            if !unlit && !flat_face {
-                for (c, &nr) in cache.iter_mut().zip(mesh.normals()) {
-                    let n = self.normals.apply(nr.bits());
-                    c.attrs[3..].copy_from_slice(&[n.x, n.y, n.z]);
-                }
-            }
-            return Ok(());
         }
         let facing = self.facing_rule();
         let marking: &[[u16; 3]] = if culling { mesh.triangles() } else { &[] };
