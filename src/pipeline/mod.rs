@@ -496,7 +496,14 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     /// Sets the model-view matrix (and derives the normal matrix from it).
     pub fn set_modelview(&mut self, m: Mat4) {
         self.modelview = m;
-        self.normals = m.normal_matrix();
+        // A configuration fixed to flat shading with face normals never reads a vertex normal
+        // (see `Renderer::vertex`): it links no normal matrix (the flat probe 420 bytes less).
+        // Only the configuration's own answers decide: a run-time mode may change later.
+        let face_only = self.config.shading() == Shading::Flat
+            && self.config.flat_normal() == Some(FlatNormal::Face);
+        if !face_only {
+            self.normals = m.normal_matrix();
+        }
     }
 
     /// The model-view matrix.

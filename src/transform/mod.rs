@@ -440,7 +440,8 @@ impl NormalMatrix {
 
     /// The eye-space unit normal (Q15 internally) of a model-space normal of any length.
     /// Inline for the identity, which is a normalization alone; the products out of line, and
-    /// one normalization after either (inlined into both it was 330 bytes twice on the M0).
+    /// one normalization after either (inlined into the product it was linked twice, 330 bytes
+    /// more on the M0).
     #[inline(always)]
     pub(crate) fn apply(&self, n: V3) -> V3 {
         let v = if self.identity {
