@@ -256,10 +256,14 @@ impl Viewport {
             let div32 = |n: u32| div_r16(n, d, b, r16).map(|q| q as i32);
             (div32(ax * hw + w)?, div32(ay * hh + w)?)
         } else {
-            (
-                div(mul_u16(ax, hw) + u64::from(w))?,
-                div(mul_u16(ay, hh) + u64::from(w))?,
-            )
+            // One copy of the 64-bit division for both (a loop; unrolled it was 36 to 64
+            // bytes more on the M0): taken only beyond w = 2^32/(2k + 1) (8.5 at 240 pixels
+            // and 4 subpixel bits), for a few instructions of loop per such vertex.
+            let mut q = [0; 2];
+            for (q, (a, k)) in q.iter_mut().zip([(ax, hw), (ay, hh)]) {
+                *q = div(mul_u16(a, k) + u64::from(w))?;
+            }
+            (q[0], q[1])
         };
         // In [0, Z_MAX] already: no clamp.
         let zz = div(mul_u32(az, Z_MAX as u32) + u64::from(w))?;
@@ -565,54 +569,94 @@ fn wide_mul(a: i64, b: i64) -> i128 {
     i128::from(a) * i128::from(b)
 }
 
-/// Clips the triangle against the planes in `planes` (outcode bits); returns the polygon.
-/// `screen_linear`: the attributes will be interpolated screen-linearly (see [`screen_lerp`]
-/// for what that changes at the guard band).
-pub(crate) fn clip_polygon<const N: usize>(
+/// Two polygons' room for [`clip_polygon`], which clips from one into the other.
+pub(crate) type ClipBuffers<const N: usize> = [[ClipVertex<N>; MAX_POLY]; 2];
+
+/// Room for [`clip_polygon`].
+pub(crate) fn clip_buffers<const N: usize>() -> ClipBuffers<N> {
+    let v = ClipVertex {
+        clip: [0; 4],
+        attrs: [0; N],
+    };
+    [[v; MAX_POLY]; 2]
+}
+
+/// Clips the triangle against the planes in `planes` (outcode bits); returns the polygon, in
+/// `bufs` (empty if fewer than three corners remain). `screen_linear`: the attributes will
+/// be interpolated screen-linearly (see [`screen_lerp`] for what that changes at the guard
+/// band). The planes clip from one buffer into the other, by index: with `heapless` vectors
+/// (a push's checks and its returned value, a vector's copy per plane) the clipper was about
+/// 300 bytes more on the M0.
+pub(crate) fn clip_polygon<'b, const N: usize>(
     vp: &Viewport,
     tri: [ClipVertex<N>; 3],
     planes: u8,
     screen_linear: bool,
-    out: &mut heapless::Vec<ClipVertex<N>, MAX_POLY>,
-) {
-    let mut a: heapless::Vec<ClipVertex<N>, MAX_POLY> = heapless::Vec::new();
-    for v in tri {
-        let _ = a.push(v);
-    }
+    bufs: &'b mut ClipBuffers<N>,
+) -> &'b [ClipVertex<N>] {
+    let [a, b] = bufs;
+    a[..3].copy_from_slice(&tri);
+    let (mut n, mut in_a) = (3, true);
     for bit in [NEAR, FAR, GUARD_LEFT, GUARD_RIGHT, GUARD_BOTTOM, GUARD_TOP] {
         if planes & bit == 0 {
             continue;
         }
-        let mut b: heapless::Vec<ClipVertex<N>, MAX_POLY> = heapless::Vec::new();
-        let n = a.len();
-        for i in 0..n {
-            let (p, q) = (&a[i], &a[(i + 1) % n]);
-            let (dp, dq) = (vp.distance(&p.clip, bit), vp.distance(&q.clip, bit));
-            let screen = screen_linear && bit & (NEAR | FAR) == 0;
-            let cut = |a: &ClipVertex<N>, c: &ClipVertex<N>, da: i64, dc: i64| {
-                let v = lerp(a, c, da, dc);
-                if screen {
-                    screen_lerp(a, c, da, dc, v)
-                } else {
-                    v
-                }
-            };
-            if dp >= 0 {
-                let _ = b.push(*p);
-                if dq < 0 {
-                    let _ = b.push(cut(p, q, dp, dq));
-                }
-            } else if dq >= 0 {
-                let _ = b.push(cut(q, p, dq, dp));
-            }
-        }
-        a = b;
-        if a.len() < 3 {
-            a.clear();
-            break;
+        let screen = screen_linear && bit & (NEAR | FAR) == 0;
+        // n ≤ MAX_POLY (see `clip_plane`): `get` takes every corner.
+        let (src, dst) = if in_a { (&*a, &mut *b) } else { (&*b, &mut *a) };
+        n = clip_plane(vp, src.get(..n).unwrap_or(&[]), dst, bit, screen);
+        in_a = !in_a;
+        if n < 3 {
+            return &[];
         }
     }
-    *out = a;
+    let out: &[ClipVertex<N>] = if in_a { a } else { b };
+    out.get(..n).unwrap_or(&[])
+}
+
+/// One plane of [`clip_polygon`]: the corners of `src` clipped by plane `bit` into `dst`;
+/// returns their number. Out of line, so that it is linked once for both directions, and
+/// with distinct buffers as arguments, which a corner's copy needs to be a `memcpy` (with the
+/// buffers swapped in place it was a `memmove`, 1.3 KB of builtins otherwise unlinked).
+#[inline(never)]
+fn clip_plane<const N: usize>(
+    vp: &Viewport,
+    src: &[ClipVertex<N>],
+    dst: &mut [ClipVertex<N>; MAX_POLY],
+    bit: u8,
+    screen: bool,
+) -> usize {
+    let cut = |a: &ClipVertex<N>, c: &ClipVertex<N>, da: i64, dc: i64| {
+        let v = lerp(a, c, da, dc);
+        if screen {
+            screen_lerp(a, c, da, dc, v)
+        } else {
+            v
+        }
+    };
+    // A convex polygon gains at most one corner per plane: `m` stays within MAX_POLY
+    // (3 + the planes so far), and `get_mut` drops nothing in practice.
+    let mut m = 0;
+    let mut put = |v: ClipVertex<N>| {
+        if let Some(slot) = dst.get_mut(m) {
+            *slot = v;
+            m += 1;
+        }
+    };
+    let n = src.len();
+    for (i, p) in src.iter().enumerate() {
+        let q = &src[if i + 1 == n { 0 } else { i + 1 }];
+        let (dp, dq) = (vp.distance(&p.clip, bit), vp.distance(&q.clip, bit));
+        if dp >= 0 {
+            put(*p);
+            if dq < 0 {
+                put(cut(p, q, dp, dq));
+            }
+        } else if dq >= 0 {
+            put(cut(q, p, dq, dp));
+        }
+    }
+    m
 }
 
 #[cfg(test)]
@@ -641,8 +685,8 @@ mod tests {
         };
         let tri = [a, b, a];
         let cut = |linear: bool| {
-            let mut out = heapless::Vec::new();
-            clip_polygon(&vp, tri, GUARD_RIGHT, linear, &mut out);
+            let mut bufs = clip_buffers();
+            let out = clip_polygon(&vp, tri, GUARD_RIGHT, linear, &mut bufs);
             let v = *out.iter().find(|v| v.clip != a.clip).expect("a crossing");
             (v, vp.project(&v).expect("in front"))
         };
@@ -668,8 +712,8 @@ mod tests {
             attrs: [1 << 20],
         };
         for linear in [true, false] {
-            let mut out = heapless::Vec::new();
-            clip_polygon(&vp, [a, c, a], NEAR, linear, &mut out);
+            let mut bufs = clip_buffers();
+            let out = clip_polygon(&vp, [a, c, a], NEAR, linear, &mut bufs);
             let v = out.iter().find(|v| v.clip != a.clip).expect("a crossing");
             // z + w: 3 at a, −2 at c: t = 3/5.
             assert!((v.attrs[0] - (3 << 20) / 5).abs() <= 1, "{v:?}");

@@ -15,7 +15,9 @@ pub use bands::{
     ActiveTriangle, BandWalker, Frame, FrameVertex, GouraudVertex, GouraudVertexNoDepth,
 };
 
-use crate::clip::{clip_polygon, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES, MAX_POLY};
+use crate::clip::{
+    clip_buffers, clip_polygon, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES, MAX_POLY,
+};
 use crate::geometry::Mesh;
 use crate::light::Lighting;
 use crate::math::{row_point, Vec3, SLOW_MUL64, V3};
@@ -463,11 +465,14 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         self.config.flat_normal().unwrap_or(self.flat_normal)
     }
 
-    /// The lighting at a point through the path the configuration links.
+    /// The lighting at a point through the path the configuration links. Flat shading's one
+    /// call per triangle takes the directional path inline: a firmware's lighting prepared at
+    /// build time (a `static`) then folds into it, and an out-of-line copy keeps every
+    /// light-count and specular case (flat probe −80 B).
     #[inline(always)]
     fn shade_point(&self, p: V3, n: V3) -> [u32; 3] {
         if self.config.directional_only() {
-            self.lighting.shade_unit_directional(n)
+            self.lighting.shade_directional(n)
         } else {
             self.lighting.shade_unit(p, n)
         }
@@ -494,7 +499,14 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     /// Sets the model-view matrix (and derives the normal matrix from it).
     pub fn set_modelview(&mut self, m: Mat4) {
         self.modelview = m;
-        self.normals = m.normal_matrix();
+        // A configuration fixed to flat shading with face normals never reads a vertex normal
+        // (see `Renderer::vertex`): it links no normal matrix (the flat probe 420 bytes less).
+        // Only the configuration's own answers decide: a run-time mode may change later.
+        let face_only = self.config.shading() == Shading::Flat
+            && self.config.flat_normal() == Some(FlatNormal::Face);
+        if !face_only {
+            self.normals = m.normal_matrix();
+        }
     }
 
     /// The model-view matrix.
@@ -929,18 +941,17 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             clip: clips[k],
             attrs: attrs[k],
         });
-        let mut poly = heapless::Vec::<ClipVertex<N>, MAX_POLY>::new();
+        let mut bufs = clip_buffers();
         let linear = self.config.interpolation() == Interpolation::Linear;
-        clip_polygon(&self.viewport, tri, codes & CLIP_PLANES, linear, &mut poly);
-        let mut s = heapless::Vec::<ScreenVertex<N>, MAX_POLY>::new();
-        for v in &poly {
+        let poly = clip_polygon(&self.viewport, tri, codes & CLIP_PLANES, linear, &mut bufs);
+        let mut s = [ScreenVertex::<N>::default(); MAX_POLY];
+        for (s, v) in s.iter_mut().zip(poly) {
             match self.viewport.project(v) {
-                Some(p) => {
-                    let _ = s.push(p);
-                }
+                Some(p) => *s = p,
                 None => return (0, 0),
             }
         }
+        let s = &s[..poly.len()];
         if s.len() < 3 {
             return (0, 0);
         }
