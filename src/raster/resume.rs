@@ -3,21 +3,25 @@
 //! where it stopped.
 //!
 //! The pieces draw exactly the pixels of [`super::triangle`]: the edges are the same integer
-//! walkers stepped over the same rows, and the attribute tracks are stepped in the same wrapping
-//! arithmetic, which is exact modulo 2³² from whichever row it starts (see
-//! [`super::plane::Track`]). Screen-linear interpolation only: a perspective stepper holds
-//! planes, too large to carry from band to band.
+//! walkers stepped over the same rows, and each piece hands its rows, a batch at a time, to the
+//! span writers of the whole-frame walk ([`super::walk`]) with the same planes' low words
+//! ([`Wrap`]): a span's values come from its row and column, not from values stepped from band
+//! to band, so a piece resumes with nothing but its edges. Screen-linear interpolation only: a
+//! perspective stepper holds more than planes, too much to carry from band to band.
 
-use super::plane::{Plane, Stepper, Track};
+use super::plane::{Plane, Wrap};
 use super::setup::{setup_in_with, Edge, Setup};
-use super::span::span;
+use super::walk::{Direct, Each, Memory, SpanSink, Spans};
 use super::{RasterCfg, Shade};
 use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Target};
 
+/// Rows per batch of a piece, as the whole-frame walk's (S1's triangles span about 18 rows,
+/// and a band of 8 rows takes at most 8 of them).
+const BATCH: usize = 16;
+
 /// A set-up triangle between two rows of its walk: its edges, how to make the edge its lower
-/// half starts with, and its depth and `N` attribute values at the start of the row last
-/// walked.
+/// half starts with, and its depth and `N` attribute planes.
 ///
 /// What a band walker carries for every triangle that continues into the next band, so it is
 /// kept small: rows in 16 bits (a viewport has at most 16 384), flags in a byte, and the
@@ -25,8 +29,6 @@ use crate::target::{DepthBuffer, Target};
 /// (the same call with the same values as [`setup_in`]'s, so the same edge).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Walk<const N: usize> {
-    /// The start of the row last walked.
-    prev: i32,
     /// The next row to walk.
     py: u16,
     /// The first row of the lower half.
@@ -38,13 +40,10 @@ pub(crate) struct Walk<const N: usize> {
     /// right one); in bits [`LOWER_SHIFT`].. where that edge runs from: set-up corner
     /// `i` (0 to 2) to the next, and [`SWAPPED`]: set-up swapped the input's corners 1 and 2.
     has: u8,
-    /// Whether the tracks stand at row `py` already (the first row, set up by
-    /// [`setup_walk`]). A `bool` also gives the walker's enum its tag for free.
-    fresh: bool,
     l: Edge,
     r: Edge,
-    zt: Track,
-    t: [Track; N],
+    z: Wrap,
+    a: [Wrap; N],
 }
 
 const LEFT: u8 = 1;
@@ -107,43 +106,33 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
         | lower_has
         | lower_i << LOWER_SHIFT
         | if order[1] == 2 { SWAPPED } else { 0 };
-    w.fresh = true;
     w.l = ul.unwrap_or_default();
     w.r = ur.unwrap_or_default();
     if w.py == w.mid {
         // The walk starts in the lower half: its edge is the one set up here.
         w.install(ll.or(lr));
     }
-    // The first row's values from the planes, as `rows_loop` takes them; the planes are not
-    // kept.
-    let lo = if w.has & LEFT != 0 { w.l.q.max(0) } else { 0 };
-    let y = i32::from(w.py);
-    w.zt = Track::new(&zplane);
-    w.zt.row(&zplane, lo, y, 0, true);
-    // The planes' low words are all a track steps: the 32-bit set-up's, where it applies.
-    for (k, t) in w.t.iter_mut().enumerate() {
+    // The planes' low words are all the span writers read: the 32-bit set-up's, where it
+    // applies (the same low words as the whole frame's `Plane::new_wrap`).
+    w.z = zplane.wrap();
+    for (k, t) in w.a.iter_mut().enumerate() {
         let a = order.map(|i| v[i].attrs[k]);
-        let plane = Plane::from(Plane::new_wrap32(p, a, &recip, cfg.sub_bits()));
-        *t = Track::new(&plane);
-        t.row(&plane, lo, y, 0, true);
+        *t = Plane::new_wrap32(p, a, &recip, cfg.sub_bits());
     }
-    w.prev = lo;
     true
 }
 
 impl<const N: usize> Default for Walk<N> {
     fn default() -> Self {
         Walk {
-            prev: 0,
             py: 0,
             mid: 0,
             hi: 0,
             has: 0,
-            fresh: false,
             l: Edge::default(),
             r: Edge::default(),
-            zt: Track::default(),
-            t: [Track::default(); N],
+            z: Wrap::default(),
+            a: [Wrap::default(); N],
         }
     }
 }
@@ -204,96 +193,126 @@ impl<const N: usize> Walk<N> {
         shade: &S,
         corners: &impl Fn() -> Option<[(i32, i32); 3]>,
     ) -> bool {
-        let stop = rows.1.min(i32::from(self.hi));
-        let mut st = Tracks {
-            t: self.t,
-            a: [0; N],
-        };
-        let mut py = i32::from(self.py);
-        let (mid, hi) = (i32::from(self.mid), i32::from(self.hi));
-        while py < stop {
-            if self.has & (LEFT | RIGHT) != LEFT | RIGHT {
-                // A half without both edges draws nothing (as in `rows_loop`).
-                py = if py < mid { mid } else { hi };
-                if py == mid {
-                    self.descend(cfg, corners);
-                }
-                continue;
-            }
-            let (lo, hi) = (self.l.q.max(0), self.r.q.min(width));
-            let y = py;
-            let first = self.fresh;
-            self.fresh = false;
-            let dx = lo.wrapping_sub(self.prev);
-            // Without the depth test the spans read no depth: its track is not stepped.
-            if !first && cfg.depth_test() {
-                self.zt.row(&Plane::default(), lo, y, dx, false);
-            }
-            st.row(lo, y, dx, first);
-            self.prev = lo;
-            if lo < hi && y >= rows.0 {
-                st.begin_span(hi - lo);
-                span(
-                    cfg,
-                    y as u16,
-                    lo as u16,
-                    hi as u16,
-                    self.zt.row,
-                    self.zt.gx,
-                    &mut st,
-                    target,
-                    depth,
+        // The whole frame's span writers (see `super::triangle`).
+        let depth_test = cfg.depth_test();
+        if T::HAS_MEMORY {
+            let tw = target.width();
+            let c0 = i32::from(target.rows().start);
+            if let Some(color) = target.pixels_mut() {
+                let d0 = i32::from(depth.rows().start);
+                let (zs, dw) = if depth_test {
+                    depth.rows_mut()
+                } else {
+                    (&mut [][..], 0)
+                };
+                let mut sink = Direct {
+                    mem: Memory {
+                        color,
+                        cw: usize::from(tw),
+                        c0,
+                        depth: zs,
+                        dw,
+                        d0,
+                    },
+                    depth_test,
                     shade,
-                );
+                };
+                return self.walk_into(cfg, rows, width, &mut sink, corners);
             }
-            self.l.step();
-            self.r.step();
-            py += 1;
-            if py == mid {
+        }
+        let mut sink = Each {
+            cfg,
+            target,
+            depth,
+            shade,
+        };
+        self.walk_into(cfg, rows, width, &mut sink, corners)
+    }
+
+    /// [`Walk::walk`] into a span writer: the rows drawn go to `sink` in batches of up to
+    /// [`BATCH`] rows, as the whole frame's walk hands them over.
+    #[inline(always)]
+    fn walk_into<R: RasterCfg, K: SpanSink<N>>(
+        &mut self,
+        cfg: &R,
+        rows: (i32, i32),
+        width: i32,
+        sink: &mut K,
+        corners: &impl Fn() -> Option<[(i32, i32); 3]>,
+    ) -> bool {
+        let (mid, hi) = (i32::from(self.mid), i32::from(self.hi));
+        let stop = rows.1.min(hi);
+        let mut py = i32::from(self.py);
+        let mut buf = [0u32; BATCH];
+        let mut n = 0usize;
+        let mut y0 = py;
+        while py < stop {
+            let end = if py < mid { mid.min(stop) } else { stop };
+            if self.has & (LEFT | RIGHT) != LEFT | RIGHT {
+                // A half without both edges draws nothing (as in `rows_loop`): the rows of a
+                // batch stay consecutive, so it goes out before the walk jumps.
+                self.flush(&buf, n, y0, sink);
+                n = 0;
+                py = if py < mid { mid } else { hi };
+            } else {
+                // Rows above the ones drawn: only stepped.
+                let (mut l, mut r) = (self.l, self.r);
+                while py < end.min(rows.0) {
+                    l.step();
+                    r.step();
+                    py += 1;
+                }
+                if n == 0 {
+                    y0 = py;
+                }
+                while py < end {
+                    // Rows up to the batch's end, in a loop of their own (as in
+                    // `walk_linear`): no index to check per row.
+                    let k = ((end - py) as usize).min(BATCH - n);
+                    let Some(batch) = buf.get_mut(n..n + k) else {
+                        break;
+                    };
+                    for b in batch {
+                        let (lo, hi) = (l.q.max(0), r.q.min(width));
+                        // Both within `0..=width`, which is a u16, when the span has a pixel.
+                        *b = if lo < hi {
+                            lo as u32 | (hi as u32) << 16
+                        } else {
+                            0
+                        };
+                        l.step();
+                        r.step();
+                    }
+                    n += k;
+                    py += k as i32;
+                    if n == BATCH {
+                        self.flush(&buf, n, y0, sink);
+                        y0 += BATCH as i32;
+                        n = 0;
+                    }
+                }
+                (self.l, self.r) = (l, r);
+            }
+            if py == mid && py < hi {
                 self.descend(cfg, corners);
             }
         }
+        self.flush(&buf, n, y0, sink);
         // Rows of the walk fit 16 bits (set-up checked `hi`), and `py` stops at `hi`.
         self.py = py as u16;
-        self.t = st.t;
         py >= hi
     }
-}
 
-/// The attribute tracks of a [`Walk`] as a screen-linear stepper (what `Linear` is for
-/// planes): a row step is the track's own, the first row's values are already in place.
-struct Tracks<const N: usize> {
-    t: [Track; N],
-    a: [i32; N],
-}
-
-impl<const N: usize> Stepper<N> for Tracks<N> {
+    /// The first `n` rows of `buf`, from row `y0`, to `sink` (if any).
     #[inline(always)]
-    fn row(&mut self, x: i32, y: i32, dx: i32, first: bool) {
-        if !first {
-            for t in self.t.iter_mut() {
-                t.row(&Plane::default(), x, y, dx, false);
-            }
+    fn flush<K: SpanSink<N>>(&self, buf: &[u32; BATCH], n: usize, y0: i32, sink: &mut K) {
+        if let Some(spans) = buf.get(..n).filter(|s| !s.is_empty()) {
+            sink.spans(&Spans {
+                y0,
+                spans,
+                z: self.z,
+                a: &self.a,
+            });
         }
-    }
-    #[inline(always)]
-    fn begin_span(&mut self, _len: i32) {
-        for k in 0..N {
-            self.a[k] = self.t[k].row;
-        }
-    }
-    #[inline(always)]
-    fn current(&self) -> &[i32; N] {
-        &self.a
-    }
-    #[inline(always)]
-    fn step(&mut self) {
-        for k in 0..N {
-            self.a[k] = self.a[k].wrapping_add(self.t[k].gx);
-        }
-    }
-    #[inline(always)]
-    fn linear_step(&self) -> Option<[i32; N]> {
-        Some(self.t.map(|t| t.gx))
     }
 }
