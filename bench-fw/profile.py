@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Instruction profile of one whole-frame scene from a QEMU execution trace.
+"""Instruction profile of one scene from a QEMU execution trace.
 
-Usage: profile.py ELF TRACE [TOP]
+Usage: profile.py ELF TRACE [TOP] [--bands N]
 
 ELF is the firmware built with `--features profile` (every clock read first calls
 `bench_mark`); TRACE is QEMU's log of `-d in_asm,exec,nochain` for a run of one scene (S1, S2 or
@@ -11,6 +11,10 @@ blocks), so each instruction address gets an exact execution count. The calls to
 cut the trace into the timed regions (prepare, clear, vertex, raster); addresses are
 attributed to the innermost (possibly inlined) function and source line with
 `llvm-symbolizer --inlining` (the release profile keeps line tables).
+
+`--bands N`: the scene is drawn from a prepared frame in N bands (S1-bands: 4, S1-band8 and
+S1-band8-nodepth: 30); its clear and raster regions are summed over the bands, and "vertex" is
+`prepare_frame` (vertex stage, culling, binning).
 """
 import bisect
 import collections
@@ -167,11 +171,31 @@ def report(title, counter, sym, top):
             print(f"    {n:10d} {100.0 * n / total:5.1f}%  {k}")
 
 
+def band_regions(regions, bands):
+    """The timed regions of a banded run (see microshade_bench::banded): overhead a, b,
+    prepare t0, t1, setup t0, t1, vertex t0, t1, then per band clear t0, raster t1, end t2,
+    and no clock read after the last band's end. Region i starts at mark i."""
+    if len(regions) < 3 * bands + 9:
+        sys.exit(f"only {len(regions) - 1} clock reads in the trace: run one banded scene")
+    named = {"prepare": regions[-3 * bands - 6], "clear": collections.Counter(),
+             "vertex": regions[-3 * bands - 2], "raster": collections.Counter()}
+    for k in range(1, bands + 1):
+        named["clear"].update(regions[-3 * k])
+        named["raster"].update(regions[-3 * k + 1])
+    return named
+
+
 def main():
-    if len(sys.argv) < 3:
+    args = sys.argv[1:]
+    bands = 0
+    if "--bands" in args:
+        i = args.index("--bands")
+        bands = int(args[i + 1])
+        del args[i:i + 2]
+    if len(args) < 2:
         sys.exit(__doc__)
-    elf, trace = sys.argv[1], sys.argv[2]
-    top = int(sys.argv[3]) if len(sys.argv) > 3 else 12
+    elf, trace = args[0], args[1]
+    top = int(args[2]) if len(args) > 2 else 12
     # Library sources: the microshade checkout this script sits in.
     src_marker = os.path.dirname(os.path.dirname(os.path.abspath(__file__))) + "/src/"
     mark = symbol_address(elf, "bench_mark")
@@ -179,10 +203,13 @@ def main():
     # The last ten marks of a whole-frame run: overhead a, b, prepare t0, t1, setup t0, t1,
     # clear t0, vertex t1, raster t2, end t3 (see microshade_bench::run). Region i starts at
     # mark i, so regions[-1] is what follows the end mark.
-    if len(regions) < 11:
+    if bands:
+        named = band_regions(regions, bands)
+    elif len(regions) < 11:
         sys.exit(f"only {len(regions) - 1} clock reads in the trace: run one whole-frame scene")
-    named = {"prepare": regions[-8], "clear": regions[-4], "vertex": regions[-3],
-             "raster": regions[-2]}
+    else:
+        named = {"prepare": regions[-8], "clear": regions[-4], "vertex": regions[-3],
+                 "raster": regions[-2]}
     addrs = set()
     for c in named.values():
         addrs.update(c)

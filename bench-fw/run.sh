@@ -8,9 +8,10 @@
 #                     differs from the host's, a counter does not calibrate, a run fails, or S1
 #                     falls below its agreement with Mesa's image (report.py; its self-test
 #                     runs first)
-#   run.sh --profile [S1|S2|S3]
+#   run.sh --profile [S1|S2|S3|S1-bands|S1-band8|S1-band8-nodepth]
 #                     instruction profile of one scene per target from a QEMU execution trace
-#                     (firmware built with --features profile; see profile.py)
+#                     (firmware built with --features profile; see profile.py; a banded
+#                     scene's clear and raster summed over its bands)
 #
 # Every run also writes the results as tab-separated values (one line per scene and target,
 # host included) to target/results.tsv, or to BENCH_RESULTS, everything the tables show as JSON
@@ -39,10 +40,16 @@ case "${1:-}" in
   "") ;;
   --check) mode=check ;;
   --profile) mode=profile; scene=${2:-S1} ;;
-  -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
-  *) echo "usage: $0 [--check | --profile [S1|S2|S3]]" >&2; exit 2 ;;
+  -h|--help) sed -n '2,29p' "$0"; exit 0 ;;
+  *) echo "usage: $0 [--check | --profile [S1|S2|S3|S1-bands|S1-band8|S1-band8-nodepth]]" >&2; exit 2 ;;
 esac
-case "$scene" in S1|S2|S3) ;; *) echo "profile: whole-frame scenes only (S1, S2, S3)" >&2; exit 2 ;; esac
+# Bands of a prepared-frame scene (bench-fw/src/lib.rs: 240 rows in 60 or 8), for profile.py.
+case "$scene" in
+  S1|S2|S3) bands=0 ;;
+  S1-bands) bands=4 ;;
+  S1-band8|S1-band8-nodepth) bands=30 ;;
+  *) echo "profile: S1, S2, S3, S1-bands, S1-band8 or S1-band8-nodepth" >&2; exit 2 ;;
+esac
 
 timeout_s=${BENCH_TIMEOUT:-120}
 variants=${BENCH_VARIANTS:-1}
@@ -147,7 +154,7 @@ if [ "$mode" = profile ]; then
     echo
     echo "=== $scene on $t"
     run_qemu "$t" "$elf" -icount shift=6 -d in_asm,exec,nochain -D "$trace" | grep -v '^#' || true
-    python3 profile.py "$elf" "$trace" "${PROFILE_TOP:-10}"
+    python3 profile.py "$elf" "$trace" "${PROFILE_TOP:-10}" --bands "$bands"
     rm -f "$trace"
   done
   exit 0
