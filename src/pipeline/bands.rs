@@ -24,6 +24,7 @@ use super::shading::gouraud_vertices;
 use super::{area2, CachedVertex, DrawStats, Interpolation, RenderError, Renderer, Shading};
 use crate::clip::{ScreenVertex, CLIP_PLANES};
 use crate::geometry::Mesh;
+use crate::math::{ARMV6M, SLOW_MUL64};
 use crate::raster::{setup_walk, Flat, Gouraud, Walk};
 use crate::target::{DepthBuffer, Target};
 use crate::transform::VertexPlan;
@@ -307,6 +308,53 @@ impl<V> Frame<'_, V> {
     }
 }
 
+/// [`area2`], in 32 bits where 64-bit products are library calls and every corner lies in
+/// `[0, 2^15)` (as the whole frame's culling takes it): the differences lie in
+/// `(−2^15, 2^15)`, each product in `(−2^30, 2^30)`, their difference in `i32` (measured on
+/// the M0: two calls of 37 instructions a triangle, some 70 000 for S1's 960).
+#[inline(always)]
+fn area(a: (i32, i32), b: (i32, i32), c: (i32, i32)) -> i64 {
+    if SLOW_MUL64 && ((a.0 | a.1 | b.0 | b.1 | c.0 | c.1) as u32) < 1 << 15 {
+        let (d1x, d1y) = (b.0 - a.0, c.1 - a.1);
+        let (d2x, d2y) = (c.0 - a.0, b.1 - a.1);
+        return i64::from(d1x * d1y - d2x * d2y);
+    }
+    area2(a, b, c)
+}
+
+/// The band of a row, `row / rows`, by a multiplication where division is a library call
+/// (ARMv6-M: some 90 instructions, twice per visible triangle).
+#[derive(Clone, Copy)]
+struct BandOf {
+    rows: u16,
+    /// `⌈2^18 / rows⌉`.
+    recip: u32,
+}
+
+impl BandOf {
+    fn new(rows: u16) -> BandOf {
+        let d = u32::from(rows.max(1));
+        BandOf {
+            rows,
+            recip: ((1 << 18) + d - 1) / d,
+        }
+    }
+
+    /// The band of row `row` (0 for a row above the image).
+    #[inline(always)]
+    fn of(&self, row: i32) -> u16 {
+        let (r, d) = (row.max(0) as u32, u32::from(self.rows.max(1)));
+        if !ARMV6M || r >= 1 << 14 {
+            return (r / d) as u16;
+        }
+        // `recip = (2^18 + e) / d` with `0 ≤ e < d`, so `r · recip / 2^18` exceeds `r / d` by
+        // less than `r / 2^18 < 1/16` (and `r · recip < 2^32`): the estimate is the quotient
+        // or one more.
+        let q = (r * self.recip) >> 18;
+        (if q * d > r { q - 1 } else { q }) as u16
+    }
+}
+
 /// One triangle carried from band to band by a [`BandWalker`].
 #[derive(Clone, Copy, Debug)]
 pub struct ActiveTriangle {
@@ -407,13 +455,18 @@ impl<'s> BandWalker<'s> {
     }
 }
 
+/// Rows per batch of spans handed to the span writers, as the whole frame's walk (S1's
+/// triangles span about 18 rows; a band of 8 rows takes at most 8 of a triangle's).
+const BATCH: usize = 16;
+
 /// Where a band's pass draws: the target, the depth (`None`: the pass only steps) and the
-/// rows drawn.
+/// rows drawn, and the room for a batch of a triangle's rows.
 struct Out<'a, 'd, T> {
     target: &'a mut T,
     depth: &'a mut DepthBuffer<'d>,
     width: i32,
     draw: bool,
+    batch: [u32; BATCH],
 }
 
 impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
@@ -455,6 +508,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         starts.fill(0);
         let mut stats = DrawStats::default();
         let mut count = 0usize;
+        let band_rows = BandOf::new(band_rows);
         for (t, tri) in mesh.triangles().iter().enumerate() {
             stats.triangles += 1;
             let Some((band, back)) = self.classify(cache, *tri, band_rows, &mut stats) else {
@@ -517,7 +571,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             verts,
             bins: &bins[..count + nb],
             bands,
-            band_rows,
+            band_rows: band_rows.rows,
             height,
             stats,
         })
@@ -584,7 +638,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         &self,
         verts: &[V],
         tri: [u16; 3],
-        band_rows: u16,
+        band_rows: BandOf,
         stats: &mut DrawStats,
     ) -> Option<(u16, bool)> {
         let corner = |i: u16| verts.get(usize::from(i)).map(|v| v.corner());
@@ -597,7 +651,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             stats.rasterized += 1;
             return Some((0, false));
         };
-        let Some(back) = self.facing(area2(a, b, c)) else {
+        let Some(back) = self.facing(area(a, b, c)) else {
             stats.culled += 1;
             return None;
         };
@@ -610,17 +664,15 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             return None;
         }
         stats.rasterized += 1;
-        Some(((lo / i32::from(band_rows)) as u16, back))
+        Some((band_rows.of(lo), back))
     }
 
     /// The band of a binned triangle (as [`Renderer::classify`] found it).
     #[inline(always)]
-    fn band_of<V: FrameVertex>(&self, verts: &[V], tri: [u16; 3], band_rows: u16) -> u16 {
+    fn band_of<V: FrameVertex>(&self, verts: &[V], tri: [u16; 3], band_rows: BandOf) -> u16 {
         let corner = |i: u16| verts.get(usize::from(i)).and_then(|v| v.corner());
         match (corner(tri[0]), corner(tri[1]), corner(tri[2])) {
-            (Some(a), Some(b), Some(c)) => {
-                (self.row_span(a, b, c).0.max(0) / i32::from(band_rows)) as u16
-            }
+            (Some(a), Some(b), Some(c)) => band_rows.of(self.row_span(a, b, c).0),
             _ => 0,
         }
     }
@@ -674,6 +726,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             depth,
             width,
             draw: false,
+            batch: [0; BATCH],
         };
         for b in walker.next_band..=band {
             out.draw = b == band;
@@ -867,6 +920,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                 out.depth,
                 &Gouraud,
                 &corners,
+                &mut out.batch,
             ),
             Kind::Flat(walk, lv) => {
                 let sh = Flat(lv.map(u32::from));
@@ -878,6 +932,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                     out.depth,
                     &sh,
                     &corners,
+                    &mut out.batch,
                 )
             }
             Kind::Redo { end, clip } => {

@@ -16,10 +16,6 @@ use super::{RasterCfg, Shade};
 use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Target};
 
-/// Rows per batch of a piece, as the whole-frame walk's (S1's triangles span about 18 rows,
-/// and a band of 8 rows takes at most 8 of them).
-const BATCH: usize = 16;
-
 /// A set-up triangle between two rows of its walk: its edges, how to make the edge its lower
 /// half starts with, and its depth and `N` attribute planes.
 ///
@@ -179,11 +175,12 @@ impl<const N: usize> Walk<N> {
     /// Walks the rows from where the walk stands to `rows.1` (or the triangle's end), drawing
     /// the spans of rows from `rows.0` on into `target` and `depth` (rows before it are only
     /// stepped). `width`: the image's; `corners`: the triangle's input corners, asked for if
-    /// the walk reaches its lower half (`None` leaves that half undrawn). Returns whether the
-    /// triangle is done.
+    /// the walk reaches its lower half (`None` leaves that half undrawn); `buf`: room for a
+    /// batch of `B` rows, the caller's, so that it is not cleared for every piece (48
+    /// instructions a piece on the M0). Returns whether the triangle is done.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    pub(crate) fn walk<R: RasterCfg, T: Target, S: Shade<N, T::Pixel>>(
+    pub(crate) fn walk<R: RasterCfg, T: Target, S: Shade<N, T::Pixel>, const B: usize>(
         &mut self,
         cfg: &R,
         rows: (i32, i32),
@@ -192,6 +189,7 @@ impl<const N: usize> Walk<N> {
         depth: &mut DepthBuffer,
         shade: &S,
         corners: &impl Fn() -> Option<[(i32, i32); 3]>,
+        buf: &mut [u32; B],
     ) -> bool {
         // The whole frame's span writers (see `super::triangle`).
         let depth_test = cfg.depth_test();
@@ -217,7 +215,7 @@ impl<const N: usize> Walk<N> {
                     depth_test,
                     shade,
                 };
-                return self.walk_into(cfg, rows, width, &mut sink, corners);
+                return self.walk_into(cfg, rows, width, &mut sink, corners, buf);
             }
         }
         let mut sink = Each {
@@ -226,24 +224,25 @@ impl<const N: usize> Walk<N> {
             depth,
             shade,
         };
-        self.walk_into(cfg, rows, width, &mut sink, corners)
+        self.walk_into(cfg, rows, width, &mut sink, corners, buf)
     }
 
     /// [`Walk::walk`] into a span writer: the rows drawn go to `sink` in batches of up to
-    /// [`BATCH`] rows, as the whole frame's walk hands them over.
+    /// `B` rows, as the whole frame's walk hands them over.
     #[inline(always)]
-    fn walk_into<R: RasterCfg, K: SpanSink<N>>(
+    fn walk_into<R: RasterCfg, K: SpanSink<N>, const B: usize>(
         &mut self,
         cfg: &R,
         rows: (i32, i32),
         width: i32,
         sink: &mut K,
         corners: &impl Fn() -> Option<[(i32, i32); 3]>,
+        buf: &mut [u32; B],
     ) -> bool {
+        const { assert!(B > 0, "a batch holds a row at least") };
         let (mid, hi) = (i32::from(self.mid), i32::from(self.hi));
         let stop = rows.1.min(hi);
         let mut py = i32::from(self.py);
-        let mut buf = [0u32; BATCH];
         let mut n = 0usize;
         let mut y0 = py;
         while py < stop {
@@ -251,12 +250,14 @@ impl<const N: usize> Walk<N> {
             if self.has & (LEFT | RIGHT) != LEFT | RIGHT {
                 // A half without both edges draws nothing (as in `rows_loop`): the rows of a
                 // batch stay consecutive, so it goes out before the walk jumps.
-                self.flush(&buf, n, y0, sink);
+                flush(sink, buf, n, y0, &self.z, &self.a);
                 n = 0;
                 py = if py < mid { mid } else { hi };
             } else {
+                // The edges stepped where they lie: on the M0, copied out and back, they
+                // went through memory anyway, as two calls of `memcpy` a piece.
+                let (l, r) = (&mut self.l, &mut self.r);
                 // Rows above the ones drawn: only stepped.
-                let (mut l, mut r) = (self.l, self.r);
                 while py < end.min(rows.0) {
                     l.step();
                     r.step();
@@ -268,7 +269,7 @@ impl<const N: usize> Walk<N> {
                 while py < end {
                     // Rows up to the batch's end, in a loop of their own (as in
                     // `walk_linear`): no index to check per row.
-                    let k = ((end - py) as usize).min(BATCH - n);
+                    let k = ((end - py) as usize).min(B - n);
                     let Some(batch) = buf.get_mut(n..n + k) else {
                         break;
                     };
@@ -285,34 +286,41 @@ impl<const N: usize> Walk<N> {
                     }
                     n += k;
                     py += k as i32;
-                    if n == BATCH {
-                        self.flush(&buf, n, y0, sink);
-                        y0 += BATCH as i32;
+                    if n == B {
+                        flush(sink, buf, n, y0, &self.z, &self.a);
+                        y0 += B as i32;
                         n = 0;
                     }
                 }
-                (self.l, self.r) = (l, r);
             }
             if py == mid && py < hi {
                 self.descend(cfg, corners);
             }
         }
-        self.flush(&buf, n, y0, sink);
+        flush(sink, buf, n, y0, &self.z, &self.a);
         // Rows of the walk fit 16 bits (set-up checked `hi`), and `py` stops at `hi`.
         self.py = py as u16;
         py >= hi
     }
+}
 
-    /// The first `n` rows of `buf`, from row `y0`, to `sink` (if any).
-    #[inline(always)]
-    fn flush<K: SpanSink<N>>(&self, buf: &[u32; BATCH], n: usize, y0: i32, sink: &mut K) {
-        if let Some(spans) = buf.get(..n).filter(|s| !s.is_empty()) {
-            sink.spans(&Spans {
-                y0,
-                spans,
-                z: self.z,
-                a: &self.a,
-            });
-        }
+/// The first `n` rows of `buf`, from row `y0`, with the planes `z` and `a`, to `sink` (if
+/// any).
+#[inline(always)]
+fn flush<K: SpanSink<N>, const N: usize, const B: usize>(
+    sink: &mut K,
+    buf: &[u32; B],
+    n: usize,
+    y0: i32,
+    z: &Wrap,
+    a: &[Wrap; N],
+) {
+    if let Some(spans) = buf.get(..n).filter(|s| !s.is_empty()) {
+        sink.spans(&Spans {
+            y0,
+            spans,
+            z: *z,
+            a,
+        });
     }
 }
