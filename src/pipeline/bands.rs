@@ -336,7 +336,7 @@ impl BandOf {
         let d = u32::from(rows.max(1));
         BandOf {
             rows,
-            recip: ((1 << 18) + d - 1) / d,
+            recip: (1u32 << 18).div_ceil(d),
         }
     }
 
@@ -455,18 +455,21 @@ impl<'s> BandWalker<'s> {
     }
 }
 
-/// Rows per batch of spans handed to the span writers, as the whole frame's walk (S1's
-/// triangles span about 18 rows; a band of 8 rows takes at most 8 of a triangle's).
-const BATCH: usize = 16;
+/// Rows per batch of spans handed to the span writers: a band of 8 rows takes at most 8 of a
+/// triangle's. The batch is cleared per piece, so it is small: 16 rows took a `memclr` call
+/// a piece on the M0 (48 instructions). It is the piece's, not the band pass's: in the pass
+/// it lies under the set-up's frame, where the 16 KiB firmware's stack peaks (16 rows there
+/// raised the microbit's peak stack from 3 752 bytes to 3 784; bands of 60 rows then took
+/// 1.2–2 % fewer instructions).
+const BATCH: usize = 8;
 
 /// Where a band's pass draws: the target, the depth (`None`: the pass only steps) and the
-/// rows drawn, and the room for a batch of a triangle's rows.
+/// rows drawn.
 struct Out<'a, 'd, T> {
     target: &'a mut T,
     depth: &'a mut DepthBuffer<'d>,
     width: i32,
     draw: bool,
-    batch: [u32; BATCH],
 }
 
 impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
@@ -726,7 +729,6 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             depth,
             width,
             draw: false,
-            batch: [0; BATCH],
         };
         for b in walker.next_band..=band {
             out.draw = b == band;
@@ -911,6 +913,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             let c = |i: u16| frame.verts.get(usize::from(i))?.corner();
             Some([c(tri[0])?, c(tri[1])?, c(tri[2])?])
         };
+        let mut batch = [0u32; BATCH];
         match &mut a.kind {
             Kind::Gouraud(walk) => walk.walk(
                 &cfg,
@@ -920,7 +923,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                 out.depth,
                 &Gouraud,
                 &corners,
-                &mut out.batch,
+                &mut batch,
             ),
             Kind::Flat(walk, lv) => {
                 let sh = Flat(lv.map(u32::from));
@@ -932,7 +935,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                     out.depth,
                     &sh,
                     &corners,
-                    &mut out.batch,
+                    &mut batch,
                 )
             }
             Kind::Redo { end, clip } => {
