@@ -105,10 +105,13 @@ fn banded<V: FrameVertex>(
         let mut zb = vec![0u16; e - s];
         let mut depth = DepthBuffer::new(&mut zb, W, rs.clone()).unwrap();
         depth.clear();
-        // Given even without the depth test: a target without memory takes its spans' lengths
-        // from the depth row (without one, `draw_band` gives an empty depth buffer, and such
-        // a target receives nothing: a limit of the per-span writer, not tested here).
-        let d = Some(&mut depth);
+        // Without the depth test, every other band draws with no depth buffer at all (then
+        // `draw_band` gives an empty one, and the spans' lengths cannot come from it).
+        let d = if r.depth_test || b % 2 == 0 {
+            Some(&mut depth)
+        } else {
+            None
+        };
         if display {
             let mut t = Display {
                 rows: rs.clone(),

@@ -88,11 +88,12 @@ pub(super) fn span<
     } else {
         None
     };
-    // Without the depth test a span into memory reads no depth: a band drawn without a
-    // depth buffer passes an empty one.
+    // Without the depth test a span reads no depth: a band drawn without a depth buffer
+    // passes an empty one, and a target without memory then takes the span's length from
+    // `x1`, not from the depth row.
     let zrow = match depth.span_mut(y, x0, x1) {
         Some(z) => z,
-        None if !cfg.depth_test() && row.is_some() => &mut [],
+        None if !cfg.depth_test() => &mut [],
         None => return,
     };
     if let Some(d) = a.linear_step() {
@@ -111,7 +112,7 @@ pub(super) fn span<
                     left: PACK_RUN,
                     shade,
                 };
-                runs(cfg.depth_test(), target, zrow, (z, dz, x0, y), &mut src);
+                runs(cfg.depth_test(), target, zrow, (z, dz, x0, x1, y), &mut src);
             }
             None => {}
         }
@@ -139,7 +140,7 @@ pub(super) fn span<
     }
     if T::SENDS_RUNS {
         let mut src = Stepped { a, shade };
-        runs(cfg.depth_test(), target, zrow, (z, dz, x0, y), &mut src);
+        runs(cfg.depth_test(), target, zrow, (z, dz, x0, x1, y), &mut src);
     }
 }
 
@@ -210,26 +211,35 @@ impl<const N: usize, P: Pixel, S: Shade<N, P>> Values<P> for Packed<'_, N, S> {
     }
 }
 
-/// A span to a target without memory, from depth `z` (stepped by `dz`) at `(x0, y)`: runs of
-/// visible pixels, each sent once.
+/// A span `x0..x1` of row `y` to a target without memory, from depth `z` (stepped by `dz`):
+/// runs of visible pixels, each sent once. With the depth test the span ends where `zrow`
+/// does; without it `zrow` is not read (it may be empty).
 #[inline(always)]
 fn runs<T: Target, V: Values<T::Pixel>>(
     depth_test: bool,
     target: &mut T,
     zrow: &mut [u16],
-    (mut z, dz, x0, y): (i32, i32, u16, u16),
+    (mut z, dz, x0, x1, y): (i32, i32, u16, u16, u16),
     src: &mut V,
 ) {
     let constant = src.constant();
     let mut buf = [T::Pixel::from_levels(0, 0, 0, 0, 0); RUN];
     let mut n = 0usize;
     let mut start = x0;
-    for (x, zd) in (x0..).zip(zrow.iter_mut()) {
-        let zz = depth_of(z);
-        if !depth_test || zz < *zd {
-            if depth_test {
+    let mut zs = zrow.iter_mut();
+    for x in x0..x1 {
+        let visible = if depth_test {
+            let Some(zd) = zs.next() else { break };
+            let zz = depth_of(z);
+            let closer = zz < *zd;
+            if closer {
                 *zd = zz;
             }
+            closer
+        } else {
+            true
+        };
+        if visible {
             if n == 0 {
                 start = x;
             }
@@ -1210,7 +1220,13 @@ mod tests {
                 shade: &Gouraud,
             };
             let mut zrow = [u16::MAX; 4096];
-            runs(false, &mut target, &mut zrow[..n], (0, 0, 0, 0), &mut src);
+            runs(
+                false,
+                &mut target,
+                &mut zrow[..n],
+                (0, 0, 0, n as u16, 0),
+                &mut src,
+            );
             assert!(row[..n] == target.row[..n], "case {case}: {n} pixels");
         }
     }
