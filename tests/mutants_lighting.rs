@@ -6,8 +6,10 @@
 //! One directional light, specular only, infinite viewer, half vector: the reference is
 //! OpenGL's `ks·ls·max(N·H, 0)^n` where `N·L > 0`, else 0, written here from the definition.
 
-use microshade::light::{Facing, Light, LightModel, Lighting, Material, Specular, Viewer};
-use microshade::math::{Rgb, Vec3};
+use microshade::light::{
+    Attenuation, Facing, Light, LightModel, Lighting, Material, Specular, Viewer,
+};
+use microshade::math::{NumError, Rgb, Vec3};
 
 /// A seeded generator (SplitMix64), so that every run samples the same normals.
 struct Rng(u64);
@@ -259,4 +261,50 @@ fn two_directional_lights_follow_the_equation_to_the_q15_step() {
     for (case, mean) in means {
         assert!(mean.abs() <= 0.2, "{case:?}: signed mean {mean:.4} steps");
     }
+}
+
+/// `Attenuation::from_f32` against values worked by hand in 16.16 bits (0.5 = 2¹⁵, 0.25 = 2¹⁴,
+/// 2 = 2¹⁷, 3.75 = 3.75·2¹⁶ = 245 760), and its documented errors: NaN or infinite is
+/// `NotFinite`, negative or 65 536 and above `OutOfRange`.
+#[test]
+fn attenuation_from_f32_takes_each_coefficient() {
+    let a = Attenuation::from_f32(0.5, 0.25, 2.0).expect("in range");
+    let bits = [a.constant, a.linear, a.quadratic].map(|c| c.to_bits());
+    assert_eq!(bits, [1 << 15, 1 << 14, 1 << 17]);
+    let a = Attenuation::from_f32(3.75, 0.0, 1.0).expect("in range");
+    let bits = [a.constant, a.linear, a.quadratic].map(|c| c.to_bits());
+    assert_eq!(bits, [245_760, 0, 1 << 16]);
+    assert_eq!(
+        Attenuation::from_f32(f32::NAN, 0.0, 0.0),
+        Err(NumError::NotFinite)
+    );
+    assert_eq!(
+        Attenuation::from_f32(1.0, f32::INFINITY, 0.0),
+        Err(NumError::NotFinite)
+    );
+    assert_eq!(
+        Attenuation::from_f32(1.0, 0.0, -0.5),
+        Err(NumError::OutOfRange)
+    );
+    assert_eq!(
+        Attenuation::from_f32(65_536.0, 0.0, 0.0),
+        Err(NumError::OutOfRange)
+    );
+}
+
+/// `LightModel::opengl` is OpenGL 1.x's fixed-function default state: light-model ambient
+/// (0.2, 0.2, 0.2), infinite viewer (`LIGHT_MODEL_LOCAL_VIEWER` false), one-sided
+/// (`LIGHT_MODEL_TWO_SIDE` false), Blinn's half vector, attenuation not clamped and spot
+/// cones on every light; 0.2 in Q15 is ⌊0.2·32 768 + ½⌋ = 6 554.
+#[test]
+fn opengl_light_model_is_the_fixed_function_state() {
+    let want = LightModel {
+        global_ambient: Rgb::from_bits(6554, 6554, 6554),
+        viewer: Viewer::Infinite,
+        two_sided: false,
+        specular: Specular::HalfVector,
+        clamp_attenuation: false,
+        spot_on_directional: true,
+    };
+    assert_eq!(LightModel::opengl(), want);
 }
