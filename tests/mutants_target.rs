@@ -59,3 +59,52 @@ fn luma_of_and_rgb888_of_read_the_channels() {
     }
     assert_eq!(rgb888_of(Rgb888::new(201, 37, 142)), [201, 37, 142]);
 }
+
+/// A display whose every other call fails, with the call's number as its error.
+struct Flaky {
+    calls: u32,
+}
+
+impl embedded_graphics::prelude::OriginDimensions for Flaky {
+    fn size(&self) -> embedded_graphics::prelude::Size {
+        embedded_graphics::prelude::Size::new(16, 16)
+    }
+}
+
+impl embedded_graphics::prelude::DrawTarget for Flaky {
+    type Color = Gray8;
+    type Error = u32;
+    fn draw_iter<I>(&mut self, pixels: I) -> Result<(), u32>
+    where
+        I: IntoIterator<Item = embedded_graphics::Pixel<Gray8>>,
+    {
+        pixels.into_iter().for_each(drop);
+        self.calls += 1;
+        if self.calls.is_multiple_of(2) {
+            Err(self.calls)
+        } else {
+            Ok(())
+        }
+    }
+}
+
+/// `DrawTargetSpans` counts every failed call and keeps the first error (its documented
+/// `stats.errors` and `error`): five calls, of which the 2nd and 4th fail.
+#[test]
+fn draw_target_spans_counts_errors_and_keeps_the_first() {
+    use microshade::target::DrawTargetSpans;
+    let mut display = Flaky { calls: 0 };
+    let mut t = DrawTargetSpans::new(&mut display, 16, 0..16);
+    let px = [Gray8::new(7); 3];
+    t.fill_run(0, 0, 4, Gray8::new(1));
+    t.write_run(1, 2, &px);
+    t.fill_run(2, 0, 16, Gray8::new(2));
+    t.write_run(3, 5, &px[..2]);
+    t.fill_run(4, 1, 1, Gray8::new(3));
+    assert_eq!(t.error, Some(2));
+    assert_eq!(t.stats.errors, 2);
+    assert_eq!(
+        (t.stats.solid, t.stats.contiguous, t.stats.pixels),
+        (3, 2, 4 + 3 + 16 + 2 + 1)
+    );
+}
