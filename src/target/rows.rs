@@ -187,4 +187,33 @@ mod tests {
         assert_eq!(Rows::all(0, 600).count(), 600);
         assert_eq!(Rows::all(3, 5).runs().next(), Some(3..8));
     }
+
+    /// Each operation against the set it must make, written out by hand.
+    #[test]
+    fn operations_make_the_sets_they_name() {
+        let mut a = Rows::none(10, 240);
+        a.mark(0);
+        assert!(!a.is_empty() && a.contains(10));
+        let mut b = Rows::none(10, 240);
+        b.mark(7);
+        let u = a.union(&b);
+        let runs: heapless::Vec<Range<u16>, 8> = u.runs().collect();
+        assert_eq!(runs.as_slice(), &[10..11, 17..18]);
+        // Moved with its band: the same local rows, now from row 100.
+        let mut m = u;
+        m.set_start(100);
+        let runs: heapless::Vec<Range<u16>, 8> = m.runs().collect();
+        assert_eq!(runs.as_slice(), &[100..101, 107..108]);
+        assert!(m.contains(107) && !m.contains(17));
+        // Every row is the set of every row marked, and nothing past the buffer: 5 rows, and
+        // 501 rows at two a group (the last group half outside).
+        for h in [5u16, 240, 501] {
+            let mut each = Rows::none(0, h);
+            for y in 0..h {
+                each.mark(y);
+            }
+            assert_eq!(Rows::all(0, h), each, "{h} rows");
+            assert!(!Rows::all(0, h).contains(h), "{h} rows");
+        }
+    }
 }
