@@ -5,9 +5,9 @@
 //! errors.
 
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
-use microshade::geometry::{shapes, Mesh};
-use microshade::light::{Light, LightModel, Lighting, Material};
-use microshade::math::{Rgb, Vec3};
+use microshade::geometry::Mesh;
+use microshade::light::Lighting;
+use microshade::math::Vec3;
 use microshade::pipeline::{
     ActiveTriangle, BandWalker, CachedVertex, Cull, Frame, FrameVertex, GouraudVertex,
     GouraudVertexNoDepth, Interpolation, PhongEval, RenderError, Renderer, Shading,
@@ -15,6 +15,9 @@ use microshade::pipeline::{
 use microshade::target::{DepthBuffer, Framebuffer};
 use microshade::transform::Mat4;
 use microshade_scenes::{renderer, scene, SCENE_NAMES};
+
+mod common;
+use common::{s1_lighting, sphere_32x16};
 
 const BANDS: [u16; 5] = [1, 3, 8, 20, 240];
 const BG: Rgb565 = Rgb565::BLACK;
@@ -90,37 +93,6 @@ fn first_difference(a: &[Rgb565], b: &[Rgb565], w: u16) -> Option<(usize, usize)
     Some((i % usize::from(w), i / usize::from(w)))
 }
 
-/// The benchmark S1: the 32 × 16 UV sphere at z = −3, one white directional light, Gouraud.
-struct S1 {
-    positions: Vec<Vec3>,
-    triangles: Vec<[u16; 3]>,
-}
-
-fn s1() -> S1 {
-    let size = shapes::uv_sphere_size(32, 16).unwrap();
-    let mut positions = vec![Vec3::ZERO; size.vertices];
-    let mut normals = vec![Vec3::ZERO; size.vertices];
-    let mut triangles = vec![[0u16; 3]; size.triangles];
-    shapes::uv_sphere(1.0, 32, 16, &mut positions, &mut normals, &mut triangles).unwrap();
-    S1 {
-        positions,
-        triangles,
-    }
-}
-
-fn s1_lighting() -> Lighting {
-    let kd = Rgb::from_f32(0.8, 0.3, 0.2).unwrap();
-    let material = Material {
-        emission: Rgb::BLACK,
-        ambient: kd,
-        diffuse: kd,
-        specular: Rgb::from_f32(0.5, 0.5, 0.5).unwrap(),
-        shininess: 32,
-    };
-    let light = Light::directional(Vec3::from_bits(1 << 16, 1 << 16, 1 << 16));
-    Lighting::new(&LightModel::opengl(), &[light], &material).unwrap()
-}
-
 fn s1_renderer(lighting: &Lighting, shading: Shading, depth: bool, z: i32) -> Renderer<'_> {
     let mut r = Renderer::new(lighting, 240, 240).unwrap();
     r.set_modelview(Mat4::translate(Vec3::from_bits(0, 0, z)));
@@ -136,8 +108,8 @@ fn covered(img: &[Rgb565]) -> usize {
 
 #[test]
 fn s1_bands_equal_the_whole_frame_in_every_form() {
-    let s = s1();
-    let mesh = Mesh::new(&s.positions, &s.positions, &s.triangles).unwrap();
+    let (positions, triangles) = sphere_32x16();
+    let mesh = Mesh::new(&positions, &positions, &triangles).unwrap();
     let lighting = s1_lighting();
     for depth in [true, false] {
         let r = s1_renderer(&lighting, Shading::Gouraud, depth, -3 << 16);
@@ -167,8 +139,8 @@ fn s1_bands_equal_the_whole_frame_in_every_form() {
 
 #[test]
 fn s1_in_every_mode_and_through_clipping() {
-    let s = s1();
-    let mesh = Mesh::new(&s.positions, &s.positions, &s.triangles).unwrap();
+    let (positions, triangles) = sphere_32x16();
+    let mesh = Mesh::new(&positions, &positions, &triangles).unwrap();
     let lighting = s1_lighting();
     // z = −1.9: the sphere crosses the near plane (1), which cuts its front faces, and
     // leaves the screen on every side.
@@ -258,8 +230,8 @@ fn overlapping_triangles_keep_mesh_order_without_culling() {
 
 #[test]
 fn two_threads_drawing_alternate_bands_give_the_same_bits() {
-    let s = s1();
-    let mesh = Mesh::new(&s.positions, &s.positions, &s.triangles).unwrap();
+    let (positions, triangles) = sphere_32x16();
+    let mesh = Mesh::new(&positions, &positions, &triangles).unwrap();
     let lighting = s1_lighting();
     let r = s1_renderer(&lighting, Shading::Gouraud, true, -3 << 16);
     let want = whole(&r, &mesh, 240, 240);
@@ -300,8 +272,8 @@ fn two_threads_drawing_alternate_bands_give_the_same_bits() {
 
 #[test]
 fn a_band_drawn_again_or_out_of_order_is_the_same() {
-    let s = s1();
-    let mesh = Mesh::new(&s.positions, &s.positions, &s.triangles).unwrap();
+    let (positions, triangles) = sphere_32x16();
+    let mesh = Mesh::new(&positions, &positions, &triangles).unwrap();
     let lighting = s1_lighting();
     let r = s1_renderer(&lighting, Shading::Gouraud, true, -3 << 16);
     let want = whole(&r, &mesh, 240, 240);
@@ -320,8 +292,8 @@ fn a_band_drawn_again_or_out_of_order_is_the_same() {
 
 #[test]
 fn errors_say_what_is_missing() {
-    let s = s1();
-    let mesh = Mesh::new(&s.positions, &s.positions, &s.triangles).unwrap();
+    let (positions, triangles) = sphere_32x16();
+    let mesh = Mesh::new(&positions, &positions, &triangles).unwrap();
     let lighting = s1_lighting();
     let r = s1_renderer(&lighting, Shading::Gouraud, true, -3 << 16);
     let mut cache = vec![GouraudVertex::default(); mesh.positions().len()];
@@ -414,8 +386,8 @@ fn errors_say_what_is_missing() {
 /// S1 in every band height, with depth and without.
 #[test]
 fn the_peak_is_the_buffer_a_frame_needs() {
-    let s = s1();
-    let mesh = Mesh::new(&s.positions, &s.positions, &s.triangles).unwrap();
+    let (positions, triangles) = sphere_32x16();
+    let mesh = Mesh::new(&positions, &positions, &triangles).unwrap();
     let lighting = s1_lighting();
     for depth in [true, false] {
         let r = s1_renderer(&lighting, Shading::Gouraud, depth, -3 << 16);

@@ -6,14 +6,16 @@
 
 use core::ops::Range;
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
-use microshade::geometry::{shapes, Mesh};
-use microshade::light::{Light, LightModel, Lighting, Material};
-use microshade::math::{Rgb, Vec3};
+use microshade::geometry::Mesh;
+use microshade::math::Vec3;
 use microshade::pipeline::{
     ActiveTriangle, BandWalker, CachedVertex, FrameVertex, GouraudVertex, Renderer, Shading,
 };
 use microshade::target::{DepthBuffer, Framebuffer, Target};
 use microshade::transform::Mat4;
+
+mod common;
+use common::{s1_lighting, sphere_32x16};
 
 const BG: Rgb565 = Rgb565::BLACK;
 const W: u16 = 240;
@@ -45,28 +47,6 @@ impl Target for Display<'_> {
         self.px[at..at + pixels.len()].copy_from_slice(pixels);
         self.runs += 1;
     }
-}
-
-fn s1_lighting() -> Lighting {
-    let kd = Rgb::from_f32(0.8, 0.3, 0.2).unwrap();
-    let material = Material {
-        emission: Rgb::BLACK,
-        ambient: kd,
-        diffuse: kd,
-        specular: Rgb::from_f32(0.5, 0.5, 0.5).unwrap(),
-        shininess: 32,
-    };
-    let light = Light::directional(Vec3::from_bits(1 << 16, 1 << 16, 1 << 16));
-    Lighting::new(&LightModel::opengl(), &[light], &material).unwrap()
-}
-
-fn sphere() -> (Vec<Vec3>, Vec<[u16; 3]>) {
-    let size = shapes::uv_sphere_size(32, 16).unwrap();
-    let mut positions = vec![Vec3::ZERO; size.vertices];
-    let mut normals = vec![Vec3::ZERO; size.vertices];
-    let mut triangles = vec![[0u16; 3]; size.triangles];
-    shapes::uv_sphere(1.0, 32, 16, &mut positions, &mut normals, &mut triangles).unwrap();
-    (positions, triangles)
 }
 
 fn whole(r: &Renderer<'_>, mesh: &Mesh) -> Vec<Rgb565> {
@@ -130,7 +110,7 @@ fn banded<V: FrameVertex>(
 
 #[test]
 fn bands_into_targets_without_memory_equal_the_whole_frame() {
-    let (positions, triangles) = sphere();
+    let (positions, triangles) = sphere_32x16();
     let mesh = Mesh::new(&positions, &positions, &triangles).unwrap();
     let lighting = s1_lighting();
     for shading in [Shading::Gouraud, Shading::Flat] {

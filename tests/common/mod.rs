@@ -123,3 +123,30 @@ pub fn compare(
         err_unbiased,
     }
 }
+
+/// The benchmark scene S1's lighting (`../shared/bench/S1.md`): one directional light from
+/// (1, 1, 1), OpenGL's light model, a red-brown material with a grey highlight.
+pub fn s1_lighting() -> Lighting {
+    let kd = Rgb::from_f32(0.8, 0.3, 0.2).unwrap();
+    let material = Material {
+        emission: Rgb::BLACK,
+        ambient: kd,
+        diffuse: kd,
+        specular: Rgb::from_f32(0.5, 0.5, 0.5).unwrap(),
+        shininess: 32,
+    };
+    let light = Light::directional(Vec3::from_bits(1 << 16, 1 << 16, 1 << 16));
+    Lighting::new(&LightModel::opengl(), &[light], &material).unwrap()
+}
+
+/// The library's unit UV sphere of 32 × 16 segments: positions (which, on a unit sphere, are
+/// also its normals) and triangles.
+pub fn sphere_32x16() -> (Vec<Vec3>, Vec<[u16; 3]>) {
+    use microshade::geometry::shapes;
+    let size = shapes::uv_sphere_size(32, 16).unwrap();
+    let mut positions = vec![Vec3::ZERO; size.vertices];
+    let mut normals = vec![Vec3::ZERO; size.vertices];
+    let mut triangles = vec![[0u16; 3]; size.triangles];
+    shapes::uv_sphere(1.0, 32, 16, &mut positions, &mut normals, &mut triangles).unwrap();
+    (positions, triangles)
+}
