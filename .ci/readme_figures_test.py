@@ -95,6 +95,19 @@ def self_test(tool):
         "no CI limits": (check(good, d=tool.Data(results, probes, fw, {}, suite)), True),
         "no suite figures": (check(good, d=tool.Data(results, probes, fw, limits)), True),
     }
+    # A generated report's counts, cell by cell: S1-K128 is scene 5 of SCENES, so its made-up
+    # frames are 1 050 000 (M0) and 1 051 000 (M4F).
+    report = ("| mode | S1 variant | max | M0 instr | M4F instr |\n|---|---|--:|--:|--:|\n"
+              "| gouraud | `S1-K128` | 1 | 1 050 000 | 1 051 000 |\n| persp2 | – | 1 | – | – |\n")
+    def rcheck(text, d=data):
+        return tool.report_problems(text, d, 0)
+    cases["report agrees"] = (rcheck(report), False)
+    cases["report count stale"] = (rcheck(report.replace("1 051 000", "1 151 000")), True)
+    cases["report count within 16"] = (rcheck(report.replace("1 051 000", "1 051 010")), False)
+    cases["report variant unknown"] = (rcheck(report.replace("S1-K128", "S9-nope")), True)
+    cases["report without counts"] = (rcheck("| mode | max |\n|---|--:|\n| gouraud | 1 |\n"), True)
+    cases["report without results"] = (rcheck(report, tool.Data(None, probes, fw, limits, suite)),
+                                       True)
     # A table squeezed into one line no longer starts with a newline: that is refused.
     squeezed = tool.MARK.sub(lambda m: f"<!-- figures:{m.group(1)} -->x<!-- /figures:{m.group(1)} -->"
                              if m.group(1) == "spans" else m.group(0), good)
