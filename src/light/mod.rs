@@ -6,11 +6,15 @@
 //! frame or per change): it holds everything that does not vary from point to point, so that
 //! [`Lighting::shade`] is bare integer arithmetic.
 
+mod directional_one;
 mod pow;
+mod prepare;
+mod quadratic;
 mod shade;
 
-pub use shade::Lighting;
-pub(crate) use shade::{DirectionalOne, QuadShade, SPEC_ANY, SPEC_CROSS};
+pub(crate) use directional_one::{DirectionalOne, SPEC_ANY, SPEC_CROSS};
+pub use prepare::Lighting;
+pub(crate) use quadratic::QuadShade;
 
 use crate::math::{scalar_from_f32, Coeff, NumError, Rgb, Unit, Vec3};
 
