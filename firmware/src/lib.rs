@@ -2,8 +2,9 @@
 //! of each can be inspected on the microcontroller targets.
 //!
 //! `.ci/check-machine-code` builds this crate for `thumbv6m-none-eabi` and verifies that
-//! nothing reachable from the per-point entry points calls a 64-bit multiply, a division or a
-//! floating-point routine (the Cortex-M0 has none of these in hardware).
+//! nothing reachable from the per-point entry points, or from the span writers that the draw
+//! entry points link, calls a 64-bit multiply, a division or a floating-point routine (the
+//! Cortex-M0 has none of these in hardware).
 #![cfg_attr(target_os = "none", no_std)]
 #![allow(improper_ctypes_definitions)]
 
