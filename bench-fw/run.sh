@@ -158,7 +158,9 @@ if [ "$mode" = profile ]; then
     echo
     echo "=== $scene on $t"
     run_qemu "$t" "$elf" -icount shift=6 -d in_asm,exec,nochain -D "$trace" | grep -v '^#' || true
-    python3 profile.py "$elf" "$trace" "${PROFILE_TOP:-10}" --bands "$bands"
+    # By the fixed path (`$here`, not resolved): profile.py finds the library's sources by its
+    # own location, and the line tables name them by that path.
+    python3 "$here/profile.py" "$elf" "$trace" "${PROFILE_TOP:-10}" --bands "$bands"
     rm -f "$trace"
   done
   exit 0
