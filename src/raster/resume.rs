@@ -162,8 +162,11 @@ impl<const N: usize> Walk<N> {
                 c
             };
             let i = usize::from(self.has >> LOWER_SHIFT & 3) % 3;
-            let sub = 1i64 << cfg.sub_bits();
-            let yc = i64::from(self.mid) * sub + sub / 2;
+            // The row's centre in subpixels, in 32 bits: a viewport's `height·2^sub_bits` is at
+            // most 2^15. (In 64 bits the shift was a library call on the M0, which LLVM hoisted
+            // into every piece's walk: 17 k instructions of S1 in 8-row bands.)
+            let sb = cfg.sub_bits();
+            let yc = i64::from(i32::from(self.mid).wrapping_shl(sb) + (1i32.wrapping_shl(sb) >> 1));
             Edge::new_any(c[i], c[(i + 1) % 3], yc, cfg.sub_bits())
         });
         match e {
