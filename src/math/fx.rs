@@ -285,4 +285,108 @@ mod tests {
         let (m, s) = Fx::new(1, -2).to_scaled_q15();
         assert_eq!((m, s), (1 << 13, 0));
     }
+
+    /// Every value of the module is zero (`m = 0, e = 0`) or has `m` in [2¹⁵, 2¹⁶).
+    fn normalized(x: Fx) -> bool {
+        (x.m == 0 && x.e == 0) || (1 << 15..1 << 16).contains(&x.m)
+    }
+
+    /// Mantissas at the ends of the range and between, odd and even, at several exponents.
+    fn samples() -> impl Iterator<Item = Fx> {
+        let ms = [
+            1u32 << 15,
+            (1 << 15) + 1,
+            40_000,
+            49_151,
+            49_152,
+            65_534,
+            65_535,
+        ];
+        ms.into_iter()
+            .flat_map(|m| (-40..=20).map(move |e| Fx::new(m, e)))
+            .chain([Fx::ZERO])
+    }
+
+    #[test]
+    fn shl_scales_by_a_power_of_two_and_keeps_zero() {
+        assert_eq!(Fx::new(3, 0).shl(5).to_f64(), 96.0);
+        assert_eq!(Fx::new(3, 0).shl(-2).to_f64(), 0.75);
+        assert_eq!(Fx::new(3, 0).shl(0).to_f64(), 3.0);
+        // Zero stays the one zero, whatever the shift.
+        assert_eq!(Fx::ZERO.shl(7), Fx::ZERO);
+        assert_eq!(Fx::new(0, 3).shl(-9), Fx::ZERO);
+        assert!(!Fx::new(1, 0).is_zero() && !Fx::new(1, -60).is_zero());
+    }
+
+    /// `ge` against f64's `>=`, for every pair of samples (equal values, the same exponent with
+    /// mantissas either way, exponents either way with mantissas either way, zero on either side).
+    #[test]
+    fn ge_is_the_f64_comparison() {
+        for x in samples() {
+            for y in samples() {
+                assert_eq!(x.ge(y), x.to_f64() >= y.to_f64(), "{x:?} >= {y:?}");
+            }
+        }
+    }
+
+    /// The sum rounded to nearest where the smaller addend is 16 or 17 binades below: 32 768 +
+    /// 0.75 and 32 768 + 65 535/65 536 round up to 32 769, 32 768 + 0.375 (17 below) rounds down.
+    #[test]
+    fn add_rounds_a_far_smaller_addend() {
+        let big = Fx::new(1 << 15, 0);
+        assert_eq!(big.add(Fx::new(3 << 14, -16)).to_f64(), 32_769.0);
+        assert_eq!(Fx::new(65_535, -16).add(big).to_f64(), 32_769.0);
+        assert_eq!(big.add(Fx::new(3 << 14, -17)).to_f64(), 32_768.0);
+        assert_eq!(big.add(Fx::new(65_535, -40)), big);
+    }
+
+    /// The reciprocal of zero is a normalized value above every reciprocal of a sample.
+    #[test]
+    fn recip_of_zero_is_normalized_and_huge() {
+        let z = Fx::ZERO.recip();
+        assert!(normalized(z), "{z:?}");
+        assert!(z.to_f64() >= 2f64.powi(79));
+        for x in samples() {
+            assert!(normalized(x.recip()) && normalized(x.mul(x)) && normalized(x.add(x)));
+        }
+    }
+
+    /// `to_fixed` as f64's round to nearest (ties up, as every rounding here) of `x · 2^frac`,
+    /// for every scale below the saturation at 2³¹, and saturated above 2³².
+    #[test]
+    fn to_fixed_rounds_to_nearest() {
+        for x in samples() {
+            for frac in [0, 8, 15, 16, 24, 30] {
+                let v = x.to_f64() * 2f64.powi(frac);
+                if v < 2f64.powi(31) {
+                    assert_eq!(
+                        f64::from(x.to_fixed(frac)),
+                        (v + 0.5).floor(),
+                        "{x:?} {frac}"
+                    );
+                } else if v >= 2f64.powi(32) {
+                    assert_eq!(x.to_fixed(frac), u32::MAX, "{x:?} {frac}");
+                }
+            }
+        }
+    }
+
+    /// `(w, s)` with `w ≤ 2¹⁵` and `w` the nearest integer (ties up) to `x · 2¹⁵ / 2^s`, with
+    /// `s = 0` when a non-zero `x` is below 1 (then `w` is `x` in Q15, rounded).
+    #[test]
+    fn scaled_q15_is_a_rounded_factor_and_a_shift() {
+        for x in samples() {
+            let (w, s) = x.to_scaled_q15();
+            let v = x.to_f64() * 2f64.powi(15);
+            assert!(w <= 1 << 15, "{x:?}: {w}");
+            assert_eq!(
+                f64::from(w),
+                (v / 2f64.powi(s as i32) + 0.5).floor(),
+                "{x:?}: {w} {s}"
+            );
+            if !x.is_zero() && x.to_f64() < 1.0 {
+                assert_eq!(s, 0, "{x:?}");
+            }
+        }
+    }
 }

@@ -216,4 +216,19 @@ mod tests {
             assert!(!Rows::all(0, h).contains(h), "{h} rows");
         }
     }
+
+    /// The runs relative to the buffer's first row, written out by hand: a buffer from row 10
+    /// with local rows 0–2, 7 and its last (239) marked, and the same set moved to row 1.
+    #[test]
+    fn local_runs_count_from_the_buffers_first_row() {
+        let mut r = Rows::none(10, 240);
+        for y in [0, 1, 2, 7, 239] {
+            r.mark(y);
+        }
+        let local: heapless::Vec<Range<u16>, 8> = r.local_runs().collect();
+        assert_eq!(local.as_slice(), &[0..3, 7..8, 239..240]);
+        r.set_start(1);
+        let local: heapless::Vec<Range<u16>, 8> = r.local_runs().collect();
+        assert_eq!(local.as_slice(), &[0..3, 7..8, 239..240]);
+    }
 }
