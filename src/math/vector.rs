@@ -396,4 +396,91 @@ mod tests {
         let t = a.cross_sq(c) as f64 / 2f64.powi(30);
         assert!((t - 0.25).abs() < 1e-4, "{t}");
     }
+
+    #[test]
+    fn componentwise_operations_by_hand() {
+        let (a, b) = (V3::new(10, 20, -30), V3::new(3, -4, 5));
+        assert_eq!(a.neg(), V3::new(-10, -20, 30));
+        assert_eq!(a.sub(b), V3::new(7, 24, -35));
+        assert_eq!(a.add(b), V3::new(13, 16, -25));
+        // 10·3 − 20·4 − 30·5.
+        assert_eq!(a.dot_q30(b), -200);
+    }
+
+    /// `normalize_near_unit` against f64's direction, for its own inputs (lengths 1/2 to just
+    /// above 1, `frac` 0 to 8, components of every size down to 0) and for those it must hand
+    /// on (a component of ±1.5 or ±1.9 in each position, the others of either sign, lengths
+    /// 0.1 to 0.5, zero). Limit 3 Q15 steps a component (measured between 2.6 and 3).
+    #[test]
+    fn near_unit_normalization_follows_f64() {
+        let mut st = 0x0e4_u64;
+        let check = |v: V3, frac: u32| {
+            let u = normalize_near_unit(v, frac);
+            let l = len_f64(v);
+            for (got, c) in [(u.x, v.x), (u.y, v.y), (u.z, v.z)] {
+                let err = (f64::from(got) - f64::from(c) / l * f64::from(ONE)).abs();
+                assert!(err <= 3.0, "{v:?} >> {frac}: {u:?} {err}");
+            }
+        };
+        for i in 0..100_000u32 {
+            let frac = i % 9;
+            let one = f64::from(ONE << frac);
+            // A direction with components of every size: each cut by a random shift.
+            let mut c = || ((next(&mut st) as i32) >> 16) >> (next(&mut st) % 18);
+            let d = [c(), c(), c()];
+            let ld = len_f64(V3::new(d[0], d[1], d[2]));
+            if ld == 0.0 {
+                continue;
+            }
+            let len = match i % 4 {
+                0 => 0.1 + 0.4 * f64::from(i % 97) / 97.0,
+                1 => 1.0 + 0.03 * f64::from(i % 89) / 89.0,
+                _ => 0.5 + 0.5 * f64::from(i % 83) / 83.0,
+            };
+            let k = len * one / ld;
+            let v = d.map(|x| (f64::from(x) * k) as i32);
+            check(V3::new(v[0], v[1], v[2]), frac);
+            // One component above 1 (1.5 or 1.9), in each position.
+            let big = if i % 2 == 0 { 1.5 } else { 1.9 };
+            let (b, s) = ((big * one) as i32, (0.3 * one) as i32);
+            check(V3::new(b, s, -s), frac);
+            check(V3::new(s, -b, s), frac);
+            check(V3::new(-s, s, b), frac);
+            check(V3::new(b, s, s), frac);
+            check(V3::new(s, b, s), frac);
+            check(V3::new(s, s, b), frac);
+        }
+        assert_eq!(normalize_near_unit(V3::ZERO, 4), V3::ZERO);
+    }
+
+    /// A vector of length at most 1 in Q15, in every direction and at every length.
+    fn within_unit(st: &mut u64) -> V3 {
+        loop {
+            let mut c = || (next(st) as i32) >> 16;
+            let v = V3::new(c(), c(), c());
+            if len_f64(v) <= ONE as f64 {
+                return v;
+            }
+        }
+    }
+
+    /// `dot_q30`, `dot` and `cross_sq` against f64 (exact at these sizes): the Q30 dot product,
+    /// it rounded to Q15 (ties up), and the cross product's components each rounded to Q15
+    /// (ties up) and squared.
+    #[test]
+    fn products_follow_f64() {
+        let mut st = 0xd07_u64;
+        let round = |x: f64| (x / 2f64.powi(15) + 0.5).floor();
+        for _ in 0..100_000 {
+            let (a, b) = (within_unit(&mut st), within_unit(&mut st));
+            let (ax, ay, az) = (f64::from(a.x), f64::from(a.y), f64::from(a.z));
+            let (bx, by, bz) = (f64::from(b.x), f64::from(b.y), f64::from(b.z));
+            let d = ax * bx + ay * by + az * bz;
+            assert_eq!(f64::from(a.dot_q30(b)), d, "{a:?} {b:?}");
+            assert_eq!(f64::from(a.dot(b)), round(d), "{a:?} {b:?}");
+            let c = [ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx].map(round);
+            let want = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+            assert_eq!(f64::from(a.cross_sq(b)), want, "{a:?} {b:?}");
+        }
+    }
 }
