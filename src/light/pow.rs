@@ -464,6 +464,84 @@ mod tests {
         }
     }
 
+    /// `index_of` against f64's `min(a, 2·end) · (K − 1) · 2²⁰ / end`: never above it, and
+    /// below by less than 1.2 (one for the floor, at most 2⁻³ for the multiplier's own floor:
+    /// see `index_mult`), over every argument size for several exponents and sizes; 0 for the
+    /// kinds without a table.
+    #[test]
+    fn index_of_is_the_scaled_argument() {
+        fn check<const K: usize>(n: u8) {
+            let t = PowTable::<K>::new(n);
+            let end = f64::from(t.end);
+            let scale = (K - 1) as f64 * 2f64.powi(INDEX_FRAC as i32) / end;
+            let mut a = 0u32;
+            loop {
+                let want = f64::from(a).min(2.0 * end) * scale;
+                let got = f64::from(t.index_of(a));
+                assert!(
+                    got <= want + 1e-6 && want - got < 1.2,
+                    "n {n} K {K} a {a}: {got} {want}"
+                );
+                if a == u32::MAX {
+                    break;
+                }
+                a = a.saturating_add(1 + a / 61);
+            }
+        }
+        for n in [2, 3, 5, 16, 17, 40, 128] {
+            check::<128>(n);
+            check::<16>(n);
+            check::<2>(n);
+        }
+        for n in [0, 1] {
+            assert_eq!(PowTable::<128>::new(n).index_of(12_345), 0);
+        }
+    }
+
+    /// `index_mult`'s documented bound, `m < 2³²` (so that `a · m` fits 64 bits for any `a`
+    /// below 2³²), and its accuracy at `a = 2·end`, for the table sizes' step counts and every
+    /// power of two as `end` and its neighbours (there the quotient can hit 2³² exactly).
+    #[test]
+    fn index_multiplier_stays_below_2_32() {
+        for steps in [1u64, 2, 15, 127, 255] {
+            for k in 0..31 {
+                for end in [(1u32 << k) - 1, 1 << k, (1 << k) + 1] {
+                    let (m, s) = index_mult(steps, end);
+                    assert!(m < 1 << 32, "{steps} {end}: {m} {s}");
+                    let end = end.max(1);
+                    let a = 2 * u64::from(end);
+                    let want =
+                        a as f64 * steps as f64 * 2f64.powi(INDEX_FRAC as i32) / f64::from(end);
+                    let got = ((a * m) >> s) as f64;
+                    assert!(
+                        got <= want && want - got < 1.2,
+                        "{steps} {end}: {got} {want}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// `at_index` as f64's linear interpolation between the two entries at `pos / 2²⁰` (the
+    /// fraction kept to 15 bits), rounded: within half a step and the fraction's truncation.
+    #[test]
+    fn at_index_interpolates_the_entries() {
+        let mut st = 0xa7_u64;
+        for n in [2, 9, 16, 17, 64, 128] {
+            let t = PowTable::<128>::new(n);
+            for _ in 0..20_000 {
+                let pos = (crate::math::test_rng::next(&mut st) % (127 << INDEX_FRAC)) as i32;
+                let i = (pos >> INDEX_FRAC) as usize;
+                let f = f64::from(pos & ((1 << INDEX_FRAC) - 1)) / 2f64.powi(INDEX_FRAC as i32);
+                let (e0, e1) = (f64::from(t.entries[i]), f64::from(t.entries[i + 1]));
+                let want = e0 + (e1 - e0) * f;
+                let slack = 0.5 + (e0 - e1) / 32_768.0;
+                let got = f64::from(t.at_index(pos));
+                assert!((got - want).abs() <= slack, "n {n} pos {pos}: {got} {want}");
+            }
+        }
+    }
+
     #[test]
     fn smaller_tables_are_coarser() {
         let big = worst_table_error::<128>(64);
