@@ -481,6 +481,17 @@ fn eager_loop<P: Copy, const N: usize, const CLAMP: bool>(
     last
 }
 
+/// The pixels of a span into `row` and, with the depth test (`DEPTH`), `zrow`: without it
+/// `zrow` may be empty and is not read.
+#[inline(always)]
+fn span_len<P, const DEPTH: bool>(row: &[P], zrow: &[u16]) -> usize {
+    if DEPTH {
+        row.len().min(zrow.len())
+    } else {
+        row.len()
+    }
+}
+
 /// Marks the branch that calls it as the unlikely one (a stable `core::hint::cold_path`).
 #[cold]
 #[inline(always)]
@@ -708,11 +719,7 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
         y: i32,
         x0: u16,
     ) {
-        let n = if DEPTH {
-            row.len().min(zrow.len())
-        } else {
-            row.len()
-        };
+        let n = span_len::<P, DEPTH>(row, zrow);
         if packs::<P>() && n > PACK_RUN {
             // Apart, so that a short span's values never pass through memory.
             return self.long_span::<P>(row, zrow, &exact_span(planes, y, x0), n, DEPTH);
@@ -852,11 +859,7 @@ impl Gouraud {
         y: i32,
         x0: u16,
     ) {
-        let n = if DEPTH {
-            row.len().min(zrow.len())
-        } else {
-            row.len()
-        };
+        let n = span_len::<P, DEPTH>(row, zrow);
         if n > PACK_RUN {
             return self.long_span::<P>(row, zrow, &exact_span(b.s, y, x0), n, DEPTH);
         }
@@ -927,11 +930,7 @@ impl Gouraud {
         if !packs::<P>() {
             return plain_linear_span::<3, P, Self, DEPTH>(self, row, zrow, sp);
         }
-        let n = if DEPTH {
-            row.len().min(zrow.len())
-        } else {
-            row.len()
-        };
+        let n = span_len::<P, DEPTH>(row, zrow);
         if n > PACK_RUN {
             return self.long_span::<P>(row, zrow, sp, n, DEPTH);
         }
