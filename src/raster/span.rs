@@ -446,7 +446,9 @@ pub(super) fn eager_depth_span<P: Copy, const N: usize>(
         eager_loop::<P, N, true>(row, zrow, at, &mut px)
     };
     // The last pixel made is used: else LLVM makes each pixel only where it is stored.
-    core::hint::black_box(last);
+    if let Some(p) = last {
+        core::hint::black_box(p);
+    }
 }
 
 /// [`eager_depth_span`]'s loop (as [`depth_loop`]'s, the pixel made first); returns the last
@@ -842,7 +844,9 @@ impl Gouraud {
             |v: &[i32; 2], x: u16| Shade::<3, P>::pixel_packed(self, &[v[0], v[1], 0], x, yy);
         let last = eager_loop::<P, 2, false>(row, zrow, (z, b.z.gx, v, b.d, x0), &mut px);
         // As in `eager_depth_span`.
-        core::hint::black_box(last);
+        if let Some(p) = last {
+            core::hint::black_box(p);
+        }
     }
 
     /// A span of a batch along row `y` from pixel `x0`, into a format that packs
@@ -900,7 +904,9 @@ impl Gouraud {
         } else {
             let mut px = px;
             let last = eager_loop::<P, 2, false>(row, zrow, at, &mut px);
-            core::hint::black_box(last);
+            if let Some(p) = last {
+                core::hint::black_box(p);
+            }
         }
     }
 
