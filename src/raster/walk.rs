@@ -320,27 +320,38 @@ impl<P> Memory<'_, P> {
         let Some(color) = self.color.get_mut(co..co + len) else {
             return false;
         };
-        let rows = (s.y0..).zip(s.spans).zip(color.chunks_exact_mut(w));
+        // Each row at its offset in the batch's rows rather than as a chunk of them: a chunk
+        // iterator tests the rows left against the width every row, the offset only its span's
+        // end against the rows' (which also keeps the span within its row: the walker clips
+        // spans to `width`, at most `w`).
+        let mut off = 0usize;
         if !DEPTH {
-            for ((y, &e), row) in rows {
+            for (y, &e) in (s.y0..).zip(s.spans) {
                 if let Some((lo, hi)) = span_of(e) {
-                    if let Some(row) = row.get_mut(usize::from(lo)..usize::from(hi)) {
-                        f(row, &mut [][..], y, lo);
+                    let r = off + usize::from(lo)..off + usize::from(hi);
+                    if usize::from(hi) <= w {
+                        if let Some(row) = color.get_mut(r) {
+                            f(row, &mut [][..], y, lo);
+                        }
                     }
                 }
+                off += w;
             }
             return true;
         }
         let Some(depth) = self.depth.get_mut(zo..zo + len) else {
             return false;
         };
-        for (((y, &e), row), zrow) in rows.zip(depth.chunks_exact_mut(w)) {
+        for (y, &e) in (s.y0..).zip(s.spans) {
             if let Some((lo, hi)) = span_of(e) {
-                let r = usize::from(lo)..usize::from(hi);
-                if let (Some(row), Some(zrow)) = (row.get_mut(r.clone()), zrow.get_mut(r)) {
-                    f(row, zrow, y, lo);
+                let r = off + usize::from(lo)..off + usize::from(hi);
+                if usize::from(hi) <= w {
+                    if let (Some(row), Some(zrow)) = (color.get_mut(r.clone()), depth.get_mut(r)) {
+                        f(row, zrow, y, lo);
+                    }
                 }
             }
+            off += w;
         }
         true
     }
