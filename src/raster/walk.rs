@@ -322,17 +322,15 @@ impl<P> Memory<'_, P> {
         };
         // Each row at its offset in the batch's rows rather than as a chunk of them: a chunk
         // iterator tests the rows left against the width every row, the offset only its span's
-        // end against the rows' (which also keeps the span within its row: the walker clips
-        // spans to `width`, at most `w`).
+        // end against the rows'. The walker clips every span to `width`, at most `w`, so that
+        // a span stays within its row; the slice's test keeps it within the buffers whatever.
         let mut off = 0usize;
         if !DEPTH {
             for (y, &e) in (s.y0..).zip(s.spans) {
                 if let Some((lo, hi)) = span_of(e) {
                     let r = off + usize::from(lo)..off + usize::from(hi);
-                    if usize::from(hi) <= w {
-                        if let Some(row) = color.get_mut(r) {
-                            f(row, &mut [][..], y, lo);
-                        }
+                    if let Some(row) = color.get_mut(r) {
+                        f(row, &mut [][..], y, lo);
                     }
                 }
                 off += w;
@@ -345,10 +343,8 @@ impl<P> Memory<'_, P> {
         for (y, &e) in (s.y0..).zip(s.spans) {
             if let Some((lo, hi)) = span_of(e) {
                 let r = off + usize::from(lo)..off + usize::from(hi);
-                if usize::from(hi) <= w {
-                    if let (Some(row), Some(zrow)) = (color.get_mut(r.clone()), depth.get_mut(r)) {
-                        f(row, zrow, y, lo);
-                    }
+                if let (Some(row), Some(zrow)) = (color.get_mut(r.clone()), depth.get_mut(r)) {
+                    f(row, zrow, y, lo);
                 }
             }
             off += w;
