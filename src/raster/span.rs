@@ -446,7 +446,9 @@ pub(super) fn eager_depth_span<P: Copy, const N: usize>(
         eager_loop::<P, N, true>(row, zrow, at, &mut px)
     };
     // The last pixel made is used: else LLVM makes each pixel only where it is stored.
-    core::hint::black_box(last);
+    if let Some(p) = last {
+        core::hint::black_box(p);
+    }
 }
 
 /// [`eager_depth_span`]'s loop (as [`depth_loop`]'s, the pixel made first); returns the last
@@ -479,6 +481,17 @@ fn eager_loop<P: Copy, const N: usize, const CLAMP: bool>(
         }
     }
     last
+}
+
+/// The pixels of a span into `row` and, with the depth test (`DEPTH`), `zrow`: without it
+/// `zrow` may be empty and is not read.
+#[inline(always)]
+fn span_len<P, const DEPTH: bool>(row: &[P], zrow: &[u16]) -> usize {
+    if DEPTH {
+        row.len().min(zrow.len())
+    } else {
+        row.len()
+    }
 }
 
 /// Marks the branch that calls it as the unlikely one (a stable `core::hint::cold_path`).
@@ -708,11 +721,7 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
         y: i32,
         x0: u16,
     ) {
-        let n = if DEPTH {
-            row.len().min(zrow.len())
-        } else {
-            row.len()
-        };
+        let n = span_len::<P, DEPTH>(row, zrow);
         if packs::<P>() && n > PACK_RUN {
             // Apart, so that a short span's values never pass through memory.
             return self.long_span::<P>(row, zrow, &exact_span(planes, y, x0), n, DEPTH);
@@ -835,7 +844,9 @@ impl Gouraud {
             |v: &[i32; 2], x: u16| Shade::<3, P>::pixel_packed(self, &[v[0], v[1], 0], x, yy);
         let last = eager_loop::<P, 2, false>(row, zrow, (z, b.z.gx, v, b.d, x0), &mut px);
         // As in `eager_depth_span`.
-        core::hint::black_box(last);
+        if let Some(p) = last {
+            core::hint::black_box(p);
+        }
     }
 
     /// A span of a batch along row `y` from pixel `x0`, into a format that packs
@@ -852,11 +863,7 @@ impl Gouraud {
         y: i32,
         x0: u16,
     ) {
-        let n = if DEPTH {
-            row.len().min(zrow.len())
-        } else {
-            row.len()
-        };
+        let n = span_len::<P, DEPTH>(row, zrow);
         if n > PACK_RUN {
             return self.long_span::<P>(row, zrow, &exact_span(b.s, y, x0), n, DEPTH);
         }
@@ -897,7 +904,9 @@ impl Gouraud {
         } else {
             let mut px = px;
             let last = eager_loop::<P, 2, false>(row, zrow, at, &mut px);
-            core::hint::black_box(last);
+            if let Some(p) = last {
+                core::hint::black_box(p);
+            }
         }
     }
 
@@ -927,11 +936,7 @@ impl Gouraud {
         if !packs::<P>() {
             return plain_linear_span::<3, P, Self, DEPTH>(self, row, zrow, sp);
         }
-        let n = if DEPTH {
-            row.len().min(zrow.len())
-        } else {
-            row.len()
-        };
+        let n = span_len::<P, DEPTH>(row, zrow);
         if n > PACK_RUN {
             return self.long_span::<P>(row, zrow, sp, n, DEPTH);
         }
