@@ -123,6 +123,13 @@ impl<P: Pixel, const L: usize, const K: usize, const DIR: bool> Shade<3, P>
             _ => raster::plain_linear_span::<3, P, Self, DEPTH>(self, row, zrow, sp),
         }
     }
+
+    // Its `pack` is the identity, and its linear spans draw the forward walk's pixels (the
+    // cross-specular levels are the dispatching ones where the table is `Cross`).
+    #[inline(always)]
+    fn exact_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<3>) {
+        self.linear_span::<DEPTH>(row, zrow, sp);
+    }
 }
 
 /// Whether the one-light Phong span keeps a single loop ([`raster::depth_span`]'s `HEAVY`),
@@ -189,6 +196,12 @@ impl<P: Pixel, const L: usize, const K: usize> Shade<6, P> for PhongPos<'_, L, K
     #[inline(never)]
     fn linear_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<6>) {
         raster::plain_linear_span::<6, P, Self, DEPTH>(self, row, zrow, sp);
+    }
+
+    // Its `pack` is the identity: its linear spans draw the forward walk's pixels.
+    #[inline(always)]
+    fn exact_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<6>) {
+        self.linear_span::<DEPTH>(row, zrow, sp);
     }
 }
 

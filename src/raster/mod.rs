@@ -13,6 +13,7 @@
 //! combination is its own loop with no per-pixel branch on the mode.
 
 mod interval;
+mod perspective;
 mod plane;
 mod quadratic;
 mod resume;
@@ -84,6 +85,42 @@ pub(crate) trait Shade<const N: usize, P: Pixel> {
     {
         span::plain_linear_span::<N, P, Self, DEPTH>(self, row, zrow, sp);
     }
+    /// A span of values linear along it (`sp`), into memory, each pixel [`Shade::pixel`] of the
+    /// exact values `sp.v + k·sp.d` (in wrapping arithmetic), tested and written as a forward
+    /// per-pixel walk does: what the runs of a perspective-correct triangle take (see
+    /// [`perspective`]), where the values are not those of [`Shade::pack`]. A shading whose
+    /// `pack` is the identity may answer with its [`Shade::linear_span`].
+    // Indexed: stepped through a zip or `from_fn`, the probes' perspective code was 70 to 130
+    // bytes larger (measured on the M0).
+    #[allow(clippy::needless_range_loop)]
+    #[inline(always)]
+    fn exact_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<N>)
+    where
+        Self: Sized,
+    {
+        let (mut z, mut v, y) = (sp.z, sp.v, sp.y);
+        if DEPTH {
+            for (x, (px, zd)) in (sp.x0..).zip(row.iter_mut().zip(zrow.iter_mut())) {
+                let zz = span::depth_of(z);
+                if zz < *zd {
+                    *zd = zz;
+                    *px = self.pixel(&v, x, y);
+                }
+                z = z.wrapping_add(sp.dz);
+                for k in 0..N {
+                    v[k] = v[k].wrapping_add(sp.d[k]);
+                }
+            }
+        } else {
+            // Without the depth test OpenGL neither reads nor writes depth.
+            for (x, px) in (sp.x0..).zip(row.iter_mut()) {
+                *px = self.pixel(&v, x, y);
+                for k in 0..N {
+                    v[k] = v[k].wrapping_add(sp.d[k]);
+                }
+            }
+        }
+    }
     /// The span of row `y` from pixel `x0` whose values are the planes of `planes` (the span
     /// writer of a batch of rows, [`walk`]): by default their values there, packed, to
     /// [`Shade::linear_span`]. A shading whose loop is small does it all in one function out of
@@ -130,8 +167,9 @@ pub(crate) trait RasterCfg: Copy {
 /// Draws one triangle of screen vertices (any winding; degenerate ones draw nothing) with its
 /// attributes interpolated linearly (screen-space or perspective-correct).
 ///
-/// Screen-linear triangles are walked by [`walk::walk_linear`], which is the same for every
-/// target and shading: what depends on them is the span writer only.
+/// Screen-linear triangles are walked by [`walk::walk_linear`], and perspective-correct ones
+/// into memory by [`perspective::walk_perspective`], each the same for every target and
+/// shading: what depends on them is the span writer only.
 #[inline(never)]
 pub(crate) fn triangle<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::Pixel>>(
     cfg: &R,
@@ -140,9 +178,6 @@ pub(crate) fn triangle<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::P
     depth: &mut DepthBuffer,
     shade: &S,
 ) {
-    if N > 0 && cfg.perspective().is_some() {
-        return triangle_perspective(cfg, v, target, depth, shade);
-    }
     let (tr, dr) = (target.rows(), depth.rows());
     let rows = (
         i64::from(tr.start.max(dr.start)),
@@ -150,6 +185,18 @@ pub(crate) fn triangle<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::P
     );
     let tw = target.width();
     let width = i32::from(tw.min(depth.width()));
+    if N > 0 && cfg.perspective().is_some() {
+        if T::HAS_MEMORY && !T::SENDS_RUNS {
+            let mut sink = perspective::Memory {
+                cfg,
+                target,
+                depth,
+                shade,
+            };
+            return perspective::walk_perspective(cfg, v, rows, width, &mut sink);
+        }
+        return triangle_perspective(cfg, v, target, depth, shade);
+    }
     let depth_test = cfg.depth_test();
     if T::HAS_MEMORY {
         if let Some(color) = target.pixels_mut() {
@@ -183,7 +230,7 @@ pub(crate) fn triangle<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::P
     walk::walk_linear(cfg, v, rows, width, &mut sink);
 }
 
-/// [`triangle`] with perspective-correct attributes.
+/// [`triangle`] with perspective-correct attributes into a target that sends runs, per pixel.
 #[inline(never)]
 fn triangle_perspective<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::Pixel>>(
     cfg: &R,

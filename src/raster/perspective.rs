@@ -1,0 +1,302 @@
+//! The row walk of a perspective-correct triangle into memory, split from the span writing as
+//! [`super::walk`] splits the screen-linear one: the walker steps the edges and the
+//! perspective-correct values ([`Perspective`]) and cuts each span into runs along which the
+//! values are linear; a span writer ([`RunSink`], behind one indirect call per run) writes each
+//! run as a linear span.
+//!
+//! Why: the walker (set-up, edges, segments with their divisions) then depends on the raster
+//! settings and the attribute count only, not on the pixel format, the target or the shading,
+//! and is linked once per attribute count; only the small run writers are instantiated per
+//! format and shading (which, for Phong, are the linear spans already linked). Per format and
+//! shading, a whole perspective-correct triangle was some 3–6 KB of flash on the M0.
+//!
+//! A run is found, not predicted: the walker steps [`Perspective`] pixel by pixel as the
+//! per-pixel loop did, and extends a run while each value is the previous one plus the run's
+//! step (in wrapping arithmetic, as the run writer steps it). The pixels written are therefore
+//! those of the per-pixel loop, whatever [`Perspective`]'s segments are.
+
+use super::plane::{Perspective, Stepper, Track};
+use super::setup::{setup_in, Setup};
+use super::span::LinearSpan;
+use super::{RasterCfg, Shade};
+use crate::clip::ScreenVertex;
+use crate::target::{DepthBuffer, Target};
+
+/// Writes the runs of a perspective-correct triangle's spans.
+pub(super) trait RunSink<const N: usize> {
+    /// [`Shade::interval_tolerance`] of the shading.
+    fn tolerance(&self, corners: &[[i64; N]; 3]) -> [u64; N];
+    /// Pixels `sp.x0..x1` of row `sp.y`, their values and depths linear from `sp`'s.
+    fn run(&mut self, sp: &LinearSpan<N>, x1: u16);
+}
+
+/// Sets up a triangle (perspective-correct attributes, exact every `2^cfg.perspective()`
+/// pixels) within the rows `rows.0..rows.1` of an image `width` pixels wide and walks its
+/// spans, as runs, into `sink`.
+#[inline(never)]
+pub(super) fn walk_perspective<R: RasterCfg, const N: usize>(
+    cfg: &R,
+    v: [&ScreenVertex<N>; 3],
+    rows: (i64, i64),
+    width: i32,
+    sink: &mut dyn RunSink<N>,
+) {
+    let Some(Setup {
+        p,
+        order,
+        recip,
+        row_lo,
+        width,
+        halves,
+        zplane,
+    }) = setup_in(cfg, v, rows, width)
+    else {
+        return;
+    };
+    let log2 = cfg.perspective().unwrap_or(0);
+    let w = order.map(|i| v[i].w);
+    let raw = order.map(|i| v[i].attrs.map(i64::from));
+    // Exact at every pixel needs no tolerance (and its per-triangle cost).
+    let tol = if log2 > 0 {
+        sink.tolerance(&raw)
+    } else {
+        [0; N]
+    };
+    let mut st = Perspective::new(p, w, raw, tol, &recip, cfg.sub_bits(), log2);
+    // The rows as `span::rows_loop` walks them.
+    let mut zt = Track::new(&zplane);
+    let y0 = row_lo as i32;
+    zt.row(&zplane, 0, y0 - 1, 0, true);
+    st.row(0, y0 - 1, 0, true);
+    let mut prev = 0i32;
+    let (mut cur_l, mut cur_r) = (None, None);
+    for &(from, to, left, right) in &halves {
+        cur_l = left.or(cur_l);
+        cur_r = right.or(cur_r);
+        let (Some(l), Some(r)) = (cur_l.as_mut(), cur_r.as_mut()) else {
+            continue;
+        };
+        for y in from as i32..to as i32 {
+            let (lo, hi) = (l.q.max(0), r.q.min(width));
+            let dx = lo.wrapping_sub(prev);
+            zt.row(&zplane, lo, y, dx, false);
+            st.row(lo, y, dx, false);
+            prev = lo;
+            if lo < hi {
+                st.begin_span(hi - lo);
+                // Within `0..=width`, a u16, as the row.
+                span_runs(
+                    &mut st,
+                    (y as u16, lo as u16, hi as u16),
+                    zt.row,
+                    zt.gx,
+                    sink,
+                );
+            }
+            l.step();
+            r.step();
+        }
+    }
+}
+
+/// The runs of the span `x0..x1` of row `y`, the values from `st` (at `x0` on entry), the
+/// depth from `z` at `x0`, stepped by `dz`.
+#[inline(always)]
+fn span_runs<const N: usize>(
+    st: &mut Perspective<N>,
+    (y, x0, x1): (u16, u16, u16),
+    z: i32,
+    dz: i32,
+    sink: &mut dyn RunSink<N>,
+) {
+    let mut sp = LinearSpan {
+        z,
+        dz,
+        v: *st.current(),
+        d: [0; N],
+        x0,
+        y,
+    };
+    // The run's last value and its length.
+    let mut last = sp.v;
+    let mut n = 1u16;
+    for x in x0 + 1..x1 {
+        st.step();
+        let c = *st.current();
+        let on = n == 1 || (0..N).all(|k| c[k] == last[k].wrapping_add(sp.d[k]));
+        if !on {
+            sink.run(&sp, x);
+            sp.z = sp.z.wrapping_add(dz.wrapping_mul(i32::from(n)));
+            sp.v = c;
+            sp.x0 = x;
+            n = 0;
+        } else if n == 1 {
+            sp.d = core::array::from_fn(|k| c[k].wrapping_sub(last[k]));
+        }
+        last = c;
+        n += 1;
+    }
+    sink.run(&sp, x1);
+}
+
+/// Writes runs straight into a target's memory (a target that sends no runs, see
+/// [`Target::SENDS_RUNS`]): per run, one slice of each buffer, bounds checked once, written by
+/// [`Shade::exact_span`].
+pub(super) struct Memory<'a, 'd, R, T, S> {
+    pub(super) cfg: &'a R,
+    pub(super) target: &'a mut T,
+    pub(super) depth: &'a mut DepthBuffer<'d>,
+    pub(super) shade: &'a S,
+}
+
+impl<R: RasterCfg, T: Target, S, const N: usize> RunSink<N> for Memory<'_, '_, R, T, S>
+where
+    S: Shade<N, T::Pixel>,
+{
+    fn tolerance(&self, corners: &[[i64; N]; 3]) -> [u64; N] {
+        self.shade.interval_tolerance(corners)
+    }
+
+    fn run(&mut self, sp: &LinearSpan<N>, x1: u16) {
+        // As `span::span` takes a span's rows: the target's first, then the depth's (an empty
+        // one without the depth test).
+        let Some(row) = self.target.span_mut(sp.y, sp.x0, x1) else {
+            return;
+        };
+        let depth_test = self.cfg.depth_test();
+        let zrow = match self.depth.span_mut(sp.y, sp.x0, x1) {
+            Some(z) => z,
+            None if !depth_test => &mut [],
+            None => return,
+        };
+        if depth_test {
+            self.shade.exact_span::<true>(row, zrow, sp);
+        } else {
+            self.shade.exact_span::<false>(row, zrow, sp);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{triangle, RasterCfg, Shade, F};
+    use crate::clip::ScreenVertex;
+    use crate::math::test_rng::Rng;
+    use crate::target::{DepthBuffer, Framebuffer, Pixel, Target};
+    use core::ops::Range;
+
+    #[derive(Clone, Copy)]
+    struct Cfg {
+        depth: bool,
+        log2: u32,
+    }
+
+    impl RasterCfg for Cfg {
+        fn sub_bits(&self) -> u32 {
+            4
+        }
+        fn depth_test(&self) -> bool {
+            self.depth
+        }
+        fn perspective(&self) -> Option<u32> {
+            Some(self.log2)
+        }
+    }
+
+    /// A pixel that is every bit of the values it was made from, so that any value off
+    /// anywhere shows.
+    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+    struct Raw(u32);
+
+    impl Pixel for Raw {
+        const SCALE: [u32; 3] = [255; 3];
+        fn from_levels(r: u32, g: u32, b: u32, _: u16, _: u16) -> Self {
+            Raw(r ^ g << 8 ^ b << 16)
+        }
+    }
+
+    struct Mix;
+
+    impl Shade<2, Raw> for Mix {
+        fn pixel(&self, a: &[i32; 2], x: u16, y: u16) -> Raw {
+            Raw((a[0] as u32) ^ (a[1] as u32).rotate_left(13) ^ u32::from(x) << 7 ^ u32::from(y))
+        }
+        fn interval_tolerance(&self, _: &[[i64; 2]; 3]) -> [u64; 2] {
+            [1 << F, 4 << F]
+        }
+    }
+
+    /// A target without memory: the rasterizer sends it runs, each drawn per pixel by the
+    /// stepper ([`super::super::span::rows_loop`]), the path that does not cut spans into runs.
+    struct Runs {
+        px: [Raw; 64 * 48],
+    }
+
+    impl Target for Runs {
+        type Pixel = Raw;
+        const HAS_MEMORY: bool = false;
+        fn width(&self) -> u16 {
+            64
+        }
+        fn rows(&self) -> Range<u16> {
+            0..48
+        }
+        fn fill_run(&mut self, y: u16, x: u16, len: u16, p: Raw) {
+            let i = usize::from(y) * 64 + usize::from(x);
+            self.px[i..i + usize::from(len)].fill(p);
+        }
+        fn write_run(&mut self, y: u16, x: u16, p: &[Raw]) {
+            let i = usize::from(y) * 64 + usize::from(x);
+            self.px[i..i + p.len()].copy_from_slice(p);
+        }
+    }
+
+    /// Perspective-correct triangles into memory (walked as runs, [`super::walk_perspective`])
+    /// draw the pixels and depths of the per-pixel walk into a target without memory: random
+    /// triangles, within the image and beyond its edges, corners' `w` a thousandfold apart,
+    /// every step length, with and without the depth test, over a half-drawn depth buffer.
+    #[test]
+    fn runs_draw_the_per_pixel_walk() {
+        let mut rng = Rng(0x9e11_0a5c);
+        let (mut drawn, mut cut) = (0usize, 0usize);
+        for case in 0..3000 {
+            let cfg = Cfg {
+                depth: case % 3 != 0,
+                log2: rng.range(0, 9) as u32,
+            };
+            let reach = [64, 160, 1600][case % 3];
+            let v = [0; 3].map(|_| ScreenVertex {
+                x: rng.range(-reach, 64 * 16 + reach) as i32,
+                y: rng.range(-reach, 48 * 16 + reach) as i32,
+                z: rng.range(0, 65536 << 6) as i32,
+                w: rng.range(1 << 12, 1 << 22) as i32,
+                attrs: [rng.range(-1 << 24, 1 << 24) as i32, rng.next() as i32 >> 4],
+            });
+            let mut z0 = [u16::MAX; 64 * 48];
+            for z in z0.iter_mut().step_by(3) {
+                *z = rng.range(0, 65536) as u16;
+            }
+            let mut mem = [Raw(7); 64 * 48];
+            let mut zm = z0;
+            let mut runs = Runs {
+                px: [Raw(7); 64 * 48],
+            };
+            let mut zr = z0;
+            {
+                let mut fb = Framebuffer::new(&mut mem, 64, 48).expect("buffer");
+                let mut depth = DepthBuffer::new(&mut zm, 64, 0..48).expect("depth");
+                triangle(&cfg, [&v[0], &v[1], &v[2]], &mut fb, &mut depth, &Mix);
+                let mut depth = DepthBuffer::new(&mut zr, 64, 0..48).expect("depth");
+                triangle(&cfg, [&v[0], &v[1], &v[2]], &mut runs, &mut depth, &Mix);
+            }
+            assert!(mem == runs.px, "case {case}: pixels differ");
+            assert!(zm == zr, "case {case}: depths differ");
+            let n = mem.iter().filter(|p| p.0 != 7).count();
+            drawn += n;
+            cut += usize::from(n > 0 && n < 64 * 48 && v.iter().any(|v| v.x < 0 || v.y < 0));
+        }
+        // Not vacuous: most triangles draw, and many reach beyond the image.
+        assert!(drawn > 3000 * 200, "{drawn} pixels drawn");
+        assert!(cut > 300, "{cut} triangles cut by the edges");
+    }
+}
