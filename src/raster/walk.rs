@@ -89,7 +89,10 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
         Plane::new_wrap32_ref(&p, order.map(|i| v[i].attrs[k]), &recip, cfg.sub_bits())
     });
     let z = zplane.wrap();
-    let mut buf = [0u32; BATCH];
+    // Any value would do (every entry is written before it is read); one known only at run
+    // time rather than zero, which is a memset, a library call (some 50 instructions per
+    // triangle on the M0, 41 on the M4F) where a few stores inline are fewer.
+    let mut buf = [width as u32; BATCH];
     let mut n = 0usize;
     let mut y0 = 0i32;
     let (mut cur_l, mut cur_r) = (None, None);
