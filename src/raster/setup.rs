@@ -281,19 +281,54 @@ impl Edge {
     }
 }
 
-/// `dx = a·d + b` with `b` in `[0, d)`, for `d > 0`. `SHORTCUT`: where a division is a
-/// library call (ARMv6-M), an edge steeper than 45° (`|dx| < d`) takes none. (A shift and
-/// subtract per quotient bit for the others saved only some 20 instructions per triangle on
-/// S1, whose flatter edges have quotients of several bits, for 100 bytes of flash.)
+/// `dx = a·d + b` with `b` in `[0, d)`, for `d > 0` and `|dx|, d < 2^14`. `SHORTCUT`: where
+/// a division is a library call (ARMv6-M), an edge steeper than 45° (`|dx| < d`) takes none,
+/// and the others take [`div_table`]. (A shift and subtract per quotient bit saved only some
+/// 20 instructions per triangle on S1, whose flatter edges have quotients of several bits.)
 #[inline(always)]
 fn div_steep<const SHORTCUT: bool>(dx: i32, d: i32) -> (i32, i32) {
     if SHORTCUT && (0..d).contains(&dx) {
         (0, dx)
     } else if SHORTCUT && (-d..0).contains(&dx) {
         (-1, dx + d)
+    } else if SHORTCUT {
+        div_table(dx, d)
     } else {
         let a = dx.div_euclid(d);
         (a, dx - a * d)
+    }
+}
+
+/// [`div_steep`]'s division without one, for `|dx|, d < 2^14` (`d > 0`): the estimate from
+/// the reciprocal table ([`recip_q24`], linked for the vertex stage), corrected by the
+/// remainder. On the M0 some 40 instructions inline, where the library's division took about
+/// 100 with its call (S1 makes some 370 of them a frame).
+///
+/// With `d·2^s = m` in `[2^15, 2^16)`, `recip_q24(m) >> 8` is `2^31/m` within a relative
+/// `7·10⁻⁵ + 2^-15`, so `|dx|·(y >> 8) / 2^(31 − s)` is `|dx|/d` within a relative `1.1·10⁻⁴`:
+/// below `2^14`, within 1.8 of it, and its floor within 2 of the quotient (the tests check
+/// every `d`). The product is below `2^14 · (2^16 + 1)`.
+#[inline(always)]
+fn div_table(dx: i32, d: i32) -> (i32, i32) {
+    let (n, du) = (dx.unsigned_abs(), d as u32);
+    let s = 16 - bit_length(du);
+    let y = recip_q24(du << s) >> 8;
+    let mut q = ((n * y) >> (31 - s)) as i32;
+    let mut r = n as i32 - q * d;
+    while r < 0 {
+        q -= 1;
+        r += d;
+    }
+    while r >= d {
+        q += 1;
+        r -= d;
+    }
+    if dx >= 0 {
+        (q, r)
+    } else if r == 0 {
+        (-q, 0)
+    } else {
+        (-q - 1, d - r)
     }
 }
 
@@ -1021,6 +1056,40 @@ mod tests {
                 div_steep::<true>(dx, d),
                 (dx.div_euclid(d), dx.rem_euclid(d))
             );
+        }
+    }
+
+    /// The table's division is the division for every divisor, at the ends of the range of
+    /// numerators, at and around the divisor's multiples, and at random.
+    #[test]
+    fn table_division_is_the_division() {
+        let mut rng = Rng(0x5be0_cd19_137e_2179);
+        let m = (1 << 14) - 1;
+        for d in 1..1 << 14 {
+            let mut check = |dx: i32| {
+                // The estimate is within 2 of the quotient (the corrections' bound).
+                let (n, s) = (dx.unsigned_abs(), 16 - bit_length(d as u32));
+                let est = i64::from((n * (recip_q24((d as u32) << s) >> 8)) >> (31 - s));
+                assert!((est - i64::from(n) / i64::from(d)).abs() <= 2, "{dx} / {d}");
+                assert_eq!(
+                    div_table(dx, d),
+                    (dx.div_euclid(d), dx.rem_euclid(d)),
+                    "{dx} / {d}"
+                );
+            };
+            for dx in [0, 1, -1, m, -m, m - 1, -m + 1, d, -d] {
+                check(dx);
+            }
+            for k in [1, 2, 3, m / d, m / d - 1] {
+                for e in [-1, 0, 1] {
+                    let dx = (k * d + e).clamp(-m, m);
+                    check(dx);
+                    check(-dx);
+                }
+            }
+            for _ in 0..48 {
+                check(rng.range(-i64::from(m), i64::from(m) + 1) as i32);
+            }
         }
     }
 
