@@ -120,12 +120,6 @@ fn round_shr_with<const SPLIT: bool>(a: u32, b: u32, sh: u32) -> u64 {
     }
 }
 
-/// Whether `|v| < 2^k` (for `k` below 62).
-#[inline(always)]
-fn within(v: i64, k: u32) -> bool {
-    (v + ((1 << k) - 1)) as u64 <= (2 << k) - 2
-}
-
 /// `ceil(n / 2^k)`.
 pub(super) fn ceil_shr(n: i64, k: u32) -> i64 {
     -((-n) >> k)
@@ -133,8 +127,14 @@ pub(super) fn ceil_shr(n: i64, k: u32) -> i64 {
 
 /// `ceil(n / d)` and the remainder `ceil·d − n` in `[0, d)`, for `d > 0`.
 pub(super) fn ceil_div(n: i64, d: i64) -> (i64, i64) {
-    let q = n.div_euclid(d) + i64::from(n.rem_euclid(d) != 0);
-    (q, q * d - n)
+    // One division: the remainder from the quotient (with both, two library calls).
+    let fl = n.div_euclid(d);
+    let r = n - fl * d;
+    if r == 0 {
+        (fl, 0)
+    } else {
+        (fl + 1, d - r)
+    }
 }
 
 impl Edge {
@@ -145,15 +145,8 @@ impl Edge {
             i64::from(b.0) - i64::from(a.0),
             i64::from(b.1) - i64::from(a.1),
         );
-        // The bound at a scanline is a property of the line, not of the end it is measured
-        // from: from the upper end, `t = yc − y_top` is at least 0 (every edge is first met
-        // at or below its upper end) and, unless a band cut the triangle, below one subpixel
-        // scale, which spares a division (see `small`).
-        let (top, sdx, d) = if dy > 0 { (a, dx, dy) } else { (b, -dx, -dy) };
-        let t = yc - i64::from(top.1);
-        if sub_bits <= 15 && within(sdx, 14) && d < 1 << 14 && (0..1 << 15).contains(&t) {
-            return Edge::small::<false>(top.0, sdx as i32, d as i32, t as i32, sub_bits);
-        }
+        // Only for edges beyond the 32-bit set-up's bounds (`new_small` takes the others),
+        // which are rare: no shortcut of `small`'s here, which took 300 bytes of flash.
         let t = yc - i64::from(a.1);
         let sub = 1i64 << sub_bits;
         // Translating by whole pixels leaves coverage unchanged: measure from the pixel corner
