@@ -187,7 +187,7 @@ impl Edge {
         }
     }
 
-    /// [`Edge::new`] for corners within ±2^13 subpixels (every coordinate), as nearly all
+    /// [`Edge::new`] for corners in [−2^13, 2^13) subpixels (every coordinate), as nearly all
     /// triangles on a small display have: the same edge, from 32-bit arithmetic throughout
     /// (there `|dx|, d < 2^14`, so the only condition left for [`Edge::small`] is `t`'s).
     #[inline(always)]
@@ -218,7 +218,7 @@ impl Edge {
     /// 32 bits and one division. With `dx = a·D + b` (b in [0, D)) and `M = a·t + ax − S/2 =
     /// Mh·S + Ml` (Ml in [0, S)), the numerator of `new` is `num = dx·t + D·(ax − S/2) =
     /// den·Mh + R` with `R = D·Ml + b·t` in `[0, D·(S + t))`: for `t < S`, `R < 2·den` and
-    /// `ceil(R / den)` is 0, 1 or 2. Every term stays below 2^30. `NEAR`: `|x| < 2^13`, so
+    /// `ceil(R / den)` is 0, 1 or 2. Every term stays below 2^30. `NEAR`: `|x| ≤ 2^13`, so
     /// that `|q| < 2^15` needs no clamp.
     #[inline(always)]
     fn small<const NEAR: bool>(x: i32, dx: i32, d: i32, t: i32, sub_bits: u32) -> Edge {
@@ -335,7 +335,7 @@ pub(super) struct Recip {
     pub(super) near: Option<Near>,
 }
 
-/// A triangle with every corner within ±2^13 subpixels (and `sub_bits ≤ 15`), in the 32-bit
+/// A triangle with every corner in [−2^13, 2^13) subpixels (and `sub_bits ≤ 15`), in the 32-bit
 /// terms its planes are set up from ([`super::plane::Plane::new_wrap`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) struct Near {
@@ -620,7 +620,7 @@ pub(super) fn setup<R: RasterCfg, const N: usize, T: Target>(
 /// [`setup`] within the rows `rows.0..rows.1` of a target `width` pixels wide: the coverage
 /// set-up of a triangle drawn in pieces ([`super::resume`]) spans the whole image.
 ///
-/// In 32-bit arithmetic where every corner lies within ±2^13 subpixels (a display up to 512
+/// In 32-bit arithmetic where every corner lies in [−2^13, 2^13) subpixels (a display up to 512
 /// pixels a side at 4 subpixel bits, and nearly every triangle of larger ones), else in 64.
 #[inline(always)]
 pub(super) fn setup_in<R: RasterCfg, const N: usize>(
@@ -645,8 +645,12 @@ pub(super) fn setup_in_with<const INLINE_Z: bool, R: RasterCfg, const N: usize>(
     let c = v.map(|v| (v.x, v.y));
     let z = v.map(|v| v.z);
     let sb = cfg.sub_bits();
-    let near = |v: i32| v.unsigned_abs() < 1 << 13;
-    if sb <= 15 && c.iter().all(|&(x, y)| near(x) && near(y)) {
+    // Every coordinate in [−2^13, 2^13): offset by 2^13, each is below 2^14, and so is their
+    // OR (one test rather than six, some 50 instructions fewer a triangle on the M0).
+    let o = c.iter().fold(0, |o, &(x, y)| {
+        o | x.wrapping_add(1 << 13) as u32 | y.wrapping_add(1 << 13) as u32
+    });
+    if sb <= 15 && o < 1 << 14 {
         setup_near::<INLINE_Z>(c, z, rows, width, sb)
     } else {
         // Rebuilt field by field: passed on whole, the callee wrote it where the caller's
@@ -665,7 +669,7 @@ pub(super) fn setup_in_with<const INLINE_Z: bool, R: RasterCfg, const N: usize>(
     }
 }
 
-/// [`setup_in`] of the corners `c` (subpixels, within ±2^13) with depths `z`, for
+/// [`setup_in`] of the corners `c` (subpixels, in [−2^13, 2^13)) with depths `z`, for
 /// `sub_bits ≤ 15`, in 32-bit arithmetic: the same set-up as [`setup_wide`]'s. Inlined: out
 /// of line, the caller copied the set-up it returned (some 120 instructions on the M0).
 #[inline(always)]
@@ -1248,10 +1252,11 @@ mod tests {
             }
             1 => {
                 t = [0; 3].map(|_| {
-                    let v = [-M, M, 0, -M + 1];
+                    // -2^13 too: the domain's lower end.
+                    let v = [-M - 1, -M, M, 0, -M + 1];
                     (
-                        v[rng.range(0, 4) as usize] as i32,
-                        v[rng.range(0, 4) as usize] as i32,
+                        v[rng.range(0, 5) as usize] as i32,
+                        v[rng.range(0, 5) as usize] as i32,
                     )
                 })
             }
