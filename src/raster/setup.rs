@@ -1063,7 +1063,7 @@ mod tests {
         let mut rng = Rng(0x5be0_cd19_137e_2179);
         let m = (1 << 14) - 1;
         for d in 1..1 << 14 {
-            let mut check = |dx: i32| {
+            let check = |dx: i32| {
                 // The estimate is within 2 of the quotient (the corrections' bound).
                 let (n, s) = (dx.unsigned_abs(), 16 - bit_length(d as u32));
                 let est = i64::from((n * (recip_q24((d as u32) << s) >> 8)) >> (31 - s));
