@@ -120,12 +120,6 @@ fn round_shr_with<const SPLIT: bool>(a: u32, b: u32, sh: u32) -> u64 {
     }
 }
 
-/// Whether `|v| < 2^k` (for `k` below 62).
-#[inline(always)]
-fn within(v: i64, k: u32) -> bool {
-    (v + ((1 << k) - 1)) as u64 <= (2 << k) - 2
-}
-
 /// `ceil(n / 2^k)`.
 pub(super) fn ceil_shr(n: i64, k: u32) -> i64 {
     -((-n) >> k)
@@ -133,8 +127,14 @@ pub(super) fn ceil_shr(n: i64, k: u32) -> i64 {
 
 /// `ceil(n / d)` and the remainder `ceil·d − n` in `[0, d)`, for `d > 0`.
 pub(super) fn ceil_div(n: i64, d: i64) -> (i64, i64) {
-    let q = n.div_euclid(d) + i64::from(n.rem_euclid(d) != 0);
-    (q, q * d - n)
+    // One division: the remainder from the quotient (with both, two library calls).
+    let fl = n.div_euclid(d);
+    let r = n - fl * d;
+    if r == 0 {
+        (fl, 0)
+    } else {
+        (fl + 1, d - r)
+    }
 }
 
 impl Edge {
@@ -145,15 +145,8 @@ impl Edge {
             i64::from(b.0) - i64::from(a.0),
             i64::from(b.1) - i64::from(a.1),
         );
-        // The bound at a scanline is a property of the line, not of the end it is measured
-        // from: from the upper end, `t = yc − y_top` is at least 0 (every edge is first met
-        // at or below its upper end) and, unless a band cut the triangle, below one subpixel
-        // scale, which spares a division (see `small`).
-        let (top, sdx, d) = if dy > 0 { (a, dx, dy) } else { (b, -dx, -dy) };
-        let t = yc - i64::from(top.1);
-        if sub_bits <= 15 && within(sdx, 14) && d < 1 << 14 && (0..1 << 15).contains(&t) {
-            return Edge::small::<false>(top.0, sdx as i32, d as i32, t as i32, sub_bits);
-        }
+        // Only for edges beyond the 32-bit set-up's bounds (`new_small` takes the others),
+        // which are rare: no shortcut of `small`'s here, which took 300 bytes of flash.
         let t = yc - i64::from(a.1);
         let sub = 1i64 << sub_bits;
         // Translating by whole pixels leaves coverage unchanged: measure from the pixel corner
@@ -194,7 +187,7 @@ impl Edge {
         }
     }
 
-    /// [`Edge::new`] for corners within ±2^13 subpixels (every coordinate), as nearly all
+    /// [`Edge::new`] for corners in [−2^13, 2^13) subpixels (every coordinate), as nearly all
     /// triangles on a small display have: the same edge, from 32-bit arithmetic throughout
     /// (there `|dx|, d < 2^14`, so the only condition left for [`Edge::small`] is `t`'s).
     #[inline(always)]
@@ -225,7 +218,7 @@ impl Edge {
     /// 32 bits and one division. With `dx = a·D + b` (b in [0, D)) and `M = a·t + ax − S/2 =
     /// Mh·S + Ml` (Ml in [0, S)), the numerator of `new` is `num = dx·t + D·(ax − S/2) =
     /// den·Mh + R` with `R = D·Ml + b·t` in `[0, D·(S + t))`: for `t < S`, `R < 2·den` and
-    /// `ceil(R / den)` is 0, 1 or 2. Every term stays below 2^30. `NEAR`: `|x| < 2^13`, so
+    /// `ceil(R / den)` is 0, 1 or 2. Every term stays below 2^30. `NEAR`: `|x| ≤ 2^13`, so
     /// that `|q| < 2^15` needs no clamp.
     #[inline(always)]
     fn small<const NEAR: bool>(x: i32, dx: i32, d: i32, t: i32, sub_bits: u32) -> Edge {
@@ -281,19 +274,54 @@ impl Edge {
     }
 }
 
-/// `dx = a·d + b` with `b` in `[0, d)`, for `d > 0`. `SHORTCUT`: where a division is a
-/// library call (ARMv6-M), an edge steeper than 45° (`|dx| < d`) takes none. (A shift and
-/// subtract per quotient bit for the others saved only some 20 instructions per triangle on
-/// S1, whose flatter edges have quotients of several bits, for 100 bytes of flash.)
+/// `dx = a·d + b` with `b` in `[0, d)`, for `d > 0` and `|dx|, d < 2^14`. `SHORTCUT`: where
+/// a division is a library call (ARMv6-M), an edge steeper than 45° (`|dx| < d`) takes none,
+/// and the others take [`div_table`]. (A shift and subtract per quotient bit saved only some
+/// 20 instructions per triangle on S1, whose flatter edges have quotients of several bits.)
 #[inline(always)]
 fn div_steep<const SHORTCUT: bool>(dx: i32, d: i32) -> (i32, i32) {
     if SHORTCUT && (0..d).contains(&dx) {
         (0, dx)
     } else if SHORTCUT && (-d..0).contains(&dx) {
         (-1, dx + d)
+    } else if SHORTCUT {
+        div_table(dx, d)
     } else {
         let a = dx.div_euclid(d);
         (a, dx - a * d)
+    }
+}
+
+/// [`div_steep`]'s division without one, for `|dx|, d < 2^14` (`d > 0`): the estimate from
+/// the reciprocal table ([`recip_q24`], linked for the vertex stage), corrected by the
+/// remainder. On the M0 some 40 instructions inline, where the library's division took about
+/// 100 with its call (S1 makes some 370 of them a frame).
+///
+/// With `d·2^s = m` in `[2^15, 2^16)`, `recip_q24(m) >> 8` is `2^31/m` within a relative
+/// `7·10⁻⁵ + 2^-15`, so `|dx|·(y >> 8) / 2^(31 − s)` is `|dx|/d` within a relative `1.1·10⁻⁴`:
+/// below `2^14`, within 1.8 of it, and its floor within 2 of the quotient (the tests check
+/// every `d`). The product is below `2^14 · (2^16 + 1)`.
+#[inline(always)]
+fn div_table(dx: i32, d: i32) -> (i32, i32) {
+    let (n, du) = (dx.unsigned_abs(), d as u32);
+    let s = 16 - bit_length(du);
+    let y = recip_q24(du << s) >> 8;
+    let mut q = ((n * y) >> (31 - s)) as i32;
+    let mut r = n as i32 - q * d;
+    while r < 0 {
+        q -= 1;
+        r += d;
+    }
+    while r >= d {
+        q += 1;
+        r -= d;
+    }
+    if dx >= 0 {
+        (q, r)
+    } else if r == 0 {
+        (-q, 0)
+    } else {
+        (-q - 1, d - r)
     }
 }
 
@@ -307,7 +335,7 @@ pub(super) struct Recip {
     pub(super) near: Option<Near>,
 }
 
-/// A triangle with every corner within ±2^13 subpixels (and `sub_bits ≤ 15`), in the 32-bit
+/// A triangle with every corner in [−2^13, 2^13) subpixels (and `sub_bits ≤ 15`), in the 32-bit
 /// terms its planes are set up from ([`super::plane::Plane::new_wrap`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) struct Near {
@@ -592,7 +620,7 @@ pub(super) fn setup<R: RasterCfg, const N: usize, T: Target>(
 /// [`setup`] within the rows `rows.0..rows.1` of a target `width` pixels wide: the coverage
 /// set-up of a triangle drawn in pieces ([`super::resume`]) spans the whole image.
 ///
-/// In 32-bit arithmetic where every corner lies within ±2^13 subpixels (a display up to 512
+/// In 32-bit arithmetic where every corner lies in [−2^13, 2^13) subpixels (a display up to 512
 /// pixels a side at 4 subpixel bits, and nearly every triangle of larger ones), else in 64.
 #[inline(always)]
 pub(super) fn setup_in<R: RasterCfg, const N: usize>(
@@ -617,8 +645,12 @@ pub(super) fn setup_in_with<const INLINE_Z: bool, R: RasterCfg, const N: usize>(
     let c = v.map(|v| (v.x, v.y));
     let z = v.map(|v| v.z);
     let sb = cfg.sub_bits();
-    let near = |v: i32| v.unsigned_abs() < 1 << 13;
-    if sb <= 15 && c.iter().all(|&(x, y)| near(x) && near(y)) {
+    // Every coordinate in [−2^13, 2^13): offset by 2^13, each is below 2^14, and so is their
+    // OR (one test rather than six, some 50 instructions fewer a triangle on the M0).
+    let o = c.iter().fold(0, |o, &(x, y)| {
+        o | x.wrapping_add(1 << 13) as u32 | y.wrapping_add(1 << 13) as u32
+    });
+    if sb <= 15 && o < 1 << 14 {
         setup_near::<INLINE_Z>(c, z, rows, width, sb)
     } else {
         // Rebuilt field by field: passed on whole, the callee wrote it where the caller's
@@ -637,7 +669,7 @@ pub(super) fn setup_in_with<const INLINE_Z: bool, R: RasterCfg, const N: usize>(
     }
 }
 
-/// [`setup_in`] of the corners `c` (subpixels, within ±2^13) with depths `z`, for
+/// [`setup_in`] of the corners `c` (subpixels, in [−2^13, 2^13)) with depths `z`, for
 /// `sub_bits ≤ 15`, in 32-bit arithmetic: the same set-up as [`setup_wide`]'s. Inlined: out
 /// of line, the caller copied the set-up it returned (some 120 instructions on the M0).
 #[inline(always)]
@@ -1024,6 +1056,40 @@ mod tests {
         }
     }
 
+    /// The table's division is the division for every divisor, at the ends of the range of
+    /// numerators, at and around the divisor's multiples, and at random.
+    #[test]
+    fn table_division_is_the_division() {
+        let mut rng = Rng(0x5be0_cd19_137e_2179);
+        let m = (1 << 14) - 1;
+        for d in 1..1 << 14 {
+            let check = |dx: i32| {
+                // The estimate is within 2 of the quotient (the corrections' bound).
+                let (n, s) = (dx.unsigned_abs(), 16 - bit_length(d as u32));
+                let est = i64::from((n * (recip_q24((d as u32) << s) >> 8)) >> (31 - s));
+                assert!((est - i64::from(n) / i64::from(d)).abs() <= 2, "{dx} / {d}");
+                assert_eq!(
+                    div_table(dx, d),
+                    (dx.div_euclid(d), dx.rem_euclid(d)),
+                    "{dx} / {d}"
+                );
+            };
+            for dx in [0, 1, -1, m, -m, m - 1, -m + 1, d, -d] {
+                check(dx);
+            }
+            for k in [1, 2, 3, m / d, m / d - 1] {
+                for e in [-1, 0, 1] {
+                    let dx = (k * d + e).clamp(-m, m);
+                    check(dx);
+                    check(-dx);
+                }
+            }
+            for _ in 0..48 {
+                check(rng.range(-i64::from(m), i64::from(m) + 1) as i32);
+            }
+        }
+    }
+
     /// Both forms of `floor(2^62 / a)` against the division, at both ends of every 16-bit
     /// prefix `m` of `a` (the table's estimate is lowest against the definition at the top
     /// end) and at random within each.
@@ -1186,10 +1252,11 @@ mod tests {
             }
             1 => {
                 t = [0; 3].map(|_| {
-                    let v = [-M, M, 0, -M + 1];
+                    // -2^13 too: the domain's lower end.
+                    let v = [-M - 1, -M, M, 0, -M + 1];
                     (
-                        v[rng.range(0, 4) as usize] as i32,
-                        v[rng.range(0, 4) as usize] as i32,
+                        v[rng.range(0, 5) as usize] as i32,
+                        v[rng.range(0, 5) as usize] as i32,
                     )
                 })
             }
