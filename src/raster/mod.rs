@@ -29,7 +29,6 @@ pub(crate) use span::{
 
 use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Pixel, Target};
-use plane::Perspective;
 use setup::{setup, Setup};
 use span::rows_loop;
 
@@ -239,28 +238,17 @@ fn triangle_perspective<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::
     depth: &mut DepthBuffer,
     shade: &S,
 ) {
-    let Some(Setup {
-        p,
-        order,
-        recip,
+    let Some(s) = setup(cfg, v, target, depth) else {
+        return;
+    };
+    let mut st = perspective::state(cfg, v, &s, |raw| shade.interval_tolerance(raw));
+    let Setup {
         row_lo,
         width,
         halves,
         zplane,
-    }) = setup(cfg, v, target, depth)
-    else {
-        return;
-    };
-    let log2 = cfg.perspective().unwrap_or(0);
-    let w = order.map(|i| v[i].w);
-    let raw = order.map(|i| v[i].attrs.map(i64::from));
-    // Exact at every pixel needs no tolerance (and its per-triangle cost).
-    let tol = if log2 > 0 {
-        shade.interval_tolerance(&raw)
-    } else {
-        [0; N]
-    };
-    let mut st = Perspective::new(p, w, raw, tol, &recip, cfg.sub_bits(), log2);
+        ..
+    } = s;
     rows_loop(
         cfg, row_lo, width, &halves, &zplane, &mut st, target, depth, shade,
     );

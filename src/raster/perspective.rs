@@ -41,28 +41,17 @@ pub(super) fn walk_perspective<R: RasterCfg, const N: usize>(
     width: i32,
     sink: &mut dyn RunSink<N>,
 ) {
-    let Some(Setup {
-        p,
-        order,
-        recip,
+    let Some(s) = setup_in(cfg, v, rows, width) else {
+        return;
+    };
+    let mut st = state(cfg, v, &s, |raw| sink.tolerance(raw));
+    let Setup {
         row_lo,
         width,
         halves,
         zplane,
-    }) = setup_in(cfg, v, rows, width)
-    else {
-        return;
-    };
-    let log2 = cfg.perspective().unwrap_or(0);
-    let w = order.map(|i| v[i].w);
-    let raw = order.map(|i| v[i].attrs.map(i64::from));
-    // Exact at every pixel needs no tolerance (and its per-triangle cost).
-    let tol = if log2 > 0 {
-        sink.tolerance(&raw)
-    } else {
-        [0; N]
-    };
-    let mut st = Perspective::new(p, w, raw, tol, &recip, cfg.sub_bits(), log2);
+        ..
+    } = s;
     // The rows as `span::rows_loop` walks them.
     let mut zt = Track::new(&zplane);
     let y0 = row_lo as i32;
@@ -97,6 +86,23 @@ pub(super) fn walk_perspective<R: RasterCfg, const N: usize>(
             r.step();
         }
     }
+}
+
+/// The perspective-correct values of the set-up triangle `s` of the corners `v`, their
+/// interval tolerances from `tolerance` (not called where every pixel is exact: it costs
+/// per triangle and is not needed there).
+#[inline(always)]
+pub(super) fn state<R: RasterCfg, const N: usize>(
+    cfg: &R,
+    v: [&ScreenVertex<N>; 3],
+    s: &Setup,
+    tolerance: impl FnOnce(&[[i64; N]; 3]) -> [u64; N],
+) -> Perspective<N> {
+    let log2 = cfg.perspective().unwrap_or(0);
+    let w = s.order.map(|i| v[i].w);
+    let raw = s.order.map(|i| v[i].attrs.map(i64::from));
+    let tol = if log2 > 0 { tolerance(&raw) } else { [0; N] };
+    Perspective::new(s.p, w, raw, tol, &s.recip, cfg.sub_bits(), log2)
 }
 
 /// The runs of the span `x0..x1` of row `y`, the values from `st` (at `x0` on entry), the
