@@ -1,7 +1,7 @@
 //! Rows and spans: the loop over a triangle's rows and the per-pixel loops, with the shadings
 //! whose pixels need no lighting (flat and Gouraud).
 
-use super::plane::{Plane, Stepper, Track, Wrap};
+use super::plane::{Plane, Stepper, Track};
 use super::setup::Edge;
 use super::walk::{Memory, Spans, ARMV7M};
 use super::{RasterCfg, Shade, F};
@@ -767,15 +767,19 @@ fn exact_span<const N: usize>(planes: &Spans<'_, N>, y: i32, x0: u16) -> LinearS
     }
 }
 
-/// What the spans of a batch share, for [`Gouraud::batch_span`]: the planes, green's
-/// shifted as [`Shade::pack`] shifts it, and the packed steps.
+/// What the spans of a batch share, for [`Gouraud::batch_span`] and
+/// [`Gouraud::packed_span`]: the planes (green's shifted as [`Shade::pack`] shifts it) and
+/// the packed steps.
 struct Batch<'a> {
     s: &'a Spans<'a, 3>,
-    z: Wrap,
-    r: Wrap,
-    g: Wrap,
-    b: Wrap,
     d: [i32; 2],
+    /// The planes' coefficients (as in [`super::plane::Wrap`]: the value at pixel (0, 0),
+    /// the x and y steps) of depth, red, green (shifted) and blue, each kind in one array:
+    /// read from one `Wrap` per plane, the M4F's span set-up spilled more of them to the
+    /// stack (measured, S1: 1.4 % more instructions on the M4F, 0.2 % on the M0).
+    c: [i32; 4],
+    gx: [i32; 4],
+    gy: [i32; 4],
 }
 
 impl<'a> Batch<'a> {
@@ -785,27 +789,31 @@ impl<'a> Batch<'a> {
         // Green's packed value is its value shifted left: so are its coefficients, in
         // wrapping arithmetic the same value at every pixel.
         let gs = 32 - GOURAUD_FRAC - bits(P::SCALE[1]);
-        let g = s.a[1];
+        let [r, g, b] = *s.a;
+        let z = s.z;
         Batch {
             s,
-            z: s.z,
-            r: s.a[0],
-            g: Wrap {
-                c: g.c << gs,
-                gx: g.gx << gs,
-                gy: g.gy << gs,
-            },
-            b: s.a[2],
             d: [d[0], d[1]],
+            c: [z.c, r.c, g.c << gs, b.c],
+            gx: [z.gx, r.gx, g.gx << gs, b.gx],
+            gy: [z.gy, r.gy, g.gy << gs, b.gy],
         }
+    }
+
+    /// Plane `p` (0 depth, 1 red, 2 green shifted, 3 blue) at pixel `(x, y)`.
+    #[inline(always)]
+    fn at(&self, p: usize, x: i32, y: i32) -> i32 {
+        self.c[p]
+            .wrapping_add(self.gx[p].wrapping_mul(x))
+            .wrapping_add(self.gy[p].wrapping_mul(y))
     }
 
     /// Red and blue packed ([`Shade::pack`]) at pixel `(x, y)`.
     #[inline(always)]
     fn rb<P: Pixel>(&self, x: i32, y: i32) -> i32 {
         let (fr, fb) = (half_frac(P::SCALE[0]), half_frac(P::SCALE[2]));
-        (self.b.at(x, y) >> (GOURAUD_FRAC - fb) << 16)
-            .wrapping_add(self.r.at(x, y) >> (GOURAUD_FRAC - fr))
+        (self.at(3, x, y) >> (GOURAUD_FRAC - fb) << 16)
+            .wrapping_add(self.at(1, x, y) >> (GOURAUD_FRAC - fr))
     }
 }
 
@@ -822,27 +830,34 @@ impl Gouraud {
         let Some(zrow) = zrow.get_mut(..n) else {
             return;
         };
-        if n > PACK_RUN {
+        // One test for both rare cases: no pixel (`n - 1` wraps) and a long span, which
+        // `long_span` draws (nothing for no pixel).
+        let k = n.wrapping_sub(1);
+        if k >= PACK_RUN {
             return self.long_span::<P>(row, zrow, &exact_span(b.s, y, x0), n, true);
         }
-        let Some(k) = n.checked_sub(1) else {
-            return;
-        };
-        // At most `PACK_RUN` pixels.
         let k = k as i32;
         let (x, xl) = (i32::from(x0), i32::from(x0) + k);
-        let z = b.z.at(xl, y);
-        if z < 0 || z.wrapping_sub(b.z.gx.wrapping_mul(k)) < 0 {
+        let [zc, rc, gc, bc] = b.c;
+        let [zx, rx, gx, bx] = b.gx;
+        let [zy, ry, gy, by] = b.gy;
+        let at = |c: i32, dx: i32, dy: i32, x: i32| {
+            c.wrapping_add(dx.wrapping_mul(x))
+                .wrapping_add(dy.wrapping_mul(y))
+        };
+        let z = at(zc, zx, zy, xl);
+        let zs = z.wrapping_sub(zx.wrapping_mul(k));
+        if (z | zs) < 0 {
             return self.clamped_span::<P>(row, zrow, b.s, y, x0);
         }
-        let v = [
-            b.rb::<P>(x, y).wrapping_add(b.d[0].wrapping_mul(k)),
-            b.g.at(xl, y),
-        ];
+        let (fr, fb) = (half_frac(P::SCALE[0]), half_frac(P::SCALE[2]));
+        let rb = (at(bc, bx, by, x) >> (GOURAUD_FRAC - fb) << 16)
+            .wrapping_add(at(rc, rx, ry, x) >> (GOURAUD_FRAC - fr));
+        let v = [rb.wrapping_add(b.d[0].wrapping_mul(k)), at(gc, gx, gy, xl)];
         let yy = y as u16;
         let mut px =
             |v: &[i32; 2], x: u16| Shade::<3, P>::pixel_packed(self, &[v[0], v[1], 0], x, yy);
-        let last = eager_loop::<P, 2, false>(row, zrow, (z, b.z.gx, v, b.d, x0), &mut px);
+        let last = eager_loop::<P, 2, false>(row, zrow, (z, zx, v, b.d, x0), &mut px);
         // As in `eager_depth_span`.
         if let Some(p) = last {
             core::hint::black_box(p);
@@ -864,7 +879,9 @@ impl Gouraud {
         x0: u16,
     ) {
         let n = span_len::<P, DEPTH>(row, zrow);
-        if n > PACK_RUN {
+        // As in `batch_span`: one test for no pixel and a long span.
+        let k = n.wrapping_sub(1);
+        if k >= PACK_RUN {
             return self.long_span::<P>(row, zrow, &exact_span(b.s, y, x0), n, DEPTH);
         }
         let yy = y as u16;
@@ -872,7 +889,7 @@ impl Gouraud {
         let x = i32::from(x0);
         let d = b.d;
         if !DEPTH {
-            let (mut v, mut x) = ([b.rb::<P>(x, y), b.g.at(x, y)], x0);
+            let (mut v, mut x) = ([b.rb::<P>(x, y), b.at(2, x, y)], x0);
             for p in row.iter_mut() {
                 *p = px(&v, x);
                 // Not unrolled (see `gouraud_span`).
@@ -884,21 +901,25 @@ impl Gouraud {
             return;
         }
         let (row, zrow) = (&mut row[..n], &mut zrow[..n]);
-        let Some(k) = n.checked_sub(1) else {
-            return;
-        };
-        // At most `PACK_RUN` pixels.
+        // Below `PACK_RUN`.
         let k = k as i32;
         let xl = x + k;
-        let z = b.z.at(xl, y);
-        if z < 0 || z.wrapping_sub(b.z.gx.wrapping_mul(k)) < 0 {
+        let [zc, rc, gc, bc] = b.c;
+        let [zx, rx, gx, bx] = b.gx;
+        let [zy, ry, gy, by] = b.gy;
+        let at = |c: i32, dx: i32, dy: i32, x: i32| {
+            c.wrapping_add(dx.wrapping_mul(x))
+                .wrapping_add(dy.wrapping_mul(y))
+        };
+        let z = at(zc, zx, zy, xl);
+        if (z | z.wrapping_sub(zx.wrapping_mul(k))) < 0 {
             return self.clamped_span::<P>(row, zrow, b.s, y, x0);
         }
-        let end = [
-            b.rb::<P>(x, y).wrapping_add(d[0].wrapping_mul(k)),
-            b.g.at(xl, y),
-        ];
-        let at = (z, b.z.gx, end, d, x0);
+        let (fr, fb) = (half_frac(P::SCALE[0]), half_frac(P::SCALE[2]));
+        let rb = (at(bc, bx, by, x) >> (GOURAUD_FRAC - fb) << 16)
+            .wrapping_add(at(rc, rx, ry, x) >> (GOURAUD_FRAC - fr));
+        let end = [rb.wrapping_add(d[0].wrapping_mul(k)), at(gc, gx, gy, xl)];
+        let at = (z, zx, end, d, x0);
         if crate::math::ARMV6M {
             depth_loop::<P, 2, false>(row, zrow, at, px);
         } else {
