@@ -269,12 +269,16 @@ impl<P> Memory<'_, P> {
                 // Each slice as a tail and its head: tests that LLVM keeps as branches on
                 // ARMv6-M, where it turned the ranges' into flags in registers (measured:
                 // S1 4 % fewer instructions on the M0; on RV32 1.5 % more).
-                let Some(row) = self.color.get_mut(c + l..).and_then(|r| r.get_mut(..n)) else {
+                let (cl, zl) = (c + l, z + l);
+                let (clen, dlen) = (self.color.len(), self.depth.len());
+                if cl > clen || n > clen - cl || DEPTH && (zl > dlen || n > dlen - zl) {
+                    continue;
+                }
+                let Some(row) = self.color.get_mut(cl..).and_then(|r| r.get_mut(..n)) else {
                     continue;
                 };
                 let zrow = if DEPTH {
-                    let Some(zrow) = self.depth.get_mut(z + l..).and_then(|r| r.get_mut(..n))
-                    else {
+                    let Some(zrow) = self.depth.get_mut(zl..).and_then(|r| r.get_mut(..n)) else {
                         continue;
                     };
                     zrow
