@@ -268,7 +268,11 @@ impl<P> Memory<'_, P> {
             let (row, zrow) = if crate::math::ARMV6M {
                 // Each slice as a tail and its head: tests that LLVM keeps as branches on
                 // ARMv6-M, where it turned the ranges' into flags in registers (measured:
-                // S1 4 % fewer instructions on the M0; on RV32 1.5 % more).
+                // S1 4 % fewer instructions on the M0; on RV32 1.5 % more). Both slices'
+                // tests in one condition first, which the slicing then repeats and LLVM
+                // drops: tested slice by slice, the depth slice's became flags again (S1 on
+                // the M0 1 % more instructions). With `checked_add(h)` ends instead, the
+                // pixel loop spilled (8 % more).
                 let (cl, zl) = (c + l, z + l);
                 let (clen, dlen) = (self.color.len(), self.depth.len());
                 if cl > clen || n > clen - cl || DEPTH && (zl > dlen || n > dlen - zl) {
