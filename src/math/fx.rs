@@ -57,17 +57,22 @@ pub(crate) const fn bit_length(x: u32) -> u32 {
     }
 }
 
-/// [`bit_length`] where there is no `CLZ` (ARMv6-M, on which `leading_zeros` is a call of
-/// about 45 instructions): three halving steps and a table of the last four bits, about 15
-/// instructions inline.
+/// [`bit_length`] of `x < 2^16` (the divisors of the edge set-up): on ARMv6-M, the halving
+/// steps less the first.
 #[inline(always)]
-const fn bit_length_soft(x: u32) -> u32 {
-    const NIBBLE: [u8; 16] = [0, 1, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 4, 4, 4, 4];
-    let (mut x, mut b) = (x, 0);
-    if x >> 16 != 0 {
-        x >>= 16;
-        b += 16;
+pub(crate) const fn bit_length16(x: u32) -> u32 {
+    if super::ARMV6M {
+        bit_length_soft8(x & 0xFFFF, 0)
+    } else {
+        32 - x.leading_zeros()
     }
+}
+
+/// [`bit_length_soft`]'s last steps: `b` plus the bits of `x < 2^16`.
+#[inline(always)]
+const fn bit_length_soft8(x: u32, b: u32) -> u32 {
+    const NIBBLE: [u8; 16] = [0, 1, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 4, 4, 4, 4];
+    let (mut x, mut b) = (x, b);
     if x >> 8 != 0 {
         x >>= 8;
         b += 8;
@@ -77,6 +82,18 @@ const fn bit_length_soft(x: u32) -> u32 {
         b += 4;
     }
     b + NIBBLE[x as usize] as u32
+}
+
+/// [`bit_length`] where there is no `CLZ` (ARMv6-M, on which `leading_zeros` is a call of
+/// about 45 instructions): three halving steps and a table of the last four bits, about 15
+/// instructions inline.
+#[inline(always)]
+const fn bit_length_soft(x: u32) -> u32 {
+    if x >> 16 != 0 {
+        bit_length_soft8(x >> 16, 16)
+    } else {
+        bit_length_soft8(x, 0)
+    }
 }
 
 impl Fx {
@@ -237,6 +254,10 @@ mod tests {
             }
         }
         assert_eq!(bit_length_soft(0), 0);
+        for v in 0..1 << 16 {
+            assert_eq!(bit_length_soft8(v, 0), 32 - v.leading_zeros(), "{v}");
+            assert_eq!(bit_length16(v), 32 - v.leading_zeros(), "{v}");
+        }
     }
 
     #[test]

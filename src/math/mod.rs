@@ -10,7 +10,7 @@ pub(crate) mod test_rng;
 mod vector;
 mod wide;
 
-pub(crate) use fx::{bit_length, recip_q24, Fx};
+pub(crate) use fx::{bit_length, bit_length16, recip_q24, Fx};
 pub(crate) use vector::{
     inv_len_near_unit, normalize, normalize_const, normalize_near_unit, normalize_with_length,
     NEAR_UNIT_MAX, V3,

@@ -52,7 +52,7 @@ impl Plane {
             i32::try_from(a[1] - a[0]),
             i32::try_from(a[2] - a[0]),
         ) {
-            match Plane::new_wrap_near(t, a0, da1, da2, recip, sub_bits) {
+            match Plane::new_wrap_near(t, a0, da1, da2, recip) {
                 Ok(w) => return w,
                 Err(Some(n)) => return Plane::near_corner(t, a0, n, recip, sub_bits),
                 Err(None) => {}
@@ -85,7 +85,7 @@ impl Plane {
         if let (Some(t), Some(da1), Some(da2)) =
             (&recip.near, a[1].checked_sub(a[0]), a[2].checked_sub(a[0]))
         {
-            match Plane::new_wrap_near(t, a[0], da1, da2, recip, sub_bits) {
+            match Plane::new_wrap_near(t, a[0], da1, da2, recip) {
                 Ok(w) => return w,
                 Err(Some(n)) => return Plane::near_corner(t, a[0], n, recip, sub_bits),
                 Err(None) => {}
@@ -131,9 +131,8 @@ impl Plane {
         da1: i32,
         da2: i32,
         recip: &Recip,
-        sub_bits: u32,
     ) -> Result<Wrap, Option<(i32, i32)>> {
-        Plane::near_inline(t, a0, da1, da2, recip, sub_bits)
+        Plane::near_inline(t, a0, da1, da2, recip)
     }
 
     /// [`Plane::new_wrap32`] with its 32-bit cases inline: for the band walker's depth plane
@@ -149,7 +148,7 @@ impl Plane {
         if let (Some(t), Some(da1), Some(da2)) =
             (&recip.near, a[1].checked_sub(a[0]), a[2].checked_sub(a[0]))
         {
-            match Plane::near_inline(t, a[0], da1, da2, recip, sub_bits) {
+            match Plane::near_inline(t, a[0], da1, da2, recip) {
                 Ok(w) => return w,
                 Err(Some(n)) => return Plane::corner_inline(t, a[0], n, recip, sub_bits),
                 Err(None) => {}
@@ -166,22 +165,11 @@ impl Plane {
         da1: i32,
         da2: i32,
         recip: &Recip,
-        sub_bits: u32,
     ) -> Result<Wrap, Option<(i32, i32)>> {
         let (nx, ny) = t.numerators(da1, da2).ok_or(None)?;
         if let (Some(gx), Some(gy)) = (recip.grad32(nx, t), recip.grad32(ny, t)) {
-            // As in `at_corner`, all in 32 bits.
-            let lim = 1i32 << (30 - sub_bits);
-            if gx.unsigned_abs() < lim as u32 && gy.unsigned_abs() < lim as u32 {
-                let frac = (gx * t.ex + gy * t.ey) >> sub_bits;
-                let vr = a0.wrapping_shl(F).wrapping_add(frac);
-                return Ok(Wrap {
-                    c: vr
-                        .wrapping_sub(gx.wrapping_mul(t.px))
-                        .wrapping_sub(gy.wrapping_mul(t.py)),
-                    gx,
-                    gy,
-                });
+            if let Some(w) = Wrap::near(t, a0, gx, gy) {
+                return Ok(w);
             }
         }
         Err(Some((nx, ny)))
@@ -196,10 +184,16 @@ impl Plane {
     /// [`Plane::near_corner`] inline.
     #[inline(always)]
     fn corner_inline(t: &Near, a0: i32, n: (i32, i32), recip: &Recip, sub_bits: u32) -> Wrap {
+        // Small triangles (`sh ≤ 32`): nearly every numerator still takes the 32-bit
+        // product ([`Near::grad_hi`]), the others the 64-bit one of `round_signed`.
+        let g = |n: i32| match t.grad_hi(n, recip) {
+            Some(g) => i64::from(g),
+            None => recip.grad(n, t),
+        };
         Wrap::at_corner(
             i64::from(a0),
-            recip.grad(n.0, t),
-            recip.grad(n.1, t),
+            g(n.0),
+            g(n.1),
             i64::from(t.ex),
             i64::from(t.ey),
             t.px,
@@ -258,6 +252,26 @@ impl From<Wrap> for Plane {
 }
 
 impl Wrap {
+    /// [`Wrap::at_corner`] of a near triangle `t` in 32 bits, if both gradients are below
+    /// 2^30 / S (else `None`).
+    #[inline(always)]
+    fn near(t: &Near, a0: i32, gx: i32, gy: i32) -> Option<Wrap> {
+        let lim = 1u32 << (30 - t.sb);
+        if gx.unsigned_abs() >= lim || gy.unsigned_abs() >= lim {
+            return None;
+        }
+        // As in `at_corner`, all in 32 bits.
+        let frac = (gx * t.ex + gy * t.ey) >> t.sb;
+        let vr = a0.wrapping_shl(F).wrapping_add(frac);
+        Some(Wrap {
+            c: vr
+                .wrapping_sub(gx.wrapping_mul(t.px))
+                .wrapping_sub(gy.wrapping_mul(t.py)),
+            gx,
+            gy,
+        })
+    }
+
     /// The plane of value `a0` at a corner, gradients `gx, gy` (per pixel, `F` extra bits),
     /// whose pixel `(px, py)` has its centre `(ex, ey)` subpixels from it (each in
     /// `(−S/2, S/2]`); see [`Plane::new_wrap`]. Inline into its out-of-line callers (the

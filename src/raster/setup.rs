@@ -4,7 +4,7 @@
 use super::plane::Plane;
 use super::{RasterCfg, F};
 use crate::clip::ScreenVertex;
-use crate::math::{bit_length, mul_wide, recip_q24, to_i32, ARMV6M, SLOW_MUL64};
+use crate::math::{bit_length, bit_length16, mul_wide, recip_q24, to_i32, ARMV6M, SLOW_MUL64};
 use crate::target::{DepthBuffer, Target};
 
 /// One edge walked scanline by scanline: `q` is the first pixel at or right of the edge
@@ -304,7 +304,7 @@ fn div_steep<const SHORTCUT: bool>(dx: i32, d: i32) -> (i32, i32) {
 #[inline(always)]
 fn div_table(dx: i32, d: i32) -> (i32, i32) {
     let (n, du) = (dx.unsigned_abs(), d as u32);
-    let s = 16 - bit_length(du);
+    let s = 16 - bit_length16(du);
     let y = recip_q24(du << s) >> 8;
     let mut q = ((n * y) >> (31 - s)) as i32;
     let mut r = n as i32 - q * d;
@@ -351,10 +351,62 @@ pub(super) struct Near {
     pub(super) ey: i32,
     /// The gradients' shift `e − F − sub_bits`: with `A < 2^29`, `e` is at least 30 and at
     /// most 59, so it lies in `7..60` for `sub_bits ≤ 15`.
-    sh: u32,
+    sh: u8,
+    /// [`Near::grad_hi`]'s shifts: a numerator is shifted left by `k = max(33 − sh, 0)` so
+    /// that the rounding shift, `sh + k`, drops the product's low word; the high word right
+    /// by `s = sh + k − 33` (one of the two is 0). Bytes: the terms are copied with the
+    /// set-up, whose every word costs on the M0.
+    k: u8,
+    s: u8,
+    /// `sub_bits`.
+    pub(super) sb: u8,
 }
 
 impl Near {
+    /// The terms of a triangle of corner differences `d` whose first corner lies in pixel
+    /// `p`, `e` subpixels from its centre, with the reciprocal `recip` of its area (below
+    /// 2^29), at `sb ≤ 15` subpixel bits.
+    #[inline(always)]
+    pub(super) fn new(d: [i32; 4], p: (i32, i32), e: (i32, i32), recip: &Recip, sb: u32) -> Near {
+        // See `Near::sh`.
+        let sh = (recip.e - (F + sb) as i32) as u32;
+        let k = 33u32.saturating_sub(sh);
+        Near {
+            d,
+            o: d.iter().fold(0, |o, v| o | v.unsigned_abs()),
+            px: p.0,
+            py: p.1,
+            ex: e.0,
+            ey: e.1,
+            sh: sh as u8,
+            k: k as u8,
+            s: (sh + k - 33) as u8,
+            sb: sb as u8,
+        }
+    }
+
+    /// [`Recip::scaled`]`(n, F + sub_bits)` for this triangle, in 32 bits, if `|n| · 2^k <
+    /// 2^31` (every numerator of a triangle of more than a few dozen pixels at 4 subpixel
+    /// bits, where `k = 0`, and nearly all of the others'): `round(n·m / 2^sh)` is
+    /// `round(n·2^k·m / 2^(sh + k))`, and with `sh + k > 32` the shift needs only the
+    /// product's high word, below 2^30 (so is the value: no clamp). `None` for the others.
+    #[inline(always)]
+    pub(super) fn grad_hi(&self, n: i32, recip: &Recip) -> Option<i32> {
+        let (an, k) = (n.unsigned_abs(), u32::from(self.k));
+        if an >= 1 << (31 - k) {
+            return None;
+        }
+        let (a, m) = (an << k, recip.m);
+        let hi = if SLOW_MUL64 {
+            mul_hi_split(a, m)
+        } else {
+            ((u64::from(a) * u64::from(m)) >> 32) as u32
+        };
+        // floor(p / 2^(sh + k − 1)) = floor(hi / 2^s), below 2^30: no carry out.
+        let v = (((hi >> self.s) + 1) >> 1) as i32;
+        Some(if n < 0 { -v } else { v })
+    }
+
     /// A plane's gradient numerators `(da1·dy2 − da2·dy1, da2·dx1 − da1·dx2)` from its value
     /// differences, if both fit i32 (`None` otherwise): exact, in 32-bit products where
     /// 64-bit ones are calls.
@@ -540,7 +592,7 @@ impl Recip {
 
     /// [`Recip::grad`] where the shift drops the product's low word (`sh > 32`, every
     /// triangle of more than a few dozen pixels at 4 subpixel bits), in 32 bits: the value is
-    /// below 2^30 (no clamp); `None` for the other triangles.
+    /// below 2^30 (no clamp); `None` for the other triangles (see [`Near::grad_hi`]).
     #[inline(always)]
     pub(super) fn grad32(&self, n: i32, near: &Near) -> Option<i32> {
         if near.sh <= 32 {
@@ -562,7 +614,7 @@ impl Recip {
         if n == 0 {
             return 0;
         }
-        round_signed(n < 0, n.unsigned_abs(), self.m, near.sh)
+        round_signed(n < 0, n.unsigned_abs(), self.m, u32::from(near.sh))
     }
 }
 
@@ -706,14 +758,16 @@ fn setup_near<const INLINE_Z: bool>(
     let y_mid = c[0].1 + c[1].1 + c[2].1 - y_top - y_bot;
     // `ceil_shr(y − S/2)`: |y − S/2| < 2^13 + 2^14, so rows are within ±2^15 / S.
     let row = |y: i32| -((half - y) >> sb);
-    let row_lo = i64::from(row(y_top)).max(rows.0);
-    let row_hi = i64::from(row(y_bot)).min(rows.1);
-    if row_lo >= row_hi {
+    // The window in 32 bits once (clamped: the corners' rows lie well within i32), so that
+    // every comparison after is one (on the M0, 64-bit ones took a register pair each).
+    let w = |r: i64| r.clamp(i32::MIN.into(), i32::MAX.into()) as i32;
+    let (lo, hi) = (row(y_top).max(w(rows.0)), row(y_bot).min(w(rows.1)));
+    if lo >= hi {
         return None;
     }
-    let row_mid = i64::from(row(y_mid)).clamp(row_lo, row_hi);
     // Both between the corners' rows: `yc = row·S + S/2` stays within ±(2^15 + 2^14).
-    let (lo, mid) = (row_lo as i32, row_mid as i32);
+    let mid = row(y_mid).clamp(lo, hi);
+    let (row_lo, row_mid, row_hi) = (lo, mid, hi);
     let edge = |a, b, row: i32| Edge::new_small(a, b, (row << sb) + half, sb);
     // As in `setup_wide`.
     let (mut upper, mut lower) = ([None, None], [None, None]);
@@ -733,22 +787,20 @@ fn setup_near<const INLINE_Z: bool>(
     }
     let mut recip = Recip::new32(area as u32);
     let (px, py) = (c[0].0 >> sb, c[0].1 >> sb);
-    recip.near = Some(Near {
+    recip.near = Some(Near::new(
         d,
-        o: d.iter().fold(0, |o, v| o | v.unsigned_abs()),
-        px,
-        py,
-        ex: half - (c[0].0 - (px << sb)),
-        ey: half - (c[0].1 - (py << sb)),
-        // See `Near::sh`.
-        sh: (recip.e - (F + sb) as i32) as u32,
-    });
+        (px, py),
+        (half - (c[0].0 - (px << sb)), half - (c[0].1 - (py << sb))),
+        &recip,
+        sb,
+    ));
     let p = c.map(|(x, y)| (i64::from(x), i64::from(y)));
     let zplane = Plane::from(if INLINE_Z {
         Plane::new_wrap32_inline(p, z, &recip, sb)
     } else {
         Plane::new_wrap32(p, z, &recip, sb)
     });
+    let (row_lo, row_mid, row_hi) = (row_lo.into(), row_mid.into(), row_hi.into());
     Some(Setup {
         p,
         order,
@@ -1374,6 +1426,7 @@ mod tests {
     #[test]
     fn near_gradients_equal_scaled() {
         let mut rng = Rng(0x1d8e_4c6b_a357_9f02);
+        let (mut hi, mut small) = (0, 0);
         for i in 0..300_000u32 {
             let sb = 1 + i % 15;
             let area = match i % 4 {
@@ -1387,27 +1440,26 @@ mod tests {
             let mut r = Recip::new32(area as u32);
             let sh = (r.e - (F + sb) as i32) as u32;
             assert!((7..60).contains(&sh), "area {area} sub {sb}: {sh}");
-            r.near = Some(Near {
-                d: [0; 4],
-                o: 0,
-                px: 0,
-                py: 0,
-                ex: 0,
-                ey: 0,
-                sh,
-            });
+            r.near = Some(Near::new([0; 4], (0, 0), (0, 0), &r, sb));
             let n = match i % 3 {
-                0 => [i32::MAX, -i32::MAX, 0, 1, -1][rng.range(0, 5) as usize],
-                _ => rng.range(-(1i64 << 31) + 1, 1 << 31) as i32 >> (i % 31),
+                0 => [i32::MAX, -i32::MAX, i32::MIN, 0, 1, -1][rng.range(0, 6) as usize],
+                _ => rng.range(-(1i64 << 31), 1 << 31) as i32 >> (i % 31),
             };
             let t = r.near.unwrap();
             let want = r.scaled(i64::from(n), F + sb);
-            assert_eq!(r.grad(n, &t), want, "{n} area {area} sub {sb}");
-            match r.grad32(n, &t) {
-                Some(g) => assert_eq!(i64::from(g), want, "{n} area {area} sub {sb}"),
-                None => assert!(sh <= 32),
+            if n != i32::MIN {
+                assert_eq!(r.grad(n, &t), want, "{n} area {area} sub {sb}");
             }
+            // The 32-bit form wherever |n| · 2^k fits 31 bits, and only there.
+            let fits = u64::from(n.unsigned_abs()) << t.k < 1 << 31;
+            match t.grad_hi(n, &r) {
+                Some(g) => assert_eq!(i64::from(g), want, "{n} area {area} sub {sb}"),
+                None => assert!(!fits, "{n} area {area} sub {sb}"),
+            }
+            hi += usize::from(fits);
+            small += usize::from(fits && sh <= 32);
         }
+        assert!(hi > 200_000 && small > 50_000, "{hi} {small}");
     }
 
     /// The numerators of a near triangle's planes, in 32-bit products (the M0's form: the
@@ -1430,15 +1482,7 @@ mod tests {
                 }
                 _ => rng.range(i32::MIN.into(), i64::from(i32::MAX) + 1) as i32 >> (i % 31),
             });
-            let t = Near {
-                d,
-                o: d.iter().fold(0, |o, v| o | v.unsigned_abs()),
-                px: 0,
-                py: 0,
-                ex: 0,
-                ey: 0,
-                sh: 1,
-            };
+            let t = Near::new(d, (0, 0), (0, 0), &Recip::new32(1 << 20), 4);
             let [dx1, dy1, dx2, dy2] = d.map(i64::from);
             let (a1, a2) = (i64::from(da[0]), i64::from(da[1]));
             let want = |n: i64| i32::try_from(n).ok();
