@@ -178,12 +178,6 @@ impl Plane {
     /// [`Plane::new_wrap`] of a triangle set up in 32 bits from its gradient numerators.
     #[inline(never)]
     fn near_corner(t: &Near, a0: i32, n: (i32, i32), recip: &Recip, sub_bits: u32) -> Wrap {
-        Plane::corner_inline(t, a0, n, recip, sub_bits)
-    }
-
-    /// [`Plane::near_corner`] inline.
-    #[inline(always)]
-    fn corner_inline(t: &Near, a0: i32, n: (i32, i32), recip: &Recip, sub_bits: u32) -> Wrap {
         // Small triangles (`sh ≤ 32`): nearly every numerator still takes the 32-bit
         // product ([`Near::grad_hi`]), the others the 64-bit one of `round_signed`.
         let g = |n: i32| match t.grad_hi(n, recip) {
@@ -194,6 +188,23 @@ impl Plane {
             i64::from(a0),
             g(n.0),
             g(n.1),
+            i64::from(t.ex),
+            i64::from(t.ey),
+            t.px,
+            t.py,
+            sub_bits,
+        )
+    }
+
+    /// [`Plane::near_corner`] inline, from the 64-bit products only: for the band walker's
+    /// depth plane, whose set-up is inline in its frame (with [`Near::grad_hi`] here, S1's
+    /// banded scenes took 1.6 % more instructions on RV32).
+    #[inline(always)]
+    fn corner_inline(t: &Near, a0: i32, n: (i32, i32), recip: &Recip, sub_bits: u32) -> Wrap {
+        Wrap::at_corner(
+            i64::from(a0),
+            recip.grad(n.0, t),
+            recip.grad(n.1, t),
             i64::from(t.ex),
             i64::from(t.ey),
             t.px,
