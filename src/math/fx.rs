@@ -89,11 +89,9 @@ const fn bit_length_soft8(x: u32, b: u32) -> u32 {
 /// instructions inline.
 #[inline(always)]
 const fn bit_length_soft(x: u32) -> u32 {
-    if x >> 16 != 0 {
-        bit_length_soft8(x >> 16, 16)
-    } else {
-        bit_length_soft8(x, 0)
-    }
+    // One copy of the last steps (with one per branch, every inlined copy grew).
+    let (x, b) = if x >> 16 != 0 { (x >> 16, 16) } else { (x, 0) };
+    bit_length_soft8(x, b)
 }
 
 impl Fx {
