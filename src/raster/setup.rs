@@ -619,7 +619,8 @@ impl Recip {
 }
 
 /// `±min(round_shr(a, b, sh), G)`: one copy for [`Recip::scaled`] and [`Recip::grad`], which
-/// serve rare triangles now (those past the 32-bit bounds, and small ones).
+/// serve rare planes now (triangles past the 32-bit bounds, and numerators of small ones past
+/// [`Near::grad_hi`]'s bound).
 #[inline(never)]
 fn round_signed(neg: bool, a: u32, b: u32, sh: u32) -> i64 {
     signed(neg, round_shr(a, b, sh))
