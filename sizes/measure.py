@@ -15,6 +15,7 @@ MEASURE_RESULTS, for programs (.ci/readme-figures).
 
 With --limit, exits 1 if microshade's .text in a probe exceeds its limit (CI's size check).
 Compiler builtins (`__aeabi_*`, `compiler_builtins`) are counted apart from the library.
+Every run exits 1 if a probe links a routine that ABSENT says it must not.
 """
 import argparse
 import os
@@ -38,6 +39,11 @@ LEAN_SUFFIX = "_lean"
 # Library code inlined into a probe's entry point counts as the library's, less the entry
 # point of `null`, which draws nothing.
 BASELINE = "null"
+# Routines a probe must not link: the fixed probes are of small images (`config::Small`),
+# whose guard band keeps every corner inside the 32-bit triangle set-up, so that the 64-bit
+# one (`setup_wide`, and `Edge::new` behind it) is left out. Every run fails if one is linked.
+WIDE_SETUP = r"microshade::raster::setup::(setup_wide|Edge::new)(::h[0-9a-f]{16})?"
+ABSENT = {p: [WIDE_SETUP] for p in ["gouraud", "gouraud_noclip", "flat", "flat_noclip"]}
 
 
 def crate_of(name):
@@ -71,6 +77,14 @@ def sizes(elf):
             c = "microshade"
         per.setdefault(c, {"text": 0, "rodata": 0})[sect] += size
     return per
+
+
+def linked(elf, pattern):
+    """The demangled names of `elf`'s symbols that match `pattern` whole."""
+    out = subprocess.run(["llvm-nm", "--demangle", elf],
+                         check=True, capture_output=True, text=True).stdout
+    names = (line.split(None, 2)[-1] for line in out.splitlines() if line.strip())
+    return sorted(n for n in names if re.fullmatch(pattern, n))
 
 
 def main():
@@ -117,6 +131,10 @@ def main():
         if p in limits and lib["text"] > limits[p]:
             failed = True
             print(f"FAIL: {p}: microshade .text {lib['text']} B > limit {limits[p]} B", file=sys.stderr)
+        for pattern in ABSENT.get(p, []):
+            for name in linked(elf(p), pattern):
+                failed = True
+                print(f"FAIL: {p} links {name}, which it must not", file=sys.stderr)
     results = os.environ.get("MEASURE_RESULTS", os.path.join(target_dir, "measure.tsv"))
     with open(results, "w") as out:
         out.write("probe\ttarget\tprofile\ttext\trodata\tbuiltins\tother\n")

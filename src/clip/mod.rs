@@ -6,6 +6,12 @@
 //! coordinate so that the rasterizer's integer setup cannot overflow, however large or far
 //! off-screen the input. Triangles wholly outside one plane, or wholly beside the screen, are
 //! rejected.
+//!
+//! Where the image allows it (a side below 2^13 subpixels: 511 pixels at 4 subpixel bits) the
+//! band is narrow enough that every corner the rasterizer receives lies in its 32-bit set-up's
+//! domain, [−2^13, 2^13) subpixels ([`Viewport::narrow`]): a configuration limited to such
+//! images then links no 64-bit set-up. Larger images take a band out to about ±2^16 subpixels,
+//! which the 64-bit set-up covers.
 
 use crate::math::{bit_length, mul_wide, recip_q24, to_i32, SLOW_MUL64};
 
@@ -63,6 +69,22 @@ pub(crate) const Z_FRAC: u32 = 6;
 /// Largest depth value (the far plane).
 pub(crate) const Z_MAX: i32 = 65535 << Z_FRAC;
 
+/// The rasterizer's 32-bit set-up takes corners with both coordinates in [−NARROW, NARROW)
+/// subpixels (`raster::setup::setup_in`).
+pub(crate) const NARROW: i32 = 1 << 13;
+
+/// The largest side (in subpixels, `side·2^sub_bits`) of an image that takes the narrow guard
+/// band: a band at least as wide as the screen (`guard` ≥ 1), whose points project to at most
+/// `(guard + 1)·side/2 + 1/2` subpixels, 1 below [`NARROW`] or less (see [`Viewport::new`]).
+pub(crate) const NARROW_SIDE: u32 = (2 * NARROW as u32 - 4) / 2;
+
+/// Whether a `width × height` image at `sub_bits` subpixel bits takes the narrow guard band,
+/// inside the 32-bit set-up's domain (see [`Viewport::narrow`]).
+pub(crate) const fn fits_narrow(width: u16, height: u16, sub_bits: u32) -> bool {
+    let side = if width > height { width } else { height } as u32;
+    sub_bits < 16 && side <= NARROW_SIDE >> sub_bits
+}
+
 /// The viewport and the guard band derived from it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Viewport {
@@ -71,6 +93,11 @@ pub(crate) struct Viewport {
     pub sub_bits: u32,
     /// Guard band half-width in NDC units (an integer in [1, 2^15]).
     pub guard: i64,
+    /// Whether every corner the rasterizer receives, inside the band or made by the clipper,
+    /// lies in [−[`NARROW`], [`NARROW`]) subpixels on both axes: the points inside the band
+    /// by its width, the clipper's corners (which its rounding may put a little beyond the
+    /// band) by a clamp in [`Viewport::project`].
+    pub narrow: bool,
     /// Bound on `w` for the fast projection: below it, and below 2^27, `(guard + 1)·w` fits
     /// 31 bits (and `2w < 2^28`, as `project_on_screen` requires).
     fast_w: i64,
@@ -84,15 +111,25 @@ impl Viewport {
     /// A viewport; `width·2^sub_bits` and `height·2^sub_bits` must be at most 2¹⁵ (checked
     /// by the caller).
     pub fn new(width: u16, height: u16, sub_bits: u32) -> Viewport {
-        // The guard band keeps |x_ndc| ≤ guard so that subpixel coordinates stay within
-        // ±(guard + 1)·W/2·S ≤ 2^16: edge-function products then fit 64 bits with room.
-        let half = (i64::from(width.max(height)) << sub_bits) / 2;
-        let guard = ((1i64 << 15) / half.max(1)).max(1);
+        let side = i64::from(width.max(height)) << sub_bits;
+        let narrow = fits_narrow(width, height, sub_bits);
+        let guard = if narrow {
+            // A point with |x_ndc| ≤ guard projects to at most floor((guard + 1)·side/2 + 1/2)
+            // subpixels (and at least −(guard − 1)·side/2): the widest such band with
+            // (guard + 1)·side ≤ 2^14 − 4 keeps it at most 2^13 − 2, inside [−2^13, 2^13).
+            // `side` ≤ NARROW_SIDE makes it at least 1.
+            (2 * i64::from(NARROW) - 4) / side.max(1) - 1
+        } else {
+            // The guard band keeps |x_ndc| ≤ guard so that subpixel coordinates stay within
+            // ±(guard + 1)·W/2·S ≤ 2^16: edge-function products then fit 64 bits with room.
+            ((1i64 << 15) / (side / 2).max(1)).max(1)
+        };
         Viewport {
             width,
             height,
             sub_bits,
             guard,
+            narrow,
             fast_w: ((1i64 << 31) / (guard + 2)).min(1 << 27),
             fast32_w: {
                 let k = u64::from(width.max(height)) << sub_bits;
@@ -292,9 +329,21 @@ impl Viewport {
 
     /// Projects a clip-space point inside the guard band and depth range to the screen.
     /// `None` if `w ≤ 0` (possible only for degenerate projections).
+    ///
+    /// A point inside the band projects inside it, into the narrow domain where the band is
+    /// narrow. A corner the clipper made, rounded in clip space, lies beyond the planes it was
+    /// cut by (and those its neighbours were) by less than `guard + 1` units of 2^-16 per
+    /// cut, so that it projects at most `(guard + 1)·side/2·(1 + 6/w)` subpixels from the
+    /// origin (`w` in those units, at least 1): a small fraction of a subpixel beyond the band
+    /// for `w` of 1 and more, far beyond it only for a `w` near 0 (within i32 still). The
+    /// clamp keeps such a corner in the narrow domain, and moves no other.
     #[inline(always)]
     pub fn project<const N: usize>(&self, v: &ClipVertex<N>) -> Option<ScreenVertex<N>> {
-        let s = self.project_clip(&v.clip)?;
+        let mut s = self.project_clip(&v.clip)?;
+        if self.narrow {
+            s.x = s.x.clamp(-NARROW, NARROW - 1);
+            s.y = s.y.clamp(-NARROW, NARROW - 1);
+        }
         Some(ScreenVertex {
             x: s.x,
             y: s.y,
@@ -658,6 +707,9 @@ fn clip_plane<const N: usize>(
     }
     m
 }
+
+#[cfg(test)]
+mod narrow_tests;
 
 #[cfg(test)]
 mod tests {

@@ -46,6 +46,12 @@ pub trait Config: Copy {
     fn flat_normal(&self) -> Option<FlatNormal> {
         None
     }
+    /// Whether images of a side of 2¹³ subpixels or more are taken (512 pixels and more at 4
+    /// subpixel bits; see [`ImageSize`]). If not, every corner the rasterizer receives lies
+    /// in its 32-bit set-up's domain, and the 64-bit set-up is not linked.
+    fn large_images(&self) -> bool {
+        true
+    }
 }
 
 /// Choices made at run time: the renderer's fields `shading`, `interpolation`, `depth_test`
@@ -227,7 +233,10 @@ pub trait Clip {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Clipped;
 /// Triangles that would need clipping are not drawn: for scenes that stay inside the view
-/// volume (and the guard band, 2¹⁵ subpixels wide), which then do not link the clipper.
+/// volume and the guard band, which then do not link the clipper. For images below 2¹³
+/// subpixels a side (see [`Small`]) the band reaches as far as the 32-bit set-up allows (one
+/// image width beyond each side of the screen at 240 pixels and 4 subpixel bits, none at 480),
+/// for larger ones it is about 2¹⁵ subpixels wide.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct NoClip;
 
@@ -238,38 +247,67 @@ impl Clip for NoClip {
     const CLIPPING: bool = false;
 }
 
+/// The image sizes fixed at compile time: [`Small`] or [`Large`].
+pub trait ImageSize {
+    /// Whether large images are taken (see [`Config::large_images`]).
+    const LARGE: bool;
+}
+
+/// Images whose larger side, in subpixels, is below 2¹³ (8 190 at most): up to 511 pixels
+/// at 4 subpixel bits, 1 023 at 3, 2 047 at 2, 4 095 at 1. The guard band then keeps every
+/// corner within the rasterizer's 32-bit set-up, and the 64-bit one is not linked (2.6 KB
+/// of the Gouraud firmware on the M0). [`Renderer::with_config`](super::Renderer::with_config)
+/// takes the most subpixel bits, up to 4, for which the image fits (fewer than
+/// [`Dynamic`]'s for sides from 512 pixels: set the same bits for the same pixels), and
+/// refuses larger images ([`RenderError::Viewport`](super::RenderError)), as
+/// [`Renderer::set_viewport`](super::Renderer::set_viewport) refuses bits beyond them.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Small;
+/// Every image size the renderer takes (up to 16 384 pixels a side), the 64-bit set-up linked.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Large;
+
+impl ImageSize for Small {
+    const LARGE: bool = false;
+}
+impl ImageSize for Large {
+    const LARGE: bool = true;
+}
+
 /// Choices fixed at compile time: shading mode `M`, interpolation `I`, depth test `D`,
-/// lighting path `Lt`, clipping `Cl`. A zero-sized value.
-pub struct Fixed<M, I = Linear, D = DepthLess, Lt = AnyLights, Cl = Clipped>(
-    PhantomData<(M, I, D, Lt, Cl)>,
+/// lighting path `Lt`, clipping `Cl`, image sizes `Sz`. A zero-sized value.
+pub struct Fixed<M, I = Linear, D = DepthLess, Lt = AnyLights, Cl = Clipped, Sz = Small>(
+    PhantomData<(M, I, D, Lt, Cl, Sz)>,
 );
 
-impl<M, I, D, Lt, Cl> Fixed<M, I, D, Lt, Cl> {
+impl<M, I, D, Lt, Cl, Sz> Fixed<M, I, D, Lt, Cl, Sz> {
     /// The configuration.
     pub const NEW: Self = Fixed(PhantomData);
 }
 
-impl<M, I, D, Lt, Cl> Default for Fixed<M, I, D, Lt, Cl> {
+impl<M, I, D, Lt, Cl, Sz> Default for Fixed<M, I, D, Lt, Cl, Sz> {
     fn default() -> Self {
         Self::NEW
     }
 }
 
-impl<M, I, D, Lt, Cl> Clone for Fixed<M, I, D, Lt, Cl> {
+impl<M, I, D, Lt, Cl, Sz> Clone for Fixed<M, I, D, Lt, Cl, Sz> {
     fn clone(&self) -> Self {
         *self
     }
 }
 
-impl<M, I, D, Lt, Cl> Copy for Fixed<M, I, D, Lt, Cl> {}
+impl<M, I, D, Lt, Cl, Sz> Copy for Fixed<M, I, D, Lt, Cl, Sz> {}
 
-impl<M, I, D, Lt, Cl> core::fmt::Debug for Fixed<M, I, D, Lt, Cl> {
+impl<M, I, D, Lt, Cl, Sz> core::fmt::Debug for Fixed<M, I, D, Lt, Cl, Sz> {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.write_str("Fixed")
     }
 }
 
-impl<M: Mode, I: Interp, D: Depth, Lt: Lights, Cl: Clip> Config for Fixed<M, I, D, Lt, Cl> {
+impl<M: Mode, I: Interp, D: Depth, Lt: Lights, Cl: Clip, Sz: ImageSize> Config
+    for Fixed<M, I, D, Lt, Cl, Sz>
+{
     #[inline(always)]
     fn shading(&self) -> Shading {
         M::SHADING
@@ -297,5 +335,9 @@ impl<M: Mode, I: Interp, D: Depth, Lt: Lights, Cl: Clip> Config for Fixed<M, I, 
     #[inline(always)]
     fn flat_normal(&self) -> Option<FlatNormal> {
         M::FLAT_NORMAL
+    }
+    #[inline(always)]
+    fn large_images(&self) -> bool {
+        Sz::LARGE
     }
 }

@@ -16,7 +16,8 @@ pub use bands::{
 };
 
 use crate::clip::{
-    clip_buffers, clip_polygon, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES, MAX_POLY,
+    clip_buffers, clip_polygon, fits_narrow, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES,
+    MAX_POLY,
 };
 use crate::geometry::Mesh;
 use crate::light::Lighting;
@@ -309,6 +310,12 @@ impl<C: Config> RasterCfg for RasterOf<C> {
             Interpolation::Perspective { log2_step } => Some(u32::from(log2_step.min(8))),
         }
     }
+    /// Small images only: `set_viewport` took only a narrow guard band, inside whose
+    /// domain every corner lies.
+    #[inline(always)]
+    fn wide(&self) -> bool {
+        self.config.large_images()
+    }
 }
 
 /// Clip coordinates (16.16 in `i64`) of an eye-space point: exact for any matrix and any
@@ -424,7 +431,9 @@ impl<'l, const L: usize, const K: usize> Renderer<'l, L, K, Dynamic> {
 
 impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     /// A renderer with the configuration `config` (see [`Renderer::new`] for the other
-    /// settings, the subpixel bits among them). `Err(RenderError::Lighting)` if the configuration links only the directional
+    /// settings, the subpixel bits among them; a configuration of small images,
+    /// [`config::Small`], takes at most the bits for which the image fits it).
+    /// `Err(RenderError::Lighting)` if the configuration links only the directional
     /// lighting path and `lighting` needs another.
     pub fn with_config(
         lighting: &'l Lighting<L, K>,
@@ -446,10 +455,13 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             front_face: FrontFace::Ccw,
             flat_normal: FlatNormal::Face,
         };
-        // The most bits, from 4 down, for which the larger side fits; where none does (a side
-        // beyond 16384) or the size is 0, set_viewport refuses it.
+        // The most bits, from 4 down, for which the larger side fits (a configuration of
+        // small images: fits the narrow guard band); where none does (a side beyond 16384)
+        // or the size is 0, set_viewport refuses it.
         let side = u32::from(width.max(height));
-        let bits = (1..=4).rev().find(|b| side << b <= 1 << 15).unwrap_or(4);
+        let large = config.large_images();
+        let fits = |b: u32| side << b <= 1 << 15 && (large || fits_narrow(width, height, b));
+        let bits = (1..=4).rev().find(|&b| fits(b)).unwrap_or(4);
         r.set_viewport(width, height, bits)?;
         Ok(r)
     }
@@ -478,7 +490,8 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         }
     }
 
-    /// Sets the image size and the subpixel precision (1..=8 bits; `size · 2^bits ≤ 2¹⁵`).
+    /// Sets the image size and the subpixel precision (1..=8 bits; `size · 2^bits ≤ 2¹⁵`,
+    /// and below 2¹³ for a configuration of small images, [`config::Small`]).
     pub fn set_viewport(
         &mut self,
         width: u16,
@@ -488,7 +501,8 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         let ok = (1..=8).contains(&subpixel_bits)
             && width > 0
             && height > 0
-            && (u32::from(width.max(height)) << subpixel_bits) <= 1 << 15;
+            && (u32::from(width.max(height)) << subpixel_bits) <= 1 << 15
+            && (self.config.large_images() || fits_narrow(width, height, subpixel_bits));
         if !ok {
             return Err(RenderError::Viewport);
         }

@@ -162,6 +162,13 @@ pub(crate) trait RasterCfg: Copy {
     /// Perspective-correct attributes, exact every `2^log2` pixels and linear between;
     /// `None` for screen-space linear interpolation.
     fn perspective(&self) -> Option<u32>;
+    /// Whether corners beyond the 32-bit set-up's domain ([−2^13, 2^13) subpixels) are set
+    /// up (in 64-bit arithmetic). If not, a triangle with such a corner draws nothing: for a
+    /// pipeline that proves none reaches the set-up ([`crate::clip::Viewport::narrow`]),
+    /// which then does not link the 64-bit set-up.
+    fn wide(&self) -> bool {
+        true
+    }
 }
 
 /// Draws one triangle of screen vertices (any winding; degenerate ones draw nothing) with its

@@ -201,6 +201,21 @@ impl Edge {
         Edge::new(a, b, i64::from(yc), sub_bits)
     }
 
+    /// [`Edge::new_small`] of an edge of a triangle that [`setup_near`] sets up, at the
+    /// centre `yc` of a row it starts a half at: there `t` lies in `[0, 2^14)`, and no
+    /// fallback to [`Edge::new`] is linked. The row's centre lies at or below the edge's
+    /// upper end (`row(y)·S + S/2 ≥ y`, and the row is at or below `row` of the end) and
+    /// above the triangle's lowest corner (the row is above `row` of it, whose centre lies
+    /// less than `S` below it): `t` is below the triangle's height, under 2^14. The mask
+    /// changes no such `t`; it keeps [`Edge::small`]'s domain by construction.
+    #[inline(always)]
+    fn new_near(a: (i32, i32), b: (i32, i32), yc: i32, sub_bits: u32) -> Edge {
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let (top, sdx, d) = if dy > 0 { (a, dx, dy) } else { (b, -dx, -dy) };
+        let t = yc.wrapping_sub(top.1) & ((1 << 15) - 1);
+        Edge::small::<true>(top.0, sdx, d, t, sub_bits)
+    }
+
     /// [`Edge::new`], through [`Edge::new_small`] where its bounds hold (as [`setup_in`]
     /// decides for a whole triangle): for an edge set up apart from its triangle.
     pub(super) fn new_any(a: (i32, i32), b: (i32, i32), yc: i64, sub_bits: u32) -> Edge {
@@ -652,6 +667,8 @@ pub(super) fn setup_in_with<const INLINE_Z: bool, R: RasterCfg, const N: usize>(
     });
     if sb <= 15 && o < 1 << 14 {
         setup_near::<INLINE_Z>(c, z, rows, width, sb)
+    } else if !cfg.wide() {
+        None
     } else {
         // Rebuilt field by field: passed on whole, the callee wrote it where the caller's
         // set-up lives, which the caller then copied as a whole (some 120 instructions per
@@ -714,7 +731,7 @@ fn setup_near<const INLINE_Z: bool>(
     let row_mid = i64::from(row(y_mid)).clamp(row_lo, row_hi);
     // Both between the corners' rows: `yc = row·S + S/2` stays within ±(2^15 + 2^14).
     let (lo, mid) = (row_lo as i32, row_mid as i32);
-    let edge = |a, b, row: i32| Edge::new_small(a, b, (row << sb) + half, sb);
+    let edge = |a, b, row: i32| Edge::new_near(a, b, (row << sb) + half, sb);
     // As in `setup_wide`.
     let (mut upper, mut lower) = ([None, None], [None, None]);
     for i in 0..3 {
