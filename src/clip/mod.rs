@@ -514,7 +514,15 @@ fn mul_hi31_split(a: u32, b: u32) -> u32 {
 /// The most vertices a clipped triangle can have: 3 plus one per clipping plane.
 pub(crate) const MAX_POLY: usize = 9;
 
-fn lerp<const N: usize>(a: &ClipVertex<N>, b: &ClipVertex<N>, da: i64, db: i64) -> ClipVertex<N> {
+/// The crossing of the edge from `a` (inside, distance `da`) to `b` (distance `db`), its
+/// attributes interpolated if `attrs` (else left at 0).
+fn lerp<const N: usize>(
+    a: &ClipVertex<N>,
+    b: &ClipVertex<N>,
+    da: i64,
+    db: i64,
+    attrs: bool,
+) -> ClipVertex<N> {
     // t = da / (da − db) in (0, 1]; computed from the inside vertex `a` so that an edge shared
     // by two triangles is cut at the same point in both.
     let den = da - db;
@@ -527,7 +535,9 @@ fn lerp<const N: usize>(a: &ClipVertex<N>, b: &ClipVertex<N>, da: i64, db: i64) 
         out.clip[i] = t(a.clip[i], b.clip[i]);
     }
     for i in 0..N {
-        out.attrs[i] = t(i64::from(a.attrs[i]), i64::from(b.attrs[i])) as i32;
+        if attrs {
+            out.attrs[i] = t(i64::from(a.attrs[i]), i64::from(b.attrs[i])) as i32;
+        }
     }
     out
 }
@@ -633,14 +643,18 @@ pub(crate) fn clip_buffers<const N: usize>() -> ClipBuffers<N> {
 /// Clips the triangle against the planes in `planes` (outcode bits); returns the polygon, in
 /// `bufs` (empty if fewer than three corners remain). `screen_linear`: the attributes will
 /// be interpolated screen-linearly (see [`screen_lerp`] for what that changes at the guard
-/// band). The planes clip from one buffer into the other, by index: with `heapless` vectors
-/// (a push's checks and its returned value, a vector's copy per plane) the clipper was about
-/// 300 bytes more on the M0.
+/// band). `attrs`: the attributes are read (else the crossings' are left at 0: flat shading
+/// reads the unclipped triangle's, and a configuration fixed to it then links no attribute
+/// interpolation). The planes clip from one buffer into the other, by index: with `heapless`
+/// vectors (a push's checks and its returned value, a vector's copy per plane) the clipper was
+/// about 300 bytes more on the M0. Out of line: [`clip_convex`] calls it twice.
+#[inline(never)]
 pub(crate) fn clip_polygon<'b, const N: usize>(
     vp: &Viewport,
     tri: [ClipVertex<N>; 3],
     planes: u8,
     screen_linear: bool,
+    attrs: bool,
     bufs: &'b mut ClipBuffers<N>,
 ) -> &'b [ClipVertex<N>] {
     let [a, b] = bufs;
@@ -653,7 +667,7 @@ pub(crate) fn clip_polygon<'b, const N: usize>(
         let screen = screen_linear && bit & (NEAR | FAR) == 0;
         // n ≤ MAX_POLY (see `clip_plane`): `get` takes every corner.
         let (src, dst) = if in_a { (&*a, &mut *b) } else { (&*b, &mut *a) };
-        n = clip_plane(vp, src.get(..n).unwrap_or(&[]), dst, bit, screen);
+        n = clip_plane(vp, src.get(..n).unwrap_or(&[]), dst, bit, screen, attrs);
         in_a = !in_a;
         if n < 3 {
             return &[];
@@ -661,6 +675,55 @@ pub(crate) fn clip_polygon<'b, const N: usize>(
     }
     let out: &[ClipVertex<N>] = if in_a { a } else { b };
     out.get(..n).unwrap_or(&[])
+}
+
+/// Clips the triangle by `planes` as [`clip_polygon`] does and hands `piece` each convex
+/// polygon to draw: one where only the near and far planes, or only the guard planes, cut it.
+/// Where both do, the guard planes cut each triangle of the fan `0, i, i + 1` of the polygon
+/// the near and far planes leave: that fan defines the screen-linear attributes there
+/// (docs/raster-model.md), and cut triangle by triangle at the guard band it stays the one
+/// drawn (a triangle's guard crossings carry its own affine values, see [`screen_lerp`]); cut
+/// as a whole, its diagonals changed with the band, 10 levels on a grazing floor of the
+/// worst-case suite once the band came near the screen. Out of line and through `dyn`: one
+/// copy for both of its callers' passes.
+#[inline(never)]
+pub(crate) fn clip_convex<const N: usize>(
+    vp: &Viewport,
+    tri: [ClipVertex<N>; 3],
+    planes: u8,
+    screen_linear: bool,
+    attrs: bool,
+    piece: &mut dyn FnMut(&[ClipVertex<N>]),
+) {
+    let mut bufs = clip_buffers();
+    let depth = planes & (NEAR | FAR);
+    if depth == 0 || planes == depth {
+        piece(clip_polygon(
+            vp,
+            tri,
+            planes,
+            screen_linear,
+            attrs,
+            &mut bufs,
+        ));
+        return;
+    }
+    // The near and far planes add at most two corners.
+    let mut fan = [tri[0]; 5];
+    let poly = clip_polygon(vp, tri, depth, screen_linear, attrs, &mut bufs);
+    let n = poly.len().min(fan.len());
+    fan[..n].copy_from_slice(&poly[..n]);
+    for i in 1..n.saturating_sub(1) {
+        let t = [fan[0], fan[i], fan[i + 1]];
+        piece(clip_polygon(
+            vp,
+            t,
+            planes & !depth,
+            screen_linear,
+            attrs,
+            &mut bufs,
+        ));
+    }
 }
 
 /// One plane of [`clip_polygon`]: the corners of `src` clipped by plane `bit` into `dst`;
@@ -674,10 +737,11 @@ fn clip_plane<const N: usize>(
     dst: &mut [ClipVertex<N>; MAX_POLY],
     bit: u8,
     screen: bool,
+    attrs: bool,
 ) -> usize {
     let cut = |a: &ClipVertex<N>, c: &ClipVertex<N>, da: i64, dc: i64| {
-        let v = lerp(a, c, da, dc);
-        if screen {
+        let v = lerp(a, c, da, dc, attrs);
+        if screen && attrs {
             screen_lerp(a, c, da, dc, v)
         } else {
             v
@@ -696,13 +760,16 @@ fn clip_plane<const N: usize>(
     for (i, p) in src.iter().enumerate() {
         let q = &src[if i + 1 == n { 0 } else { i + 1 }];
         let (dp, dq) = (vp.distance(&p.clip, bit), vp.distance(&q.clip, bit));
-        if dp >= 0 {
+        // One call of `cut` (from the inside corner): inlined here, so that a constant
+        // `attrs` or `screen` of the caller's folds into it.
+        let crossing = if dp >= 0 {
             put(*p);
-            if dq < 0 {
-                put(cut(p, q, dp, dq));
-            }
-        } else if dq >= 0 {
-            put(cut(q, p, dq, dp));
+            (dq < 0).then_some((p, q, dp, dq))
+        } else {
+            (dq >= 0).then_some((q, p, dq, dp))
+        };
+        if let Some((a, c, da, dc)) = crossing {
+            put(cut(a, c, da, dc));
         }
     }
     m
@@ -738,7 +805,7 @@ mod tests {
         let tri = [a, b, a];
         let cut = |linear: bool| {
             let mut bufs = clip_buffers();
-            let out = clip_polygon(&vp, tri, GUARD_RIGHT, linear, &mut bufs);
+            let out = clip_polygon(&vp, tri, GUARD_RIGHT, linear, true, &mut bufs);
             let v = *out.iter().find(|v| v.clip != a.clip).expect("a crossing");
             (v, vp.project(&v).expect("in front"))
         };
@@ -765,7 +832,7 @@ mod tests {
         };
         for linear in [true, false] {
             let mut bufs = clip_buffers();
-            let out = clip_polygon(&vp, [a, c, a], NEAR, linear, &mut bufs);
+            let out = clip_polygon(&vp, [a, c, a], NEAR, linear, true, &mut bufs);
             let v = out.iter().find(|v| v.clip != a.clip).expect("a crossing");
             // z + w: 3 at a, −2 at c: t = 3/5.
             assert!((v.attrs[0] - (3 << 20) / 5).abs() <= 1, "{v:?}");

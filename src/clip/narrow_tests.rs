@@ -149,7 +149,7 @@ fn clipped_corners_stay_in_the_narrow_domain() {
         }
         clipped += 1;
         let mut bufs = clip_buffers();
-        let poly = clip_polygon(&vp, tri, codes & CLIP_PLANES, i % 2 == 0, &mut bufs);
+        let poly = clip_polygon(&vp, tri, codes & CLIP_PLANES, i % 2 == 0, true, &mut bufs);
         let (hw, hh) = (
             i64::from(vp.width) << (vp.sub_bits - 1),
             i64::from(vp.height) << (vp.sub_bits - 1),

@@ -15,9 +15,10 @@ pub use bands::{
     ActiveTriangle, BandWalker, Frame, FrameVertex, GouraudVertex, GouraudVertexNoDepth,
 };
 
+use core::cell::Cell;
+
 use crate::clip::{
-    clip_buffers, clip_polygon, fits_narrow, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES,
-    MAX_POLY,
+    clip_convex, fits_narrow, ClipVertex, ScreenVertex, Viewport, CLIP_PLANES, MAX_POLY,
 };
 use crate::geometry::Mesh;
 use crate::light::Lighting;
@@ -924,7 +925,9 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         depth: &mut DepthBuffer,
     ) -> (u32, u32, u32) {
         let mut quadratic = 0;
-        let (drawn, culled) = self.clip_pieces(clips, attrs, codes, |t, back| {
+        // Flat shading reads `source`, not the pieces' attributes: none are interpolated.
+        let read = self.config.shading() != Shading::Flat;
+        let (drawn, culled) = self.clip_pieces(clips, attrs, read, codes, |t, back| {
             let sv = t.map(|v| ScreenVertex::<0> {
                 x: v.x,
                 y: v.y,
@@ -943,11 +946,13 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     /// and hands `piece` each triangle of its fan with the back-facing flag: the one copy of
     /// this logic, which the draw path and [`Renderer::capture`] share. Returns the pieces
     /// drawn and whether the polygon was culled (0 or 1); a polygon any of whose corners
-    /// cannot be projected is dropped whole.
+    /// cannot be projected is dropped whole. `read`: the pieces' attributes are read (else
+    /// left at 0).
     fn clip_pieces<const N: usize>(
         &self,
         clips: [[i64; 4]; 3],
         attrs: [[i32; N]; 3],
+        read: bool,
         codes: u8,
         mut piece: impl FnMut(&[ScreenVertex<N>; 3], bool),
     ) -> (u32, u32) {
@@ -955,34 +960,48 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             clip: clips[k],
             attrs: attrs[k],
         });
-        let mut bufs = clip_buffers();
         let linear = self.config.interpolation() == Interpolation::Linear;
-        let poly = clip_polygon(&self.viewport, tri, codes & CLIP_PLANES, linear, &mut bufs);
-        let mut s = [ScreenVertex::<N>::default(); MAX_POLY];
-        for (s, v) in s.iter_mut().zip(poly) {
-            match self.viewport.project(v) {
-                Some(p) => *s = p,
-                None => return (0, 0),
+        let (vp, planes) = (&self.viewport, codes & CLIP_PLANES);
+        // Facing from the clipped polygon on screen (as OpenGL does): its signed area, over
+        // its pieces (see `clip_convex`), found by a first pass; the second draws them. One
+        // visitor for both passes, so that its projection and fan are linked once.
+        let (area, pieces, ok) = (Cell::new(0i64), Cell::new(0u32), Cell::new(true));
+        let (back, drawn) = (Cell::new(None), Cell::new(0));
+        let mut visit = |poly: &[ClipVertex<N>]| {
+            let mut s = [ScreenVertex::<N>::default(); MAX_POLY];
+            for (s, v) in s.iter_mut().zip(poly) {
+                match vp.project(v) {
+                    Some(p) => *s = p,
+                    None => ok.set(false),
+                }
             }
-        }
-        let s = &s[..poly.len()];
-        if s.len() < 3 {
+            if poly.len() < 3 || !ok.get() {
+                return;
+            }
+            for i in 1..poly.len() - 1 {
+                let t = [s[0], s[i], s[i + 1]];
+                match back.get() {
+                    None => area.set(
+                        area.get() + area2((t[0].x, t[0].y), (t[1].x, t[1].y), (t[2].x, t[2].y)),
+                    ),
+                    Some(b) => {
+                        piece(&t, b);
+                        drawn.set(drawn.get() + 1);
+                    }
+                }
+            }
+            pieces.set(pieces.get() + 1);
+        };
+        clip_convex(vp, tri, planes, linear, read, &mut visit);
+        if !ok.get() || pieces.get() == 0 {
             return (0, 0);
         }
-        // Facing from the clipped polygon on screen (as OpenGL does): its signed area.
-        let mut area = 0i64;
-        for i in 1..s.len() - 1 {
-            area += area2((s[0].x, s[0].y), (s[i].x, s[i].y), (s[i + 1].x, s[i + 1].y));
-        }
-        let Some(back) = self.facing(area) else {
+        let Some(b) = self.facing(area.get()) else {
             return (0, 1);
         };
-        let mut drawn = 0;
-        for i in 1..s.len() - 1 {
-            piece(&[s[0], s[i], s[i + 1]], back);
-            drawn += 1;
-        }
-        (drawn, 0)
+        back.set(Some(b));
+        clip_convex(vp, tri, planes, linear, read, &mut visit);
+        (drawn.get(), 0)
     }
 
     /// Reports every triangle of `mesh` as the rasterizer would receive it, after culling,
@@ -1032,7 +1051,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                     let clips = [pa, pb, pc].map(|q| self.eye_clip(q).1);
                     let codes = v[0].code | v[1].code | v[2].code;
                     let weights: [[i32; 3]; 3] = core::array::from_fn(unit);
-                    self.clip_pieces(clips, weights, codes, |s, back| {
+                    self.clip_pieces(clips, weights, true, codes, |s, back| {
                         f(&CapturedTriangle {
                             source: t,
                             corners: s.map(|c| corner(c.x, c.y, c.z, c.w, c.attrs)),
