@@ -6,6 +6,12 @@
 //! coordinate so that the rasterizer's integer setup cannot overflow, however large or far
 //! off-screen the input. Triangles wholly outside one plane, or wholly beside the screen, are
 //! rejected.
+//!
+//! Where the image allows it (a side below 2^13 subpixels: 511 pixels at 4 subpixel bits) the
+//! band is narrow enough that every corner the rasterizer receives lies in its 32-bit set-up's
+//! domain, [−2^13, 2^13) subpixels ([`Viewport::narrow`]): a configuration limited to such
+//! images then links no 64-bit set-up. Larger images take a band out to about ±2^16 subpixels,
+//! which the 64-bit set-up covers.
 
 use crate::math::{bit_length, mul_wide, recip_q24, to_i32, SLOW_MUL64};
 
@@ -63,6 +69,22 @@ pub(crate) const Z_FRAC: u32 = 6;
 /// Largest depth value (the far plane).
 pub(crate) const Z_MAX: i32 = 65535 << Z_FRAC;
 
+/// The rasterizer's 32-bit set-up takes corners with both coordinates in [−NARROW, NARROW)
+/// subpixels (`raster::setup::setup_in`).
+pub(crate) const NARROW: i32 = 1 << 13;
+
+/// The largest side (in subpixels, `side·2^sub_bits`) of an image that takes the narrow guard
+/// band: a band at least as wide as the screen (`guard` ≥ 1), whose points project to at most
+/// `(guard + 1)·side/2 + 1/2` subpixels, 1 below [`NARROW`] or less (see [`Viewport::new`]).
+pub(crate) const NARROW_SIDE: u32 = (2 * NARROW as u32 - 4) / 2;
+
+/// Whether a `width × height` image at `sub_bits` subpixel bits takes the narrow guard band,
+/// inside the 32-bit set-up's domain (see [`Viewport::narrow`]).
+pub(crate) const fn fits_narrow(width: u16, height: u16, sub_bits: u32) -> bool {
+    let side = if width > height { width } else { height } as u32;
+    sub_bits < 16 && side <= NARROW_SIDE >> sub_bits
+}
+
 /// The viewport and the guard band derived from it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Viewport {
@@ -71,6 +93,11 @@ pub(crate) struct Viewport {
     pub sub_bits: u32,
     /// Guard band half-width in NDC units (an integer in [1, 2^15]).
     pub guard: i64,
+    /// Whether every corner the rasterizer receives, inside the band or made by the clipper,
+    /// lies in [−[`NARROW`], [`NARROW`]) subpixels on both axes: the points inside the band
+    /// by its width, the clipper's corners (which its rounding may put a little beyond the
+    /// band) by a clamp in [`Viewport::project`].
+    pub narrow: bool,
     /// Bound on `w` for the fast projection: below it, and below 2^27, `(guard + 1)·w` fits
     /// 31 bits (and `2w < 2^28`, as `project_on_screen` requires).
     fast_w: i64,
@@ -84,15 +111,25 @@ impl Viewport {
     /// A viewport; `width·2^sub_bits` and `height·2^sub_bits` must be at most 2¹⁵ (checked
     /// by the caller).
     pub fn new(width: u16, height: u16, sub_bits: u32) -> Viewport {
-        // The guard band keeps |x_ndc| ≤ guard so that subpixel coordinates stay within
-        // ±(guard + 1)·W/2·S ≤ 2^16: edge-function products then fit 64 bits with room.
-        let half = (i64::from(width.max(height)) << sub_bits) / 2;
-        let guard = ((1i64 << 15) / half.max(1)).max(1);
+        let side = i64::from(width.max(height)) << sub_bits;
+        let narrow = fits_narrow(width, height, sub_bits);
+        let guard = if narrow {
+            // A point with |x_ndc| ≤ guard projects to at most floor((guard + 1)·side/2 + 1/2)
+            // subpixels (and at least −(guard − 1)·side/2): the widest such band with
+            // (guard + 1)·side ≤ 2^14 − 4 keeps it at most 2^13 − 2, inside [−2^13, 2^13).
+            // `side` ≤ NARROW_SIDE makes it at least 1.
+            (2 * i64::from(NARROW) - 4) / side.max(1) - 1
+        } else {
+            // The guard band keeps |x_ndc| ≤ guard so that subpixel coordinates stay within
+            // ±(guard + 1)·W/2·S ≤ 2^16: edge-function products then fit 64 bits with room.
+            ((1i64 << 15) / (side / 2).max(1)).max(1)
+        };
         Viewport {
             width,
             height,
             sub_bits,
             guard,
+            narrow,
             fast_w: ((1i64 << 31) / (guard + 2)).min(1 << 27),
             fast32_w: {
                 let k = u64::from(width.max(height)) << sub_bits;
@@ -292,9 +329,21 @@ impl Viewport {
 
     /// Projects a clip-space point inside the guard band and depth range to the screen.
     /// `None` if `w ≤ 0` (possible only for degenerate projections).
+    ///
+    /// A point inside the band projects inside it, into the narrow domain where the band is
+    /// narrow. A corner the clipper made, rounded in clip space, lies beyond the planes it was
+    /// cut by (and those its neighbours were) by less than `guard + 1` units of 2^-16 per
+    /// cut, so that it projects at most `(guard + 1)·side/2·(1 + 6/w)` subpixels from the
+    /// origin (`w` in those units, at least 1): a small fraction of a subpixel beyond the band
+    /// for `w` of 1 and more, far beyond it only for a `w` near 0 (within i32 still). The
+    /// clamp keeps such a corner in the narrow domain, and moves no other.
     #[inline(always)]
     pub fn project<const N: usize>(&self, v: &ClipVertex<N>) -> Option<ScreenVertex<N>> {
-        let s = self.project_clip(&v.clip)?;
+        let mut s = self.project_clip(&v.clip)?;
+        if self.narrow {
+            s.x = s.x.clamp(-NARROW, NARROW - 1);
+            s.y = s.y.clamp(-NARROW, NARROW - 1);
+        }
         Some(ScreenVertex {
             x: s.x,
             y: s.y,
@@ -465,7 +514,15 @@ fn mul_hi31_split(a: u32, b: u32) -> u32 {
 /// The most vertices a clipped triangle can have: 3 plus one per clipping plane.
 pub(crate) const MAX_POLY: usize = 9;
 
-fn lerp<const N: usize>(a: &ClipVertex<N>, b: &ClipVertex<N>, da: i64, db: i64) -> ClipVertex<N> {
+/// The crossing of the edge from `a` (inside, distance `da`) to `b` (distance `db`), its
+/// attributes interpolated if `attrs` (else left at 0).
+fn lerp<const N: usize>(
+    a: &ClipVertex<N>,
+    b: &ClipVertex<N>,
+    da: i64,
+    db: i64,
+    attrs: bool,
+) -> ClipVertex<N> {
     // t = da / (da − db) in (0, 1]; computed from the inside vertex `a` so that an edge shared
     // by two triangles is cut at the same point in both.
     let den = da - db;
@@ -478,7 +535,9 @@ fn lerp<const N: usize>(a: &ClipVertex<N>, b: &ClipVertex<N>, da: i64, db: i64) 
         out.clip[i] = t(a.clip[i], b.clip[i]);
     }
     for i in 0..N {
-        out.attrs[i] = t(i64::from(a.attrs[i]), i64::from(b.attrs[i])) as i32;
+        if attrs {
+            out.attrs[i] = t(i64::from(a.attrs[i]), i64::from(b.attrs[i])) as i32;
+        }
     }
     out
 }
@@ -584,14 +643,18 @@ pub(crate) fn clip_buffers<const N: usize>() -> ClipBuffers<N> {
 /// Clips the triangle against the planes in `planes` (outcode bits); returns the polygon, in
 /// `bufs` (empty if fewer than three corners remain). `screen_linear`: the attributes will
 /// be interpolated screen-linearly (see [`screen_lerp`] for what that changes at the guard
-/// band). The planes clip from one buffer into the other, by index: with `heapless` vectors
-/// (a push's checks and its returned value, a vector's copy per plane) the clipper was about
-/// 300 bytes more on the M0.
+/// band). `attrs`: the attributes are read (else the crossings' are left at 0: flat shading
+/// reads the unclipped triangle's, and a configuration fixed to it then links no attribute
+/// interpolation). The planes clip from one buffer into the other, by index: with `heapless`
+/// vectors (a push's checks and its returned value, a vector's copy per plane) the clipper was
+/// about 300 bytes more on the M0. Out of line: [`clip_convex`] calls it twice.
+#[inline(never)]
 pub(crate) fn clip_polygon<'b, const N: usize>(
     vp: &Viewport,
     tri: [ClipVertex<N>; 3],
     planes: u8,
     screen_linear: bool,
+    attrs: bool,
     bufs: &'b mut ClipBuffers<N>,
 ) -> &'b [ClipVertex<N>] {
     let [a, b] = bufs;
@@ -604,7 +667,7 @@ pub(crate) fn clip_polygon<'b, const N: usize>(
         let screen = screen_linear && bit & (NEAR | FAR) == 0;
         // n ≤ MAX_POLY (see `clip_plane`): `get` takes every corner.
         let (src, dst) = if in_a { (&*a, &mut *b) } else { (&*b, &mut *a) };
-        n = clip_plane(vp, src.get(..n).unwrap_or(&[]), dst, bit, screen);
+        n = clip_plane(vp, src.get(..n).unwrap_or(&[]), dst, bit, screen, attrs);
         in_a = !in_a;
         if n < 3 {
             return &[];
@@ -612,6 +675,55 @@ pub(crate) fn clip_polygon<'b, const N: usize>(
     }
     let out: &[ClipVertex<N>] = if in_a { a } else { b };
     out.get(..n).unwrap_or(&[])
+}
+
+/// Clips the triangle by `planes` as [`clip_polygon`] does and hands `piece` each convex
+/// polygon to draw: one where only the near and far planes, or only the guard planes, cut it.
+/// Where both do, the guard planes cut each triangle of the fan `0, i, i + 1` of the polygon
+/// the near and far planes leave: that fan defines the screen-linear attributes there
+/// (docs/raster-model.md), and cut triangle by triangle at the guard band it stays the one
+/// drawn (a triangle's guard crossings carry its own affine values, see [`screen_lerp`]); cut
+/// as a whole, its diagonals changed with the band, 10 levels on a grazing floor of the
+/// worst-case suite once the band came near the screen. Out of line and through `dyn`: one
+/// copy for both of its callers' passes.
+#[inline(never)]
+pub(crate) fn clip_convex<const N: usize>(
+    vp: &Viewport,
+    tri: [ClipVertex<N>; 3],
+    planes: u8,
+    screen_linear: bool,
+    attrs: bool,
+    piece: &mut dyn FnMut(&[ClipVertex<N>]),
+) {
+    let mut bufs = clip_buffers();
+    let depth = planes & (NEAR | FAR);
+    if depth == 0 || planes == depth {
+        piece(clip_polygon(
+            vp,
+            tri,
+            planes,
+            screen_linear,
+            attrs,
+            &mut bufs,
+        ));
+        return;
+    }
+    // The near and far planes add at most two corners.
+    let mut fan = [tri[0]; 5];
+    let poly = clip_polygon(vp, tri, depth, screen_linear, attrs, &mut bufs);
+    let n = poly.len().min(fan.len());
+    fan[..n].copy_from_slice(&poly[..n]);
+    for i in 1..n.saturating_sub(1) {
+        let t = [fan[0], fan[i], fan[i + 1]];
+        piece(clip_polygon(
+            vp,
+            t,
+            planes & !depth,
+            screen_linear,
+            attrs,
+            &mut bufs,
+        ));
+    }
 }
 
 /// One plane of [`clip_polygon`]: the corners of `src` clipped by plane `bit` into `dst`;
@@ -625,10 +737,11 @@ fn clip_plane<const N: usize>(
     dst: &mut [ClipVertex<N>; MAX_POLY],
     bit: u8,
     screen: bool,
+    attrs: bool,
 ) -> usize {
     let cut = |a: &ClipVertex<N>, c: &ClipVertex<N>, da: i64, dc: i64| {
-        let v = lerp(a, c, da, dc);
-        if screen {
+        let v = lerp(a, c, da, dc, attrs);
+        if screen && attrs {
             screen_lerp(a, c, da, dc, v)
         } else {
             v
@@ -647,17 +760,23 @@ fn clip_plane<const N: usize>(
     for (i, p) in src.iter().enumerate() {
         let q = &src[if i + 1 == n { 0 } else { i + 1 }];
         let (dp, dq) = (vp.distance(&p.clip, bit), vp.distance(&q.clip, bit));
-        if dp >= 0 {
+        // One call of `cut` (from the inside corner): inlined here, so that a constant
+        // `attrs` or `screen` of the caller's folds into it.
+        let crossing = if dp >= 0 {
             put(*p);
-            if dq < 0 {
-                put(cut(p, q, dp, dq));
-            }
-        } else if dq >= 0 {
-            put(cut(q, p, dq, dp));
+            (dq < 0).then_some((p, q, dp, dq))
+        } else {
+            (dq >= 0).then_some((q, p, dq, dp))
+        };
+        if let Some((a, c, da, dc)) = crossing {
+            put(cut(a, c, da, dc));
         }
     }
     m
 }
+
+#[cfg(test)]
+mod narrow_tests;
 
 #[cfg(test)]
 mod tests {
@@ -686,7 +805,7 @@ mod tests {
         let tri = [a, b, a];
         let cut = |linear: bool| {
             let mut bufs = clip_buffers();
-            let out = clip_polygon(&vp, tri, GUARD_RIGHT, linear, &mut bufs);
+            let out = clip_polygon(&vp, tri, GUARD_RIGHT, linear, true, &mut bufs);
             let v = *out.iter().find(|v| v.clip != a.clip).expect("a crossing");
             (v, vp.project(&v).expect("in front"))
         };
@@ -713,7 +832,7 @@ mod tests {
         };
         for linear in [true, false] {
             let mut bufs = clip_buffers();
-            let out = clip_polygon(&vp, [a, c, a], NEAR, linear, &mut bufs);
+            let out = clip_polygon(&vp, [a, c, a], NEAR, linear, true, &mut bufs);
             let v = out.iter().find(|v| v.clip != a.clip).expect("a crossing");
             // z + w: 3 at a, −2 at c: t = 3/5.
             assert!((v.attrs[0] - (3 << 20) / 5).abs() <= 1, "{v:?}");
