@@ -459,3 +459,6 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
         all
     }
 }
+
+#[cfg(test)]
+mod tests;
