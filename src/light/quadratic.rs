@@ -246,3 +246,6 @@ fn pow_up(c: u64, mut e: u32) -> u64 {
     }
     r
 }
+
+#[cfg(test)]
+mod tests;
