@@ -200,6 +200,7 @@ fn isqrt_up(v: u64) -> u64 {
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
     use crate::math::test_rng::Rng;
 
@@ -251,5 +252,153 @@ mod tests {
             assert!(k == 0 || ok(k), "{iv:?} {s} {k}");
             assert!(k == iv.kmax || !ok(k + 1), "{iv:?} {s} {k}");
         }
+    }
+    /// `Up` of two operands above 2³¹ (both shifted) and its half square root, against
+    /// `u128` and f64: above the exact values, and by the roundings only (a unit in 2³⁰ a
+    /// factor; the root's ceiling on a mantissa of at least 2¹⁵).
+    #[test]
+    fn up_of_two_large_factors_and_its_root() {
+        let mut rng = Rng(0x2468_ace0_1357_9bdf);
+        for i in 0..20_000 {
+            let (a, b) = (
+                rng.range(0, 1 << 50) as u64,
+                rng.range(0, 1 << 45) as u64 >> (i % 40),
+            );
+            let exact = u128::from(a) * u128::from(b);
+            let u = Up::of(a).mul(Up::of(b));
+            let got = u128::from(u.m) << u.e;
+            assert!(got >= exact, "{a} {b}");
+            assert!(got as f64 <= exact as f64 * (1.0 + 1e-8) + 4.0 * (1u128 << u.e) as f64);
+            let h = u.sqrt_half() as f64;
+            let w = (got as f64).sqrt() / 2.0;
+            // Saturated only where the root is far beyond what an interval's `T` (32 bits) uses.
+            let sat = h == u64::MAX as f64;
+            assert!(
+                h >= w * (1.0 - 1e-12) && (sat || h <= w * (1.0 + 1e-4) + 1.0),
+                "{a} {b}: {h} {w}"
+            );
+            assert!(!sat || w > 2f64.powi(40), "{a} {b}: {w}");
+        }
+        // From `e = 64` the root saturates (it is then at least 2⁴⁶).
+        assert_eq!(Up { m: 1 << 30, e: 64 }.sqrt_half(), u64::MAX);
+        assert_eq!(Up { m: 1 << 30, e: 62 }.sqrt_half(), 1 << 45);
+        assert_eq!(Up { m: 1 << 30, e: 30 }.sqrt_half(), 1 << 29);
+        // The largest argument the root takes (`m = 2³¹` doubled for an odd `e`).
+        assert_eq!(isqrt_up(1 << 32), 1 << 16);
+    }
+
+    /// At `s = T·2^k` exactly the interval is `2^k` (the condition is `T·2^k ≤ S`), at `s = T`
+    /// it is 1, below `T` 1 as well.
+    #[test]
+    fn log2_at_its_bounds() {
+        for t in [1u32, 3, 1000, 65_535, 1 << 20] {
+            let iv = Interval { t, kmax: 8 };
+            for k in 0..=8u32 {
+                let s = i64::from(t) << k;
+                assert_eq!(iv.log2_at(s), k, "{t} {k}");
+                assert_eq!(iv.log2_at(s - 1), k.saturating_sub(1), "{t} {k}");
+            }
+            assert_eq!(iv.log2_at(i64::from(t) - 1), 0);
+            assert_eq!(iv.log2_at(-5), 0);
+        }
+        assert_eq!(Interval { t: 0, kmax: 5 }.log2_at(0), 5);
+        assert_eq!(Interval { t: 7, kmax: 0 }.log2_at(1 << 30), 0);
+        assert_eq!(Interval { t: 1, kmax: 31 }.log2_at(i64::MAX), 31);
+    }
+
+    /// `⌊log2 v⌋` by hand.
+    #[test]
+    fn floor_log2_by_hand() {
+        for (v, w) in [
+            (0u64, 0u32),
+            (1, 0),
+            (2, 1),
+            (3, 1),
+            (4, 2),
+            (1023, 9),
+            (1024, 10),
+            (u64::MAX, 63),
+        ] {
+            assert_eq!(floor_log2(v), w, "{v}");
+        }
+    }
+
+    /// `Interval::new` against the module's choice in f64: `T = ⌈√(ρ·G·|S'|)/2⌉ + max(0, −S')`
+    /// with `ρ = max 2·R_k/t_k` (rounded up) over the attributes that vary, `kmax` the caller's
+    /// limit and `⌊log2(t_min/2)⌋`; the special cases (no interval asked for, nothing varying,
+    /// `w` constant along rows, a zero tolerance, `T` beyond 32 bits). `T` may only be above the
+    /// exact value, by the roundings of its upward products and of the root's ceiling on a
+    /// mantissa of at least 2³⁰ (a step of a root of at least 2¹⁵: 2·2⁻¹⁵ with the products)
+    /// and a unit.
+    #[test]
+    fn new_follows_the_choice() {
+        let mut rng = Rng(0x1111_2222_3333_4444);
+        let mut seen = [0u32; 4];
+        for i in 0..40_000 {
+            let big = [1i64 << 12, 1 << 24, 1 << 36][i % 3];
+            let gx = [0; 3].map(|_| rng.range(-big, big));
+            let gx = if i % 17 == 0 { [gx[0], -gx[0], 0] } else { gx };
+            let mut range = [0u64; 3];
+            let mut tol = [0u64; 3];
+            for k in 0..3 {
+                range[k] = if rng.range(0, 5) == 0 {
+                    0
+                } else {
+                    rng.range(0, 1 << 32) as u64
+                };
+                tol[k] = if rng.range(0, 50) == 0 {
+                    0
+                } else {
+                    rng.range(1, 1 << 20) as u64
+                };
+            }
+            let log2 = rng.range(0, 9) as u32;
+            let iv = Interval::new(gx, range, tol, log2);
+            let varying: std::vec::Vec<usize> = (0..3).filter(|&k| range[k] > 0).collect();
+            if log2 == 0 {
+                assert_eq!((iv.t, iv.kmax), (0, 0));
+                continue;
+            }
+            if varying.is_empty() {
+                assert_eq!((iv.t, iv.kmax), (0, log2));
+                continue;
+            }
+            let tmin = varying.iter().map(|&k| tol[k]).min().unwrap();
+            let kmax = log2.min((tmin / 2).max(1).ilog2());
+            let ds: i64 = gx.iter().sum();
+            if ds == 0 {
+                assert_eq!((iv.t, iv.kmax), (0, kmax), "{gx:?}");
+                seen[0] += 1;
+                continue;
+            }
+            let rho = if varying.iter().any(|&k| tol[k] == 0) {
+                f64::INFINITY
+            } else {
+                varying
+                    .iter()
+                    .map(|&k| (2 * range[k]).div_ceil(tol[k]) as f64)
+                    .fold(0.0, f64::max)
+            };
+            let g: f64 = gx.iter().map(|v| v.unsigned_abs() as f64).sum();
+            let t = ((rho * g * ds.unsigned_abs() as f64).sqrt() / 2.0).ceil()
+                + if ds < 0 {
+                    ds.unsigned_abs() as f64
+                } else {
+                    0.0
+                };
+            if t > f64::from(u32::MAX) * 1.000_01 {
+                assert_eq!((iv.t, iv.kmax), (u32::MAX, 0), "{gx:?} {range:?} {tol:?}");
+                seen[1] += 1;
+            } else if t < f64::from(u32::MAX) * 0.999_99 {
+                let got = f64::from(iv.t);
+                assert!(
+                    got >= t && got <= t * (1.0 + 6.2e-5) + 1.0,
+                    "{gx:?} {range:?} {tol:?}: {got} {t}"
+                );
+                assert_eq!(iv.kmax, kmax);
+                seen[2 + usize::from(ds < 0)] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&n| n > 500), "{seen:?}");
     }
 }
