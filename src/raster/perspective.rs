@@ -179,6 +179,7 @@ where
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::super::{triangle, RasterCfg, Shade, F};
     use crate::clip::ScreenVertex;
     use crate::math::test_rng::Rng;
@@ -298,5 +299,149 @@ mod tests {
         // Not vacuous: most triangles draw, and many reach beyond the image.
         assert!(drawn > 3000 * 200, "{drawn} pixels drawn");
         assert!(cut > 300, "{cut} triangles cut by the edges");
+    }
+    /// As [`Mix`], with tolerances wide enough for long intervals wherever `w` varies little.
+    struct Wide;
+
+    impl Shade<2, Raw> for Wide {
+        fn pixel(&self, a: &[i32; 2], x: u16, y: u16) -> Raw {
+            Mix.pixel(a, x, y)
+        }
+        fn interval_tolerance(&self, _: &[[i64; 2]; 3]) -> [u64; 2] {
+            [1 << 20, 1 << 21]
+        }
+    }
+
+    /// A triangle into memory (walked as runs) and into a target without memory (per pixel),
+    /// over the same depth buffer: pixels and depths of both.
+    fn both<S: Shade<2, Raw>>(
+        cfg: Cfg,
+        v: &[ScreenVertex<2>; 3],
+        z0: &[u16; 64 * 48],
+        shade: &S,
+    ) -> (
+        [Raw; 64 * 48],
+        [u16; 64 * 48],
+        [Raw; 64 * 48],
+        [u16; 64 * 48],
+    ) {
+        let mut mem = [Raw(7); 64 * 48];
+        let mut zm = *z0;
+        let mut runs = Runs {
+            px: [Raw(7); 64 * 48],
+        };
+        let mut zr = *z0;
+        let mut fb = Framebuffer::new(&mut mem, 64, 48).expect("buffer");
+        let mut depth = DepthBuffer::new(&mut zm, 64, 0..48).expect("depth");
+        triangle(&cfg, [&v[0], &v[1], &v[2]], &mut fb, &mut depth, shade);
+        let mut depth = DepthBuffer::new(&mut zr, 64, 0..48).expect("depth");
+        triangle(&cfg, [&v[0], &v[1], &v[2]], &mut runs, &mut depth, shade);
+        (mem, zm, runs.px, zr)
+    }
+
+    /// The same with segments of many pixels: `w` within a factor 2 over the triangle and
+    /// tolerances of an eighth and a quarter of the attributes' ranges, so that [`Wide`]'s
+    /// intervals are long (the test above, with `w` a thousandfold apart and tolerances of 2⁻¹⁷
+    /// and 2⁻¹⁸ of the ranges, gets one-pixel segments: its tolerance mutants survived).
+    /// Not vacuous: the values then differ from exact-every-pixel in many triangles. An empty
+    /// depth buffer with the depth test off draws the same pixels as a full one.
+    #[test]
+    fn long_segments_draw_the_per_pixel_walk() {
+        let mut rng = Rng(0x51de_5eed);
+        let (mut differ, mut drawn) = (0u32, 0u32);
+        for case in 0..1500 {
+            let cfg = Cfg {
+                depth: case % 2 == 0,
+                log2: rng.range(1, 9) as u32,
+            };
+            let v = [0; 3].map(|_| ScreenVertex {
+                x: rng.range(-160, 64 * 16 + 160) as i32,
+                y: rng.range(-160, 48 * 16 + 160) as i32,
+                z: rng.range(0, 65536 << 6) as i32,
+                w: rng.range(1 << 16, 1 << 17) as i32,
+                attrs: [
+                    rng.range(-1 << 22, 1 << 22) as i32,
+                    rng.range(-1 << 23, 1 << 23) as i32,
+                ],
+            });
+            let mut z0 = [u16::MAX; 64 * 48];
+            for z in z0.iter_mut().step_by(5) {
+                *z = rng.range(0, 65536) as u16;
+            }
+            let (mem, zm, runs, zr) = both(cfg, &v, &z0, &Wide);
+            assert!(mem == runs, "case {case}: pixels differ");
+            assert!(zm == zr, "case {case}: depths differ");
+            let exact = Cfg { log2: 0, ..cfg };
+            let (e, ..) = both(exact, &v, &z0, &Wide);
+            differ += u32::from(e != mem);
+            drawn += u32::from(mem.iter().any(|p| p.0 != 7));
+            if !cfg.depth {
+                let mut none = [Raw(7); 64 * 48];
+                let mut fb = Framebuffer::new(&mut none, 64, 48).expect("buffer");
+                let mut depth = DepthBuffer::empty(64, 0..48);
+                triangle(&cfg, [&v[0], &v[1], &v[2]], &mut fb, &mut depth, &Wide);
+                assert!(none == mem, "case {case}: without depth memory");
+            }
+        }
+        assert!(
+            drawn > 1000 && differ > 300,
+            "{drawn} drawn, {differ} off exact"
+        );
+    }
+    /// A run as sent: row, first pixel, end, first values, step.
+    type Run = (u16, u16, u16, [i32; 2], [i32; 2]);
+
+    /// Records the runs it is sent.
+    struct Record(std::vec::Vec<Run>);
+
+    impl super::RunSink<2> for Record {
+        fn tolerance(&self, c: &[[i64; 2]; 3]) -> [u64; 2] {
+            Wide.interval_tolerance(c)
+        }
+        fn run(&mut self, sp: &super::LinearSpan<2>, x1: u16) {
+            self.0.push((sp.y, sp.x0, x1, sp.v, sp.d));
+        }
+    }
+
+    /// Runs are as long as the values stay linear (the module's contract: a run is extended
+    /// while each value is the previous one plus the run's step): a run that another follows
+    /// on its row has at least two pixels, and the next one's first values are not its own
+    /// continued. Not vacuous: with [`Wide`]'s long segments, runs of four pixels and more.
+    #[test]
+    fn runs_are_as_long_as_the_values_are_linear() {
+        let mut rng = Rng(0x0123_4567);
+        let (mut runs, mut long) = (0usize, 0usize);
+        for _ in 0..400 {
+            let cfg = Cfg {
+                depth: false,
+                log2: rng.range(3, 9) as u32,
+            };
+            let v = [0; 3].map(|_| ScreenVertex {
+                x: rng.range(0, 64 * 16) as i32,
+                y: rng.range(0, 48 * 16) as i32,
+                z: rng.range(0, 65536 << 6) as i32,
+                w: rng.range(1 << 16, 1 << 17) as i32,
+                attrs: [
+                    rng.range(-1 << 22, 1 << 22) as i32,
+                    rng.range(-1 << 23, 1 << 23) as i32,
+                ],
+            });
+            let mut rec = Record(std::vec::Vec::new());
+            super::walk_perspective(&cfg, [&v[0], &v[1], &v[2]], (0, 48), 64, &mut rec);
+            for w in rec.0.windows(2) {
+                let ((y, x0, x1, a, d), (y2, x2, _, b, _)) = (w[0], w[1]);
+                long += usize::from(x1 - x0 >= 4);
+                runs += 1;
+                if y2 != y {
+                    continue;
+                }
+                assert_eq!(x2, x1, "runs of a row are contiguous");
+                assert!(x1 - x0 >= 2, "a one-pixel run followed by another: {:?}", w);
+                let n = i32::from(x1 - x0);
+                let cont = [0, 1].map(|k| a[k].wrapping_add(d[k].wrapping_mul(n)));
+                assert_ne!(cont, b, "a run stopped where its values went on: {:?}", w);
+            }
+        }
+        assert!(long > 1000, "{long} of {runs} runs of 4 pixels or more");
     }
 }
