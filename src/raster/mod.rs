@@ -265,3 +265,6 @@ fn triangle_perspective<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::
         cfg, row_lo, width, &halves, &zplane, &mut st, target, depth, shade,
     );
 }
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,118 @@
+//! The screen-linear paths of [`triangle`]: into memory (walked by rows, spans stepped by
+//! [`Shade::linear_span`] from [`Shade::pack`]'s values) against a target without memory,
+//! which takes every pixel from the walk's own stepping ([`Shade::pixel`]).
+use super::{triangle, RasterCfg, Shade};
+use crate::clip::ScreenVertex;
+use crate::math::test_rng::Rng;
+use crate::target::{DepthBuffer, Framebuffer, Pixel, Target};
+use core::ops::Range;
+
+#[derive(Clone, Copy)]
+struct Cfg {
+    depth: bool,
+}
+
+impl RasterCfg for Cfg {
+    fn sub_bits(&self) -> u32 {
+        4
+    }
+    fn depth_test(&self) -> bool {
+        self.depth
+    }
+    fn perspective(&self) -> Option<u32> {
+        None
+    }
+}
+
+/// Every bit of the values it was made from, so that any value off anywhere shows.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+struct Raw(u32);
+
+impl Pixel for Raw {
+    const SCALE: [u32; 3] = [255; 3];
+    fn from_levels(r: u32, g: u32, b: u32, _: u16, _: u16) -> Self {
+        Raw(r ^ g << 8 ^ b << 16)
+    }
+}
+
+/// A shading with every default of [`Shade`] but the pixel.
+struct Mix;
+
+impl Shade<2, Raw> for Mix {
+    fn pixel(&self, a: &[i32; 2], x: u16, y: u16) -> Raw {
+        Raw((a[0] as u32) ^ (a[1] as u32).rotate_left(13) ^ u32::from(x) << 7 ^ u32::from(y))
+    }
+}
+
+struct Runs {
+    px: [Raw; 64 * 48],
+}
+
+impl Target for Runs {
+    type Pixel = Raw;
+    const HAS_MEMORY: bool = false;
+    fn width(&self) -> u16 {
+        64
+    }
+    fn rows(&self) -> Range<u16> {
+        0..48
+    }
+    fn fill_run(&mut self, y: u16, x: u16, len: u16, p: Raw) {
+        let i = usize::from(y) * 64 + usize::from(x);
+        self.px[i..i + usize::from(len)].fill(p);
+    }
+    fn write_run(&mut self, y: u16, x: u16, p: &[Raw]) {
+        let i = usize::from(y) * 64 + usize::from(x);
+        self.px[i..i + p.len()].copy_from_slice(p);
+    }
+}
+
+/// Random triangles within and beyond the image, with and without the depth test, over a
+/// part-drawn depth buffer: the memory path's pixels and depths are the per-pixel walk's.
+/// Not vacuous: most triangles draw, and without the depth test an empty depth buffer draws
+/// the same.
+#[test]
+fn linear_spans_into_memory_draw_the_per_pixel_walk() {
+    let mut rng = Rng(0x11ea_5ea5);
+    let mut drawn = 0usize;
+    for case in 0..2000 {
+        let cfg = Cfg {
+            depth: case % 2 == 0,
+        };
+        let reach = [64, 400][case % 2];
+        let v = [0; 3].map(|_| ScreenVertex {
+            x: rng.range(-reach, 64 * 16 + reach) as i32,
+            y: rng.range(-reach, 48 * 16 + reach) as i32,
+            z: rng.range(0, 65536 << 6) as i32,
+            w: 1 << 16,
+            attrs: [rng.range(-1 << 24, 1 << 24) as i32, rng.next() as i32 >> 4],
+        });
+        let mut z0 = [u16::MAX; 64 * 48];
+        for z in z0.iter_mut().step_by(3) {
+            *z = rng.range(0, 65536) as u16;
+        }
+        let (mut mem, mut zm) = ([Raw(7); 64 * 48], z0);
+        let mut runs = Runs {
+            px: [Raw(7); 64 * 48],
+        };
+        let mut zr = z0;
+        {
+            let mut fb = Framebuffer::new(&mut mem, 64, 48).expect("buffer");
+            let mut depth = DepthBuffer::new(&mut zm, 64, 0..48).expect("depth");
+            triangle(&cfg, [&v[0], &v[1], &v[2]], &mut fb, &mut depth, &Mix);
+            let mut depth = DepthBuffer::new(&mut zr, 64, 0..48).expect("depth");
+            triangle(&cfg, [&v[0], &v[1], &v[2]], &mut runs, &mut depth, &Mix);
+        }
+        assert!(mem == runs.px, "case {case}: pixels differ");
+        assert!(zm == zr, "case {case}: depths differ");
+        drawn += mem.iter().filter(|p| p.0 != 7).count();
+        if !cfg.depth {
+            let mut none = [Raw(7); 64 * 48];
+            let mut fb = Framebuffer::new(&mut none, 64, 48).expect("buffer");
+            let mut depth = DepthBuffer::empty(64, 0..48);
+            triangle(&cfg, [&v[0], &v[1], &v[2]], &mut fb, &mut depth, &Mix);
+            assert!(none == mem, "case {case}: without depth memory");
+        }
+    }
+    assert!(drawn > 2000 * 200, "{drawn} pixels drawn");
+}
