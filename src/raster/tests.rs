@@ -6,6 +6,7 @@ use crate::clip::ScreenVertex;
 use crate::math::test_rng::Rng;
 use crate::target::{DepthBuffer, Framebuffer, Pixel, Target};
 use core::ops::Range;
+extern crate std;
 
 #[derive(Clone, Copy)]
 struct Cfg {
@@ -115,4 +116,68 @@ fn linear_spans_into_memory_draw_the_per_pixel_walk() {
         }
     }
     assert!(drawn > 2000 * 200, "{drawn} pixels drawn");
+}
+
+/// The first attribute itself, as the pixel.
+struct First;
+
+impl Shade<2, Raw> for First {
+    fn pixel(&self, a: &[i32; 2], _: u16, _: u16) -> Raw {
+        Raw(a[0] as u32)
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Exact;
+
+impl RasterCfg for Exact {
+    fn sub_bits(&self) -> u32 {
+        4
+    }
+    fn depth_test(&self) -> bool {
+        false
+    }
+    fn perspective(&self) -> Option<u32> {
+        Some(0)
+    }
+}
+
+/// Screen-linear values against an independent evaluation: with the same `w` at every corner,
+/// perspective correction exact at every pixel (its own barycentric weights, no
+/// [`Shade::pack`]) gives the screen-linear value within its weights' rounding (2⁻¹³ of the
+/// attribute's range); the same coverage.
+#[test]
+fn linear_values_are_the_barycentric_ones() {
+    let mut rng = Rng(0x7e57_11ea);
+    let mut worst = 0i64;
+    for _ in 0..500 {
+        let v = [0; 3].map(|_| ScreenVertex {
+            x: rng.range(-64, 64 * 16 + 64) as i32,
+            y: rng.range(-64, 48 * 16 + 64) as i32,
+            z: 0,
+            w: 1 << 16,
+            attrs: [rng.range(-1 << 20, 1 << 20) as i32, 0],
+        });
+        let (mut lin, mut per) = ([Raw(7); 64 * 48], [Raw(7); 64 * 48]);
+        {
+            let mut fb = Framebuffer::new(&mut lin, 64, 48).expect("buffer");
+            let mut depth = DepthBuffer::empty(64, 0..48);
+            triangle(
+                &Cfg { depth: false },
+                [&v[0], &v[1], &v[2]],
+                &mut fb,
+                &mut depth,
+                &First,
+            );
+            let mut fb = Framebuffer::new(&mut per, 64, 48).expect("buffer");
+            triangle(&Exact, [&v[0], &v[1], &v[2]], &mut fb, &mut depth, &First);
+        }
+        for (a, b) in lin.iter().zip(per.iter()) {
+            assert_eq!(a.0 == 7, b.0 == 7, "coverage");
+            worst = worst.max((i64::from(a.0 as i32) - i64::from(b.0 as i32)).abs());
+        }
+    }
+    // The attributes span 2²⁹ in the stepped units (2²¹ with `F` = 8 extra bits); the exact
+    // path's weights are good to about 2⁻¹⁵ of that (measured 14 964).
+    assert!(worst <= 1 << 16, "{worst}");
 }
