@@ -356,3 +356,47 @@ fn any_mesh_through_a_small_configuration() {
         "{written} writes, {clipped} clipped"
     );
 }
+
+/// Without a clipper (`NoClip`), a small configuration draws a triangle whose corners lie
+/// inside the band exactly as the clipping one does, and nothing of one with a corner beyond
+/// it (the documented behaviour: the band is one image width beyond each side at 240 pixels,
+/// the screen itself at 480), which the clipping configuration draws.
+#[test]
+fn no_clip_draws_only_what_lies_inside_the_band() {
+    use microshade::pipeline::config::NoClip;
+    type GouraudNoClip = Fixed<Gouraud, Linear, DepthLess, AnyLights, NoClip, Small>;
+    let lighting = lit_lighting();
+    let ortho = Mat4::ortho(-1.0, 1.0, -1.0, 1.0, 0.0, 3.0);
+    for (size, g) in [((240u16, 240u16, 4u32), 3.0f32), ((480, 272, 4), 1.0)] {
+        let (w, h, bits) = size;
+        assert_eq!(
+            ((1i64 << 14) - 4) / (i64::from(w.max(h)) << bits) - 1,
+            g as i64,
+            "the band's half-width in NDC (as in `Viewport::new`)"
+        );
+        for (reach, inside) in [(g - 0.05, true), (g + 0.5, false)] {
+            let pos = [v(-0.5, -0.5, -1.0), v(reach, -0.2, -1.0), v(0.2, 0.6, -1.0)];
+            let nor = [v(0.0, 0.0, 1.0), v(0.3, 0.1, 1.0), v(-0.2, 0.4, 1.0)];
+            let mesh = Mesh::new(&pos, &nor, &[[0, 1, 2]]).expect("mesh");
+            let view = (Mat4::IDENTITY, ortho);
+            let what = format!("{size:?}, corner at x = {reach} NDC");
+            let (unclipped, _, stats) = frame(&lighting, GouraudNoClip::NEW, size, &mesh, view);
+            let (clipped, _, _) = frame(&lighting, GouraudSmall::NEW, size, &mesh, view);
+            let lit = |px: &[Rgb565]| px.iter().filter(|&&c| c != Rgb565::default()).count();
+            assert!(lit(&clipped) > 1000, "{what}: {} lit", lit(&clipped));
+            if inside {
+                assert!(
+                    unclipped == clipped,
+                    "{what}: differs from the clipped path"
+                );
+            } else {
+                assert_eq!(lit(&unclipped), 0, "{what}: drawn without a clipper");
+                assert_eq!(
+                    (stats.rasterized, stats.dropped),
+                    (0, 1),
+                    "{what}: {stats:?}"
+                );
+            }
+        }
+    }
+}
