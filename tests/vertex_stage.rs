@@ -3,8 +3,9 @@
 //! same frame drawn from a cache in which every vertex is lit (processed with culling off,
 //! which takes the one-pass stage, then drawn with culling on) must have the same pixels and
 //! the same statistics, for the demo scenes turned every way, both windings, back and front
-//! culling, one- and two-sided lighting, a positional light with a local viewer, and a near
-//! plane that cuts the mesh.
+//! culling, one- and two-sided lighting, a positional light with a local viewer, a near
+//! plane that cuts the mesh, and meshes partly beside the screen (whose triangles wholly
+//! beside it the draw loop passes over by their unlit corners, yet counts as rejected).
 
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
 use microshade::geometry::Mesh;
@@ -96,4 +97,58 @@ fn lighting_only_kept_vertices_draws_the_same_frame() {
         assert!(clipped > 100, "{name}: {clipped} clipped");
     }
     assert!(drawn > 500_000, "{drawn}");
+}
+
+/// The culled frame against the fully lit one for one model-view: its statistics.
+fn compare(
+    sc: &microshade_scenes::Scene,
+    lighting: &Lighting,
+    m: Mat4,
+    cull: Cull,
+    front_face: FrontFace,
+    at: &str,
+) -> DrawStats {
+    let mesh = sc.mesh.mesh();
+    let mut r = renderer(sc, lighting, Shading::Gouraud, W, H);
+    r.set_modelview(m);
+    r.cull = cull;
+    r.front_face = front_face;
+    let mut all = renderer(sc, lighting, Shading::Gouraud, W, H);
+    all.set_modelview(m);
+    all.cull = Cull::None;
+    all.front_face = front_face;
+    let (want, want_stats) = frame(&all, &r, &mesh);
+    let (got, got_stats) = frame(&r, &r, &mesh);
+    assert_eq!(got_stats, want_stats, "{at}");
+    assert!(got == want, "{at}: pixels differ");
+    want_stats
+}
+
+#[test]
+fn meshes_beside_the_screen_count_the_same_rejections() {
+    let (mut rejected, mut culled) = (0, 0);
+    for name in SCENE_NAMES {
+        let sc = scene(name).unwrap();
+        for (what, lighting) in lightings(&sc) {
+            // Slid sideways and up in eye space, from half off the screen to wholly beside
+            // it: triangles wholly left of, right of, above or below the screen.
+            for (k, (dx, dy)) in [(1.0, 0.0), (-1.5, 0.0), (0.0, 1.2), (2.0, -2.0), (6.0, 0.5)]
+                .into_iter()
+                .enumerate()
+            {
+                let slide = Mat4::translate(Vec3::from_f32(dx, dy, 0.0).unwrap());
+                let m = slide
+                    .mul(&sc.modelview)
+                    .mul(&Mat4::rotate(23.0 * k as f32, [1.0, 0.4, 0.0]));
+                for cull in [Cull::Back, Cull::Front] {
+                    let at = format!("{name} {what} slide {dx} {dy} {cull:?}");
+                    let st = compare(&sc, &lighting, m, cull, FrontFace::Ccw, &at);
+                    rejected += st.rejected;
+                    culled += st.culled;
+                }
+            }
+        }
+    }
+    assert!(rejected > 1000, "{rejected} rejected");
+    assert!(culled > 1000, "{culled} culled");
 }

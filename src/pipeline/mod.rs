@@ -10,6 +10,8 @@ mod bands;
 pub mod config;
 mod quad_bound;
 mod shading;
+#[cfg(test)]
+mod tests;
 
 pub use bands::{
     ActiveTriangle, BandWalker, Frame, FrameVertex, GouraudVertex, GouraudVertexNoDepth,
@@ -21,7 +23,7 @@ use crate::clip::{
 use crate::geometry::Mesh;
 use crate::light::Lighting;
 use crate::math::{row_point, Vec3, SLOW_MUL64, V3};
-use crate::raster::RasterCfg;
+use crate::raster::{self, RasterCfg};
 use crate::target::{DepthBuffer, Target};
 use crate::transform::{Mat4, NormalMatrix, VertexPlan};
 use config::{Config, Dynamic};
@@ -286,13 +288,15 @@ impl<const L: usize, const K: usize> core::ops::DerefMut for Renderer<'_, L, K, 
 }
 
 /// The raster settings of a renderer: its subpixel bits and its configuration's answers.
+/// The configuration by reference: [`Dynamic`]'s seven bytes were copied per triangle by a
+/// `memcpy` call on the M0.
 #[derive(Clone, Copy)]
-struct RasterOf<C> {
+struct RasterOf<'a, C> {
     sub_bits: u32,
-    config: C,
+    config: &'a C,
 }
 
-impl<C: Config> RasterCfg for RasterOf<C> {
+impl<C: Config> RasterCfg for RasterOf<'_, C> {
     #[inline(always)]
     fn sub_bits(&self) -> u32 {
         self.sub_bits
@@ -346,10 +350,19 @@ enum Kept {
     Clip,
 }
 
+/// A value of the sign of `a` (zero only for zero): the high word, with the low word's
+/// non-zero bit for a positive area below 2^32. Culling reads only the sign, which costs a
+/// 32-bit test where 64-bit comparisons take two.
+#[inline(always)]
+fn sign_of(a: i64) -> i32 {
+    ((a >> 32) as i32) | i32::from(a as u32 != 0)
+}
+
 impl FacingRule {
-    /// Back-facing flag for a screen area, or `None` if culled or degenerate.
+    /// Back-facing flag for a screen area (any value of its sign, see [`sign_of`]), or
+    /// `None` if culled or degenerate.
     #[inline(always)]
-    fn facing(&self, area: i64) -> Option<bool> {
+    fn facing(&self, area: i32) -> Option<bool> {
         if area < 0 {
             self.keep_neg.then_some(self.back_neg)
         } else if area > 0 {
@@ -369,30 +382,61 @@ impl FacingRule {
         if (a.code | b.code | c.code) & CLIP_PLANES != 0 {
             return Kept::Clip;
         }
-        match self.facing(area_inside(a, b, c)) {
+        match self.facing(area_sign(a, b, c)) {
             None => Kept::Culled,
             Some(back) => Kept::Front(back),
         }
     }
 }
 
-/// [`area2`] of three cached vertices inside the guard band. There every coordinate lies
-/// within ±(guard + 1)·max(W, H)·2^S/2 ≤ 3·2^14, so that the differences fit `i32`; where
-/// 64-bit products are calls and every coordinate lies in [0, 2^15) (on screen), the area
-/// is taken in 32 bits: the differences lie in (−2^15, 2^15), each product in (−2^30, 2^30),
-/// their difference in `i32`.
+/// The sign of [`area2`] of three cached vertices inside the guard band (see [`sign_of`]).
+/// There every coordinate lies within ±(guard + 1)·max(W, H)·2^S/2 ≤ 3·2^14, so that the
+/// differences fit `i32`; where 64-bit products are calls and every coordinate lies in
+/// [0, 2^15) (on screen), the area is taken in 32 bits: the differences lie in
+/// (−2^15, 2^15), each product in (−2^30, 2^30), their difference in `i32`.
 #[inline(always)]
-fn area_inside(a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> i64 {
+fn area_sign(a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> i32 {
+    area_sign_with::<SLOW_MUL64>(a, b, c)
+}
+
+/// [`area_sign`], with the 32-bit path on screen (`SPLIT`) or without.
+#[inline(always)]
+fn area_sign_with<const SPLIT: bool>(a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> i32 {
     let (ax, ay) = (a.screen.x, a.screen.y);
     let (bx, by, cx, cy) = (b.screen.x, b.screen.y, c.screen.x, c.screen.y);
     let d1x = bx.wrapping_sub(ax);
     let d1y = cy.wrapping_sub(ay);
     let d2x = cx.wrapping_sub(ax);
     let d2y = by.wrapping_sub(ay);
-    if SLOW_MUL64 && ((ax | ay | bx | by | cx | cy) as u32) < 1 << 15 {
-        return i64::from(d1x * d1y - d2x * d2y);
+    if SPLIT && ((ax | ay | bx | by | cx | cy) as u32) < 1 << 15 {
+        return d1x * d1y - d2x * d2y;
     }
-    i64::from(d1x) * i64::from(d1y) - i64::from(d2x) * i64::from(d2y)
+    sign_of(i64::from(d1x) * i64::from(d1y) - i64::from(d2x) * i64::from(d2y))
+}
+
+/// The mark, in `attrs[0]`, of a vertex of a Gouraud cache that no triangle kept by culling
+/// uses (see [`Renderer::process`]); lit colours are never negative.
+const UNKEPT: i32 = -1;
+
+/// Clears the [`UNKEPT`] mark of the vertices of every triangle that `facing` keeps (drawn
+/// whole or clipped). Out of line: inside the vertex stage, under the lighting's registers,
+/// each triangle spilled and reloaded its corners.
+#[inline(never)]
+fn mark_kept(facing: FacingRule, triangles: &[[u16; 3]], cache: &mut [CachedVertex]) {
+    for tri in triangles {
+        let [i, j, k] = tri.map(usize::from);
+        let (Some(a), Some(b), Some(c)) = (cache.get(i), cache.get(j), cache.get(k)) else {
+            continue;
+        };
+        if matches!(facing.classify(a, b, c), Kept::Rejected | Kept::Culled) {
+            continue;
+        }
+        for i in [i, j, k] {
+            if let Some(v) = cache.get_mut(i) {
+                v.attrs[0] = 0;
+            }
+        }
+    }
 }
 
 impl<'l, const L: usize, const K: usize> Renderer<'l, L, K, Dynamic> {
@@ -519,10 +563,10 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         self.lighting
     }
 
-    fn raster_cfg(&self) -> RasterOf<C> {
+    fn raster_cfg(&self) -> RasterOf<'_, C> {
         RasterOf {
             sub_bits: self.viewport.sub_bits,
-            config: self.config,
+            config: &self.config,
         }
     }
 
@@ -650,8 +694,9 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
 
     /// Runs the vertex stage over `mesh` into `cache` (transform, normals, per-vertex lighting
     /// for Gouraud shading). With Gouraud lighting and culling on, only the vertices of
-    /// triangles that [`Renderer::draw_processed`] draws with this state are lit (the others'
-    /// colours are left at zero): draw the cache with the same culling and winding.
+    /// triangles that [`Renderer::draw_processed`] draws with this state are lit; the others
+    /// are marked unlit, and `draw_processed` passes over every triangle that uses one: draw
+    /// the cache with the same culling and winding.
     pub fn process(&self, mesh: &Mesh, cache: &mut [CachedVertex]) -> Result<(), RenderError> {
         let n = mesh.positions().len();
         let Some(cache) = cache.get_mut(..n) else {
@@ -668,14 +713,14 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             return Ok(());
         }
         // Positions first; then the vertices of the triangles that culling keeps are marked
-        // (attrs[0] = 0, the others hold NOT_DRAWN), and only those are lit. A triangle is
+        // (attrs[0] = 0, the others keep UNKEPT), and only those are lit. A triangle is
         // kept exactly as `draw_processed` draws it, so every colour it reads is the one the
-        // single pass computes; the others' attributes are left at zero.
+        // single pass computes; the others keep the mark (and zeros), by which
+        // `draw_processed` passes over their triangles without culling them again.
         // Without culling every vertex is lit (marked at once); Gouraud takes these passes
         // whatever the culling, so that a configuration links its lighting once.
-        const NOT_DRAWN: i32 = -1;
         let culling = self.cull != Cull::None;
-        let mark = if culling { NOT_DRAWN } else { 0 };
+        let mark = if culling { UNKEPT } else { 0 };
         for (c, &p) in cache.iter_mut().zip(mesh.positions()) {
             let (code, screen) = self.screen_of(self.eye_of(p.bits(), plan), plan);
             *c = CachedVertex {
@@ -684,29 +729,13 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                 attrs: [mark, 0, 0, 0, 0, 0],
             };
         }
-        let facing = self.facing_rule();
-        let marking: &[[u16; 3]] = if culling { mesh.triangles() } else { &[] };
-        for tri in marking {
-            let idx = tri.map(usize::from);
-            let (Some(a), Some(b), Some(c)) =
-                (cache.get(idx[0]), cache.get(idx[1]), cache.get(idx[2]))
-            else {
-                continue;
-            };
-            if matches!(facing.classify(a, b, c), Kept::Rejected | Kept::Culled) {
-                continue;
-            }
-            for i in idx {
-                if let Some(v) = cache.get_mut(i) {
-                    v.attrs[0] = 0;
-                }
-            }
+        if culling {
+            mark_kept(self.facing_rule(), mesh.triangles(), cache);
         }
         // A directional configuration's lighting never reads the position (nor links it).
         let uses_eye = !self.config.directional_only() && self.lighting.needs_position();
         for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
-            if c.attrs[0] == NOT_DRAWN {
-                c.attrs[0] = 0;
+            if c.attrs[0] == UNKEPT {
                 continue;
             }
             let eye = if uses_eye {
@@ -750,6 +779,10 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         let mut stats = DrawStats::default();
         let facing = self.facing_rule();
         let p = mesh.positions();
+        // A lit Gouraud cache marks the vertices that no kept triangle uses (`process`): a
+        // triangle with such a corner is passed over without being culled again (most of
+        // the culled half of a closed mesh), counted as rejected or else culled.
+        let unkept = !self.config.unlit() && self.config.shading() == Shading::Gouraud;
         // The culled half of a closed mesh costs these few lines and is counted at the end;
         // everything else is out of this loop.
         let (mut invalid, mut front) = (0u32, 0u32);
@@ -759,6 +792,10 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                 invalid += 1;
                 continue;
             };
+            if unkept && (a.attrs[0] | b.attrs[0] | c.attrs[0]) < 0 {
+                stats.rejected += u32::from(a.code & b.code & c.code != 0);
+                continue;
+            }
             match facing.classify(a, b, c) {
                 Kept::Culled => {}
                 Kept::Rejected => stats.rejected += 1,
@@ -835,6 +872,20 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         target: &mut T,
         depth: &mut DepthBuffer,
     ) -> bool {
+        // Gouraud (lit, or unlit and not flat) straight from the cache: copied first into
+        // `draw_one`'s arrays, each drawn triangle took about 150 instructions more (M0).
+        let gouraud = if self.config.unlit() {
+            self.config.shading() != Shading::Flat
+        } else {
+            self.config.shading() == Shading::Gouraud
+        };
+        if gouraud {
+            let flip = back && self.lighting.two_sided() && !self.config.unlit();
+            let g = shading::gouraud_cached::<T::Pixel>(v, flip);
+            let cfg = self.raster_cfg();
+            raster::triangle(&cfg, [&g[0], &g[1], &g[2]], target, depth, &raster::Gouraud);
+            return false;
+        }
         let s = v.map(|c| c.screen);
         // Vertex by vertex: copied whole, the 72 bytes went through a `memcpy` call.
         let mut attrs = [[0; 6]; 3];
@@ -894,7 +945,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
 
     /// Back-facing flag for a screen area, or `None` if culled or degenerate.
     fn facing(&self, area: i64) -> Option<bool> {
-        self.facing_rule().facing(area)
+        self.facing_rule().facing(sign_of(area))
     }
 
     /// Clips a triangle (clip coordinates and cached attributes) and draws the pieces. Only

@@ -5,7 +5,7 @@
 //! What the configuration rules out is never instantiated.
 
 use super::config::Config;
-use super::{area2, FlatNormal, FrontFace, PhongEval, RasterOf, Renderer, Shading};
+use super::{area2, CachedVertex, FlatNormal, FrontFace, PhongEval, RasterOf, Renderer, Shading};
 use crate::clip::ScreenVertex;
 use crate::light::{DirectionalOne, Lighting, QuadShade, SPEC_ANY, SPEC_CROSS};
 use crate::math::{normalize, normalize_near_unit, V3};
@@ -149,7 +149,7 @@ type QuadArgs<'a, C> = (
     &'a [ScreenVertex<0>; 3],
     &'a [[i32; 6]; 3],
     i32,
-    &'a RasterOf<C>,
+    &'a RasterOf<'a, C>,
     Option<u32>,
 );
 
@@ -226,6 +226,22 @@ fn phong_corners(
     })
 }
 
+/// A corner of a Gouraud-shaded triangle with its colour as levels of `P`: the front colour
+/// (`attrs[0..3]`), or the back one (`3..6`) for `off` = 3.
+#[inline(always)]
+fn gouraud_corner<P: Pixel>(s: &ScreenVertex<0>, attrs: &[i32; 6], off: usize) -> ScreenVertex<3> {
+    // Q15 colour × scale = levels in Q15; to LEVEL_FRAC bits.
+    let lv =
+        |i: usize| ((attrs[off + i] as u32 * P::SCALE[i]) >> (15 - LEVEL_FRAC)) as i32 + LEVEL_BIAS;
+    ScreenVertex {
+        x: s.x,
+        y: s.y,
+        z: s.z,
+        w: s.w,
+        attrs: [lv(0), lv(1), lv(2)],
+    }
+}
+
 /// The corners of a Gouraud-shaded triangle with their colours as levels of `P`: the front
 /// colours (`attrs[k][0..3]`), or the back ones (`3..6`) if `flip`.
 #[inline(always)]
@@ -235,19 +251,19 @@ pub(super) fn gouraud_vertices<P: Pixel>(
     flip: bool,
 ) -> [ScreenVertex<3>; 3] {
     let off = if flip { 3 } else { 0 };
-    core::array::from_fn::<ScreenVertex<3>, 3, _>(|k| {
-        let lv = |i: usize| {
-            // Q15 colour × scale = levels in Q15; to LEVEL_FRAC bits.
-            ((attrs[k][off + i] as u32 * P::SCALE[i]) >> (15 - LEVEL_FRAC)) as i32 + LEVEL_BIAS
-        };
-        ScreenVertex {
-            x: s[k].x,
-            y: s[k].y,
-            z: s[k].z,
-            w: s[k].w,
-            attrs: [lv(0), lv(1), lv(2)],
-        }
-    })
+    // Written out: through `array::from_fn` the corners went through a call and a copy.
+    [
+        gouraud_corner::<P>(&s[0], &attrs[0], off),
+        gouraud_corner::<P>(&s[1], &attrs[1], off),
+        gouraud_corner::<P>(&s[2], &attrs[2], off),
+    ]
+}
+
+/// [`gouraud_vertices`] of three cached vertices, read in place.
+#[inline(always)]
+pub(super) fn gouraud_cached<P: Pixel>(v: [&CachedVertex; 3], flip: bool) -> [ScreenVertex<3>; 3] {
+    let off = if flip { 3 } else { 0 };
+    v.map(|c| gouraud_corner::<P>(&c.screen, &c.attrs, off))
 }
 
 impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
