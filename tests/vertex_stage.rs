@@ -152,3 +152,35 @@ fn meshes_beside_the_screen_count_the_same_rejections() {
     assert!(rejected > 1000, "{rejected} rejected");
     assert!(culled > 1000, "{culled} culled");
 }
+
+/// More than four triangles a vertex (each scene's triangles repeated, every other copy in
+/// reverse order): past the cache's capacity for decisions the draw loop classifies the
+/// triangles itself, with the same pixels and statistics.
+#[test]
+fn triangles_beyond_four_a_vertex_are_classified_by_the_draw_loop() {
+    let mut drawn = 0;
+    for name in SCENE_NAMES {
+        let sc = scene(name).unwrap();
+        let m = sc.mesh.mesh();
+        let mut tris: Vec<[u16; 3]> = m.triangles().to_vec();
+        while tris.len() <= 4 * m.positions().len() + m.triangles().len() {
+            tris.extend(m.triangles().iter().rev());
+            tris.extend(m.triangles().iter());
+        }
+        assert!(tris.len() > 4 * m.positions().len(), "{name}");
+        let mesh = Mesh::new(m.positions(), m.normals(), &tris).unwrap();
+        let lighting = Lighting::new(&sc.model, &sc.lights, &sc.material).unwrap();
+        for cull in [Cull::Back, Cull::Front] {
+            let mut r = renderer(&sc, &lighting, Shading::Gouraud, W, H);
+            r.cull = cull;
+            let mut all = renderer(&sc, &lighting, Shading::Gouraud, W, H);
+            all.cull = Cull::None;
+            let (want, want_stats) = frame(&all, &r, &mesh);
+            let (got, got_stats) = frame(&r, &r, &mesh);
+            assert_eq!(got_stats, want_stats, "{name} {cull:?}");
+            assert!(got == want, "{name} {cull:?}: pixels differ");
+            drawn += want_stats.rasterized;
+        }
+    }
+    assert!(drawn > 1000, "{drawn}");
+}

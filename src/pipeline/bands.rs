@@ -160,6 +160,7 @@ fn gouraud_cached(x: i16, y: i16, z: i32, c: [u16; 3]) -> CachedVertex {
         },
         code: 0,
         attrs: [c[0], c[1], c[2], c[0], c[1], c[2]],
+        ..CachedVertex::default()
     }
 }
 
@@ -593,6 +594,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                     screen,
                     code,
                     attrs: [0; 6],
+                    ..CachedVertex::default()
                 };
                 *c = V::pack(&v);
                 c.mark_unused();

@@ -214,12 +214,19 @@ pub struct DrawStats {
 
 /// One vertex after the vertex stage, as kept in the caller's cache.
 // In this order the outcode lies at byte 16, within reach of the M0's byte loads with an
-// immediate offset (below 32), which the culling loop reads three times per triangle.
+// immediate offset (below 32), which the culling loop reads three times per triangle, and
+// `decided` takes two of the three bytes of padding after it: the size stays 44 bytes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[repr(C)]
 pub struct CachedVertex {
     pub(crate) screen: ScreenVertex<0>,
     pub(crate) code: u8,
+    /// What [`Renderer::process`]'s culling decided for the mesh triangles `4i..4i + 4` (`i`
+    /// this vertex's index), four bits each from the lowest ([`Decided`]); zero where it
+    /// decided nothing. A cache entry per vertex and one decision per triangle: a mesh of
+    /// up to four triangles per vertex has all its triangles decided (a closed mesh has
+    /// about two).
+    pub(crate) decided: u16,
     /// Gouraud: front and back colours (Q15). Flat and Phong: eye position (16.16) and unit
     /// normal (Q15). Unlit: the colour, twice.
     pub(crate) attrs: [i32; 6],
@@ -327,15 +334,15 @@ fn area2(a: (i32, i32), b: (i32, i32), c: (i32, i32)) -> i64 {
     (i64::from(b.0) - ax) * (i64::from(c.1) - ay) - (i64::from(c.0) - ax) * (i64::from(b.1) - ay)
 }
 
-/// Culling's answer for each winding of a screen triangle (see [`Renderer::facing`]).
+/// Culling's answer for each winding of a screen triangle (see [`Renderer::facing`]), as
+/// the [`Decided`] value of a triangle of that winding that needs no clipping: culled, drawn
+/// front-facing or drawn back-facing.
 #[derive(Clone, Copy)]
 struct FacingRule {
-    /// Whether triangles of negative area (counter-clockwise with y up) are drawn.
-    keep_neg: bool,
-    /// Whether triangles of positive area are drawn.
-    keep_pos: bool,
-    /// Whether triangles of negative area are back faces.
-    back_neg: bool,
+    /// For a negative area (counter-clockwise with y up).
+    neg: u16,
+    /// For a positive area.
+    pos: u16,
 }
 
 /// What the draw loop does with a triangle from the vertex cache.
@@ -359,34 +366,63 @@ fn sign_of(a: i64) -> i32 {
 }
 
 impl FacingRule {
+    /// The [`Decided`] value for a triangle of a screen area (any value of its sign, see
+    /// [`sign_of`]) that needs no clipping.
+    #[inline(always)]
+    fn decide(&self, area: i32) -> u16 {
+        if area < 0 {
+            self.neg
+        } else if area > 0 {
+            self.pos
+        } else {
+            Decided::CULLED
+        }
+    }
+
     /// Back-facing flag for a screen area (any value of its sign, see [`sign_of`]), or
     /// `None` if culled or degenerate.
     #[inline(always)]
     fn facing(&self, area: i32) -> Option<bool> {
-        if area < 0 {
-            self.keep_neg.then_some(self.back_neg)
-        } else if area > 0 {
-            self.keep_pos.then_some(!self.back_neg)
-        } else {
-            None
+        match self.decide(area) {
+            Decided::FRONT => Some(false),
+            Decided::BACK => Some(true),
+            _ => None,
         }
     }
 
-    /// The decision of `draw_cached` for three cached vertices, with the area of the ones that
-    /// need no clipping from [`area_inside`].
+    /// The decision of `draw_cached` for three cached vertices (see [`decide`]).
     #[inline(always)]
     fn classify(&self, a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> Kept {
-        if a.code & b.code & c.code != 0 {
-            return Kept::Rejected;
-        }
-        if (a.code | b.code | c.code) & CLIP_PLANES != 0 {
-            return Kept::Clip;
-        }
-        match self.facing(area_sign(a, b, c)) {
-            None => Kept::Culled,
-            Some(back) => Kept::Front(back),
+        match decide(*self, a, b, c) {
+            Decided::REJECTED => Kept::Rejected,
+            Decided::CLIP => Kept::Clip,
+            Decided::FRONT => Kept::Front(false),
+            Decided::BACK => Kept::Front(true),
+            _ => Kept::Culled,
         }
     }
+}
+
+/// The [`Decided`] value of three cached vertices: rejected wholly outside one plane,
+/// clipped, or else culled or drawn by the sign of their area on screen ([`area_sign`]).
+/// Out of line on ARMv6-M, the one copy for the marking pass and every draw path: the
+/// corners' six coordinates and three outcodes then take the M0's registers afresh, where
+/// inside the loops over the triangles they were spilled and reloaded. Inline elsewhere,
+/// where the loops have the registers (the M4F's marking pass took 16 instructions a
+/// triangle more with the call).
+#[cfg_attr(all(target_arch = "arm", not(target_has_atomic = "32")), inline(never))]
+#[cfg_attr(
+    not(all(target_arch = "arm", not(target_has_atomic = "32"))),
+    inline(always)
+)]
+fn decide(facing: FacingRule, a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> u16 {
+    if a.code & b.code & c.code != 0 {
+        return Decided::REJECTED;
+    }
+    if (a.code | b.code | c.code) & CLIP_PLANES != 0 {
+        return Decided::CLIP;
+    }
+    facing.decide(area_sign(a, b, c))
 }
 
 /// The sign of [`area2`] of three cached vertices inside the guard band (see [`sign_of`]).
@@ -418,23 +454,58 @@ fn area_sign_with<const SPLIT: bool>(a: &CachedVertex, b: &CachedVertex, c: &Cac
 /// uses (see [`Renderer::process`]); lit colours are never negative.
 const UNKEPT: i32 = -1;
 
-/// Clears the [`UNKEPT`] mark of the vertices of every triangle that `facing` keeps (drawn
-/// whole or clipped). Out of line: inside the vertex stage, under the lighting's registers,
-/// each triangle spilled and reloaded its corners.
+/// The corners `idx` of a triangle, if all are in `cache`.
+#[inline(always)]
+fn corners(cache: &[CachedVertex], idx: [usize; 3]) -> Option<[&CachedVertex; 3]> {
+    match (cache.get(idx[0]), cache.get(idx[1]), cache.get(idx[2])) {
+        (Some(a), Some(b), Some(c)) => Some([a, b, c]),
+        _ => None,
+    }
+}
+
+/// The four-bit decisions of [`CachedVertex::decided`].
+struct Decided;
+
+impl Decided {
+    /// Not decided: the draw loop classifies the triangle.
+    const NONE: u16 = 0;
+    const CULLED: u16 = 1;
+    const REJECTED: u16 = 2;
+    /// Drawn without clipping, front-facing.
+    const FRONT: u16 = 3;
+    /// Drawn without clipping, back-facing.
+    const BACK: u16 = 4;
+    const CLIP: u16 = 5;
+    /// Four culled triangles.
+    const ALL_CULLED: u16 = 0x1111;
+}
+
+/// Classifies every triangle, records the decisions in the cache ([`CachedVertex::decided`])
+/// and clears the [`UNKEPT`] mark of the vertices of every triangle kept (drawn whole or
+/// clipped). Out of line: inside the vertex stage, under the lighting's registers, each
+/// triangle spilled and reloaded its corners.
 #[inline(never)]
 fn mark_kept(facing: FacingRule, triangles: &[[u16; 3]], cache: &mut [CachedVertex]) {
-    for tri in triangles {
-        let [i, j, k] = tri.map(usize::from);
-        let (Some(a), Some(b), Some(c)) = (cache.get(i), cache.get(j), cache.get(k)) else {
-            continue;
-        };
-        if matches!(facing.classify(a, b, c), Kept::Rejected | Kept::Culled) {
-            continue;
-        }
-        for i in [i, j, k] {
-            if let Some(v) = cache.get_mut(i) {
-                v.attrs[0] = 0;
+    for (q, four) in triangles.chunks(4).enumerate() {
+        let mut decided = 0;
+        for (s, tri) in four.iter().enumerate() {
+            let [i, j, k] = tri.map(usize::from);
+            let (Some(a), Some(b), Some(c)) = (cache.get(i), cache.get(j), cache.get(k)) else {
+                continue;
+            };
+            let d = decide(facing, a, b, c);
+            decided |= d << (4 * s);
+            if d < Decided::FRONT {
+                continue;
             }
+            for i in [i, j, k] {
+                if let Some(v) = cache.get_mut(i) {
+                    v.attrs[0] = 0;
+                }
+            }
+        }
+        if let Some(v) = cache.get_mut(q) {
+            v.decided = decided;
         }
     }
 }
@@ -681,6 +752,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             return CachedVertex {
                 screen,
                 code,
+                decided: Decided::NONE,
                 attrs,
             };
         }
@@ -688,15 +760,17 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         CachedVertex {
             screen,
             code,
+            decided: Decided::NONE,
             attrs: self.attrs_of(eye, n),
         }
     }
 
     /// Runs the vertex stage over `mesh` into `cache` (transform, normals, per-vertex lighting
     /// for Gouraud shading). With Gouraud lighting and culling on, only the vertices of
-    /// triangles that [`Renderer::draw_processed`] draws with this state are lit; the others
-    /// are marked unlit, and `draw_processed` passes over every triangle that uses one: draw
-    /// the cache with the same culling and winding.
+    /// triangles that [`Renderer::draw_processed`] draws with this state are lit (the others'
+    /// colours are left at zero), and the cache holds each triangle's culling decision, which
+    /// `draw_processed` reads instead of culling again: draw the cache with the same culling
+    /// and winding.
     pub fn process(&self, mesh: &Mesh, cache: &mut [CachedVertex]) -> Result<(), RenderError> {
         let n = mesh.positions().len();
         let Some(cache) = cache.get_mut(..n) else {
@@ -712,23 +786,17 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             }
             return Ok(());
         }
-        // Positions first; then the vertices of the triangles that culling keeps are marked
-        // (attrs[0] = 0, the others keep UNKEPT), and only those are lit. A triangle is
-        // kept exactly as `draw_processed` draws it, so every colour it reads is the one the
-        // single pass computes; the others keep the mark (and zeros), by which
-        // `draw_processed` passes over their triangles without culling them again.
+        // Positions first; then every triangle is classified (its decision recorded in
+        // `CachedVertex::decided`), the vertices of those that culling keeps are marked
+        // (attrs[0] = 0, the others hold UNKEPT), and only those are lit. A triangle is kept
+        // exactly as `draw_processed` would classify it, so every colour it reads is the one
+        // the single pass computes; the others are left at zero, and their triangles are
+        // never drawn.
         // Without culling every vertex is lit (marked at once); Gouraud takes these passes
         // whatever the culling, so that a configuration links its lighting once.
         let culling = self.cull != Cull::None;
         let mark = if culling { UNKEPT } else { 0 };
-        for (c, &p) in cache.iter_mut().zip(mesh.positions()) {
-            let (code, screen) = self.screen_of(self.eye_of(p.bits(), plan), plan);
-            *c = CachedVertex {
-                screen,
-                code,
-                attrs: [mark, 0, 0, 0, 0, 0],
-            };
-        }
+        self.positions_into(mesh.positions(), cache, plan, mark);
         if culling {
             mark_kept(self.facing_rule(), mesh.triangles(), cache);
         }
@@ -736,6 +804,9 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         let uses_eye = !self.config.directional_only() && self.lighting.needs_position();
         for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
             if c.attrs[0] == UNKEPT {
+                // Zero colours: a triangle drawn without a decision (beyond four a vertex,
+                // or with another culling) reads no negative colour.
+                c.attrs[0] = 0;
                 continue;
             }
             let eye = if uses_eye {
@@ -746,6 +817,28 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             c.attrs = self.attrs_of(eye, self.normals.apply(nr.bits()));
         }
         Ok(())
+    }
+
+    /// The vertex stage's positions pass: screen position and outcode of each vertex, its
+    /// attributes zero but `attrs[0] = mark`. Out of line: inside `process`, under the
+    /// lighting's registers, the projection spilled and reloaded its values.
+    #[inline(never)]
+    fn positions_into(
+        &self,
+        positions: &[Vec3],
+        cache: &mut [CachedVertex],
+        plan: VertexPlan,
+        mark: i32,
+    ) {
+        for (c, &p) in cache.iter_mut().zip(positions) {
+            let (code, screen) = self.screen_of(self.eye_of(p.bits(), plan), plan);
+            *c = CachedVertex {
+                screen,
+                code,
+                decided: Decided::NONE,
+                attrs: [mark, 0, 0, 0, 0, 0],
+            };
+        }
     }
 
     /// Transforms, lights and draws `mesh` (see [`Renderer::process`] and
@@ -779,52 +872,53 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         let mut stats = DrawStats::default();
         let facing = self.facing_rule();
         let p = mesh.positions();
-        // A lit Gouraud cache marks the vertices that no kept triangle uses (`process`): a
-        // triangle with such a corner is passed over without being culled again (most of
-        // the culled half of a closed mesh), counted as rejected or else culled.
-        let unkept = !self.config.unlit() && self.config.shading() == Shading::Gouraud;
         // The culled half of a closed mesh costs these few lines and is counted at the end;
-        // everything else is out of this loop.
+        // everything else is out of this loop. Where `process` decided the triangles (a lit
+        // Gouraud cache with culling, `CachedVertex::decided`), its decisions are read, four
+        // triangles to a load: four culled ones cost a comparison. The other modes keep the
+        // plain loop (a configuration fixed to one of them links only that one).
         let (mut invalid, mut front) = (0u32, 0u32);
-        for tri in mesh.triangles() {
-            let [i, j, k] = tri.map(usize::from);
-            let (Some(a), Some(b), Some(c)) = (cache.get(i), cache.get(j), cache.get(k)) else {
-                invalid += 1;
-                continue;
-            };
-            if unkept && (a.attrs[0] | b.attrs[0] | c.attrs[0]) < 0 {
-                stats.rejected += u32::from(a.code & b.code & c.code != 0);
-                continue;
-            }
-            match facing.classify(a, b, c) {
-                Kept::Culled => {}
-                Kept::Rejected => stats.rejected += 1,
-                Kept::Front(back) => {
-                    front += 1;
-                    let q = self.draw_front(
-                        [a, b, c],
-                        [&a.attrs, &b.attrs, &c.attrs],
-                        back,
-                        target,
-                        depth,
-                    );
-                    stats.quadratic += u32::from(q);
+        let mut counts = (&mut stats, &mut front, &mut invalid);
+        if !self.config.unlit() && self.config.shading() == Shading::Gouraud {
+            let mut decisions = cache.iter().map(|v| v.decided);
+            for four in mesh.triangles().chunks(4) {
+                let mut decided = decisions.next().unwrap_or(Decided::NONE);
+                if decided == Decided::ALL_CULLED {
+                    continue;
                 }
-                Kept::Clip => {
-                    let (Some(pa), Some(pb), Some(pc)) = (p.get(i), p.get(j), p.get(k)) else {
-                        invalid += 1;
+                for tri in four {
+                    let d = decided & 15;
+                    decided >>= 4;
+                    if d == Decided::CULLED {
+                        continue;
+                    }
+                    if d == Decided::REJECTED {
+                        counts.0.rejected += 1;
+                        continue;
+                    }
+                    let idx = tri.map(usize::from);
+                    let Some(v) = corners(cache, idx) else {
+                        *counts.2 += 1;
                         continue;
                     };
-                    let source = [&a.attrs, &b.attrs, &c.attrs];
-                    self.draw_needs_clip(
-                        [a, b, c],
-                        [pa, pb, pc],
-                        source,
-                        target,
-                        depth,
-                        &mut stats,
-                    );
+                    let kept = match d {
+                        Decided::FRONT => Kept::Front(false),
+                        Decided::BACK => Kept::Front(true),
+                        Decided::CLIP => Kept::Clip,
+                        _ => facing.classify(v[0], v[1], v[2]),
+                    };
+                    self.draw_kept(kept, v, idx, p, target, depth, &mut counts);
                 }
+            }
+        } else {
+            for tri in mesh.triangles() {
+                let idx = tri.map(usize::from);
+                let Some(v) = corners(cache, idx) else {
+                    *counts.2 += 1;
+                    continue;
+                };
+                let kept = facing.classify(v[0], v[1], v[2]);
+                self.draw_kept(kept, v, idx, p, target, depth, &mut counts);
             }
         }
         // Each counted triangle was rejected, drawn whole, clipped or else culled.
@@ -833,6 +927,42 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         stats.rasterized += front;
         stats.culled += counted - stats.rejected - front - stats.clipped;
         Ok(stats)
+    }
+
+    /// What the draw loop does with a classified triangle of corners `v` (mesh vertices
+    /// `idx`, positions `p`), counted into `counts` (statistics, triangles drawn whole,
+    /// invalid ones).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn draw_kept<T: Target>(
+        &self,
+        kept: Kept,
+        v: [&CachedVertex; 3],
+        idx: [usize; 3],
+        p: &[Vec3],
+        target: &mut T,
+        depth: &mut DepthBuffer,
+        counts: &mut (&mut DrawStats, &mut u32, &mut u32),
+    ) {
+        let [a, b, c] = v;
+        match kept {
+            Kept::Culled => {}
+            Kept::Rejected => counts.0.rejected += 1,
+            Kept::Front(back) => {
+                *counts.1 += 1;
+                let q = self.draw_front(v, [&a.attrs, &b.attrs, &c.attrs], back, target, depth);
+                counts.0.quadratic += u32::from(q);
+            }
+            Kept::Clip => {
+                let [i, j, k] = idx;
+                let (Some(pa), Some(pb), Some(pc)) = (p.get(i), p.get(j), p.get(k)) else {
+                    *counts.2 += 1;
+                    return;
+                };
+                let source = [&a.attrs, &b.attrs, &c.attrs];
+                self.draw_needs_clip(v, [pa, pb, pc], source, target, depth, counts.0);
+            }
+        }
     }
 
     /// Draws one triangle whose vertices went through the vertex stage. `pos` are the
@@ -936,10 +1066,14 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             Cull::Back => (front_neg, !front_neg),
             Cull::Front => (!front_neg, front_neg),
         };
+        let drawn = |keep: bool, back: bool| match (keep, back) {
+            (false, _) => Decided::CULLED,
+            (true, false) => Decided::FRONT,
+            (true, true) => Decided::BACK,
+        };
         FacingRule {
-            keep_neg,
-            keep_pos,
-            back_neg: !front_neg,
+            neg: drawn(keep_neg, !front_neg),
+            pos: drawn(keep_pos, front_neg),
         }
     }
 
@@ -1051,6 +1185,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                 CachedVertex {
                     screen,
                     code,
+                    decided: Decided::NONE,
                     attrs: [0; 6],
                 }
             });
