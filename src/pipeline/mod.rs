@@ -10,6 +10,8 @@ mod bands;
 pub mod config;
 mod quad_bound;
 mod shading;
+#[cfg(test)]
+mod tests;
 
 pub use bands::{
     ActiveTriangle, BandWalker, Frame, FrameVertex, GouraudVertex, GouraudVertexNoDepth,
@@ -23,7 +25,7 @@ use crate::clip::{
 use crate::geometry::Mesh;
 use crate::light::Lighting;
 use crate::math::{row_point, Vec3, SLOW_MUL64, V3};
-use crate::raster::RasterCfg;
+use crate::raster::{self, RasterCfg};
 use crate::target::{DepthBuffer, Target};
 use crate::transform::{Mat4, NormalMatrix, VertexPlan};
 use config::{Config, Dynamic};
@@ -214,12 +216,19 @@ pub struct DrawStats {
 
 /// One vertex after the vertex stage, as kept in the caller's cache.
 // In this order the outcode lies at byte 16, within reach of the M0's byte loads with an
-// immediate offset (below 32), which the culling loop reads three times per triangle.
+// immediate offset (below 32), which the culling loop reads three times per triangle, and
+// `decided` takes two of the three bytes of padding after it: the size stays 44 bytes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[repr(C)]
 pub struct CachedVertex {
     pub(crate) screen: ScreenVertex<0>,
     pub(crate) code: u8,
+    /// What [`Renderer::process`]'s culling decided for the mesh triangles `4i..4i + 4` (`i`
+    /// this vertex's index), four bits each from the lowest ([`Decided`]); zero where it
+    /// decided nothing. A cache entry per vertex and one decision per triangle: a mesh of
+    /// up to four triangles per vertex has all its triangles decided (a closed mesh has
+    /// about two).
+    pub(crate) decided: u16,
     /// Gouraud: front and back colours (Q15). Flat and Phong: eye position (16.16) and unit
     /// normal (Q15). Unlit: the colour, twice.
     pub(crate) attrs: [i32; 6],
@@ -288,13 +297,15 @@ impl<const L: usize, const K: usize> core::ops::DerefMut for Renderer<'_, L, K, 
 }
 
 /// The raster settings of a renderer: its subpixel bits and its configuration's answers.
+/// The configuration by reference: [`Dynamic`]'s seven bytes were copied per triangle by a
+/// `memcpy` call on the M0.
 #[derive(Clone, Copy)]
-struct RasterOf<C> {
+struct RasterOf<'a, C> {
     sub_bits: u32,
-    config: C,
+    config: &'a C,
 }
 
-impl<C: Config> RasterCfg for RasterOf<C> {
+impl<C: Config> RasterCfg for RasterOf<'_, C> {
     #[inline(always)]
     fn sub_bits(&self) -> u32 {
         self.sub_bits
@@ -331,15 +342,15 @@ fn area2(a: (i32, i32), b: (i32, i32), c: (i32, i32)) -> i64 {
     (i64::from(b.0) - ax) * (i64::from(c.1) - ay) - (i64::from(c.0) - ax) * (i64::from(b.1) - ay)
 }
 
-/// Culling's answer for each winding of a screen triangle (see [`Renderer::facing`]).
+/// Culling's answer for each winding of a screen triangle (see [`Renderer::facing`]), as
+/// the [`Decided`] value of a triangle of that winding that needs no clipping: culled, drawn
+/// front-facing or drawn back-facing.
 #[derive(Clone, Copy)]
 struct FacingRule {
-    /// Whether triangles of negative area (counter-clockwise with y up) are drawn.
-    keep_neg: bool,
-    /// Whether triangles of positive area are drawn.
-    keep_pos: bool,
-    /// Whether triangles of negative area are back faces.
-    back_neg: bool,
+    /// For a negative area (counter-clockwise with y up).
+    neg: u16,
+    /// For a positive area.
+    pos: u16,
 }
 
 /// What the draw loop does with a triangle from the vertex cache.
@@ -354,53 +365,157 @@ enum Kept {
     Clip,
 }
 
+/// A value of the sign of `a` (zero only for zero): the high word, with the low word's
+/// non-zero bit for a positive area below 2^32. Culling reads only the sign, which costs a
+/// 32-bit test where 64-bit comparisons take two.
+#[inline(always)]
+fn sign_of(a: i64) -> i32 {
+    ((a >> 32) as i32) | i32::from(a as u32 != 0)
+}
+
 impl FacingRule {
-    /// Back-facing flag for a screen area, or `None` if culled or degenerate.
+    /// The [`Decided`] value for a triangle of a screen area (any value of its sign, see
+    /// [`sign_of`]) that needs no clipping.
     #[inline(always)]
-    fn facing(&self, area: i64) -> Option<bool> {
+    fn decide(&self, area: i32) -> u16 {
         if area < 0 {
-            self.keep_neg.then_some(self.back_neg)
+            self.neg
         } else if area > 0 {
-            self.keep_pos.then_some(!self.back_neg)
+            self.pos
         } else {
-            None
+            Decided::CULLED
         }
     }
 
-    /// The decision of `draw_cached` for three cached vertices, with the area of the ones that
-    /// need no clipping from [`area_inside`].
+    /// Back-facing flag for a screen area (any value of its sign, see [`sign_of`]), or
+    /// `None` if culled or degenerate.
+    #[inline(always)]
+    fn facing(&self, area: i32) -> Option<bool> {
+        match self.decide(area) {
+            Decided::FRONT => Some(false),
+            Decided::BACK => Some(true),
+            _ => None,
+        }
+    }
+
+    /// The decision of `draw_cached` for three cached vertices (see [`decide`]).
     #[inline(always)]
     fn classify(&self, a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> Kept {
-        if a.code & b.code & c.code != 0 {
-            return Kept::Rejected;
-        }
-        if (a.code | b.code | c.code) & CLIP_PLANES != 0 {
-            return Kept::Clip;
-        }
-        match self.facing(area_inside(a, b, c)) {
-            None => Kept::Culled,
-            Some(back) => Kept::Front(back),
+        match decide(*self, a, b, c) {
+            Decided::REJECTED => Kept::Rejected,
+            Decided::CLIP => Kept::Clip,
+            Decided::FRONT => Kept::Front(false),
+            Decided::BACK => Kept::Front(true),
+            _ => Kept::Culled,
         }
     }
 }
 
-/// [`area2`] of three cached vertices inside the guard band. There every coordinate lies
-/// within ±(guard + 1)·max(W, H)·2^S/2 ≤ 3·2^14, so that the differences fit `i32`; where
-/// 64-bit products are calls and every coordinate lies in [0, 2^15) (on screen), the area
-/// is taken in 32 bits: the differences lie in (−2^15, 2^15), each product in (−2^30, 2^30),
-/// their difference in `i32`.
+/// The [`Decided`] value of three cached vertices: rejected wholly outside one plane,
+/// clipped, or else culled or drawn by the sign of their area on screen ([`area_sign`]).
+/// Out of line on ARMv6-M, the one copy for the marking pass and every draw path: the
+/// corners' six coordinates and three outcodes then take the M0's registers afresh, where
+/// inside the loops over the triangles they were spilled and reloaded. Inline elsewhere,
+/// where the loops have the registers (the M4F's marking pass took 16 instructions a
+/// triangle more with the call).
+#[cfg_attr(all(target_arch = "arm", not(target_has_atomic = "32")), inline(never))]
+#[cfg_attr(
+    not(all(target_arch = "arm", not(target_has_atomic = "32"))),
+    inline(always)
+)]
+fn decide(facing: FacingRule, a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> u16 {
+    if a.code & b.code & c.code != 0 {
+        return Decided::REJECTED;
+    }
+    if (a.code | b.code | c.code) & CLIP_PLANES != 0 {
+        return Decided::CLIP;
+    }
+    facing.decide(area_sign(a, b, c))
+}
+
+/// The sign of [`area2`] of three cached vertices inside the guard band (see [`sign_of`]).
+/// There every coordinate lies within ±(guard + 1)·max(W, H)·2^S/2 ≤ 3·2^14, so that the
+/// differences fit `i32`; where 64-bit products are calls and every coordinate lies in
+/// [0, 2^15) (on screen), the area is taken in 32 bits: the differences lie in
+/// (−2^15, 2^15), each product in (−2^30, 2^30), their difference in `i32`.
 #[inline(always)]
-fn area_inside(a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> i64 {
+fn area_sign(a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> i32 {
+    area_sign_with::<SLOW_MUL64>(a, b, c)
+}
+
+/// [`area_sign`], with the 32-bit path on screen (`SPLIT`) or without.
+#[inline(always)]
+fn area_sign_with<const SPLIT: bool>(a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> i32 {
     let (ax, ay) = (a.screen.x, a.screen.y);
     let (bx, by, cx, cy) = (b.screen.x, b.screen.y, c.screen.x, c.screen.y);
     let d1x = bx.wrapping_sub(ax);
     let d1y = cy.wrapping_sub(ay);
     let d2x = cx.wrapping_sub(ax);
     let d2y = by.wrapping_sub(ay);
-    if SLOW_MUL64 && ((ax | ay | bx | by | cx | cy) as u32) < 1 << 15 {
-        return i64::from(d1x * d1y - d2x * d2y);
+    if SPLIT && ((ax | ay | bx | by | cx | cy) as u32) < 1 << 15 {
+        return d1x * d1y - d2x * d2y;
     }
-    i64::from(d1x) * i64::from(d1y) - i64::from(d2x) * i64::from(d2y)
+    sign_of(i64::from(d1x) * i64::from(d1y) - i64::from(d2x) * i64::from(d2y))
+}
+
+/// The mark, in `attrs[0]`, of a vertex of a Gouraud cache that no triangle kept by culling
+/// uses (see [`Renderer::process`]); lit colours are never negative.
+const UNKEPT: i32 = -1;
+
+/// The corners `idx` of a triangle, if all are in `cache`.
+#[inline(always)]
+fn corners(cache: &[CachedVertex], idx: [usize; 3]) -> Option<[&CachedVertex; 3]> {
+    match (cache.get(idx[0]), cache.get(idx[1]), cache.get(idx[2])) {
+        (Some(a), Some(b), Some(c)) => Some([a, b, c]),
+        _ => None,
+    }
+}
+
+/// The four-bit decisions of [`CachedVertex::decided`].
+struct Decided;
+
+impl Decided {
+    /// Not decided: the draw loop classifies the triangle.
+    const NONE: u16 = 0;
+    const CULLED: u16 = 1;
+    const REJECTED: u16 = 2;
+    /// Drawn without clipping, front-facing.
+    const FRONT: u16 = 3;
+    /// Drawn without clipping, back-facing.
+    const BACK: u16 = 4;
+    const CLIP: u16 = 5;
+    /// Four culled triangles.
+    const ALL_CULLED: u16 = 0x1111;
+}
+
+/// Classifies every triangle, records the decisions in the cache ([`CachedVertex::decided`])
+/// and clears the [`UNKEPT`] mark of the vertices of every triangle kept (drawn whole or
+/// clipped). Out of line: inside the vertex stage, under the lighting's registers, each
+/// triangle spilled and reloaded its corners.
+#[inline(never)]
+fn mark_kept(facing: FacingRule, triangles: &[[u16; 3]], cache: &mut [CachedVertex]) {
+    for (q, four) in triangles.chunks(4).enumerate() {
+        let mut decided = 0;
+        for (s, tri) in four.iter().enumerate() {
+            let [i, j, k] = tri.map(usize::from);
+            let (Some(a), Some(b), Some(c)) = (cache.get(i), cache.get(j), cache.get(k)) else {
+                continue;
+            };
+            let d = decide(facing, a, b, c);
+            decided |= d << (4 * s);
+            if d < Decided::FRONT {
+                continue;
+            }
+            for i in [i, j, k] {
+                if let Some(v) = cache.get_mut(i) {
+                    v.attrs[0] = 0;
+                }
+            }
+        }
+        if let Some(v) = cache.get_mut(q) {
+            v.decided = decided;
+        }
+    }
 }
 
 impl<'l, const L: usize, const K: usize> Renderer<'l, L, K, Dynamic> {
@@ -534,10 +649,10 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         self.lighting
     }
 
-    fn raster_cfg(&self) -> RasterOf<C> {
+    fn raster_cfg(&self) -> RasterOf<'_, C> {
         RasterOf {
             sub_bits: self.viewport.sub_bits,
-            config: self.config,
+            config: &self.config,
         }
     }
 
@@ -652,6 +767,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             return CachedVertex {
                 screen,
                 code,
+                decided: Decided::NONE,
                 attrs,
             };
         }
@@ -659,6 +775,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         CachedVertex {
             screen,
             code,
+            decided: Decided::NONE,
             attrs: self.attrs_of(eye, n),
         }
     }
@@ -666,7 +783,9 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     /// Runs the vertex stage over `mesh` into `cache` (transform, normals, per-vertex lighting
     /// for Gouraud shading). With Gouraud lighting and culling on, only the vertices of
     /// triangles that [`Renderer::draw_processed`] draws with this state are lit (the others'
-    /// colours are left at zero): draw the cache with the same culling and winding.
+    /// colours are left at zero), and the cache holds each triangle's culling decision, which
+    /// `draw_processed` reads instead of culling again: draw the cache with the same culling
+    /// and winding.
     pub fn process(&self, mesh: &Mesh, cache: &mut [CachedVertex]) -> Result<(), RenderError> {
         let n = mesh.positions().len();
         let Some(cache) = cache.get_mut(..n) else {
@@ -682,45 +801,26 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             }
             return Ok(());
         }
-        // Positions first; then the vertices of the triangles that culling keeps are marked
-        // (attrs[0] = 0, the others hold NOT_DRAWN), and only those are lit. A triangle is
-        // kept exactly as `draw_processed` draws it, so every colour it reads is the one the
-        // single pass computes; the others' attributes are left at zero.
+        // Positions first; then every triangle is classified (its decision recorded in
+        // `CachedVertex::decided`), the vertices of those that culling keeps are marked
+        // (attrs[0] = 0, the others hold UNKEPT), and only those are lit. A triangle is kept
+        // exactly as `draw_processed` would classify it, so every colour it reads is the one
+        // the single pass computes; the others are left at zero, and their triangles are
+        // never drawn.
         // Without culling every vertex is lit (marked at once); Gouraud takes these passes
         // whatever the culling, so that a configuration links its lighting once.
-        const NOT_DRAWN: i32 = -1;
         let culling = self.cull != Cull::None;
-        let mark = if culling { NOT_DRAWN } else { 0 };
-        for (c, &p) in cache.iter_mut().zip(mesh.positions()) {
-            let (code, screen) = self.screen_of(self.eye_of(p.bits(), plan), plan);
-            *c = CachedVertex {
-                screen,
-                code,
-                attrs: [mark, 0, 0, 0, 0, 0],
-            };
-        }
-        let facing = self.facing_rule();
-        let marking: &[[u16; 3]] = if culling { mesh.triangles() } else { &[] };
-        for tri in marking {
-            let idx = tri.map(usize::from);
-            let (Some(a), Some(b), Some(c)) =
-                (cache.get(idx[0]), cache.get(idx[1]), cache.get(idx[2]))
-            else {
-                continue;
-            };
-            if matches!(facing.classify(a, b, c), Kept::Rejected | Kept::Culled) {
-                continue;
-            }
-            for i in idx {
-                if let Some(v) = cache.get_mut(i) {
-                    v.attrs[0] = 0;
-                }
-            }
+        let mark = if culling { UNKEPT } else { 0 };
+        self.positions_into(mesh.positions(), cache, plan, mark);
+        if culling {
+            mark_kept(self.facing_rule(), mesh.triangles(), cache);
         }
         // A directional configuration's lighting never reads the position (nor links it).
         let uses_eye = !self.config.directional_only() && self.lighting.needs_position();
         for ((c, &p), &nr) in cache.iter_mut().zip(mesh.positions()).zip(mesh.normals()) {
-            if c.attrs[0] == NOT_DRAWN {
+            if c.attrs[0] == UNKEPT {
+                // Zero colours: a triangle drawn without a decision (beyond four a vertex,
+                // or with another culling) reads no negative colour.
                 c.attrs[0] = 0;
                 continue;
             }
@@ -732,6 +832,28 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             c.attrs = self.attrs_of(eye, self.normals.apply(nr.bits()));
         }
         Ok(())
+    }
+
+    /// The vertex stage's positions pass: screen position and outcode of each vertex, its
+    /// attributes zero but `attrs[0] = mark`. Out of line: inside `process`, under the
+    /// lighting's registers, the projection spilled and reloaded its values.
+    #[inline(never)]
+    fn positions_into(
+        &self,
+        positions: &[Vec3],
+        cache: &mut [CachedVertex],
+        plan: VertexPlan,
+        mark: i32,
+    ) {
+        for (c, &p) in cache.iter_mut().zip(positions) {
+            let (code, screen) = self.screen_of(self.eye_of(p.bits(), plan), plan);
+            *c = CachedVertex {
+                screen,
+                code,
+                decided: Decided::NONE,
+                attrs: [mark, 0, 0, 0, 0, 0],
+            };
+        }
     }
 
     /// Transforms, lights and draws `mesh` (see [`Renderer::process`] and
@@ -766,43 +888,52 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         let facing = self.facing_rule();
         let p = mesh.positions();
         // The culled half of a closed mesh costs these few lines and is counted at the end;
-        // everything else is out of this loop.
+        // everything else is out of this loop. Where `process` decided the triangles (a lit
+        // Gouraud cache with culling, `CachedVertex::decided`), its decisions are read, four
+        // triangles to a load: four culled ones cost a comparison. The other modes keep the
+        // plain loop (a configuration fixed to one of them links only that one).
         let (mut invalid, mut front) = (0u32, 0u32);
-        for tri in mesh.triangles() {
-            let [i, j, k] = tri.map(usize::from);
-            let (Some(a), Some(b), Some(c)) = (cache.get(i), cache.get(j), cache.get(k)) else {
-                invalid += 1;
-                continue;
-            };
-            match facing.classify(a, b, c) {
-                Kept::Culled => {}
-                Kept::Rejected => stats.rejected += 1,
-                Kept::Front(back) => {
-                    front += 1;
-                    let q = self.draw_front(
-                        [a, b, c],
-                        [&a.attrs, &b.attrs, &c.attrs],
-                        back,
-                        target,
-                        depth,
-                    );
-                    stats.quadratic += u32::from(q);
+        let mut counts = (&mut stats, &mut front, &mut invalid);
+        if !self.config.unlit() && self.config.shading() == Shading::Gouraud {
+            let mut decisions = cache.iter().map(|v| v.decided);
+            for four in mesh.triangles().chunks(4) {
+                let mut decided = decisions.next().unwrap_or(Decided::NONE);
+                if decided == Decided::ALL_CULLED {
+                    continue;
                 }
-                Kept::Clip => {
-                    let (Some(pa), Some(pb), Some(pc)) = (p.get(i), p.get(j), p.get(k)) else {
-                        invalid += 1;
+                for tri in four {
+                    let d = decided & 15;
+                    decided >>= 4;
+                    if d == Decided::CULLED {
+                        continue;
+                    }
+                    if d == Decided::REJECTED {
+                        counts.0.rejected += 1;
+                        continue;
+                    }
+                    let idx = tri.map(usize::from);
+                    let Some(v) = corners(cache, idx) else {
+                        *counts.2 += 1;
                         continue;
                     };
-                    let source = [&a.attrs, &b.attrs, &c.attrs];
-                    self.draw_needs_clip(
-                        [a, b, c],
-                        [pa, pb, pc],
-                        source,
-                        target,
-                        depth,
-                        &mut stats,
-                    );
+                    let kept = match d {
+                        Decided::FRONT => Kept::Front(false),
+                        Decided::BACK => Kept::Front(true),
+                        Decided::CLIP => Kept::Clip,
+                        _ => facing.classify(v[0], v[1], v[2]),
+                    };
+                    self.draw_kept(kept, v, idx, p, target, depth, &mut counts);
                 }
+            }
+        } else {
+            for tri in mesh.triangles() {
+                let idx = tri.map(usize::from);
+                let Some(v) = corners(cache, idx) else {
+                    *counts.2 += 1;
+                    continue;
+                };
+                let kept = facing.classify(v[0], v[1], v[2]);
+                self.draw_kept(kept, v, idx, p, target, depth, &mut counts);
             }
         }
         // Each counted triangle was rejected, drawn whole, clipped or else culled.
@@ -811,6 +942,42 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         stats.rasterized += front;
         stats.culled += counted - stats.rejected - front - stats.clipped;
         Ok(stats)
+    }
+
+    /// What the draw loop does with a classified triangle of corners `v` (mesh vertices
+    /// `idx`, positions `p`), counted into `counts` (statistics, triangles drawn whole,
+    /// invalid ones).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn draw_kept<T: Target>(
+        &self,
+        kept: Kept,
+        v: [&CachedVertex; 3],
+        idx: [usize; 3],
+        p: &[Vec3],
+        target: &mut T,
+        depth: &mut DepthBuffer,
+        counts: &mut (&mut DrawStats, &mut u32, &mut u32),
+    ) {
+        let [a, b, c] = v;
+        match kept {
+            Kept::Culled => {}
+            Kept::Rejected => counts.0.rejected += 1,
+            Kept::Front(back) => {
+                *counts.1 += 1;
+                let q = self.draw_front(v, [&a.attrs, &b.attrs, &c.attrs], back, target, depth);
+                counts.0.quadratic += u32::from(q);
+            }
+            Kept::Clip => {
+                let [i, j, k] = idx;
+                let (Some(pa), Some(pb), Some(pc)) = (p.get(i), p.get(j), p.get(k)) else {
+                    *counts.2 += 1;
+                    return;
+                };
+                let source = [&a.attrs, &b.attrs, &c.attrs];
+                self.draw_needs_clip(v, [pa, pb, pc], source, target, depth, counts.0);
+            }
+        }
     }
 
     /// Draws one triangle whose vertices went through the vertex stage. `pos` are the
@@ -850,6 +1017,20 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         target: &mut T,
         depth: &mut DepthBuffer,
     ) -> bool {
+        // Gouraud (lit, or unlit and not flat) straight from the cache: copied first into
+        // `draw_one`'s arrays, each drawn triangle took about 150 instructions more (M0).
+        let gouraud = if self.config.unlit() {
+            self.config.shading() != Shading::Flat
+        } else {
+            self.config.shading() == Shading::Gouraud
+        };
+        if gouraud {
+            let flip = back && self.lighting.two_sided() && !self.config.unlit();
+            let g = shading::gouraud_cached::<T::Pixel>(v, flip);
+            let cfg = self.raster_cfg();
+            raster::triangle(&cfg, [&g[0], &g[1], &g[2]], target, depth, &raster::Gouraud);
+            return false;
+        }
         let s = v.map(|c| c.screen);
         // Vertex by vertex: copied whole, the 72 bytes went through a `memcpy` call.
         let mut attrs = [[0; 6]; 3];
@@ -900,16 +1081,20 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             Cull::Back => (front_neg, !front_neg),
             Cull::Front => (!front_neg, front_neg),
         };
+        let drawn = |keep: bool, back: bool| match (keep, back) {
+            (false, _) => Decided::CULLED,
+            (true, false) => Decided::FRONT,
+            (true, true) => Decided::BACK,
+        };
         FacingRule {
-            keep_neg,
-            keep_pos,
-            back_neg: !front_neg,
+            neg: drawn(keep_neg, !front_neg),
+            pos: drawn(keep_pos, front_neg),
         }
     }
 
     /// Back-facing flag for a screen area, or `None` if culled or degenerate.
     fn facing(&self, area: i64) -> Option<bool> {
-        self.facing_rule().facing(area)
+        self.facing_rule().facing(sign_of(area))
     }
 
     /// Clips a triangle (clip coordinates and cached attributes) and draws the pieces. Only
@@ -1033,6 +1218,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                 CachedVertex {
                     screen,
                     code,
+                    decided: Decided::NONE,
                     attrs: [0; 6],
                 }
             });
