@@ -21,7 +21,10 @@
 
 use super::config::Config;
 use super::shading::gouraud_vertices;
-use super::{area2, CachedVertex, DrawStats, Interpolation, RenderError, Renderer, Shading};
+use super::{
+    area2, sign_of, CachedVertex, DrawStats, FacingRule, Interpolation, RenderError, Renderer,
+    Shading,
+};
 use crate::clip::{ScreenVertex, CLIP_PLANES};
 use crate::geometry::Mesh;
 use crate::math::{ARMV6M, SLOW_MUL64};
@@ -513,9 +516,11 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         let mut stats = DrawStats::default();
         let mut count = 0usize;
         let band_rows = BandOf::new(band_rows);
+        // Once a frame, not once a triangle.
+        let rule = self.facing_rule();
         for (t, tri) in mesh.triangles().iter().enumerate() {
             stats.triangles += 1;
-            let Some((band, back)) = self.classify(cache, *tri, band_rows, &mut stats) else {
+            let Some((band, back)) = self.classify(cache, *tri, band_rows, rule, &mut stats) else {
                 continue;
             };
             if let Some(e) = entries.get_mut(count) {
@@ -644,6 +649,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         verts: &[V],
         tri: [u16; 3],
         band_rows: BandOf,
+        rule: FacingRule,
         stats: &mut DrawStats,
     ) -> Option<(u16, bool)> {
         let corner = |i: u16| verts.get(usize::from(i)).map(|v| v.corner());
@@ -656,7 +662,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             stats.rasterized += 1;
             return Some((0, false));
         };
-        let Some(back) = self.facing(area(a, b, c)) else {
+        let Some(back) = rule.facing(sign_of(area(a, b, c))) else {
             stats.culled += 1;
             return None;
         };

@@ -346,7 +346,7 @@ fn area2(a: (i32, i32), b: (i32, i32), c: (i32, i32)) -> i64 {
 /// the [`Decided`] value of a triangle of that winding that needs no clipping: culled, drawn
 /// front-facing or drawn back-facing.
 #[derive(Clone, Copy)]
-struct FacingRule {
+pub(super) struct FacingRule {
     /// For a negative area (counter-clockwise with y up).
     neg: u16,
     /// For a positive area.
@@ -369,7 +369,7 @@ enum Kept {
 /// non-zero bit for a positive area below 2^32. Culling reads only the sign, which costs a
 /// 32-bit test where 64-bit comparisons take two.
 #[inline(always)]
-fn sign_of(a: i64) -> i32 {
+pub(super) fn sign_of(a: i64) -> i32 {
     ((a >> 32) as i32) | i32::from(a as u32 != 0)
 }
 
@@ -390,7 +390,7 @@ impl FacingRule {
     /// Back-facing flag for a screen area (any value of its sign, see [`sign_of`]), or
     /// `None` if culled or degenerate.
     #[inline(always)]
-    fn facing(&self, area: i32) -> Option<bool> {
+    pub(super) fn facing(&self, area: i32) -> Option<bool> {
         match self.decide(area) {
             Decided::FRONT => Some(false),
             Decided::BACK => Some(true),
@@ -1073,7 +1073,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     }
 
     /// What culling does with each winding, decided once per draw.
-    fn facing_rule(&self) -> FacingRule {
+    pub(super) fn facing_rule(&self) -> FacingRule {
         // y-down screen: a negative area is counter-clockwise with y up.
         let front_neg = self.front_face == FrontFace::Ccw;
         let (keep_neg, keep_pos) = match self.cull {
