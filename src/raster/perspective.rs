@@ -186,11 +186,11 @@ where
 #[cfg(test)]
 mod tests {
     extern crate std;
+    use super::super::tests::{Raw, Runs};
     use super::super::{triangle, RasterCfg, Shade, F};
     use crate::clip::ScreenVertex;
     use crate::math::test_rng::Rng;
-    use crate::target::{DepthBuffer, Framebuffer, Pixel, Target};
-    use core::ops::Range;
+    use crate::target::{DepthBuffer, Framebuffer};
 
     #[derive(Clone, Copy)]
     struct Cfg {
@@ -210,18 +210,6 @@ mod tests {
         }
     }
 
-    /// A pixel that is every bit of the values it was made from, so that any value off
-    /// anywhere shows.
-    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-    struct Raw(u32);
-
-    impl Pixel for Raw {
-        const SCALE: [u32; 3] = [255; 3];
-        fn from_levels(r: u32, g: u32, b: u32, _: u16, _: u16) -> Self {
-            Raw(r ^ g << 8 ^ b << 16)
-        }
-    }
-
     struct Mix;
 
     impl Shade<2, Raw> for Mix {
@@ -230,31 +218,6 @@ mod tests {
         }
         fn interval_tolerance(&self, _: &[[i64; 2]; 3]) -> [u64; 2] {
             [1 << F, 4 << F]
-        }
-    }
-
-    /// A target without memory: the rasterizer sends it runs, each drawn per pixel by the
-    /// stepper ([`super::super::span::rows_loop`]), the path that does not cut spans into runs.
-    struct Runs {
-        px: [Raw; 64 * 48],
-    }
-
-    impl Target for Runs {
-        type Pixel = Raw;
-        const HAS_MEMORY: bool = false;
-        fn width(&self) -> u16 {
-            64
-        }
-        fn rows(&self) -> Range<u16> {
-            0..48
-        }
-        fn fill_run(&mut self, y: u16, x: u16, len: u16, p: Raw) {
-            let i = usize::from(y) * 64 + usize::from(x);
-            self.px[i..i + usize::from(len)].fill(p);
-        }
-        fn write_run(&mut self, y: u16, x: u16, p: &[Raw]) {
-            let i = usize::from(y) * 64 + usize::from(x);
-            self.px[i..i + p.len()].copy_from_slice(p);
         }
     }
 

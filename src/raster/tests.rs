@@ -25,9 +25,10 @@ impl RasterCfg for Cfg {
     }
 }
 
-/// Every bit of the values it was made from, so that any value off anywhere shows.
+/// Every bit of the values it was made from, so that any value off anywhere shows (also for
+/// `perspective`'s tests).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-struct Raw(u32);
+pub(super) struct Raw(pub(super) u32);
 
 impl Pixel for Raw {
     const SCALE: [u32; 3] = [255; 3];
@@ -45,8 +46,11 @@ impl Shade<2, Raw> for Mix {
     }
 }
 
-struct Runs {
-    px: [Raw; 64 * 48],
+/// A target without memory: the rasterizer sends it runs, each drawn per pixel by the
+/// stepper ([`super::span::rows_loop`]), the path that neither walks rows into memory nor cuts
+/// spans into runs (also for `perspective`'s tests).
+pub(super) struct Runs {
+    pub(super) px: [Raw; 64 * 48],
 }
 
 impl Target for Runs {
