@@ -37,47 +37,21 @@ impl Plane {
         }
     }
 
-    /// [`Plane::new`]'s low words ([`Wrap`]), from its value at the pixel holding the first
-    /// corner rather than at pixel (0, 0): the same plane modulo 2³², in smaller products.
+    /// [`Plane::new`]'s low words ([`Wrap`]) for 32-bit values over 32-bit corners, from its
+    /// value at the pixel holding the first corner rather than at pixel (0, 0): the same plane
+    /// modulo 2³², in smaller products.
     ///
     /// `V(px, py) = C + Gx·px + Gy·py` with `C = a0·2^F + floor((Gx·(S/2 − x0) + Gy·(S/2 −
     /// y0)) / S)`; Gx·S·px and Gy·S·py are multiples of S, so `V(px, py) = a0·2^F + floor((Gx·(px·S
     /// + S/2 − x0) + Gy·(py·S + S/2 − y0)) / S)`. At `(px, py) = (floor(x0 / S), floor(y0 / S))`
     /// both offsets lie in (−S/2, S/2]; `C` modulo 2³² follows by two wrapping products.
-    #[inline(always)]
-    pub(super) fn new_wrap(p: [(i64, i64); 3], a: [i64; 3], recip: &Recip, sub_bits: u32) -> Wrap {
-        if let (Some(t), Ok(a0), Ok(da1), Ok(da2)) = (
-            &recip.near,
-            i32::try_from(a[0]),
-            i32::try_from(a[1] - a[0]),
-            i32::try_from(a[2] - a[0]),
-        ) {
-            match Plane::new_wrap_near(t, a0, da1, da2, recip) {
-                Ok(w) => return w,
-                Err(Some(n)) => return Plane::near_corner(t, a0, n, recip, sub_bits),
-                Err(None) => {}
-            }
-        }
-        Plane::new_wrap_wide(&p, a, recip, sub_bits)
-    }
-
-    /// [`Plane::new_wrap`] of 32-bit values, as every caller but the 64-bit set-up has them:
-    /// no 64-bit differences to check (on the M0, they took both registers and stack).
-    #[inline(always)]
-    pub(super) fn new_wrap32(
-        p: [(i64, i64); 3],
-        a: [i32; 3],
-        recip: &Recip,
-        sub_bits: u32,
-    ) -> Wrap {
-        Plane::new_wrap32_ref(&p, a, recip, sub_bits)
-    }
-
-    /// [`Plane::new_wrap32`] of corners by reference: by value, each plane's set-up copied
+    ///
+    /// As every caller has them: no 64-bit differences to check (on the M0, they took both
+    /// registers and stack). The corners by reference: by value, each plane's set-up copied
     /// them ahead of the test that skips their use (24 instructions a plane on the M4F).
     #[inline(always)]
-    pub(super) fn new_wrap32_ref(
-        p: &[(i64, i64); 3],
+    pub(super) fn new_wrap32(
+        p: &[(i32, i32); 3],
         a: [i32; 3],
         recip: &Recip,
         sub_bits: u32,
@@ -94,13 +68,14 @@ impl Plane {
         Plane::new_wrap_wide(p, a.map(i64::from), recip, sub_bits)
     }
 
-    /// [`Plane::new_wrap`] in 64-bit arithmetic, for the triangles and values beyond the
+    /// [`Plane::new_wrap32`] in 64-bit arithmetic, for the triangles and values beyond the
     /// 32-bit bounds: rare, so out of line (inlined, its terms were computed ahead of the
     /// test that skips them) and in plain 64-bit operations, which are short calls.
     /// The corners by reference: by value, the caller built their copy ahead of the test
     /// that skips this call (some 30 instructions a plane on the M4F).
     #[inline(never)]
-    fn new_wrap_wide(p: &[(i64, i64); 3], a: [i64; 3], recip: &Recip, sub_bits: u32) -> Wrap {
+    fn new_wrap_wide(p: &[(i32, i32); 3], a: [i64; 3], recip: &Recip, sub_bits: u32) -> Wrap {
+        let p = p.map(|(x, y)| (i64::from(x), i64::from(y)));
         let (da1, da2) = (a[1] - a[0], a[2] - a[0]);
         let (x0, y0) = p[0];
         let (dx1, dy1) = (p[1].0 - x0, p[1].1 - y0);
@@ -118,7 +93,7 @@ impl Plane {
         Wrap::at_corner(a[0], gx, gy, ex, ey, px as i32, py as i32, sub_bits)
     }
 
-    /// [`Plane::new_wrap`] of a triangle set up in 32 bits ([`Near`]) whose value differences
+    /// [`Plane::new_wrap32`] of a triangle set up in 32 bits ([`Near`]) whose value differences
     /// and gradient numerators fit i32 (every plane of a small triangle, depth included), if
     /// its gradients take [`Recip::grad32`] (all but small triangles); else the numerators, if
     /// they fit, for [`Plane::near_corner`]. Out of line: one copy serves every attribute
@@ -140,7 +115,7 @@ impl Plane {
     /// firmware's stack peaks in that set-up, 64 bytes lower so).
     #[inline(always)]
     pub(super) fn new_wrap32_inline(
-        p: [(i64, i64); 3],
+        p: &[(i32, i32); 3],
         a: [i32; 3],
         recip: &Recip,
         sub_bits: u32,
@@ -154,7 +129,7 @@ impl Plane {
                 Err(None) => {}
             }
         }
-        Plane::new_wrap_wide(&p, a.map(i64::from), recip, sub_bits)
+        Plane::new_wrap_wide(p, a.map(i64::from), recip, sub_bits)
     }
 
     /// [`Plane::new_wrap_near`] inline.
@@ -175,7 +150,7 @@ impl Plane {
         Err(Some((nx, ny)))
     }
 
-    /// [`Plane::new_wrap`] of a triangle set up in 32 bits from its gradient numerators.
+    /// [`Plane::new_wrap32`] of a triangle set up in 32 bits from its gradient numerators.
     #[inline(never)]
     fn near_corner(t: &Near, a0: i32, n: (i32, i32), recip: &Recip, sub_bits: u32) -> Wrap {
         // Small triangles (`sh ≤ 32`): nearly every numerator still takes the 32-bit
@@ -214,7 +189,7 @@ impl Plane {
     }
 
     /// The plane's low words (see [`Wrap`]).
-    #[inline(always)]
+    #[cfg(test)]
     pub(super) fn wrap(&self) -> Wrap {
         Wrap {
             c: self.c as i32,
@@ -285,7 +260,7 @@ impl Wrap {
 
     /// The plane of value `a0` at a corner, gradients `gx, gy` (per pixel, `F` extra bits),
     /// whose pixel `(px, py)` has its centre `(ex, ey)` subpixels from it (each in
-    /// `(−S/2, S/2]`); see [`Plane::new_wrap`]. Inline into its out-of-line callers (the
+    /// `(−S/2, S/2]`); see [`Plane::new_wrap32`]. Inline into its out-of-line callers (the
     /// triangles that take it, small or beyond the 32-bit bounds, are few): with a frame of
     /// its own on top of theirs, the 16 KiB firmware's stack peaked there.
     #[allow(clippy::too_many_arguments)]
@@ -521,7 +496,7 @@ mod tests {
     use super::*;
     use crate::math::test_rng::Rng;
 
-    /// [`Plane::new_wrap`] is [`Plane::new`] modulo 2³², at pixel (0, 0) and wherever a row
+    /// [`Plane::new_wrap32`] is [`Plane::new`] modulo 2³², at pixel (0, 0) and wherever a row
     /// walk reaches, over coordinates out to the guard band (±2^17 subpixels), attribute
     /// ranges of depth (2^22) and beyond, slivers whose gradients clamp, and every subpixel
     /// precision.
@@ -550,7 +525,13 @@ mod tests {
             let a = [0; 3].map(|_| rng.range(-arange, arange + 1));
             let recip = Recip::new(area);
             let full = Plane::new(p, a, &recip, sub_bits);
-            let w = Plane::new_wrap(p, a, &recip, sub_bits);
+            // Within i32: the 32-bit form's values.
+            let w = Plane::new_wrap32(
+                &p.map(|(x, y)| (x as i32, y as i32)),
+                a.map(|a| a as i32),
+                &recip,
+                sub_bits,
+            );
             let want = full.wrap();
             assert_eq!(
                 (w.gx, w.gy),

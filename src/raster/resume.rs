@@ -10,7 +10,7 @@
 //! perspective stepper holds more than planes, too much to carry from band to band.
 
 use super::plane::{Plane, Wrap};
-use super::setup::{setup_in_with, Edge, Setup};
+use super::setup::{setup_tri, Edge};
 use super::walk::{Direct, Each, Memory, SpanSink, Spans};
 use super::{RasterCfg, Shade};
 use crate::clip::ScreenVertex;
@@ -62,28 +62,22 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
     cfg: &R,
     v: [&ScreenVertex<N>; 3],
     rows: (i64, i64),
-    width: i32,
+    _width: i32,
     w: &mut Walk<N>,
 ) -> bool {
-    let Some(Setup {
-        p,
-        order,
-        recip,
-        row_lo,
-        width: _,
-        halves,
-        zplane,
-    }) = setup_in_with::<true, R, N>(cfg, v, rows, width)
-    else {
+    let mut edges = [None; 3];
+    // By reference, in place (see `walk_linear`).
+    let t = setup_tri(cfg, v, rows, &mut edges);
+    let Some(t) = &t else {
         return false;
     };
-    let [(_, row_mid, ul, ur), (_, row_hi, ll, lr)] = halves;
-    // At most the edge from the middle vertex down starts below it (see `setup`).
-    let lower_has = match (ll, lr) {
-        (Some(_), Some(_)) => return false,
-        (Some(_), None) => LOWER | LOWER_LEFT,
-        (None, Some(_)) => LOWER,
-        (None, None) => 0,
+    let [ul, ur, lower] = edges;
+    let (p, row_lo, row_mid, row_hi) = (t.p, t.lo, t.mid, t.hi);
+    // At most the edge from the middle vertex down starts below it (see `setup_tri`).
+    let lower_has = match (lower, t.lower_left) {
+        (None, _) => 0,
+        (Some(_), true) => LOWER | LOWER_LEFT,
+        (Some(_), false) => LOWER,
     };
     // That edge, when there is one, is the one that does not touch the top corner (the top
     // is then unique: a flat top's two corners would start both of the other edges).
@@ -92,7 +86,7 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
         .find(|&i| p[i].1 != y_top && p[(i + 1) % 3].1 != y_top)
         .unwrap_or(0) as u8;
     let flag = |e: &Option<Edge>, f: u8| if e.is_some() { f } else { 0 };
-    let row = |r: i64| u16::try_from(r).ok();
+    let row = |r: i32| u16::try_from(r).ok();
     let (Some(py), Some(mid), Some(hi)) = (row(row_lo), row(row_mid), row(row_hi)) else {
         return false;
     };
@@ -101,19 +95,21 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
         | flag(&ur, RIGHT)
         | lower_has
         | lower_i << LOWER_SHIFT
-        | if order[1] == 2 { SWAPPED } else { 0 };
+        | if t.swapped { SWAPPED } else { 0 };
     w.l = ul.unwrap_or_default();
     w.r = ur.unwrap_or_default();
     if w.py == w.mid {
         // The walk starts in the lower half: its edge is the one set up here.
-        w.install(ll.or(lr));
+        w.install(lower);
     }
     // The planes' low words are all the span writers read: the 32-bit set-up's, where it
-    // applies (the same low words as the whole frame's `Plane::new_wrap`).
-    w.z = zplane.wrap();
-    for (k, t) in w.a.iter_mut().enumerate() {
-        let a = order.map(|i| v[i].attrs[k]);
-        *t = Plane::new_wrap32(p, a, &recip, cfg.sub_bits());
+    // applies (the same low words as the whole frame's `Plane::new_wrap32`). The depth plane's
+    // 32-bit cases inline: for the band walker, whose set-up frame is where the 16 KiB
+    // firmware's stack peaks (the call's frame added 64 bytes to it).
+    let (v, sb) = (t.corners(v), cfg.sub_bits());
+    w.z = Plane::new_wrap32_inline(&p, v.map(|v| v.z), &t.recip, sb);
+    for (k, a) in w.a.iter_mut().enumerate() {
+        *a = Plane::new_wrap32(&p, v.map(|v| v.attrs[k]), &t.recip, sb);
     }
     true
 }

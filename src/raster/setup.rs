@@ -1,7 +1,7 @@
 //! Triangle set-up: the exact edge walkers of the top-left rule, the one reciprocal of the
 //! area, and the coverage set-up that splits a triangle at its middle vertex.
 
-use super::plane::Plane;
+use super::plane::{Plane, Wrap};
 use super::{RasterCfg, F};
 use crate::clip::ScreenVertex;
 use crate::math::{bit_length, bit_length16, mul_wide, recip_q24, to_i32, ARMV6M, SLOW_MUL64};
@@ -351,7 +351,7 @@ pub(super) struct Recip {
 }
 
 /// A triangle with every corner in [−2^13, 2^13) subpixels (and `sub_bits ≤ 15`), in the 32-bit
-/// terms its planes are set up from ([`super::plane::Plane::new_wrap`]).
+/// terms its planes are set up from ([`super::plane::Plane::new_wrap32`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) struct Near {
     /// Corners 1 and 2 less corner 0 (coverage order), `dx1, dy1, dx2, dy2`: below 2^14 in
@@ -651,9 +651,73 @@ fn signed(neg: bool, v: u64) -> i64 {
         v
     }
 }
+/// A triangle after the coverage setup, in 32 bits (corners and rows fit: the rows lie
+/// between the corners' and the window's): its rows and what plane set-up needs (the corners
+/// in coverage order and the reciprocal of the area); its edges apart ([`Edges`]). On
+/// ARMv6-M every 64-bit field was a register pair, moved and spilled as two (the i64 form,
+/// [`Setup`], is built from it for the generic row loop). The planes, depth included, are the
+/// caller's: a set-up returned with its planes was copied whole (some 100 instructions a
+/// triangle on the M0), where the caller keeps this one in place, by reference.
+pub(super) struct Tri {
+    /// Subpixel corners, counter-clockwise on screen (y down).
+    pub(super) p: [(i32, i32); 3],
+    /// Corners 1 and 2 are the input's 2 and 1 (else the input's order).
+    pub(super) swapped: bool,
+    pub(super) recip: Recip,
+    /// The first row, the first of the lower half (below the middle corner) and one past
+    /// the last.
+    pub(super) lo: i32,
+    pub(super) mid: i32,
+    pub(super) hi: i32,
+    /// The lower half's new edge (see [`Edges`]) replaces the left edge (else the right).
+    pub(super) lower_left: bool,
+}
 
-/// A triangle after the coverage setup: its rows, edges and depth plane, and what attribute
-/// set-up needs (the corners in coverage order and the reciprocal of the area).
+impl Tri {
+    /// The input vertex of each corner.
+    #[inline(always)]
+    pub(super) fn order(&self) -> [usize; 3] {
+        if self.swapped {
+            [0, 2, 1]
+        } else {
+            [0, 1, 2]
+        }
+    }
+
+    /// The input vertices `v` in coverage order.
+    #[inline(always)]
+    pub(super) fn corners<'v, const N: usize>(
+        &self,
+        v: [&'v ScreenVertex<N>; 3],
+    ) -> [&'v ScreenVertex<N>; 3] {
+        if self.swapped {
+            [v[0], v[2], v[1]]
+        } else {
+            v
+        }
+    }
+
+    /// The lower half's new edge of `edges` on the left and on the right.
+    #[inline(always)]
+    pub(super) fn lower(&self, edges: &Edges) -> [Option<Edge>; 2] {
+        if self.lower_left {
+            [edges[2], None]
+        } else {
+            [None, edges[2]]
+        }
+    }
+}
+
+/// A triangle's edges after its set-up ([`Tri`]): the upper half's left and right edges at its
+/// first row, and the lower half's new edge at the first row below the middle corner (at
+/// most the one from that corner down; see [`setup_wide`]). Apart from the rest of the
+/// set-up, in the caller's place: set up in place there, not moved (by value, the set-up's
+/// result was copied whole twice, some 80 instructions a triangle on the M0: the edges are
+/// indexed at run time, so they stay in memory).
+pub(super) type Edges = [Option<Edge>; 3];
+
+/// A triangle after the coverage setup, for the generic row loop
+/// ([`super::span::rows_loop`]): [`Tri`] widened.
 pub(super) struct Setup {
     /// Subpixel corners, counter-clockwise on screen (y down).
     pub(super) p: [(i64, i64); 3],
@@ -663,8 +727,24 @@ pub(super) struct Setup {
     pub(super) row_lo: i64,
     pub(super) width: i32,
     pub(super) halves: [(i64, i64, Option<Edge>, Option<Edge>); 2],
-    /// The depth plane, exact modulo 2³² only (its low words, see [`Plane::new_wrap`]).
+    /// The depth plane, exact modulo 2³² only (its low words, see [`Plane::new_wrap32`]).
     pub(super) zplane: Plane,
+}
+
+impl Setup {
+    fn widen(t: Tri, edges: &Edges, z: Wrap, width: i32) -> Setup {
+        let (lo, mid, hi) = (t.lo.into(), t.mid.into(), t.hi.into());
+        let [ll, lr] = t.lower(edges);
+        Setup {
+            p: t.p.map(|(x, y)| (x.into(), y.into())),
+            order: t.order(),
+            recip: t.recip,
+            row_lo: lo,
+            width,
+            halves: [(lo, mid, edges[0], edges[1]), (mid, hi, ll, lr)],
+            zplane: Plane::from(z),
+        }
+    }
 }
 
 /// The coverage setup of a triangle (any winding), or `None` if it covers no row of the target.
@@ -685,11 +765,7 @@ pub(super) fn setup<R: RasterCfg, const N: usize, T: Target>(
     setup_in(cfg, v, rows, width)
 }
 
-/// [`setup`] within the rows `rows.0..rows.1` of a target `width` pixels wide: the coverage
-/// set-up of a triangle drawn in pieces ([`super::resume`]) spans the whole image.
-///
-/// In 32-bit arithmetic where every corner lies in [−2^13, 2^13) subpixels (a display up to 512
-/// pixels a side at 4 subpixel bits, and nearly every triangle of larger ones), else in 64.
+/// [`setup`] within the rows `rows.0..rows.1` of a target `width` pixels wide.
 #[inline(always)]
 pub(super) fn setup_in<R: RasterCfg, const N: usize>(
     cfg: &R,
@@ -697,21 +773,27 @@ pub(super) fn setup_in<R: RasterCfg, const N: usize>(
     rows: (i64, i64),
     width: i32,
 ) -> Option<Setup> {
-    setup_in_with::<false, R, N>(cfg, v, rows, width)
+    let mut edges = [None; 3];
+    let t = setup_tri(cfg, v, rows, &mut edges)?;
+    let z = Plane::new_wrap32(&t.p, t.corners(v).map(|v| v.z), &t.recip, cfg.sub_bits());
+    Some(Setup::widen(t, &edges, z, width))
 }
 
-/// [`setup_in`], with the 32-bit depth plane's set-up inline (`INLINE_Z`) rather than a
-/// call: for the band walker, whose set-up frame is where the 16 KiB firmware's stack peaks
-/// (the call's frame added 64 bytes to it); the other set-ups keep the one shared copy.
+/// The coverage set-up of a triangle (any winding) within the rows `rows.0..rows.1`, its
+/// edges into `edges` (every entry written), or `None` if it covers none of the rows
+/// (`edges` is then unspecified): the coverage set-up of a triangle drawn in pieces
+/// ([`super::resume`]) spans the whole image.
+///
+/// In 32-bit arithmetic where every corner lies in [−2^13, 2^13) subpixels (a display up to 512
+/// pixels a side at 4 subpixel bits, and nearly every triangle of larger ones), else in 64.
 #[inline(always)]
-pub(super) fn setup_in_with<const INLINE_Z: bool, R: RasterCfg, const N: usize>(
+pub(super) fn setup_tri<R: RasterCfg, const N: usize>(
     cfg: &R,
     v: [&ScreenVertex<N>; 3],
     rows: (i64, i64),
-    width: i32,
-) -> Option<Setup> {
+    edges: &mut Edges,
+) -> Option<Tri> {
     let c = v.map(|v| (v.x, v.y));
-    let z = v.map(|v| v.z);
     let sb = cfg.sub_bits();
     // Every coordinate in [−2^13, 2^13): offset by 2^13, each is below 2^14, and so is their
     // OR (one test rather than six, some 50 instructions fewer a triangle on the M0).
@@ -719,38 +801,32 @@ pub(super) fn setup_in_with<const INLINE_Z: bool, R: RasterCfg, const N: usize>(
         o | x.wrapping_add(1 << 13) as u32 | y.wrapping_add(1 << 13) as u32
     });
     if sb <= 15 && o < 1 << 14 {
-        setup_near::<INLINE_Z>(c, z, rows, width, sb)
+        setup_near(c, rows, sb, edges)
     } else if !cfg.wide() {
         None
     } else {
         // Rebuilt field by field: passed on whole, the callee wrote it where the caller's
         // set-up lives, which the caller then copied as a whole (some 120 instructions per
         // triangle on the M0, whichever path had built it).
-        let w = setup_wide(c, z, rows, width, sb)?;
-        Some(Setup {
+        let w = setup_wide(c, rows, sb, edges)?;
+        Some(Tri {
             p: w.p,
-            order: w.order,
+            swapped: w.swapped,
             recip: w.recip,
-            row_lo: w.row_lo,
-            width: w.width,
-            halves: w.halves,
-            zplane: w.zplane,
+            lo: w.lo,
+            mid: w.mid,
+            hi: w.hi,
+            lower_left: w.lower_left,
         })
     }
 }
 
-/// [`setup_in`] of the corners `c` (subpixels, in [−2^13, 2^13)) with depths `z`, for
-/// `sub_bits ≤ 15`, in 32-bit arithmetic: the same set-up as [`setup_wide`]'s. Inlined: out
-/// of line, the caller copied the set-up it returned (some 120 instructions on the M0).
+/// [`setup_tri`] of the corners `c` (subpixels, in [−2^13, 2^13)), for `sub_bits ≤ 15`, in
+/// 32-bit arithmetic: the same set-up as [`setup_wide`]'s. Inlined: out of line, the caller
+/// copied the set-up it returned (some 120 instructions on the M0).
 #[inline(always)]
-fn setup_near<const INLINE_Z: bool>(
-    c: [(i32, i32); 3],
-    mut z: [i32; 3],
-    rows: (i64, i64),
-    width: i32,
-    sb: u32,
-) -> Option<Setup> {
-    let (mut c, mut order) = (c, [0usize, 1, 2]);
+fn setup_near(c: [(i32, i32); 3], rows: (i64, i64), sb: u32, edges: &mut Edges) -> Option<Tri> {
+    let mut c = c;
     // |dx|, |dy| < 2^14: each product is below 2^28 and the doubled area below 2^29.
     let [dx1, dy1, dx2, dy2] = [
         c[1].0 - c[0].0,
@@ -763,10 +839,9 @@ fn setup_near<const INLINE_Z: bool>(
     if area == 0 {
         return None;
     }
-    if area < 0 {
+    let swapped = area < 0;
+    if swapped {
         c.swap(1, 2);
-        order.swap(1, 2);
-        z.swap(1, 2);
         area = -area;
         d = [dx2, dy2, dx1, dy1];
     }
@@ -785,10 +860,10 @@ fn setup_near<const INLINE_Z: bool>(
     }
     // Both between the corners' rows: `yc = row·S + S/2` stays within ±(2^15 + 2^14).
     let mid = row(y_mid).clamp(lo, hi);
-    let (row_lo, row_mid, row_hi) = (lo, mid, hi);
     let edge = |a, b, row: i32| Edge::new_near(a, b, (row << sb) + half, sb);
     // As in `setup_wide`.
-    let (mut upper, mut lower) = ([None, None], [None, None]);
+    let mut lower_left = false;
+    *edges = [None; 3];
     for i in 0..3 {
         let (a, b) = (c[i], c[(i + 1) % 3]);
         if a.1 == b.1 {
@@ -796,11 +871,12 @@ fn setup_near<const INLINE_Z: bool>(
         }
         let side = usize::from(b.1 >= a.1);
         if a.1.min(b.1) == y_top {
-            if row_lo < row_mid || a.1.max(b.1) == y_bot {
-                upper[side] = Some(edge(a, b, lo));
+            if lo < mid || a.1.max(b.1) == y_bot {
+                edges[side] = Some(edge(a, b, lo));
             }
-        } else if a.1.max(b.1) == y_bot && row_mid < row_hi {
-            lower[side] = Some(edge(a, b, mid));
+        } else if a.1.max(b.1) == y_bot && mid < hi {
+            edges[2] = Some(edge(a, b, mid));
+            lower_left = side == 0;
         }
     }
     let mut recip = Recip::new32(area as u32);
@@ -812,48 +888,31 @@ fn setup_near<const INLINE_Z: bool>(
         &recip,
         sb,
     ));
-    let p = c.map(|(x, y)| (i64::from(x), i64::from(y)));
-    let zplane = Plane::from(if INLINE_Z {
-        Plane::new_wrap32_inline(p, z, &recip, sb)
-    } else {
-        Plane::new_wrap32(p, z, &recip, sb)
-    });
-    let (row_lo, row_mid, row_hi) = (row_lo.into(), row_mid.into(), row_hi.into());
-    Some(Setup {
-        p,
-        order,
+    Some(Tri {
+        p: c,
+        swapped,
         recip,
-        row_lo,
-        width,
-        halves: [
-            (row_lo, row_mid, upper[0], upper[1]),
-            (row_mid, row_hi, lower[0], lower[1]),
-        ],
-        zplane,
+        lo,
+        mid,
+        hi,
+        lower_left,
     })
 }
 
-/// [`setup_in`] of the corners `c` (subpixels) with depths `z`, in 64-bit arithmetic: one
-/// copy for every configuration and attribute count.
+/// [`setup_tri`] of the corners `c` (subpixels), in 64-bit arithmetic: one copy for every
+/// configuration and attribute count.
 #[inline(never)]
-fn setup_wide(
-    c: [(i32, i32); 3],
-    mut z: [i32; 3],
-    rows: (i64, i64),
-    width: i32,
-    sb: u32,
-) -> Option<Setup> {
-    let (mut p, mut order) = (c.map(|(x, y)| (i64::from(x), i64::from(y))), [0usize, 1, 2]);
+fn setup_wide(c: [(i32, i32); 3], rows: (i64, i64), sb: u32, edges: &mut Edges) -> Option<Tri> {
+    let mut p = c.map(|(x, y)| (i64::from(x), i64::from(y)));
     // Rare (guard-band triangles, or more than 15 subpixel bits): plain 64-bit operations,
     // short calls on the M0.
     let mut area = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[2].0 - p[0].0) * (p[1].1 - p[0].1);
     if area == 0 {
         return None;
     }
-    if area < 0 {
+    let swapped = area < 0;
+    if swapped {
         p.swap(1, 2);
-        order.swap(1, 2);
-        z.swap(1, 2);
         area = -area;
     }
     let sub = 1i64 << sb;
@@ -877,8 +936,10 @@ fn setup_wide(
     // the top) or the lower one, on the left (it runs upwards: the corners are clockwise on
     // screen) or the right. An edge spanning the whole height serves both halves: it is set
     // up once (below the middle vertex, `None` means "keep stepping the upper half's edge").
-    // Edges of an empty half are not set up, except that one.
-    let (mut upper, mut lower) = ([None, None], [None, None]);
+    // Edges of an empty half are not set up, except that one. (No edge but that from the
+    // middle vertex down starts below the top: one lower edge at most.)
+    let mut lower_left = false;
+    *edges = [None; 3];
     let edge = |a: (i32, i32), b: (i32, i32), row: i64| Edge::new(a, b, row * sub + half, sb);
     for i in 0..3 {
         let (a, b) = (p[i], p[(i + 1) % 3]);
@@ -890,28 +951,22 @@ fn setup_wide(
         let ends = ((a.0 as i32, a.1 as i32), (b.0 as i32, b.1 as i32));
         if lo == y_top {
             if row_lo < row_mid || hi == y_bot {
-                upper[side] = Some(edge(ends.0, ends.1, row_lo));
+                edges[side] = Some(edge(ends.0, ends.1, row_lo));
             }
         } else if hi == y_bot && row_mid < row_hi {
-            lower[side] = Some(edge(ends.0, ends.1, row_mid));
+            edges[2] = Some(edge(ends.0, ends.1, row_mid));
+            lower_left = side == 0;
         }
     }
-    let halves = [
-        (row_lo, row_mid, upper[0], upper[1]),
-        (row_mid, row_hi, lower[0], lower[1]),
-    ];
-    let recip = Recip::new(area);
-    let zs = z.map(i64::from);
-    // The depth plane is stepped modulo 2³² only.
-    let zplane = Plane::from(Plane::new_wrap(p, zs, &recip, sb));
-    Some(Setup {
-        p,
-        order,
-        recip,
-        row_lo,
-        width,
-        halves,
-        zplane,
+    // The corners as the set-up's input (32-bit values), the rows between theirs.
+    Some(Tri {
+        p: p.map(|(x, y)| (x as i32, y as i32)),
+        swapped,
+        recip: Recip::new(area),
+        lo: row_lo as i32,
+        mid: row_mid as i32,
+        hi: row_hi as i32,
+        lower_left,
     })
 }
 
@@ -1281,25 +1336,21 @@ mod tests {
     /// Everything of a set-up but its reciprocal's shared terms ([`Near`]).
     #[allow(clippy::type_complexity)]
     fn setup_key(
-        s: &Setup,
+        (s, edges): (&Tri, &Edges),
     ) -> (
-        [(i64, i64); 3],
+        [(i32, i32); 3],
         [usize; 3],
         (u32, i32),
-        i64,
-        i32,
-        [(i64, i64, EdgeKey, EdgeKey); 2],
-        (i32, i32, i32),
+        [i32; 3],
+        [EdgeKey; 4],
     ) {
-        let z = s.zplane.wrap();
+        let [ll, lr] = s.lower(edges);
         (
             s.p,
-            s.order,
+            s.order(),
             (s.recip.m, s.recip.e),
-            s.row_lo,
-            s.width,
-            s.halves.map(|(a, b, l, r)| (a, b, key(&l), key(&r))),
-            (z.c, z.gx, z.gy),
+            [s.lo, s.mid, s.hi],
+            [edges[0], edges[1], ll, lr].map(|e| key(&e)),
         )
     }
 
@@ -1371,20 +1422,27 @@ mod tests {
                 3 => (i64::MIN / 2, i64::MAX / 2),
                 _ => (0, 1 << 13),
             };
+            // Every entry is written: stale ones before.
+            let stale = Some(Edge {
+                q: 7,
+                ..Default::default()
+            });
+            let (mut ea, mut eb) = ([stale; 3], [stale; 3]);
             let (a, b) = (
-                setup_near::<false>(c, z, rows, 240, sb),
-                setup_wide(c, z, rows, 240, sb),
+                setup_near(c, rows, sb, &mut ea),
+                setup_wide(c, rows, sb, &mut eb),
             );
             let (a, b) = match (a, b) {
-                (Some(a), Some(b)) => (a, b),
+                (Some(a), Some(b)) => ((a, &ea), (b, &eb)),
                 (None, None) => continue,
                 _ => panic!("{c:?} sub {sb} rows {rows:?}: one set-up draws, the other not"),
             };
             assert_eq!(
-                setup_key(&a),
-                setup_key(&b),
+                setup_key((&a.0, a.1)),
+                setup_key((&b.0, b.1)),
                 "{c:?} {z:?} sub {sb} rows {rows:?}"
             );
+            let ((a, ea), (b, _)) = (a, b);
             // The dispatch takes the 32-bit set-up here.
             let sv = [0, 1, 2].map(|k| ScreenVertex::<0> {
                 x: c[k].0,
@@ -1392,9 +1450,29 @@ mod tests {
                 z: z[k],
                 ..Default::default()
             });
-            let d = setup_in(&Cfg(sb), [&sv[0], &sv[1], &sv[2]], rows, 240).unwrap();
-            assert_eq!(setup_key(&d), setup_key(&a));
+            let sv = [&sv[0], &sv[1], &sv[2]];
+            let mut ed = [stale; 3];
+            let d = setup_tri(&Cfg(sb), sv, rows, &mut ed).unwrap();
+            assert_eq!(setup_key((&d, &ed)), setup_key((&a, ea)));
             assert_eq!(d.recip.near, a.recip.near);
+            // The generic row loop's form: the same, widened.
+            let g = setup_in(&Cfg(sb), sv, rows, 240).unwrap();
+            let wide = |v: i32| i64::from(v);
+            assert_eq!(g.p, a.p.map(|(x, y)| (wide(x), wide(y))));
+            assert_eq!((g.order, g.row_lo, g.width), (a.order(), wide(a.lo), 240));
+            let [ll, lr] = a.lower(ea);
+            assert_eq!(
+                g.halves.map(|(f, t, l, r)| (f, t, key(&l), key(&r))),
+                [
+                    (wide(a.lo), wide(a.mid), key(&ea[0]), key(&ea[1])),
+                    (wide(a.mid), wide(a.hi), key(&ll), key(&lr)),
+                ]
+            );
+            // Its depth plane: the general plane's low words, in coverage order.
+            let zs = a.order().map(|k| i64::from(z[k]));
+            let p64 = a.p.map(|(x, y)| (i64::from(x), i64::from(y)));
+            let (gz, want) = (g.zplane.wrap(), Plane::new(p64, zs, &b.recip, sb).wrap());
+            assert_eq!((gz.c, gz.gx, gz.gy), (want.c, want.gx, want.gy));
             let t = a.recip.near.expect("a near set-up keeps its terms");
             let arange = [1i64 << 8, 1 << 16, 1 << 17, 1 << 22, 1 << 31][i as usize / 3 % 5];
             for j in 0..4 {
@@ -1406,10 +1484,11 @@ mod tests {
                     [0; 3].map(|_| i64::from(e[rng.range(0, 5) as usize]))
                 };
                 let (pa, pb) = (
-                    Plane::new_wrap(a.p, v, &a.recip, sb),
-                    Plane::new_wrap(b.p, v, &b.recip, sb),
+                    Plane::new_wrap32(&a.p, v.map(|v| v as i32), &a.recip, sb),
+                    Plane::new_wrap32(&b.p, v.map(|v| v as i32), &b.recip, sb),
                 );
-                let full = Plane::new(a.p, v, &b.recip, sb).wrap();
+                let p64 = a.p.map(|(x, y)| (i64::from(x), i64::from(y)));
+                let full = Plane::new(p64, v, &b.recip, sb).wrap();
                 assert_eq!(
                     (pa.c, pa.gx, pa.gy),
                     (pb.c, pb.gx, pb.gy),
@@ -1418,10 +1497,10 @@ mod tests {
                 assert_eq!((pa.c, pa.gx, pa.gy), (full.c, full.gx, full.gy));
                 // The forms of 32-bit values, with differences past i32 among them.
                 let v32 = v.map(|v| v as i32);
-                let full = Plane::new(a.p, v32.map(i64::from), &b.recip, sb).wrap();
+                let full = Plane::new(p64, v32.map(i64::from), &b.recip, sb).wrap();
                 for w in [
-                    Plane::new_wrap32(a.p, v32, &a.recip, sb),
-                    Plane::new_wrap32_inline(a.p, v32, &a.recip, sb),
+                    Plane::new_wrap32(&a.p, v32, &a.recip, sb),
+                    Plane::new_wrap32_inline(&a.p, v32, &a.recip, sb),
                 ] {
                     assert_eq!((w.c, w.gx, w.gy), (full.c, full.gx, full.gy), "{v32:?}");
                 }

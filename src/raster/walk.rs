@@ -9,7 +9,7 @@
 //! ([`Wrap`]) with two multiply-adds each, so no value is stepped from row to row.
 
 use super::plane::{Plane, Stepper, Wrap};
-use super::setup::{setup_in, Setup};
+use super::setup::setup_tri;
 use super::span::{span, LinearSpan};
 use super::{RasterCfg, Shade};
 use crate::clip::ScreenVertex;
@@ -73,42 +73,43 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
     width: i32,
     sink: &mut dyn SpanSink<N>,
 ) {
-    let Some(Setup {
-        p,
-        order,
-        recip,
-        halves,
-        zplane,
-        ..
-    }) = setup_in(cfg, v, rows, width)
-    else {
+    let mut edges = [None; 3];
+    // By reference, in place: moved out, its reciprocal (which the planes' set-up reads by
+    // reference) was copied (M0).
+    let t = setup_tri(cfg, v, rows, &mut edges);
+    let Some(t) = &t else {
         return;
     };
-    let a: [Wrap; N] = core::array::from_fn(|k| {
-        // In 32 bits: no 64-bit differences to check.
-        Plane::new_wrap32_ref(&p, order.map(|i| v[i].attrs[k]), &recip, cfg.sub_bits())
-    });
-    let z = zplane.wrap();
+    let (v, sb) = (t.corners(v), cfg.sub_bits());
+    // In 32 bits: no 64-bit differences to check.
+    let z = Plane::new_wrap32(&t.p, v.map(|v| v.z), &t.recip, sb);
+    let a: [Wrap; N] =
+        core::array::from_fn(|k| Plane::new_wrap32(&t.p, v.map(|v| v.attrs[k]), &t.recip, sb));
     // Any value would do (every entry is written before it is read); one known only at run
     // time rather than zero, which is a memset, a library call (some 50 instructions per
     // triangle on the M0, 41 on the M4F) where a few stores inline are fewer.
     let mut buf = [width as u32; BATCH];
     let mut n = 0usize;
     let mut y0 = 0i32;
-    let (mut cur_l, mut cur_r) = (None, None);
-    for &(from, to, left, right) in &halves {
-        cur_l = left.or(cur_l);
-        cur_r = right.or(cur_r);
+    // The upper half's edges, then the lower half's: its new edge, if any, in its side's
+    // place (indices into `edges` rather than copies of them).
+    let (mut from, mut to, mut il, mut ir) = (t.lo, t.mid, 0, 1);
+    for half in 0..2 {
+        if half == 1 {
+            (from, to) = (t.mid, t.hi);
+            if edges[2].is_some() {
+                (il, ir) = if t.lower_left { (2, 1) } else { (0, 2) };
+            }
+        }
         // A half without both edges draws nothing (as in `rows_loop`); the halves are
         // adjacent, so a batch begun in the upper one runs on into the lower.
-        let (Some(l), Some(r)) = (cur_l.as_mut(), cur_r.as_mut()) else {
+        let (Some(mut el), Some(mut er)) = (edges[il], edges[ir]) else {
             continue;
         };
         if n == 0 {
-            y0 = from as i32;
+            y0 = from;
         }
-        let (mut el, mut er) = (*l, *r);
-        let (mut y, to) = (from as i32, to as i32);
+        let mut y = from;
         while y < to {
             // Rows up to the batch's end, in a loop of their own: no index to check per row.
             let k = ((to - y) as usize).min(BATCH - n);
@@ -146,7 +147,7 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
                 n = 0;
             }
         }
-        (*l, *r) = (el, er);
+        (edges[il], edges[ir]) = (Some(el), Some(er));
     }
     if n > 0 {
         sink.spans(&Spans {
