@@ -861,13 +861,13 @@ fn setup_near(c: [(i32, i32); 3], rows: (i64, i64), sb: u32, edges: &mut Edges) 
     // Both between the corners' rows: `yc = row·S + S/2` stays within ±(2^15 + 2^14).
     let mid = row(y_mid).clamp(lo, hi);
     let edge = |a, b, row: i32| Edge::new_near(a, b, (row << sb) + half, sb);
-    // As in `setup_wide`.
+    // As in `setup_wide`, edge by edge: in a loop, the corners were indexed at run time,
+    // hence kept in memory (M0).
     let mut lower_left = false;
     *edges = [None; 3];
-    for i in 0..3 {
-        let (a, b) = (c[i], c[(i + 1) % 3]);
+    let mut one = |a: (i32, i32), b: (i32, i32)| {
         if a.1 == b.1 {
-            continue;
+            return;
         }
         let side = usize::from(b.1 >= a.1);
         if a.1.min(b.1) == y_top {
@@ -878,7 +878,10 @@ fn setup_near(c: [(i32, i32); 3], rows: (i64, i64), sb: u32, edges: &mut Edges) 
             edges[2] = Some(edge(a, b, mid));
             lower_left = side == 0;
         }
-    }
+    };
+    one(c[0], c[1]);
+    one(c[1], c[2]);
+    one(c[2], c[0]);
     let mut recip = Recip::new32(area as u32);
     let (px, py) = (c[0].0 >> sb, c[0].1 >> sb);
     recip.near = Some(Near::new(
