@@ -216,6 +216,14 @@ impl Edge {
         Edge::small::<true>(top.0, sdx, d, t, sub_bits)
     }
 
+    /// [`Edge::new_near`] into `e`: out of line (one copy for the set-up's calls), and
+    /// written where the set-up keeps it (returned, it was copied there: some 12
+    /// instructions an edge on the M0).
+    #[inline(never)]
+    fn near_into(e: &mut Option<Edge>, a: (i32, i32), b: (i32, i32), yc: i32, sub_bits: u32) {
+        *e = Some(Edge::new_near(a, b, yc, sub_bits));
+    }
+
     /// [`Edge::new`], through [`Edge::new_small`] where its bounds hold (as [`setup_in`]
     /// decides for a whole triangle): for an edge set up apart from its triangle.
     pub(super) fn new_any(a: (i32, i32), b: (i32, i32), yc: i64, sub_bits: u32) -> Edge {
@@ -860,7 +868,8 @@ fn setup_near(c: [(i32, i32); 3], rows: (i64, i64), sb: u32, edges: &mut Edges) 
     }
     // Both between the corners' rows: `yc = row·S + S/2` stays within ±(2^15 + 2^14).
     let mid = row(y_mid).clamp(lo, hi);
-    let edge = |a, b, row: i32| Edge::new_near(a, b, (row << sb) + half, sb);
+    let edge =
+        |e: &mut Option<Edge>, a, b, row: i32| Edge::near_into(e, a, b, (row << sb) + half, sb);
     // As in `setup_wide`, edge by edge: in a loop, the corners were indexed at run time,
     // hence kept in memory (M0).
     let mut lower_left = false;
@@ -872,10 +881,10 @@ fn setup_near(c: [(i32, i32); 3], rows: (i64, i64), sb: u32, edges: &mut Edges) 
         let side = usize::from(b.1 >= a.1);
         if a.1.min(b.1) == y_top {
             if lo < mid || a.1.max(b.1) == y_bot {
-                edges[side] = Some(edge(a, b, lo));
+                edge(&mut edges[side], a, b, lo);
             }
         } else if a.1.max(b.1) == y_bot && mid < hi {
-            edges[2] = Some(edge(a, b, mid));
+            edge(&mut edges[2], a, b, mid);
             lower_left = side == 0;
         }
     };
