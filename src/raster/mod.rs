@@ -221,7 +221,7 @@ pub(crate) fn triangle<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::P
                     dw: stride,
                     d0: i32::from(dr.start),
                 },
-                depth_test,
+                cfg,
                 shade,
             };
             return walk::walk_linear(cfg, v, rows, width, &mut sink);

@@ -215,7 +215,7 @@ impl<const N: usize> Walk<N> {
                         dw,
                         d0,
                     },
-                    depth_test,
+                    cfg,
                     shade,
                 };
                 return self.walk_into(cfg, rows, width, &mut sink, corners, buf);

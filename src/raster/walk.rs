@@ -365,19 +365,21 @@ impl<P> Memory<'_, P> {
 }
 
 /// Writes spans straight into a target's memory: per row, one slice of each buffer, bounds
-/// checked once.
-pub(super) struct Direct<'t, 's, P, S> {
+/// checked once. The depth test is asked of the configuration, not copied into a field:
+/// behind `walk_linear`'s `dyn` sink a copied flag is a run-time value, and a configuration
+/// fixed to one answer linked both writers (the Gouraud probe 734 bytes more).
+pub(super) struct Direct<'t, 's, P, S, R> {
     pub(super) mem: Memory<'t, P>,
-    pub(super) depth_test: bool,
+    pub(super) cfg: &'s R,
     pub(super) shade: &'s S,
 }
 
-impl<P: Pixel, S, const N: usize> SpanSink<N> for Direct<'_, '_, P, S>
+impl<P: Pixel, S, R: RasterCfg, const N: usize> SpanSink<N> for Direct<'_, '_, P, S, R>
 where
     S: Shade<N, P>,
 {
     fn spans(&mut self, s: &Spans<'_, N>) {
-        if self.depth_test {
+        if self.cfg.depth_test() {
             self.shade.plane_spans::<true>(&mut self.mem, s);
         } else {
             self.shade.plane_spans::<false>(&mut self.mem, s);
