@@ -43,7 +43,11 @@ BASELINE = "null"
 # whose guard band keeps every corner inside the 32-bit triangle set-up, so that the 64-bit
 # one (`setup_wide`, and `Edge::new` behind it) is left out. Every run fails if one is linked.
 WIDE_SETUP = r"microshade::raster::setup::(setup_wide|Edge::new)(::h[0-9a-f]{16})?"
+# The probes of configurations without clipping (`NoClip`) link no clipper.
+CLIPPER = r"microshade::clip::(clip_convex|clip_polygon|clip_plane|lerp_value)(::h[0-9a-f]{16})?"
 ABSENT = {p: [WIDE_SETUP] for p in ["gouraud", "gouraud_noclip", "flat", "flat_noclip"]}
+for p in ["gouraud_noclip", "flat_noclip"]:
+    ABSENT[p].append(CLIPPER)
 
 
 def crate_of(name):

@@ -1112,16 +1112,23 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         let mut quadratic = 0;
         // Flat shading reads `source`, not the pieces' attributes: none are interpolated.
         let read = self.config.shading() != Shading::Flat;
+        // Each piece through `draw_front`, as a triangle that needs no clipping: the same
+        // shading, linked once (inlined here, Gouraud's preparation was a second copy).
         let (drawn, culled) = self.clip_pieces(clips, attrs, read, codes, |t, back| {
-            let sv = t.map(|v| ScreenVertex::<0> {
-                x: v.x,
-                y: v.y,
-                z: v.z,
-                w: v.w,
-                attrs: [],
+            let c = t.map(|v| CachedVertex {
+                screen: ScreenVertex::<0> {
+                    x: v.x,
+                    y: v.y,
+                    z: v.z,
+                    w: v.w,
+                    attrs: [],
+                },
+                code: 0,
+                decided: Decided::NONE,
+                attrs: v.attrs,
             });
-            let at = t.map(|v| v.attrs);
-            quadratic += u32::from(self.draw_one(&sv, &at, source, back, target, depth));
+            let v = [&c[0], &c[1], &c[2]];
+            quadratic += u32::from(self.draw_front(v, source, back, target, depth));
         });
         (drawn, culled, quadratic)
     }
