@@ -602,3 +602,6 @@ pub fn cylinder(
     }
     Ok(needed)
 }
+
+#[cfg(test)]
+mod tests;
