@@ -303,7 +303,7 @@ impl Viewport {
             (q[0], q[1])
         };
         // In [0, Z_MAX] already: no clamp.
-        let zz = div(mul_u32(az, Z_MAX as u32) + u64::from(w))?;
+        let zz = div_z::<SLOW_MUL64>(az, w, d, b, r)?;
         Some(ScreenVertex {
             x: sx,
             y: sy,
@@ -414,6 +414,52 @@ fn div_r16(n: u32, d: u32, b: u32, r16: u32) -> Option<u32> {
     (rem < d).then_some(q)
 }
 
+/// `floor((a·Z_MAX + w) / d)` for `d = 2w` of `b` bits (3..=28) and `a` in `[0, d]` (the
+/// depth of `project_on_screen`), from `r` within 16 units of `2^(b+29)/d` (`recip_near`);
+/// `None` if one remainder step either way does not settle the estimate (it does, by the
+/// bound below; `depth_division_settles` checks it over the domain).
+///
+/// The quotient is `floor(Z_MAX·a/d + 1/2)` (`w/d = 1/2`). With `e ≈ 2^28·a/d` and
+/// `Z_MAX = (2^16 − 1)·2^6`, `Z_MAX·a/d + 1/2 = (e − e/2^16 + 2^5)/2^6`: no product but `e`.
+/// `a·2^(31−b) < 2^31` (as `a < 2^b`), and its high product with `r` is `a·r/2^(b+1)`:
+/// `r`'s relative error below 2^-25 (r ≥ 2^29) moves it by less than 2^28·2^-25 = 8, the
+/// truncations by at most 2 (`mul_hi_approx`), the floor of `e/2^16` by 1: the estimate is
+/// off by less than 11/2^6 < 1/5 before its floor, so within one of the quotient. The
+/// remainder `N − q·d` then lies in `[−d, 2d)` with `|2d| < 2^29`: its low 32 bits, from the
+/// numerator's low 32 bits (one wrapping product), are its value. Where 64-bit products are
+/// calls, this replaced a 64-bit numerator, a 64-bit shift and a 64-bit product (about 45
+/// instructions a vertex on the M0).
+#[inline(always)]
+fn div_z<const SPLIT: bool>(a: u32, w: u32, d: u32, b: u32, r: u32) -> Option<i32> {
+    let e = mul_hi_approx::<SPLIT>(a << (31 - b), r);
+    let mut q = (e + (1 << 5) - (e >> 16)) >> 6;
+    let n = a.wrapping_mul(Z_MAX as u32).wrapping_add(w);
+    let mut rem = n.wrapping_sub(q.wrapping_mul(d)) as i32;
+    if rem < 0 {
+        rem = rem.wrapping_add(d as i32);
+        q = q.wrapping_sub(1);
+    } else if rem >= d as i32 {
+        rem -= d as i32;
+        q += 1;
+    }
+    (0..d as i32).contains(&rem).then_some(q as i32)
+}
+
+/// `floor(a · b / 2^32)` or up to 2 below it, for `a < 2^31` and `b < 2^30 + 2^16`: exact with
+/// the 64-bit product, else from three 16-bit products (the low one dropped, which costs at
+/// most 1, the carry of the two middle ones' low halves at most 1 more). With `ah < 2^15`,
+/// `bh ≤ 2^14`: `ah·bl < 2^31` and `al·bh < 2^30`, their sum fits `u32`.
+#[inline(always)]
+fn mul_hi_approx<const SPLIT: bool>(a: u32, b: u32) -> u32 {
+    if SPLIT {
+        let (ah, al) = (a >> 16, a & 0xFFFF);
+        let (bh, bl) = (b >> 16, b & 0xFFFF);
+        ah * bh + ((ah * bl + al * bh) >> 16)
+    } else {
+        ((u64::from(a) * u64::from(b)) >> 32) as u32
+    }
+}
+
 /// `a · b` for `b < 2^16`, exact; two 32-bit products where 64-bit ones are calls.
 #[inline(always)]
 fn mul_small(a: i32, b: u32) -> i64 {
@@ -428,20 +474,6 @@ fn mul_small(a: i32, b: u32) -> i64 {
 fn mul_small_split(a: i32, b: u32) -> i64 {
     // |a >> 16| ≤ 2^15 and (a & 0xFFFF) < 2^16: both products fit their types.
     (i64::from((a >> 16) * b as i32) << 16) + i64::from((a & 0xFFFF) as u32 * b)
-}
-
-/// `a · b` for `a < 2^28`, `b < 2^23`, exact; from 16-bit halves where 64-bit products are
-/// calls (`ah < 2^12`, `bh < 2^7`: every partial product fits `u32`).
-#[inline(always)]
-fn mul_u32(a: u32, b: u32) -> u64 {
-    if SLOW_MUL64 {
-        let (ah, al) = (a >> 16, a & 0xFFFF);
-        let (bh, bl) = (b >> 16, b & 0xFFFF);
-        let mid = u64::from(ah * bl) + u64::from(al * bh);
-        (u64::from(ah * bh) << 32) + (mid << 16) + u64::from(al * bl)
-    } else {
-        u64::from(a) * u64::from(b)
-    }
 }
 
 /// `a · k` for `a < 2^28`, `k ≤ 2^15`, exact: two 32-bit products where 64-bit ones are calls.
@@ -920,7 +952,6 @@ mod tests {
             let want = ((u64::from(a) * u64::from(b)) >> 32) as u32;
             assert_eq!(mul_hi(a, b), want, "{a} {b}");
             let (a, b) = (a >> 2, b >> (9 + i % 23));
-            assert_eq!(mul_u32(a, b), u64::from(a) * u64::from(b));
             let k = b >> 7;
             assert_eq!(mul_u16(a, k), u64::from(a) * u64::from(k));
         }
@@ -932,7 +963,80 @@ mod tests {
                 mul_hi(a >> 2, b),
                 ((u64::from(a >> 2) * u64::from(b)) >> 32) as u32
             );
-            assert_eq!(mul_u32(a, b >> 8), u64::from(a) * u64::from(b >> 8));
+        }
+    }
+
+    /// `mul_hi_approx` over its domain: the 64-bit form exact, the split one at most 2 below.
+    #[test]
+    fn approximate_high_product_is_within_two() {
+        let mut st = 8u64;
+        let amax = (1u32 << 31) - 1;
+        let bmax = (1u32 << 30) + (1 << 16) - 1;
+        let edges = [0, 1, 0xFFFF, 0x1_0000, 0x1_FFFF, 1 << 29, bmax, amax];
+        let check = |a: u32, b: u32| {
+            let want = ((u64::from(a) * u64::from(b)) >> 32) as u32;
+            assert_eq!(mul_hi_approx::<false>(a, b), want, "{a} {b}");
+            let split = mul_hi_approx::<true>(a, b);
+            assert!(
+                split <= want && want - split <= 2,
+                "{a} {b}: {split} {want}"
+            );
+        };
+        for a in edges {
+            for b in edges {
+                check(a.min(amax), b.min(bmax));
+            }
+        }
+        for i in 0..500_000u32 {
+            let a = (next(&mut st) as u32 >> (1 + i % 31)).min(amax);
+            let b = (next(&mut st) as u32 >> (2 + i % 30)).min(bmax);
+            check(a, b);
+        }
+    }
+
+    /// `div_z` gives the exact depth quotient for every divisor scale of the fast projection
+    /// (`d = 2w` of 3 to 28 bits), depths across `[0, d]` and its ends, from the reciprocal
+    /// `recip_near` makes and from every one within its 16 units, split or not.
+    #[test]
+    fn depth_division_settles() {
+        let mut st = 17u64;
+        for b in 3..=28u32 {
+            let lo = 1u32 << (b - 1);
+            let check = |d: u32, a: u32, st: &mut u64| {
+                let w = d / 2;
+                let want = ((u64::from(a) * Z_MAX as u64 + u64::from(w)) / u64::from(d)) as i32;
+                let exact = ((1u64 << (b + 29)) / u64::from(d)) as u32;
+                let off = (next(st) % 33) as u32;
+                let near = (exact + off).saturating_sub(16);
+                for r in [
+                    recip_near_with::<true>(d, b),
+                    recip_near_with::<false>(d, b),
+                    exact - 16,
+                    exact + 16,
+                    near,
+                ] {
+                    assert_eq!(div_z::<true>(a, w, d, b, r), Some(want), "{a} {d} {r}");
+                    assert_eq!(div_z::<false>(a, w, d, b, r), Some(want), "{a} {d} {r}");
+                }
+            };
+            for i in 0..40_000u32 {
+                // Even divisors of b bits: the ends of the scale, then at random.
+                let k = 2 * (i / 8 % 64) % lo;
+                let d = match i % 8 {
+                    0 => lo + k,
+                    1 => 2 * lo - 2 - k,
+                    _ => (lo | (next(&mut st) as u32 & (lo - 1))) & !1,
+                };
+                assert_eq!(32 - d.leading_zeros(), b);
+                let a = match i % 5 {
+                    0 => 0,
+                    1 => d,
+                    2 => d - (i % 3).min(d),
+                    3 => d / 2 + i % 3,
+                    _ => (next(&mut st) % (u64::from(d) + 1)) as u32,
+                };
+                check(d, a, &mut st);
+            }
         }
     }
 

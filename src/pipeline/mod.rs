@@ -351,6 +351,10 @@ pub(super) struct FacingRule {
     neg: u16,
     /// For a positive area.
     pos: u16,
+    /// The viewport takes the narrow guard band ([`Viewport::narrow`]): every vertex that needs
+    /// no clipping lies within ±2^13 subpixels, and the area is taken in 32 bits
+    /// ([`area_sign_narrow`]).
+    narrow: bool,
 }
 
 /// What the draw loop does with a triangle from the vertex cache.
@@ -413,24 +417,56 @@ impl FacingRule {
 
 /// The [`Decided`] value of three cached vertices: rejected wholly outside one plane,
 /// clipped, or else culled or drawn by the sign of their area on screen ([`area_sign`]).
-/// Out of line on ARMv6-M, the one copy for the marking pass and every draw path: the
-/// corners' six coordinates and three outcodes then take the M0's registers afresh, where
-/// inside the loops over the triangles they were spilled and reloaded. Inline elsewhere,
-/// where the loops have the registers (the M4F's marking pass took 16 instructions a
-/// triangle more with the call).
+/// Out of line on ARMv6-M, the one copy for every draw path: the corners' six coordinates and
+/// three outcodes then take the M0's registers afresh, where inside the loops over the
+/// triangles they were spilled and reloaded. Inline elsewhere, where the loops have the
+/// registers (the M4F's marking pass took 16 instructions a triangle more with the call).
+/// The marking pass ([`mark_kept`]) inlines [`decide_inline`] on every target.
 #[cfg_attr(all(target_arch = "arm", not(target_has_atomic = "32")), inline(never))]
 #[cfg_attr(
     not(all(target_arch = "arm", not(target_has_atomic = "32"))),
     inline(always)
 )]
 fn decide(facing: FacingRule, a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> u16 {
+    decide_inline(facing, a, b, c)
+}
+
+/// [`decide`], inline.
+#[inline(always)]
+fn decide_inline(facing: FacingRule, a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> u16 {
     if a.code & b.code & c.code != 0 {
         return Decided::REJECTED;
     }
     if (a.code | b.code | c.code) & CLIP_PLANES != 0 {
         return Decided::CLIP;
     }
-    facing.decide(area_sign(a, b, c))
+    let area = if facing.narrow {
+        area_sign_narrow(a, b, c)
+    } else {
+        area_sign(a, b, c)
+    };
+    facing.decide(area)
+}
+
+/// [`area_sign`] where the viewport takes the narrow guard band: the exact [`area2`] in
+/// 32-bit operations, for every target.
+///
+/// Bound: a vertex that needs no clipping has `|x|, |y| ≤ guard·w` (its outcode), and projects
+/// to at most `floor((guard + 1)·side/2 + 1/2) ≤ 2^13 − 2` subpixels from the origin either
+/// way (`Viewport::new`: `(guard + 1)·side ≤ 2^14 − 4`); `project_clip`'s common shift of
+/// a `w` beyond 2^31 moves the ratio by less than 2^-30, a subpixel at most. So every
+/// coordinate lies in (−2^13, 2^13), each difference in (−2^14, 2^14), each product in
+/// (−2^28, 2^28) and their difference in `i32` (`narrow_vertices_take_32_bit_areas` checks the
+/// bound over the band). Wrapping operations: cache entries that no projection made give
+/// some sign, never a panic.
+#[inline(always)]
+fn area_sign_narrow(a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> i32 {
+    let (ax, ay) = (a.screen.x, a.screen.y);
+    let d1x = b.screen.x.wrapping_sub(ax);
+    let d1y = c.screen.y.wrapping_sub(ay);
+    let d2x = c.screen.x.wrapping_sub(ax);
+    let d2y = b.screen.y.wrapping_sub(ay);
+    d1x.wrapping_mul(d1y).wrapping_sub(d2x.wrapping_mul(d2y))
 }
 
 /// The sign of [`area2`] of three cached vertices inside the guard band (see [`sign_of`]).
@@ -491,31 +527,67 @@ impl Decided {
 /// Classifies every triangle, records the decisions in the cache ([`CachedVertex::decided`])
 /// and clears the [`UNKEPT`] mark of the vertices of every triangle kept (drawn whole or
 /// clipped). Out of line: inside the vertex stage, under the lighting's registers, each
-/// triangle spilled and reloaded its corners.
+/// triangle spilled and reloaded its corners. `NARROW`: the rule's `narrow`, fixed for the
+/// loop (a configuration of small images links only the `true` one).
 #[inline(never)]
-fn mark_kept(facing: FacingRule, triangles: &[[u16; 3]], cache: &mut [CachedVertex]) {
-    for (q, four) in triangles.chunks(4).enumerate() {
+fn mark_kept<const NARROW: bool>(
+    facing: &FacingRule,
+    triangles: &[[u16; 3]],
+    cache: &mut [CachedVertex],
+) {
+    // Four triangles to a step, their decisions gathered in one word at constant shifts.
+    let mut fours = triangles.chunks_exact(4);
+    let mut q = 0;
+    for four in &mut fours {
         let mut decided = 0;
         for (s, tri) in four.iter().enumerate() {
-            let [i, j, k] = tri.map(usize::from);
-            let (Some(a), Some(b), Some(c)) = (cache.get(i), cache.get(j), cache.get(k)) else {
-                continue;
-            };
-            let d = decide(facing, a, b, c);
-            decided |= d << (4 * s);
-            if d < Decided::FRONT {
-                continue;
-            }
-            for i in [i, j, k] {
-                if let Some(v) = cache.get_mut(i) {
-                    v.attrs[0] = 0;
-                }
-            }
+            decided |= mark_one::<NARROW>(facing, tri, cache) << (4 * s);
         }
         if let Some(v) = cache.get_mut(q) {
             v.decided = decided;
         }
+        q += 1;
     }
+    let mut decided = 0;
+    for (s, tri) in fours.remainder().iter().enumerate() {
+        decided |= mark_one::<NARROW>(facing, tri, cache) << (4 * s);
+    }
+    if let Some(v) = cache.get_mut(q) {
+        v.decided = decided;
+    }
+}
+
+/// [`mark_kept`]'s decision of one triangle (its corners marked if kept). Out of line on
+/// ARMv6-M: with its seven low registers free the corners' coordinates and outcodes stay in
+/// them, where inside the loop they were spilled (about 30 instructions a triangle less, with
+/// the call). Inline elsewhere.
+#[cfg_attr(all(target_arch = "arm", not(target_has_atomic = "32")), inline(never))]
+#[cfg_attr(
+    not(all(target_arch = "arm", not(target_has_atomic = "32"))),
+    inline(always)
+)]
+fn mark_one<const NARROW: bool>(
+    facing: &FacingRule,
+    tri: &[u16; 3],
+    cache: &mut [CachedVertex],
+) -> u16 {
+    let [i, j, k] = tri.map(usize::from);
+    let (Some(a), Some(b), Some(c)) = (cache.get(i), cache.get(j), cache.get(k)) else {
+        return Decided::NONE;
+    };
+    let rule = FacingRule {
+        narrow: NARROW,
+        ..*facing
+    };
+    let d = decide_inline(rule, a, b, c);
+    if d >= Decided::FRONT {
+        for i in [i, j, k] {
+            if let Some(v) = cache.get_mut(i) {
+                v.attrs[0] = 0;
+            }
+        }
+    }
+    d
 }
 
 impl<'l, const L: usize, const K: usize> Renderer<'l, L, K, Dynamic> {
@@ -813,7 +885,12 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         let mark = if culling { UNKEPT } else { 0 };
         self.positions_into(mesh.positions(), cache, plan, mark);
         if culling {
-            mark_kept(self.facing_rule(), mesh.triangles(), cache);
+            let rule = self.facing_rule();
+            if rule.narrow {
+                mark_kept::<true>(&rule, mesh.triangles(), cache);
+            } else {
+                mark_kept::<false>(&rule, mesh.triangles(), cache);
+            }
         }
         // A directional configuration's lighting never reads the position (nor links it).
         let uses_eye = !self.config.directional_only() && self.lighting.needs_position();
@@ -1089,6 +1166,9 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         FacingRule {
             neg: drawn(keep_neg, !front_neg),
             pos: drawn(keep_pos, front_neg),
+            // A configuration of small images has only the narrow band (`set_viewport`): the
+            // 64-bit area is not linked there.
+            narrow: !self.config.large_images() || self.viewport.narrow,
         }
     }
 

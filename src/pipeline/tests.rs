@@ -2,6 +2,8 @@
 //! path, which only targets without a fast 64-bit product take, and the 64-bit one)
 //! against the plain 64-bit [`area2`], at the domain's edges.
 
+extern crate std;
+
 use super::{area2, area_sign_with, sign_of, CachedVertex};
 use crate::clip::ScreenVertex;
 
@@ -107,4 +109,63 @@ fn area_sign_is_the_sign_of_the_exact_area_across_the_guard_band() {
         check([a.0, a.1, b.0, b.1, c.0, c.1]);
     }
     assert!(neg > 1000 && pos > 1000 && zero >= 4, "{neg} {pos} {zero}");
+}
+
+/// Every vertex that needs no clipping under a narrow guard band projects within ±2^13
+/// subpixels, the bound `area_sign_narrow` takes 32-bit areas within: points across the band
+/// and its corners, at every scale of `w` (beyond 2^31 too, where `project_clip` shifts), for
+/// the widest and the tallest images that take the narrow band and small ones; and the
+/// 32-bit area of three such vertices has the exact area's sign.
+#[test]
+fn narrow_vertices_take_32_bit_areas() {
+    use super::area_sign_narrow;
+    use crate::clip::{fits_narrow, Viewport, CLIP_PLANES};
+    let mut seed = 0x1234_5678_9ABC_DEF1u64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    let sizes = [
+        (511, 511, 4),
+        (511, 1, 4),
+        (1, 511, 4),
+        (240, 240, 4),
+        (4095, 7, 1),
+        (1, 1, 8),
+    ];
+    for (w, h, bits) in sizes {
+        assert!(fits_narrow(w, h, bits));
+        let vp = Viewport::new(w, h, bits);
+        assert!(vp.narrow);
+        let mut kept = std::vec::Vec::new();
+        for i in 0..60_000u32 {
+            let cw = match i % 3 {
+                0 => 1 + (next() >> (2 + next() % 62)) as i64,
+                1 => (1i64 << (i % 62)) + (next() % 3) as i64 - 1,
+                _ => 1 + (next() % 1000) as i64,
+            }
+            .max(1);
+            let g = vp.guard.saturating_mul(cw);
+            let c = |r: u64, g: i64| match r % 4 {
+                0 => g,
+                1 => -g,
+                _ => (r % (2 * g as u64 + 1)) as i64 - g,
+            };
+            let clip = [c(next(), g), c(next(), g), c(next(), cw), cw];
+            let (code, s) = vp.code_and_screen(&clip);
+            if code & CLIP_PLANES != 0 {
+                continue;
+            }
+            assert!(s.x.abs() < 1 << 13 && s.y.abs() < 1 << 13, "{clip:?} {s:?}");
+            kept.push(at(s.x, s.y));
+        }
+        assert!(kept.len() > 50_000, "{}", kept.len());
+        for t in kept.chunks_exact(3) {
+            let p = |v: &CachedVertex| (v.screen.x, v.screen.y);
+            let want = area2(p(&t[0]), p(&t[1]), p(&t[2])).signum() as i32;
+            assert_eq!(area_sign_narrow(&t[0], &t[1], &t[2]).signum(), want);
+        }
+    }
 }
