@@ -541,7 +541,7 @@ fn mark_kept<const NARROW: bool>(
     for four in &mut fours {
         let mut decided = 0;
         for (s, tri) in four.iter().enumerate() {
-            decided |= mark_one::<NARROW>(facing, tri, cache) << (4 * s);
+            decided |= mark_one::<NARROW>(cache, tri, facing) << (4 * s);
         }
         if let Some(v) = cache.get_mut(q) {
             v.decided = decided;
@@ -550,26 +550,45 @@ fn mark_kept<const NARROW: bool>(
     }
     let mut decided = 0;
     for (s, tri) in fours.remainder().iter().enumerate() {
-        decided |= mark_one::<NARROW>(facing, tri, cache) << (4 * s);
+        decided |= mark_one::<NARROW>(cache, tri, facing) << (4 * s);
     }
     if let Some(v) = cache.get_mut(q) {
         v.decided = decided;
     }
 }
 
-/// [`mark_kept`]'s decision of one triangle (its corners marked if kept). Out of line on
-/// ARMv6-M: with its seven low registers free the corners' coordinates and outcodes stay in
-/// them, where inside the loop they were spilled (about 30 instructions a triangle less, with
-/// the call). Inline elsewhere.
+/// [`mark_kept`]'s step for one triangle: its decision, its corners marked if it is kept.
+#[inline(always)]
+fn mark_one<const NARROW: bool>(
+    cache: &mut [CachedVertex],
+    tri: &[u16; 3],
+    facing: &FacingRule,
+) -> u16 {
+    let d = decide_tri::<NARROW>(cache, tri, facing);
+    if d >= Decided::FRONT {
+        for &i in tri {
+            if let Some(v) = cache.get_mut(usize::from(i)) {
+                v.attrs[0] = 0;
+            }
+        }
+    }
+    d
+}
+
+/// The decision of mesh triangle `tri` ([`Decided::NONE`] if a corner is not in `cache`). Out
+/// of line on ARMv6-M: with its seven low registers free the corners' coordinates and
+/// outcodes stay in them, where inside the marking loop they were spilled (about 30
+/// instructions a triangle less, with the call); the corners' addresses die with it, where
+/// kept for the marking they took registers from the area. Inline elsewhere.
 #[cfg_attr(all(target_arch = "arm", not(target_has_atomic = "32")), inline(never))]
 #[cfg_attr(
     not(all(target_arch = "arm", not(target_has_atomic = "32"))),
     inline(always)
 )]
-fn mark_one<const NARROW: bool>(
-    facing: &FacingRule,
+fn decide_tri<const NARROW: bool>(
+    cache: &[CachedVertex],
     tri: &[u16; 3],
-    cache: &mut [CachedVertex],
+    facing: &FacingRule,
 ) -> u16 {
     let [i, j, k] = tri.map(usize::from);
     let (Some(a), Some(b), Some(c)) = (cache.get(i), cache.get(j), cache.get(k)) else {
@@ -579,15 +598,7 @@ fn mark_one<const NARROW: bool>(
         narrow: NARROW,
         ..*facing
     };
-    let d = decide_inline(rule, a, b, c);
-    if d >= Decided::FRONT {
-        for i in [i, j, k] {
-            if let Some(v) = cache.get_mut(i) {
-                v.attrs[0] = 0;
-            }
-        }
-    }
-    d
+    decide_inline(rule, a, b, c)
 }
 
 impl<'l, const L: usize, const K: usize> Renderer<'l, L, K, Dynamic> {
