@@ -453,6 +453,16 @@ pub(super) fn eager_depth_span<P: Copy, const N: usize>(
 
 /// [`eager_depth_span`]'s loop (as [`depth_loop`]'s, the pixel made first); returns the last
 /// pixel made. `row` and `zrow` have the same length, at least 1.
+///
+/// 15 instructions a drawn pixel on the M4F (the IT counted), about the least this shape
+/// allows: 4 for the pixel, 6 for the depth test and stores, 3 steps, 2 for the index. Tried
+/// and lost (session 11, measured on the M4F against S1 1 733 718 and fill-Gouraud 990 185):
+/// the pixel used on the occluded path (`black_box` there) rather than after the loop, which
+/// moved the green mask back into the loop (16 a pixel: S1 +24 k, fill +57 k); the last pixel
+/// returned to the caller and used once a batch, the callee's frame kept for its spills (S1
+/// +15 k); unrolled twice by hand with the odd pixel peeled, whose index LLVM's strength
+/// reduction split, with bounds checks and spills (S1 +355 k); counting `k..=0` instead of
+/// from `n` (the same code).
 #[inline(always)]
 fn eager_loop<P: Copy, const N: usize, const CLAMP: bool>(
     row: &mut [P],
@@ -677,7 +687,9 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
         let (rb, g) = (a[0] as u32, a[1] as u32 >> (32 - bits(P::SCALE[1])));
         if P::SCALE[0] == 31 && P::SCALE[1] == 63 && P::SCALE[2] == 31 {
             // Red's integer part already sits in bits 15–11 of the word, blue's in 31–27:
-            // two operations and green's field make the RGB565 word.
+            // two operations and green's field make the RGB565 word. (Red as `rb >> 11 << 11`,
+            // two shifts on ARMv6-M where 0xF800 takes two instructions to make: InstCombine
+            // turns it back into this mask, the same code.)
             let bits = (rb & 0xF800) | (rb >> 27) | (g << 5);
             return P::from_rgb565(bits, x, y);
         }
@@ -823,6 +835,11 @@ impl Gouraud {
     /// [`eager_loop`] starts, made from the planes there (depth, green) or from the first
     /// pixel's packed value (red and blue, stepped packed as in [`Gouraud::gouraud_span`]).
     /// The same pixels as [`Shade::plane_span`], in some 35 instructions a span fewer.
+    ///
+    /// Out of line (session 11, M4F): fused with the batch's row loop in one function (the
+    /// batch's rows sliced once), the row loop's state stayed in registers and the pixel
+    /// loop's steps went to the stack, with a bounds check a pixel (S1 +240 k); inline, LLVM
+    /// outlined the calling closure instead (S1 +22 k).
     #[inline(never)]
     fn batch_span<P: Pixel>(&self, row: &mut [P], zrow: &mut [u16], b: &Batch<'_>, yx: u32) {
         let n = row.len();

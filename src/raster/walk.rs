@@ -230,7 +230,8 @@ impl<P> Memory<'_, P> {
         let (mut co, mut zo) = (rc * self.cw, rd * self.dw);
         // On the M4F only, whose span writer calls the span out of line: where the writer
         // has the span's loop inline, it then kept less in registers (measured, S1: M4F
-        // 1.6 % fewer instructions; M0 3.3 % and RV32 4 % more).
+        // 1.6 % fewer instructions; M0 3.3 % and RV32 4 % more; the M0 again in session 11:
+        // +60 k, 2.2 %).
         if ARMV7M && self.rows::<N, DEPTH>(s, co, zo, &mut f) {
             return;
         }
@@ -335,6 +336,8 @@ impl<P> Memory<'_, P> {
         // iterator tests the rows left against the width every row, the offset only its span's
         // end against the rows'. The walker clips every span to `width`, at most `w`, so that
         // a span stays within its row; the slice's test keeps it within the buffers whatever.
+        // (Sliced from the row's offset first, `get_mut(off..)` then the span, so that the
+        // span's own `lo < hi` stood for the range's order: S1 +24 k on the M4F.)
         let mut off = 0usize;
         if !DEPTH {
             for (y, &e) in (s.y0..).zip(s.spans) {
