@@ -146,8 +146,9 @@ fn narrow_vertices_take_32_bit_areas() {
                 1 => (1i64 << (i % 62)) + (next() % 3) as i64 - 1,
                 _ => 1 + (next() % 1000) as i64,
             }
-            .max(1);
-            let g = vp.guard.saturating_mul(cw);
+            .clamp(1, 1 << 46);
+            // The guard is below 2^14: 2g + 1 < 2^62.
+            let g = vp.guard * cw;
             let c = |r: u64, g: i64| match r % 4 {
                 0 => g,
                 1 => -g,
