@@ -1,9 +1,9 @@
 //! Quadratic Phong's raster side: barycentric gradients, the quadratic through six samples,
 //! and its stepping by second-order forward differences (Bishop–Weimer style).
 
-use super::plane::Stepper;
-use super::setup::{setup, Recip};
-use super::span::rows_loop;
+use super::plane::{Stepper, Track};
+use super::setup::{setup_in, Recip, Setup};
+use super::span;
 use super::{RasterCfg, Shade};
 use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Target};
@@ -204,6 +204,38 @@ impl<const N: usize> Stepper<N> for Quadratic<N> {
     }
 }
 
+/// One span's quadratic values: at its first pixel, their first differences there, and the
+/// differences' own step (twice the `u²` coefficients), stepped as [`Quadratic`] steps them.
+#[derive(Clone, Copy)]
+pub(super) struct QuadSpan<const N: usize> {
+    cur: [i32; N],
+    dif: [i32; N],
+    a2: [i32; N],
+}
+
+impl<const N: usize> Stepper<N> for QuadSpan<N> {
+    fn row(&mut self, _x: i32, _y: i32, _dx: i32, _first: bool) {}
+    fn begin_span(&mut self, _len: i32) {}
+    #[inline(always)]
+    fn current(&self) -> &[i32; N] {
+        &self.cur
+    }
+    #[inline(always)]
+    fn step(&mut self) {
+        for k in 0..N {
+            self.cur[k] = self.cur[k].wrapping_add(self.dif[k]);
+            self.dif[k] = self.dif[k].wrapping_add(self.a2[k]);
+        }
+    }
+}
+
+/// Writes the spans of a quadratic triangle: the part that depends on the pixel format, the
+/// target and the shading, behind one indirect call per span.
+pub(super) trait QuadSink<const N: usize> {
+    /// Pixels `x0..x1` of row `y`, the depth from `z` at `x0` stepped by `dz`.
+    fn span(&mut self, span: (u16, u16, u16), z: i32, dz: i32, q: &QuadSpan<N>);
+}
+
 /// Draws one triangle whose `N` attributes are quadratics through their values at the
 /// corners and at the edge midpoints: `samples[k]` = attribute `k` at vertices 0, 1, 2 and at
 /// the midpoints of the edges 01, 12, 20 (input order). Returns `false`, drawing nothing, if
@@ -218,7 +250,36 @@ pub(crate) fn triangle_quadratic<R: RasterCfg, const N: usize, T: Target, S: Sha
     depth: &mut DepthBuffer,
     shade: &S,
 ) -> bool {
-    let Some(su) = setup(cfg, v, target, depth) else {
+    let (tr, dr) = (target.rows(), depth.rows());
+    let rows = (
+        i64::from(tr.start.max(dr.start)),
+        i64::from(tr.end.min(dr.end)),
+    );
+    let width = i32::from(target.width().min(depth.width()));
+    let mut sink = Each {
+        cfg,
+        target,
+        depth,
+        shade,
+    };
+    walk_quadratic(cfg, v, samples, rows, width, &mut sink)
+}
+
+/// [`triangle_quadratic`]'s set-up, fit and row walk within the rows `rows.0..rows.1` of an
+/// image `width` pixels wide, each span to `sink`. Apart from the span writing, so that it
+/// depends on the raster settings and the attribute count only and is linked once for every
+/// pixel format, target and shading (per format, the whole triangle was some 3.9 KB on the
+/// M0).
+#[inline(never)]
+fn walk_quadratic<R: RasterCfg, const N: usize>(
+    cfg: &R,
+    v: [&ScreenVertex<0>; 3],
+    samples: &[[i32; 6]; N],
+    rows: (i64, i64),
+    width: i32,
+    sink: &mut dyn QuadSink<N>,
+) -> bool {
+    let Some(su) = setup_in(cfg, v, rows, width) else {
         return true;
     };
     let Some(bary) = Bary::new(&su.p, &su.recip, cfg.sub_bits()) else {
@@ -247,11 +308,79 @@ pub(crate) fn triangle_quadratic<R: RasterCfg, const N: usize, T: Target, S: Sha
         };
         *qk = fit;
     }
+    let a2 = q.map(|q| q.a.wrapping_mul(2));
     let mut st = Quadratic::new(q, &bary);
-    rows_loop(
-        cfg, su.row_lo, su.width, &su.halves, &su.zplane, &mut st, target, depth, shade,
-    );
+    let Setup {
+        row_lo,
+        width,
+        halves,
+        zplane,
+        ..
+    } = su;
+    // The rows as `span::rows_loop` walks them.
+    let mut zt = Track::new(&zplane);
+    let y0 = row_lo as i32;
+    zt.row(&zplane, 0, y0 - 1, 0, true);
+    st.row(0, y0 - 1, 0, true);
+    let mut prev = 0i32;
+    let (mut cur_l, mut cur_r) = (None, None);
+    for &(from, to, left, right) in &halves {
+        cur_l = left.or(cur_l);
+        cur_r = right.or(cur_r);
+        let (Some(l), Some(r)) = (cur_l.as_mut(), cur_r.as_mut()) else {
+            continue;
+        };
+        for y in from as i32..to as i32 {
+            let (lo, hi) = (l.q.max(0), r.q.min(width));
+            let dx = lo.wrapping_sub(prev);
+            zt.row(&zplane, lo, y, dx, false);
+            st.row(lo, y, dx, false);
+            prev = lo;
+            if lo < hi {
+                st.begin_span(hi - lo);
+                let sp = QuadSpan {
+                    cur: st.cur,
+                    dif: st.dif,
+                    a2,
+                };
+                // Within `0..=width`, a u16, as the row.
+                sink.span((y as u16, lo as u16, hi as u16), zt.row, zt.gx, &sp);
+            }
+            l.step();
+            r.step();
+        }
+    }
     true
+}
+
+/// Writes a quadratic triangle's spans through [`span::span`]: into a target's memory or as
+/// runs, as the other steppers' spans.
+struct Each<'a, 'd, R, T, S> {
+    cfg: &'a R,
+    target: &'a mut T,
+    depth: &'a mut DepthBuffer<'d>,
+    shade: &'a S,
+}
+
+impl<R: RasterCfg, T: Target, S, const N: usize> QuadSink<N> for Each<'_, '_, R, T, S>
+where
+    S: Shade<N, T::Pixel>,
+{
+    fn span(&mut self, (y, x0, x1): (u16, u16, u16), z: i32, dz: i32, q: &QuadSpan<N>) {
+        let mut st = *q;
+        span::span(
+            self.cfg,
+            y,
+            x0,
+            x1,
+            z,
+            dz,
+            &mut st,
+            self.target,
+            self.depth,
+            self.shade,
+        );
+    }
 }
 
 #[cfg(test)]
