@@ -52,6 +52,14 @@ pub trait Config: Copy {
     fn large_images(&self) -> bool {
         true
     }
+    /// Whether the draw path above the span writers (shading set-up, the choice of walker)
+    /// is linked once for every pixel format and target, reached through one indirect call
+    /// per triangle, rather than once per format: for a configuration that links every mode
+    /// ([`Dynamic`]), where the copies per format were most of its flash. Either way the same
+    /// pixels.
+    fn shares_formats(&self) -> bool {
+        false
+    }
 }
 
 /// Choices made at run time: the renderer's fields `shading`, `interpolation`, `depth_test`
@@ -106,6 +114,10 @@ impl Config for Dynamic {
     #[inline(always)]
     fn unlit(&self) -> bool {
         self.unlit
+    }
+    #[inline(always)]
+    fn shares_formats(&self) -> bool {
+        true
     }
 }
 

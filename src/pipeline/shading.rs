@@ -23,21 +23,66 @@ struct PhongDir<'a, P, const L: usize, const K: usize, const DIR: bool> {
 }
 
 impl<'a, P: Pixel, const L: usize, const K: usize, const DIR: bool> PhongDir<'a, P, L, K, DIR> {
+    #[cfg(test)]
     fn new(lighting: &'a Lighting<L, K>) -> Self {
+        Self::with(lighting, lighting.directional_one(P::SCALE))
+    }
+
+    /// With `one`, the lighting's [`Lighting::directional_one`] for `P`'s scale.
+    fn with(lighting: &'a Lighting<L, K>, one: Option<DirectionalOne<'a, K>>) -> Self {
         PhongDir {
             lighting,
-            one: lighting.directional_one(P::SCALE),
+            one,
             pixel: core::marker::PhantomData,
         }
     }
 
     /// The attributes the rasterizer interpolates for a corner normal `n` (Q15).
+    #[cfg(test)]
     fn corner(&self, n: [i32; 3]) -> [i32; 3] {
-        match &self.one {
-            Some(one) => one.turn(n),
-            None => n,
-        }
+        turn(&self.one, n)
     }
+}
+
+/// A corner normal `n` (Q15) in the frame of the lighting's one directional light, if `one`.
+#[inline(always)]
+fn turn<const K: usize>(one: &Option<DirectionalOne<'_, K>>, n: [i32; 3]) -> [i32; 3] {
+    match one {
+        Some(one) => one.turn(n),
+        None => n,
+    }
+}
+
+/// [`PhongDir`]'s [`Shade::interval_tolerance`] for a format of at most `scale` levels a
+/// channel: apart, so that it is linked once, not once per pixel format.
+#[inline(never)]
+fn phong_tolerance<const L: usize, const K: usize>(
+    lighting: &Lighting<L, K>,
+    one: &Option<DirectionalOne<'_, K>>,
+    c: &[[i64; 3]; 3],
+    scale: u32,
+) -> [u64; 3] {
+    let dot = |i: usize, j: usize| (0..3).map(|k| c[i][k] * c[j][k]).sum::<i64>();
+    let m = [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2)]
+        .map(|(i, j)| dot(i, j))
+        .into_iter()
+        .min()
+        .unwrap_or(0);
+    let amin = (m.max(0) >> 15).min(1 << 15) as u64;
+    if amin == 0 {
+        return [0; 3];
+    }
+    // The corners in the lighting's frame: the turn is its own inverse.
+    let n = c.map(|v| {
+        let v = [0, 1, 2].map(|k| v[k].clamp(-(1 << 16), 1 << 16) as i32);
+        let v = turn(one, v);
+        V3::new(v[0], v[1], v[2])
+    });
+    let gain =
+        lighting.normal_gain(|a| super::quad_bound::max_cosine(&n, a).saturating_add(1 << 6));
+    let scale = u64::from(scale);
+    let e = ((amin << (15 + F)) / (7 * gain.max(1) * scale)).min((amin << (5 + F)) / 2);
+    [e; 3]
 }
 
 impl<P: Pixel, const L: usize, const K: usize, const DIR: bool> Shade<3, P>
@@ -69,28 +114,8 @@ impl<P: Pixel, const L: usize, const K: usize, const DIR: bool> Shade<3, P>
     /// to `|a|·2^(5+F)/2` so that the stepped normal moves less than 2⁻¹⁰ from the exact one:
     /// it stays within that margin of the triangle.
     fn interval_tolerance(&self, c: &[[i64; 3]; 3]) -> [u64; 3] {
-        let dot = |i: usize, j: usize| (0..3).map(|k| c[i][k] * c[j][k]).sum::<i64>();
-        let m = [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2)]
-            .map(|(i, j)| dot(i, j))
-            .into_iter()
-            .min()
-            .unwrap_or(0);
-        let amin = (m.max(0) >> 15).min(1 << 15) as u64;
-        if amin == 0 {
-            return [0; 3];
-        }
-        // The corners in the lighting's frame: the turn is its own inverse.
-        let n = c.map(|v| {
-            let v = [0, 1, 2].map(|k| v[k].clamp(-(1 << 16), 1 << 16) as i32);
-            let v = self.corner(v);
-            V3::new(v[0], v[1], v[2])
-        });
-        let gain = self
-            .lighting
-            .normal_gain(|a| super::quad_bound::max_cosine(&n, a).saturating_add(1 << 6));
-        let scale = u64::from(P::SCALE[0].max(P::SCALE[1]).max(P::SCALE[2]).max(1));
-        let e = ((amin << (15 + F)) / (7 * gain.max(1) * scale)).min((amin << (5 + F)) / 2);
-        [e; 3]
+        let scale = P::SCALE[0].max(P::SCALE[1]).max(P::SCALE[2]).max(1);
+        phong_tolerance(self.lighting, &self.one, c, scale)
     }
 
     // Out of line on every target: the lighting per pixel dwarfs a call.
@@ -229,10 +254,15 @@ fn phong_corners(
 /// A corner of a Gouraud-shaded triangle with its colour as levels of `P`: the front colour
 /// (`attrs[0..3]`), or the back one (`3..6`) for `off` = 3.
 #[inline(always)]
-fn gouraud_corner<P: Pixel>(s: &ScreenVertex<0>, attrs: &[i32; 6], off: usize) -> ScreenVertex<3> {
+fn gouraud_corner(
+    s: &ScreenVertex<0>,
+    attrs: &[i32; 6],
+    off: usize,
+    scale: [u32; 3],
+) -> ScreenVertex<3> {
     // Q15 colour × scale = levels in Q15; to LEVEL_FRAC bits.
     let lv =
-        |i: usize| ((attrs[off + i] as u32 * P::SCALE[i]) >> (15 - LEVEL_FRAC)) as i32 + LEVEL_BIAS;
+        |i: usize| ((attrs[off + i] as u32 * scale[i]) >> (15 - LEVEL_FRAC)) as i32 + LEVEL_BIAS;
     ScreenVertex {
         x: s.x,
         y: s.y,
@@ -250,12 +280,23 @@ pub(super) fn gouraud_vertices<P: Pixel>(
     attrs: &[[i32; 6]; 3],
     flip: bool,
 ) -> [ScreenVertex<3>; 3] {
+    gouraud_vertices_in(s, attrs, flip, P::SCALE)
+}
+
+/// [`gouraud_vertices`] as levels of a format of `scale` levels.
+#[inline(always)]
+fn gouraud_vertices_in(
+    s: &[ScreenVertex<0>; 3],
+    attrs: &[[i32; 6]; 3],
+    flip: bool,
+    scale: [u32; 3],
+) -> [ScreenVertex<3>; 3] {
     let off = if flip { 3 } else { 0 };
     // Written out: through `array::from_fn` the corners went through a call and a copy.
     [
-        gouraud_corner::<P>(&s[0], &attrs[0], off),
-        gouraud_corner::<P>(&s[1], &attrs[1], off),
-        gouraud_corner::<P>(&s[2], &attrs[2], off),
+        gouraud_corner(&s[0], &attrs[0], off, scale),
+        gouraud_corner(&s[1], &attrs[1], off, scale),
+        gouraud_corner(&s[2], &attrs[2], off, scale),
     ]
 }
 
@@ -263,13 +304,134 @@ pub(super) fn gouraud_vertices<P: Pixel>(
 #[inline(always)]
 pub(super) fn gouraud_cached<P: Pixel>(v: [&CachedVertex; 3], flip: bool) -> [ScreenVertex<3>; 3] {
     let off = if flip { 3 } else { 0 };
-    v.map(|c| gouraud_corner::<P>(&c.screen, &c.attrs, off))
+    v.map(|c| gouraud_corner(&c.screen, &c.attrs, off, P::SCALE))
+}
+
+/// Quadratic Phong's fitted samples and per-pixel constants, for up to 1, 2 or 4 lights.
+enum QuadFit<'a, const K: usize> {
+    One(&'a [[i32; 6]; 2], QuadShade<'a, K, 1>),
+    Two(&'a [[i32; 6]; 4], QuadShade<'a, K, 2>),
+    Four(&'a [[i32; 6]; 8], QuadShade<'a, K, 4>),
+}
+
+/// What of drawing a triangle depends on the pixel format and the target: the rasterizer's
+/// entry per shading. [`Renderer::draw_one`] reaches it statically for a configuration fixed
+/// at compile time, and through one indirect call per triangle for one that shares its draw
+/// path between formats ([`Config::shares_formats`]): the shading set-up above it is then
+/// linked once, not once per pixel format.
+trait Out<C: Config, const L: usize, const K: usize> {
+    /// The format's levels per channel ([`Pixel::SCALE`]).
+    fn scale(&self) -> [u32; 3];
+    /// A flat-shaded triangle.
+    fn flat(&mut self, cfg: &RasterOf<'_, C>, v: [&ScreenVertex<0>; 3], sh: &Flat);
+    /// A Gouraud-shaded triangle, its corners' colours in the format's levels.
+    fn gouraud(&mut self, cfg: &RasterOf<'_, C>, v: [&ScreenVertex<3>; 3]);
+    /// A Phong-shaded triangle whose lighting reads the position.
+    fn phong_pos(
+        &mut self,
+        cfg: &RasterOf<'_, C>,
+        v: [&ScreenVertex<6>; 3],
+        sh: &PhongPos<'_, L, K>,
+    );
+    /// A Phong-shaded triangle of unit normals (turned into `one`'s frame where it is given).
+    fn phong_dir(
+        &mut self,
+        cfg: &RasterOf<'_, C>,
+        v: [&ScreenVertex<3>; 3],
+        lighting: &Lighting<L, K>,
+        one: Option<DirectionalOne<'_, K>>,
+    );
+    /// A quadratic-Phong triangle; `false` if the rasterizer found it ill-conditioned.
+    fn quadratic(
+        &mut self,
+        cfg: &RasterOf<'_, C>,
+        v: &[ScreenVertex<0>; 3],
+        q: QuadFit<'_, K>,
+    ) -> bool;
+}
+
+/// [`Out`] into a target and a depth buffer.
+struct Direct<'a, 'd, T> {
+    target: &'a mut T,
+    depth: &'a mut DepthBuffer<'d>,
+}
+
+impl<C: Config, const L: usize, const K: usize, T: Target> Out<C, L, K> for Direct<'_, '_, T> {
+    #[inline(always)]
+    fn scale(&self) -> [u32; 3] {
+        T::Pixel::SCALE
+    }
+    #[inline(always)]
+    fn flat(&mut self, cfg: &RasterOf<'_, C>, v: [&ScreenVertex<0>; 3], sh: &Flat) {
+        raster::triangle(cfg, v, self.target, self.depth, sh);
+    }
+    #[inline(always)]
+    fn gouraud(&mut self, cfg: &RasterOf<'_, C>, v: [&ScreenVertex<3>; 3]) {
+        raster::triangle(cfg, v, self.target, self.depth, &Gouraud);
+    }
+    #[inline(always)]
+    fn phong_pos(
+        &mut self,
+        cfg: &RasterOf<'_, C>,
+        v: [&ScreenVertex<6>; 3],
+        sh: &PhongPos<'_, L, K>,
+    ) {
+        // Not linked without the feature, nor where only directional lighting is.
+        if cfg!(feature = "phong") && !cfg.config.directional_only() {
+            raster::triangle(cfg, v, self.target, self.depth, sh);
+        }
+    }
+    #[inline(always)]
+    fn phong_dir(
+        &mut self,
+        cfg: &RasterOf<'_, C>,
+        v: [&ScreenVertex<3>; 3],
+        lighting: &Lighting<L, K>,
+        one: Option<DirectionalOne<'_, K>>,
+    ) {
+        if !cfg!(feature = "phong") {
+            return;
+        }
+        if cfg.config.directional_only() {
+            let sh = PhongDir::<T::Pixel, L, K, true>::with(lighting, one);
+            raster::triangle(cfg, v, self.target, self.depth, &sh);
+        } else {
+            let sh = PhongDir::<T::Pixel, L, K, false>::with(lighting, one);
+            raster::triangle(cfg, v, self.target, self.depth, &sh);
+        }
+    }
+    #[inline(always)]
+    fn quadratic(
+        &mut self,
+        cfg: &RasterOf<'_, C>,
+        v: &[ScreenVertex<0>; 3],
+        q: QuadFit<'_, K>,
+    ) -> bool {
+        if !cfg!(feature = "quadratic") {
+            return false;
+        }
+        let (t, d) = (&mut *self.target, &mut *self.depth);
+        let v = [&v[0], &v[1], &v[2]];
+        // A lighting of `L` lights has at most `L`: the larger fits of a small `L` are never
+        // instantiated (each is a triangle loop per pixel format).
+        match q {
+            QuadFit::One(s, sh) => raster::triangle_quadratic(cfg, v, s, t, d, &PhongQuad(sh)),
+            QuadFit::Two(s, sh) if L >= 2 => {
+                raster::triangle_quadratic(cfg, v, s, t, d, &PhongQuad(sh))
+            }
+            QuadFit::Four(s, sh) if L >= 3 => {
+                raster::triangle_quadratic(cfg, v, s, t, d, &PhongQuad(sh))
+            }
+            _ => false,
+        }
+    }
 }
 
 impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
     /// Shades and rasterizes one screen triangle with corner attributes `attrs`; `source` are
     /// the attributes of the unclipped triangle, from which a flat colour is computed. Returns
     /// whether quadratic Phong drew it.
+    #[inline(always)]
     pub(super) fn draw_one<T: Target>(
         &self,
         s: &[ScreenVertex<0>; 3],
@@ -279,12 +441,30 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         target: &mut T,
         depth: &mut DepthBuffer,
     ) -> bool {
+        let mut out = Direct { target, depth };
+        if self.config.shares_formats() {
+            self.draw_one_to::<dyn Out<C, L, K>>(s, attrs, source, back, &mut out)
+        } else {
+            self.draw_one_to(s, attrs, source, back, &mut out)
+        }
+    }
+
+    /// [`Renderer::draw_one`] into `out`.
+    fn draw_one_to<O: Out<C, L, K> + ?Sized>(
+        &self,
+        s: &[ScreenVertex<0>; 3],
+        attrs: &[[i32; 6]; 3],
+        source: [&[i32; 6]; 3],
+        back: bool,
+        out: &mut O,
+    ) -> bool {
         let cfg = self.raster_cfg();
+        let scale = out.scale();
         let flip = back && self.lighting.two_sided();
         let shading = match self.config.shading() {
             Shading::Flat if self.config.unlit() => {
-                let sh = self.flat_shade::<T::Pixel>(source, back);
-                raster::triangle(&cfg, [&s[0], &s[1], &s[2]], target, depth, &sh);
+                let sh = self.flat_shade_in(source, back, scale);
+                out.flat(&cfg, [&s[0], &s[1], &s[2]], &sh);
                 return false;
             }
             _ if self.config.unlit() => Shading::Gouraud,
@@ -295,12 +475,12 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         let flip = flip && !self.config.unlit();
         match shading {
             Shading::Flat => {
-                let sh = self.flat_shade::<T::Pixel>(source, back);
-                raster::triangle(&cfg, [&s[0], &s[1], &s[2]], target, depth, &sh);
+                let sh = self.flat_shade_in(source, back, scale);
+                out.flat(&cfg, [&s[0], &s[1], &s[2]], &sh);
             }
             Shading::Gouraud => {
-                let v = gouraud_vertices::<T::Pixel>(s, attrs, flip);
-                raster::triangle(&cfg, [&v[0], &v[1], &v[2]], target, depth, &Gouraud);
+                let v = gouraud_vertices_in(s, attrs, flip, scale);
+                out.gouraud(&cfg, [&v[0], &v[1], &v[2]]);
             }
             Shading::Phong => {
                 let sign = if flip { -1 } else { 1 };
@@ -314,11 +494,20 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                     };
                     let q = (s, attrs, sign, &cfg, tol);
                     // A lighting of `L` lights has at most `L`: the larger fits of a small `L`
-                    // are never instantiated (each is a triangle loop per pixel format).
+                    // are never instantiated.
                     let done = match self.lighting.quadratic_lights() {
-                        Some(1) => self.phong_quadratic::<2, 1, T>(q, target, depth),
-                        Some(2) if L >= 2 => self.phong_quadratic::<4, 2, T>(q, target, depth),
-                        Some(3 | 4) if L >= 3 => self.phong_quadratic::<8, 4, T>(q, target, depth),
+                        Some(1) => self
+                            .phong_quadratic::<2, 1, O>(q, scale, out, |s, sh| QuadFit::One(s, sh)),
+                        Some(2) if L >= 2 => {
+                            self.phong_quadratic::<4, 2, O>(q, scale, out, |s, sh| {
+                                QuadFit::Two(s, sh)
+                            })
+                        }
+                        Some(3 | 4) if L >= 3 => {
+                            self.phong_quadratic::<8, 4, O>(q, scale, out, |s, sh| {
+                                QuadFit::Four(s, sh)
+                            })
+                        }
                         _ => false,
                     };
                     if done {
@@ -354,17 +543,11 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                         base,
                         shift,
                     };
-                    raster::triangle(&cfg, [&v[0], &v[1], &v[2]], target, depth, &sh);
+                    out.phong_pos(&cfg, [&v[0], &v[1], &v[2]], &sh);
                 } else {
-                    if self.config.directional_only() {
-                        let sh = PhongDir::<T::Pixel, L, K, true>::new(self.lighting);
-                        let v = phong_corners(s, attrs, sign, |n| sh.corner(n));
-                        raster::triangle(&cfg, [&v[0], &v[1], &v[2]], target, depth, &sh);
-                    } else {
-                        let sh = PhongDir::<T::Pixel, L, K, false>::new(self.lighting);
-                        let v = phong_corners(s, attrs, sign, |n| sh.corner(n));
-                        raster::triangle(&cfg, [&v[0], &v[1], &v[2]], target, depth, &sh);
-                    }
+                    let one = self.lighting.directional_one(scale);
+                    let v = phong_corners(s, attrs, sign, |n| turn(&one, n));
+                    out.phong_dir(&cfg, [&v[0], &v[1], &v[2]], self.lighting, one);
                 }
             }
         }
@@ -375,13 +558,19 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
     /// unclipped corners, as levels of `P`.
     #[inline(always)]
     pub(super) fn flat_shade<P: Pixel>(&self, source: [&[i32; 6]; 3], back: bool) -> Flat {
+        self.flat_shade_in(source, back, P::SCALE)
+    }
+
+    /// [`Renderer::flat_shade`] as levels of a format of `scale` levels.
+    #[inline(always)]
+    fn flat_shade_in(&self, source: [&[i32; 6]; 3], back: bool, scale: [u32; 3]) -> Flat {
         if self.config.unlit() {
             let c = source[2];
-            let l = |i: usize| (c[i] as u32 * P::SCALE[i] + (1 << 14)) >> 15;
+            let l = |i: usize| (c[i] as u32 * scale[i] + (1 << 14)) >> 15;
             return Flat([l(0), l(1), l(2)]);
         }
         let c = self.flat_color(source, back);
-        let l = |i: usize| (c[i] * P::SCALE[i] + (1 << 14)) >> 15;
+        let l = |i: usize| (c[i] * scale[i] + (1 << 14)) >> 15;
         Flat([l(0), l(1), l(2)])
     }
 
@@ -406,18 +595,19 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
     /// corners, their attributes, the normals' sign, the raster settings and the tolerance
     /// (Q15). `false` if the fit failed its check or the rasterizer found it ill-conditioned:
     /// nothing was drawn.
-    fn phong_quadratic<const N: usize, const M: usize, T: Target>(
+    fn phong_quadratic<const N: usize, const M: usize, O: Out<C, L, K> + ?Sized>(
         &self,
         q: QuadArgs<'_, C>,
-        target: &mut T,
-        depth: &mut DepthBuffer,
+        scale: [u32; 3],
+        out: &mut O,
+        fit: impl for<'a> FnOnce(&'a [[i32; 6]; N], QuadShade<'a, K, M>) -> QuadFit<'a, K>,
     ) -> bool {
         let Some(samples) = self.quadratic_fit::<N>(q) else {
             return false;
         };
         let (s, cfg) = (q.0, q.3);
-        let sh = PhongQuad(self.lighting.quadratic_shade::<M>(T::Pixel::SCALE));
-        raster::triangle_quadratic(cfg, [&s[0], &s[1], &s[2]], &samples, target, depth, &sh)
+        let sh = self.lighting.quadratic_shade::<M>(scale);
+        out.quadratic(cfg, s, fit(&samples, sh))
     }
 
     /// Quadratic Phong's samples of a triangle's terms, if the triangle takes the fit and the
