@@ -25,7 +25,7 @@ use crate::clip::{
 use crate::geometry::Mesh;
 use crate::light::Lighting;
 use crate::math::{row_point, Vec3, SLOW_MUL64, V3};
-use crate::raster::{self, RasterCfg};
+use crate::raster::RasterCfg;
 use crate::target::{DepthBuffer, Target};
 use crate::transform::{Mat4, NormalMatrix, VertexPlan};
 use config::{Config, Dynamic};
@@ -877,6 +877,23 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         target: &mut T,
         depth: &mut DepthBuffer,
     ) -> Result<DrawStats, RenderError> {
+        // One draw loop for every pixel format where the configuration shares it (see
+        // `Config::shares_formats`), else one per format, as fixed configurations have it.
+        let mut out = shading::Direct { target, depth };
+        if self.config.shares_formats() {
+            self.draw_processed_to::<dyn shading::Out<C, L, K>>(mesh, cache, &mut out)
+        } else {
+            self.draw_processed_to(mesh, cache, &mut out)
+        }
+    }
+
+    /// [`Renderer::draw_processed`] into `out`.
+    fn draw_processed_to<O: shading::Out<C, L, K> + ?Sized>(
+        &self,
+        mesh: &Mesh,
+        cache: &[CachedVertex],
+        out: &mut O,
+    ) -> Result<DrawStats, RenderError> {
         let n = mesh.positions().len();
         let Some(cache) = cache.get(..n) else {
             return Err(RenderError::CacheTooSmall {
@@ -922,7 +939,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                         Decided::CLIP => Kept::Clip,
                         _ => facing.classify(v[0], v[1], v[2]),
                     };
-                    self.draw_kept(kept, v, idx, p, target, depth, &mut counts);
+                    self.draw_kept(kept, v, idx, p, out, &mut counts);
                 }
             }
         } else {
@@ -933,7 +950,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                     continue;
                 };
                 let kept = facing.classify(v[0], v[1], v[2]);
-                self.draw_kept(kept, v, idx, p, target, depth, &mut counts);
+                self.draw_kept(kept, v, idx, p, out, &mut counts);
             }
         }
         // Each counted triangle was rejected, drawn whole, clipped or else culled.
@@ -949,14 +966,13 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     /// invalid ones).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn draw_kept<T: Target>(
+    fn draw_kept<O: shading::Out<C, L, K> + ?Sized>(
         &self,
         kept: Kept,
         v: [&CachedVertex; 3],
         idx: [usize; 3],
         p: &[Vec3],
-        target: &mut T,
-        depth: &mut DepthBuffer,
+        out: &mut O,
         counts: &mut (&mut DrawStats, &mut u32, &mut u32),
     ) {
         let [a, b, c] = v;
@@ -965,7 +981,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             Kept::Rejected => counts.0.rejected += 1,
             Kept::Front(back) => {
                 *counts.1 += 1;
-                let q = self.draw_front(v, [&a.attrs, &b.attrs, &c.attrs], back, target, depth);
+                let q = self.draw_front(v, [&a.attrs, &b.attrs, &c.attrs], back, out);
                 counts.0.quadratic += u32::from(q);
             }
             Kept::Clip => {
@@ -975,7 +991,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                     return;
                 };
                 let source = [&a.attrs, &b.attrs, &c.attrs];
-                self.draw_needs_clip(v, [pa, pb, pc], source, target, depth, counts.0);
+                self.draw_needs_clip(v, [pa, pb, pc], source, out, counts.0);
             }
         }
     }
@@ -994,28 +1010,28 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     ) {
         stats.triangles += 1;
         let [a, b, c] = v;
+        let out = &mut shading::Direct { target, depth };
         match self.facing_rule().classify(a, b, c) {
             Kept::Rejected => stats.rejected += 1,
             Kept::Culled => stats.culled += 1,
             Kept::Front(back) => {
                 stats.rasterized += 1;
-                let q = self.draw_front(v, source, back, target, depth);
+                let q = self.draw_front(v, source, back, out);
                 stats.quadratic += u32::from(q);
             }
-            Kept::Clip => self.draw_needs_clip(v, pos, source, target, depth, stats),
+            Kept::Clip => self.draw_needs_clip(v, pos, source, out, stats),
         }
     }
 
     /// Draws a triangle that needs no clipping; whether quadratic Phong drew it. Out of line:
     /// the copies it makes would otherwise take registers from the draw loop.
     #[inline(never)]
-    fn draw_front<T: Target>(
+    fn draw_front<O: shading::Out<C, L, K> + ?Sized>(
         &self,
         v: [&CachedVertex; 3],
         source: [&[i32; 6]; 3],
         back: bool,
-        target: &mut T,
-        depth: &mut DepthBuffer,
+        out: &mut O,
     ) -> bool {
         // Gouraud (lit, or unlit and not flat) straight from the cache: copied first into
         // `draw_one`'s arrays, each drawn triangle took about 150 instructions more (M0).
@@ -1026,9 +1042,9 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         };
         if gouraud {
             let flip = back && self.lighting.two_sided() && !self.config.unlit();
-            let g = shading::gouraud_cached::<T::Pixel>(v, flip);
+            let g = shading::gouraud_cached(v, flip, out.scale());
             let cfg = self.raster_cfg();
-            raster::triangle(&cfg, [&g[0], &g[1], &g[2]], target, depth, &raster::Gouraud);
+            out.gouraud(&cfg, [&g[0], &g[1], &g[2]]);
             return false;
         }
         let s = v.map(|c| c.screen);
@@ -1037,19 +1053,18 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         for (a, c) in attrs.iter_mut().zip(v) {
             *a = c.attrs;
         }
-        self.draw_one(&s, &attrs, source, back, target, depth)
+        self.draw_one(&s, &attrs, source, back, out)
     }
 
     /// Clips a triangle that crosses a clipping plane and draws the pieces (out of line: the
     /// clipper's frame would otherwise be set up for every triangle of the draw loop).
     #[inline(never)]
-    fn draw_needs_clip<T: Target>(
+    fn draw_needs_clip<O: shading::Out<C, L, K> + ?Sized>(
         &self,
         v: [&CachedVertex; 3],
         pos: [&Vec3; 3],
         source: [&[i32; 6]; 3],
-        target: &mut T,
-        depth: &mut DepthBuffer,
+        out: &mut O,
         stats: &mut DrawStats,
     ) {
         let [a, b, c] = v;
@@ -1064,8 +1079,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             v.map(|c| c.attrs),
             source,
             a.code | b.code | c.code,
-            target,
-            depth,
+            out,
         );
         stats.rasterized += drawn;
         stats.culled += culled;
@@ -1100,14 +1114,13 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     /// Clips a triangle (clip coordinates and cached attributes) and draws the pieces. Only
     /// the six attributes that shading reads are interpolated.
     #[allow(clippy::too_many_arguments)]
-    fn draw_clipped<T: Target>(
+    fn draw_clipped<O: shading::Out<C, L, K> + ?Sized>(
         &self,
         clips: [[i64; 4]; 3],
         attrs: [[i32; 6]; 3],
         source: [&[i32; 6]; 3],
         codes: u8,
-        target: &mut T,
-        depth: &mut DepthBuffer,
+        out: &mut O,
     ) -> (u32, u32, u32) {
         let mut quadratic = 0;
         // Flat shading reads `source`, not the pieces' attributes: none are interpolated.
@@ -1121,7 +1134,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                 attrs: [],
             });
             let at = t.map(|v| v.attrs);
-            quadratic += u32::from(self.draw_one(&sv, &at, source, back, target, depth));
+            quadratic += u32::from(self.draw_one(&sv, &at, source, back, out));
         });
         (drawn, culled, quadratic)
     }

@@ -191,7 +191,7 @@ impl<P: Pixel, const N: usize, const K: usize, const M: usize> Shade<N, P> for P
 }
 
 /// Phong shading with the eye position interpolated relative to a triangle's first vertex.
-struct PhongPos<'a, const L: usize, const K: usize> {
+pub(super) struct PhongPos<'a, const L: usize, const K: usize> {
     lighting: &'a Lighting<L, K>,
     base: V3,
     /// Position deltas are stored `>> shift` (and carry `F` more fractional bits).
@@ -302,13 +302,17 @@ fn gouraud_vertices_in(
 
 /// [`gouraud_vertices`] of three cached vertices, read in place.
 #[inline(always)]
-pub(super) fn gouraud_cached<P: Pixel>(v: [&CachedVertex; 3], flip: bool) -> [ScreenVertex<3>; 3] {
+pub(super) fn gouraud_cached(
+    v: [&CachedVertex; 3],
+    flip: bool,
+    scale: [u32; 3],
+) -> [ScreenVertex<3>; 3] {
     let off = if flip { 3 } else { 0 };
-    v.map(|c| gouraud_corner(&c.screen, &c.attrs, off, P::SCALE))
+    v.map(|c| gouraud_corner(&c.screen, &c.attrs, off, scale))
 }
 
 /// Quadratic Phong's fitted samples and per-pixel constants, for up to 1, 2 or 4 lights.
-enum QuadFit<'a, const K: usize> {
+pub(super) enum QuadFit<'a, const K: usize> {
     One(&'a [[i32; 6]; 2], QuadShade<'a, K, 1>),
     Two(&'a [[i32; 6]; 4], QuadShade<'a, K, 2>),
     Four(&'a [[i32; 6]; 8], QuadShade<'a, K, 4>),
@@ -319,7 +323,7 @@ enum QuadFit<'a, const K: usize> {
 /// at compile time, and through one indirect call per triangle for one that shares its draw
 /// path between formats ([`Config::shares_formats`]): the shading set-up above it is then
 /// linked once, not once per pixel format.
-trait Out<C: Config, const L: usize, const K: usize> {
+pub(super) trait Out<C: Config, const L: usize, const K: usize> {
     /// The format's levels per channel ([`Pixel::SCALE`]).
     fn scale(&self) -> [u32; 3];
     /// A flat-shaded triangle.
@@ -351,9 +355,9 @@ trait Out<C: Config, const L: usize, const K: usize> {
 }
 
 /// [`Out`] into a target and a depth buffer.
-struct Direct<'a, 'd, T> {
-    target: &'a mut T,
-    depth: &'a mut DepthBuffer<'d>,
+pub(super) struct Direct<'a, 'd, T> {
+    pub(super) target: &'a mut T,
+    pub(super) depth: &'a mut DepthBuffer<'d>,
 }
 
 impl<C: Config, const L: usize, const K: usize, T: Target> Out<C, L, K> for Direct<'_, '_, T> {
@@ -428,29 +432,10 @@ impl<C: Config, const L: usize, const K: usize, T: Target> Out<C, L, K> for Dire
 }
 
 impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
-    /// Shades and rasterizes one screen triangle with corner attributes `attrs`; `source` are
-    /// the attributes of the unclipped triangle, from which a flat colour is computed. Returns
-    /// whether quadratic Phong drew it.
-    #[inline(always)]
-    pub(super) fn draw_one<T: Target>(
-        &self,
-        s: &[ScreenVertex<0>; 3],
-        attrs: &[[i32; 6]; 3],
-        source: [&[i32; 6]; 3],
-        back: bool,
-        target: &mut T,
-        depth: &mut DepthBuffer,
-    ) -> bool {
-        let mut out = Direct { target, depth };
-        if self.config.shares_formats() {
-            self.draw_one_to::<dyn Out<C, L, K>>(s, attrs, source, back, &mut out)
-        } else {
-            self.draw_one_to(s, attrs, source, back, &mut out)
-        }
-    }
-
-    /// [`Renderer::draw_one`] into `out`.
-    fn draw_one_to<O: Out<C, L, K> + ?Sized>(
+    /// Shades and rasterizes one screen triangle with corner attributes `attrs` into `out`;
+    /// `source` are the attributes of the unclipped triangle, from which a flat colour is
+    /// computed. Returns whether quadratic Phong drew it.
+    pub(super) fn draw_one<O: Out<C, L, K> + ?Sized>(
         &self,
         s: &[ScreenVertex<0>; 3],
         attrs: &[[i32; 6]; 3],
