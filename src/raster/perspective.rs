@@ -41,7 +41,7 @@ pub(super) fn walk_perspective<R: RasterCfg, const N: usize>(
     width: i32,
     sink: &mut dyn RunSink<N>,
 ) {
-    let Some(s) = setup_in(cfg, v, rows, width) else {
+    let Some(s) = setup_positions(cfg, &positions(v), rows, width) else {
         return;
     };
     let mut st = state(cfg, v, &s, |raw| sink.tolerance(raw));
@@ -86,6 +86,33 @@ pub(super) fn walk_perspective<R: RasterCfg, const N: usize>(
             r.step();
         }
     }
+}
+
+/// The corners `v` without their attributes.
+#[inline(always)]
+pub(super) fn positions<const N: usize>(v: [&ScreenVertex<N>; 3]) -> [ScreenVertex<0>; 3] {
+    v.map(|v| ScreenVertex {
+        x: v.x,
+        y: v.y,
+        z: v.z,
+        w: v.w,
+        attrs: [],
+    })
+}
+
+/// [`setup_in`] of the corners `p`: the set-up depends on their positions only, so that one
+/// copy serves the perspective-correct walkers of every attribute count and the quadratic
+/// one (inlined into each, it was some 1.5 KB per walker on the M0). Left to the compiler to
+/// inline where it has one caller; where it has several, a call and a copy of the set-up
+/// (some 120 instructions on the M0) against triangles whose spans cost divisions or
+/// quadratic lighting.
+pub(super) fn setup_positions<R: RasterCfg>(
+    cfg: &R,
+    p: &[ScreenVertex<0>; 3],
+    rows: (i64, i64),
+    width: i32,
+) -> Option<Setup> {
+    setup_in(cfg, [&p[0], &p[1], &p[2]], rows, width)
 }
 
 /// The perspective-correct values of the set-up triangle `s` of the corners `v`, their

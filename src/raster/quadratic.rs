@@ -2,7 +2,7 @@
 //! and its stepping by second-order forward differences (Bishop–Weimer style).
 
 use super::plane::{Stepper, Track};
-use super::setup::{setup_in, Recip, Setup};
+use super::setup::{Recip, Setup};
 use super::span;
 use super::{RasterCfg, Shade};
 use crate::clip::ScreenVertex;
@@ -279,7 +279,8 @@ fn walk_quadratic<R: RasterCfg, const N: usize>(
     width: i32,
     sink: &mut dyn QuadSink<N>,
 ) -> bool {
-    let Some(su) = setup_in(cfg, v, rows, width) else {
+    let Some(su) = super::perspective::setup_positions(cfg, &[*v[0], *v[1], *v[2]], rows, width)
+    else {
         return true;
     };
     let Some(bary) = Bary::new(&su.p, &su.recip, cfg.sub_bits()) else {
