@@ -326,6 +326,18 @@ fn area(a: (i32, i32), b: (i32, i32), c: (i32, i32)) -> i64 {
     area2(a, b, c)
 }
 
+/// [`area`] where the viewport takes the narrow guard band, in 32 bits on every target (as the
+/// whole frame's culling takes it, `area_sign_narrow`): `classify` reads only the corners of
+/// vertices that need no clipping, and those lie within ±2^13 subpixels, so that each product
+/// of differences lies in (−2^28, 2^28) and the area in `i32`. Wrapping operations: cache
+/// entries that no projection made give some sign, never a panic.
+#[inline(always)]
+fn area_narrow(a: (i32, i32), b: (i32, i32), c: (i32, i32)) -> i32 {
+    let (d1x, d1y) = (b.0.wrapping_sub(a.0), c.1.wrapping_sub(a.1));
+    let (d2x, d2y) = (c.0.wrapping_sub(a.0), b.1.wrapping_sub(a.1));
+    d1x.wrapping_mul(d1y).wrapping_sub(d2x.wrapping_mul(d2y))
+}
+
 /// The band of a row, `row / rows`, by a multiplication where division is a library call
 /// (ARMv6-M: some 90 instructions, twice per visible triangle).
 #[derive(Clone, Copy)]
@@ -662,7 +674,12 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             stats.rasterized += 1;
             return Some((0, false));
         };
-        let Some(back) = rule.facing(sign_of(area(a, b, c))) else {
+        let sign = if rule.narrow {
+            area_narrow(a, b, c)
+        } else {
+            sign_of(area(a, b, c))
+        };
+        let Some(back) = rule.facing(sign) else {
             stats.culled += 1;
             return None;
         };
