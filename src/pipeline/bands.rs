@@ -799,7 +799,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                 let next_free = slot.next;
                 w.peak = w.peak.max(w.used + 1);
                 let carried =
-                    self.start(frame, e, out, slot) && !self.resume(frame, slot, rows, out);
+                    self.start::<V, T>(frame, e, slot) && !self.resume(frame, slot, rows, out);
                 if !carried {
                     // Done within the band (or nothing to draw): the slot stays free.
                     slot.next = next_free;
@@ -833,14 +833,14 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         Ok(())
     }
 
-    /// Sets up a binned triangle (`e`: its bin entry) in place into `slot`; `false` if it
-    /// covers no row (`slot` then holds nothing of use: the caller keeps it free).
+    /// Sets up a binned triangle (`e`: its bin entry) in place into `slot`, in the levels of
+    /// `T`'s pixels; `false` if it covers no row (`slot` then holds nothing of use: the caller
+    /// keeps it free).
     #[inline(never)]
     fn start<V: FrameVertex, T: Target>(
         &self,
         frame: &Frame<'_, V>,
         e: u16,
-        out: &Out<'_, '_, T>,
         slot: &mut ActiveTriangle,
     ) -> bool {
         let t = e & !BACK;
@@ -894,7 +894,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                 };
                 *lv = sh;
                 (slot.tri, slot.next) = (t, NIL);
-                setup_walk(&cfg, [&s[0], &s[1], &s[2]], rows, out.width, walk)
+                setup_walk(&cfg, [&s[0], &s[1], &s[2]], rows, walk)
             }
             Shading::Gouraud if linear => {
                 let flip = back && self.lighting.two_sided() && !self.config.unlit();
@@ -906,7 +906,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
                     return false;
                 };
                 (slot.tri, slot.next) = (t, NIL);
-                setup_walk(&cfg, [&v[0], &v[1], &v[2]], rows, out.width, walk)
+                setup_walk(&cfg, [&v[0], &v[1], &v[2]], rows, walk)
             }
             _ => active(Kind::Redo { end, clip: false }),
         }

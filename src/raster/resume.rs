@@ -51,9 +51,9 @@ const LOWER_SHIFT: u8 = 4;
 /// Set-up swapped corners 1 and 2.
 const SWAPPED: u8 = 64;
 
-/// Sets up a triangle of screen vertices (any winding) over the rows `rows` of an image
-/// `width` pixels wide into `w`, for a walk in pieces; `false` if it covers no row there (or
-/// has no area, or its rows do not fit 16 bits; `w` is then unspecified). Its attributes are
+/// Sets up a triangle of screen vertices (any winding) over the rows `rows` of an image into
+/// `w`, for a walk in pieces; `false` if it covers no row there (or has no area, or its rows
+/// do not fit 16 bits; `w` is then unspecified). Its attributes are
 /// interpolated screen-linearly whatever `cfg` says. Into a walk in place rather than
 /// returned: a walker's entry is written once, not built on the stack and moved (two copies
 /// of about 100 bytes per triangle on the M0).
@@ -62,7 +62,6 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
     cfg: &R,
     v: [&ScreenVertex<N>; 3],
     rows: (i64, i64),
-    _width: i32,
     w: &mut Walk<N>,
 ) -> bool {
     let mut edges = [None; 3];
