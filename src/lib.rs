@@ -27,7 +27,9 @@
 //! ## Guarantees
 //!
 //! - No heap: every buffer is a fixed-size array inside the value or borrowed from the caller.
-//! - No `unsafe`.
+//! - No `unsafe` but in the clears (`target/fill.rs`): aligned word stores to the buffers'
+//!   middle, which safe code cannot show the compiler to be aligned (S1's clear 5× faster on
+//!   the M0), with the proof that they write only the slice and only valid pixels.
 //! - No panic and no arithmetic overflow on any input, and no write outside a target or a
 //!   buffer. Every public function either accepts every value of its argument types, with
 //!   clamping or saturation documented at the type (matrix products and eye positions
@@ -69,7 +71,7 @@
 //! | `gl` | the immediate-mode context, `gl::Context` | no `gl` module |
 #![no_std]
 #![deny(missing_docs)]
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 
 pub mod clip;
 pub mod geometry;

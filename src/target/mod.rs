@@ -5,6 +5,7 @@
 //! to it, so a frame can be drawn band by band with a small buffer and a small depth buffer.
 
 mod eg;
+mod fill;
 mod raw;
 mod rows;
 
@@ -523,45 +524,10 @@ fn span_of<'s, T>(
     data.get_mut(i..i + usize::from(x1 - x0))
 }
 
-/// Whether unaligned 32-bit stores are single instructions: ARM except ARMv6-M (which faults
-/// on them), and the hosts.
-const UNALIGNED_WORDS: bool = (cfg!(target_arch = "arm") && !crate::math::ARMV6M)
-    || cfg!(any(target_arch = "x86_64", target_arch = "aarch64"));
-
-/// Fills `s` with `p`. A plain loop of a constant becomes `memset`, which stores a word per
-/// loop turn (1.5 instructions per 16-bit pixel on a Cortex-M); unrolled stores of a value the
-/// compiler cannot see through cost about half that (M0) or a third (M4, two pixels per store).
+/// Fills `s` with `p`: aligned word stores for the middle (see [`fill`]).
 #[inline]
 fn fill_pixels<P: Copy>(s: &mut [P], p: P) {
-    let p = core::hint::black_box(p);
-    if UNALIGNED_WORDS {
-        // A pixel pair is one (unaligned) word store; the alignment of `P` is all the compiler
-        // may assume, and only v7-M turns such a pair into one store.
-        // Each pair passes through `black_box` on its own: the compiler then loads it as one
-        // word and keeps it in a register (from a visibly constant array it stores halfwords).
-        let (pairs, rest) = s.as_chunks_mut::<2>();
-        let pp: [[P; 2]; 4] = core::array::from_fn(|_| core::hint::black_box([p, p]));
-        let mut it = pairs.chunks_exact_mut(16);
-        for c in &mut it {
-            for q in c.chunks_exact_mut(4) {
-                q.copy_from_slice(&pp);
-            }
-        }
-        for c in it.into_remainder() {
-            *c = [p, p];
-        }
-        for x in rest {
-            *x = p;
-        }
-    } else {
-        let mut it = s.chunks_exact_mut(32);
-        for c in &mut it {
-            c.copy_from_slice(&[p; 32]);
-        }
-        for x in it.into_remainder() {
-            *x = p;
-        }
-    }
+    fill::fill(s, p);
 }
 
 /// Converts a Q15 colour to a pixel with rounding to the nearest level.

@@ -315,18 +315,43 @@ fn target_defaults_take_spans_from_rows() {
     assert_eq!((Bus.row(0), Bus.span_mut(0, 0, 1)), (None, None));
 }
 
-#[test]
-fn fill_pixels_fills_exactly_the_slice() {
-    for len in 0..=80 {
-        for off in 0..3 {
-            let mut a = [1u16; 90];
-            fill_pixels(&mut a[off..off + len], 7);
+/// Fills `a[off..off + len]` with `p` for every length 0..=70 and offset 0..4 (every byte
+/// alignment of the start for 1-byte elements, both for 2-byte ones), in a buffer of `g`
+/// elsewhere, and checks every element: inside `p`, outside (the guards) untouched. Lengths
+/// span the element-by-element path (below 32 bytes) and the word path with every head and
+/// tail.
+fn check_fill<P: Copy + PartialEq + core::fmt::Debug>(p: P, g: P) {
+    for len in 0..=70 {
+        for off in 0..4 {
+            let mut a = [g; 80];
+            fill_pixels(&mut a[off..off + len], p);
             for (i, v) in a.iter().enumerate() {
                 let inside = (off..off + len).contains(&i);
-                assert_eq!(*v, if inside { 7 } else { 1 }, "len {len} off {off} at {i}");
+                assert_eq!(*v, if inside { p } else { g }, "len {len} off {off} at {i}");
             }
         }
     }
+}
+
+#[test]
+fn fill_pixels_fills_exactly_the_slice() {
+    // Values whose bytes differ from one another, so that a byte copied to the wrong place
+    // within a word shows.
+    check_fill(0x12ab_u16, 0x5a5a);
+    check_fill(DepthBuffer::FAR, 0);
+    check_fill(
+        Rgb565::from(RawU16::new(0xf00d)),
+        Rgb565::from(RawU16::new(0x1234)),
+    );
+    check_fill(Rgb888::new(1, 2, 3), Rgb888::new(0xaa, 0xbb, 0xcc));
+    check_fill(Gray8::new(0x3c), Gray8::new(0xc3));
+    check_fill(BinaryColor::On, BinaryColor::Off);
+    check_fill(BinaryColor::Off, BinaryColor::On);
+    // A 4-byte value of 2-byte alignment: the head may end mid-element.
+    check_fill([0x1122_u16, 0x3344], [0x5566, 0x7788]);
+    // Element sizes that do not divide a word go element by element.
+    check_fill([1u8, 2, 3], [4, 5, 6]);
+    check_fill(0x0102_0304_0506_0708_u64, 0);
 }
 
 #[test]
