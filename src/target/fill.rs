@@ -5,8 +5,9 @@
 //! compiler that a `&mut [P]` (alignment 2 for RGB565 and depth) has an aligned middle: it
 //! stores one halfword per pixel whatever the loop (checked in the disassembly). S1's clear
 //! (240 × 240 RGB565 + 16-bit depth, 230 400 bytes), instructions, before this module
-//! (halfword stores, or 64-byte copies from the stack through `memcpy`) → after:
-//! M0 131 980 → (see `fill_words`), M4F 62 565 → …, RV32 125 002 → ….
+//! (halfword stores, or 64-byte copies from the stack through `memcpy`) → after (aligned
+//! words; `stm` of four registers on ARM): M0 131 980 → 24 897, M4F 62 565 → 23 944,
+//! RV32 125 002 → 67 608.
 //!
 //! How, without knowing the layout of `P`: the first elements are written as values, and the
 //! bytes of the first aligned word after them are copied, as a `MaybeUninit<u32>`, to every
@@ -90,10 +91,13 @@ unsafe fn fill_words(base: *mut Word, n: usize) {
     #[cfg(not(target_arch = "arm"))]
     let done = 0;
     // ARM: the compiler stores one word an instruction (M0: `str` at offsets, 1.25
-    // instructions a word with the loop; M4F: `strd`, 0.6), never `stm` (its registers
-    // would all have to hold the same value). Four `stm` of four registers store 64 bytes
-    // in 6 instructions a loop turn (0.19 a 16-bit pixel). Measured on S1's clear (colour
-    // and depth, 230 400 bytes): M0 68 107 with `str` → …, M4F … → ….
+    // instructions a word with the loop; M4F: `strd` of one register twice, 0.6 a word),
+    // never `stm` (its registers would all have to hold the same value). Four `stm` of four
+    // registers store 64 bytes in 6 instructions a loop turn (0.19 a 16-bit pixel). Measured
+    // on S1's clear (colour and depth, 230 400 bytes): M0 68 107 with `str` → 24 897, M4F
+    // 33 852 with `strd` → 23 944. (Eight registers on the M4F would save about 11 k more,
+    // 0.6 % of its frame, but Thumb-2 cannot be told from ARMv6-M or v8-M baseline by a
+    // stable `cfg`.)
     #[cfg(target_arch = "arm")]
     let done = {
         let turns = rest / 16;
