@@ -355,14 +355,24 @@ impl<P> Memory<'_, P> {
         let Some(depth) = self.depth.get_mut(zo..zo + len) else {
             return false;
         };
-        for (y, &e) in (s.y0..).zip(s.spans) {
+        // With the depth test, the rows as chunks of both buffers, zipped: the zip of chunk
+        // iterators is counted once (trusted random access), not tested per row, and each
+        // chunk is known to be `w` long, so that a span's one test is its end against `w`
+        // for both slices (measured on the M4F against the offsets above: S1 1 694 142 ->
+        // 1 689 770, about a row's instruction; fill-Gouraud's raster 922 502 -> 921 758).
+        let mut y = s.y0;
+        for ((row, zrow), &e) in color
+            .chunks_exact_mut(w)
+            .zip(depth.chunks_exact_mut(w))
+            .zip(s.spans)
+        {
             if let Some((lo, hi)) = span_of(e) {
-                let r = off + usize::from(lo)..off + usize::from(hi);
-                if let (Some(row), Some(zrow)) = (color.get_mut(r.clone()), depth.get_mut(r)) {
+                let r = usize::from(lo)..usize::from(hi);
+                if let (Some(row), Some(zrow)) = (row.get_mut(r.clone()), zrow.get_mut(r)) {
                     f(row, zrow, y, lo);
                 }
             }
-            off += w;
+            y += 1;
         }
         true
     }
