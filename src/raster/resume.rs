@@ -11,7 +11,7 @@
 
 use super::plane::{Plane, Wrap};
 use super::setup::{setup_tri, Edge};
-use super::walk::{Direct, Each, Memory, SpanSink, Spans};
+use super::walk::{rows_by_edge, Direct, Each, Memory, SpanSink, Spans, ARMV7M};
 use super::{RasterCfg, Shade};
 use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Target};
@@ -271,16 +271,27 @@ impl<const N: usize> Walk<N> {
                     let Some(batch) = buf.get_mut(n..n + k) else {
                         break;
                     };
-                    for b in batch {
-                        let (lo, hi) = (l.q.max(0), r.q.min(width));
-                        // Both within `0..=width`, which is a u16, when the span has a pixel.
-                        *b = if lo < hi {
-                            lo as u32 | (hi as u32) << 16
-                        } else {
-                            0
-                        };
-                        l.step();
-                        r.step();
+                    if ARMV7M {
+                        // One edge at a time, as the whole frame's walk on ARM: in one loop
+                        // (below) both edges, read through `self`, and the batch's end did
+                        // not fit the M4F's registers, some 27 instructions a row with
+                        // spills (measured on the M4F: S1-band8 2 109 743 -> 2 098 060,
+                        // S1-bands 1 986 308 -> 1 974 261). The M0 keeps the loop below
+                        // (not measured this way).
+                        rows_by_edge(batch, l, r, width);
+                    } else {
+                        for b in batch {
+                            let (lo, hi) = (l.q.max(0), r.q.min(width));
+                            // Both within `0..=width`, which is a u16, when the span has a
+                            // pixel.
+                            *b = if lo < hi {
+                                lo as u32 | (hi as u32) << 16
+                            } else {
+                                0
+                            };
+                            l.step();
+                            r.step();
+                        }
                     }
                     n += k;
                     py += k as i32;

@@ -164,7 +164,7 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
 /// loop, ARMv6-M kept them in memory: measured, S1 on the M0 0.2 % fewer instructions this
 /// way, on the M4F 0.2 %).
 #[inline(always)]
-fn rows_by_edge(
+pub(super) fn rows_by_edge(
     rows: &mut [u32],
     el: &mut super::setup::Edge,
     er: &mut super::setup::Edge,
