@@ -16,8 +16,12 @@ use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Pixel, Target};
 
 /// Rows per batch: S1's triangles span about 18 rows. (32 rows cleared the buffer with a
-/// library call per triangle.)
-const BATCH: usize = 16;
+/// library call per triangle.) On the M4F 20, fewer batches for the span writer's set-up per
+/// batch (measured, from 16: S1 1 689 770 -> 1 682 730, fill-Gouraud's raster 921 758 ->
+/// 920 670). Not more: the bands' pieces are at most 8 rows and gain nothing, and their
+/// ratio to the full frame has a limit (S1-band8 1.242x at 16, 1.247x at 20; 32 rows took S1
+/// to 1 659 720 and S1-band8 to 1.264x, over its 1.25x).
+const BATCH: usize = if ARMV7M { 20 } else { 16 };
 
 /// ARMv7-M (the M4F), told from ARMv6-M by its compare-and-swap atomics: its span writers
 /// take another shape (see [`Memory::each`] and Gouraud's `plane_spans`).
