@@ -364,19 +364,21 @@ impl<P> Memory<'_, P> {
         // chunk is known to be `w` long, so that a span's one test is its end against `w`
         // for both slices (measured on the M4F against the offsets above: S1 1 694 142 ->
         // 1 689 770, about a row's instruction; fill-Gouraud's raster 922 502 -> 921 758).
-        let mut y = s.y0;
-        for ((row, zrow), &e) in color
+        // The row from the index, not from `(s.y0..)` zipped: a `RangeFrom` has no trusted
+        // random access, and the zip with it would be stepped one iterator at a time.
+        for (i, ((row, zrow), &e)) in color
             .chunks_exact_mut(w)
             .zip(depth.chunks_exact_mut(w))
             .zip(s.spans)
+            .enumerate()
         {
             if let Some((lo, hi)) = span_of(e) {
                 let r = usize::from(lo)..usize::from(hi);
                 if let (Some(row), Some(zrow)) = (row.get_mut(r.clone()), zrow.get_mut(r)) {
-                    f(row, zrow, y, lo);
+                    // Within the batch's rows, which are `u16`.
+                    f(row, zrow, s.y0 + i as i32, lo);
                 }
             }
-            y += 1;
         }
         true
     }
