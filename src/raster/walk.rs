@@ -16,8 +16,12 @@ use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Pixel, Target};
 
 /// Rows per batch: S1's triangles span about 18 rows. (32 rows cleared the buffer with a
-/// library call per triangle.)
-const BATCH: usize = 16;
+/// library call per triangle.) On the M4F 20, fewer batches for the span writer's set-up per
+/// batch (measured, from 16: S1 1 689 770 -> 1 682 730, fill-Gouraud's raster 921 758 ->
+/// 920 670). Not more: the bands' pieces are at most 8 rows and gain nothing, and their
+/// ratio to the full frame has a limit (S1-band8 1.242x at 16, 1.247x at 20; 32 rows took S1
+/// to 1 659 720 and S1-band8 to 1.264x, over its 1.25x).
+const BATCH: usize = if ARMV7M { 20 } else { 16 };
 
 /// ARMv7-M (the M4F), told from ARMv6-M by its compare-and-swap atomics: its span writers
 /// take another shape (see [`Memory::each`] and Gouraud's `plane_spans`).
@@ -164,7 +168,7 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
 /// loop, ARMv6-M kept them in memory: measured, S1 on the M0 0.2 % fewer instructions this
 /// way, on the M4F 0.2 %).
 #[inline(always)]
-fn rows_by_edge(
+pub(super) fn rows_by_edge(
     rows: &mut [u32],
     el: &mut super::setup::Edge,
     er: &mut super::setup::Edge,
@@ -355,14 +359,26 @@ impl<P> Memory<'_, P> {
         let Some(depth) = self.depth.get_mut(zo..zo + len) else {
             return false;
         };
-        for (y, &e) in (s.y0..).zip(s.spans) {
+        // With the depth test, the rows as chunks of both buffers, zipped: the zip of chunk
+        // iterators is counted once (trusted random access), not tested per row, and each
+        // chunk is known to be `w` long, so that a span's one test is its end against `w`
+        // for both slices (measured on the M4F against the offsets above: S1 1 694 142 ->
+        // 1 689 770, about a row's instruction; fill-Gouraud's raster 922 502 -> 921 758).
+        // The row from the index, not from `(s.y0..)` zipped: a `RangeFrom` has no trusted
+        // random access, and the zip with it would be stepped one iterator at a time.
+        for (i, ((row, zrow), &e)) in color
+            .chunks_exact_mut(w)
+            .zip(depth.chunks_exact_mut(w))
+            .zip(s.spans)
+            .enumerate()
+        {
             if let Some((lo, hi)) = span_of(e) {
-                let r = off + usize::from(lo)..off + usize::from(hi);
-                if let (Some(row), Some(zrow)) = (color.get_mut(r.clone()), depth.get_mut(r)) {
-                    f(row, zrow, y, lo);
+                let r = usize::from(lo)..usize::from(hi);
+                if let (Some(row), Some(zrow)) = (row.get_mut(r.clone()), zrow.get_mut(r)) {
+                    // Within the batch's rows, which are `u16`.
+                    f(row, zrow, s.y0 + i as i32, lo);
                 }
             }
-            off += w;
         }
         true
     }
