@@ -326,6 +326,13 @@ fn area(a: (i32, i32), b: (i32, i32), c: (i32, i32)) -> i64 {
     area2(a, b, c)
 }
 
+/// The sign of [`area`] (see [`sign_of`]), out of line: inlined beside the narrow one in
+/// `classify`, its 64-bit registers pushed the culling loop's corners onto the stack (M4F).
+#[inline(never)]
+fn area_sign_wide(a: (i32, i32), b: (i32, i32), c: (i32, i32)) -> i32 {
+    sign_of(area(a, b, c))
+}
+
 /// [`area`] where the viewport takes the narrow guard band, in 32 bits on every target (as the
 /// whole frame's culling takes it, `area_sign_narrow`): `classify` reads only the corners of
 /// vertices that need no clipping, and those lie within ±2^13 subpixels, so that each product
@@ -664,11 +671,13 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         rule: FacingRule,
         stats: &mut DrawStats,
     ) -> Option<(u16, bool)> {
-        let corner = |i: u16| verts.get(usize::from(i)).map(|v| v.corner());
-        let (Some(a), Some(b), Some(c)) = (corner(tri[0]), corner(tri[1]), corner(tri[2])) else {
+        // The vertices first, then their corners: with one `Option<Option<_>>` a corner, the
+        // loop kept three validity flags and their values on the stack (M4F).
+        let vert = |i: u16| verts.get(usize::from(i));
+        let (Some(a), Some(b), Some(c)) = (vert(tri[0]), vert(tri[1]), vert(tri[2])) else {
             return None;
         };
-        let (Some(a), Some(b), Some(c)) = (a, b, c) else {
+        let (Some(a), Some(b), Some(c)) = (a.corner(), b.corner(), c.corner()) else {
             // Clipped (or rejected) by the whole-frame path, in every band.
             stats.clipped += 1;
             stats.rasterized += 1;
@@ -677,7 +686,7 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         let sign = if rule.narrow {
             area_narrow(a, b, c)
         } else {
-            sign_of(area(a, b, c))
+            area_sign_wide(a, b, c)
         };
         let Some(back) = rule.facing(sign) else {
             stats.culled += 1;
