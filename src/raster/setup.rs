@@ -1039,6 +1039,61 @@ mod tests {
         }
     }
 
+    /// `scaled` where it shifts the product left (`e − sn − k ≤ 0`: small areas at the `k` of
+    /// quadratic Phong's barycentrics, `LQ + sub_bits` up to 40, or numerators near i64's
+    /// limits), which `scaled_equals_its_definition` does not reach: against the quotient
+    /// `n · 2^k / A` in f64, within half a unit plus the two cuts' relative error (the
+    /// numerator's to 31 significant bits, below 2⁻³⁰, and the reciprocal's floor, below
+    /// `1/m`), or `G` where that reaches it, with the sign of `n`. (Past `A = 2^32` the
+    /// reciprocal `floor(2^62/A)` has fewer than 31 bits: `Recip::scaled`'s "2⁻²⁹" holds
+    /// below that.)
+    #[test]
+    fn scaled_is_the_quotient_where_it_shifts_left() {
+        let mut rng = Rng(0x6c8e_9cf5_7043_2a1b);
+        let (mut left, mut clamped) = (0u32, 0u32);
+        for i in 0..100_000u32 {
+            let area = match i % 3 {
+                // Small areas (`e` from 30 to 42, at or below the larger `k`), any up to 2^62,
+                // powers of two (whose reciprocal is exact).
+                0 => rng.range(1, 1 << 12),
+                1 => rng.range(1, 1 << 62) >> (i % 31),
+                _ => 1i64 << rng.range(0, 40),
+            }
+            .max(1);
+            let n = match i % 5 {
+                0 => [1, -1, i64::MAX, -i64::MAX, 1 << 31, -(1 << 31)][rng.range(0, 6) as usize],
+                // Coordinate differences: left-shifted but not clamped for the larger `k`.
+                1 | 2 => rng.range(-(1 << 17), 1 << 17) >> (i % 17),
+                _ => (2 * rng.range(-(1 << 61), 1 << 61) + 1) >> (i % 62),
+            };
+            let k = 24 + i % 17;
+            let r = Recip::new(area);
+            let an = n.unsigned_abs();
+            let sn = (64 - an.leading_zeros()).saturating_sub(31) as i32;
+            let shl = n != 0 && r.e - sn - k as i32 <= 0;
+            let x = an as f64 * (1u64 << k) as f64 / area as f64;
+            let tol = 0.5 + x * (1.0 / (1u64 << 30) as f64 + 1.0 / f64::from(r.m)) * 1.000_001;
+            let got = r.scaled(n, k);
+            // The sign of `n` (0 where the quotient rounds to it).
+            assert!(
+                got == 0 || got.signum() == n.signum(),
+                "{n} {area} {k}: {got}"
+            );
+            let (v, g) = (got.unsigned_abs() as f64, G as f64);
+            assert!(v <= g, "{n} {area} {k}: {v}");
+            if v < g {
+                let d = if v > x { v - x } else { x - v };
+                assert!(d <= tol, "{n} {area} {k}: {v} for {x}");
+                left += u32::from(shl && x > 1.0);
+            } else {
+                assert!(x >= g - tol, "{n} {area} {k}: G for {x}");
+                clamped += u32::from(shl);
+            }
+        }
+        // The left shift is taken, below the clamp and at it (measured: 3 018 and 14 145).
+        assert!(left > 2_000 && clamped > 10_000, "{left} {clamped}");
+    }
+
     /// Edges against the definition in 128-bit arithmetic, from either end, in and beyond the
     /// 32-bit path's bounds: `q` the first pixel whose centre is at or right of the edge, `r`
     /// its distance from it in units of `1/(S·D)`, and the same after each of a few rows.
@@ -1528,6 +1583,119 @@ mod tests {
             near_planes > 120_000 && near_planes < 4 * checked - 50_000,
             "{near_planes}"
         );
+    }
+
+    /// The set-up's coverage, walked as the generic row loop walks it
+    /// ([`super::span::rows_loop`]: a half's `None` edge keeps the edge before it, spans
+    /// clipped to `[0, width)`), is the top-left rule of `docs/raster-model.md` evaluated at
+    /// every pixel centre of the window in i128, independently of every edge walker: for
+    /// triangles within the 32-bit domain and past it (corners up to 2^17 subpixels, the
+    /// 64-bit set-up), both windings, slivers and degenerate ones, whole windows and bands
+    /// of a few rows, at 1 to 16 subpixel bits.
+    #[test]
+    fn setup_covers_what_the_top_left_rule_covers() {
+        const W: i32 = 24;
+        const H: i32 = 20;
+        let mut rng = Rng(0x94d0_49bb_1331_11eb);
+        let (mut covered, mut drawn, mut near, mut lower) = (0u32, 0u32, 0u32, 0u32);
+        for i in 0..10_000u32 {
+            let sb = [4, 4, 1, 2, 6, 8, 15, 16][i as usize % 8];
+            let s = 1i64 << sb;
+            // Corners around the window: within a pixel or two of it, across it, or far out
+            // (past ±2^13 subpixels: the 64-bit set-up at every precision).
+            let reach = [s, 4 * s, 16 * s, 1 << 13, 1 << 17][i as usize / 8 % 5];
+            let (cx, cy) = (rng.range(-s, 24 * s), rng.range(-s, 20 * s));
+            let mut c = [0; 3].map(|_| {
+                (
+                    (cx + rng.range(-reach, reach + 1)) as i32,
+                    (cy + rng.range(-reach, reach + 1)) as i32,
+                )
+            });
+            match i / 40 % 6 {
+                // A corner on a pixel centre, an edge through others.
+                0 => c[0] = (c[0].0 | (s as i32 / 2), c[0].1 | (s as i32 / 2)),
+                1 => c[2].1 = c[1].1,
+                2 => c[2] = ((c[0].0 + c[1].0) / 2, (c[0].1 + c[1].1) / 2 + 1),
+                3 => c[2] = c[0],
+                _ => {}
+            }
+            // Every edge's `S·D` within the edge's 32 bits, as the guard band keeps it (at 15
+            // and 16 subpixel bits, edges under two pixels and half a pixel high).
+            let high = |k: usize| i64::from(c[k].1.abs_diff(c[(k + 1) % 3].1)) << sb;
+            if (0..3).any(|k| high(k) >= 1 << 31) {
+                continue;
+            }
+            let rows = if i % 3 == 0 {
+                let r = rng.range(0, i64::from(H));
+                (r, (r + rng.range(1, 6)).min(i64::from(H)))
+            } else {
+                (0, i64::from(H))
+            };
+            // The reference: twice the area, the corners swapped to make it positive, and
+            // the edge functions at each pixel centre.
+            let p = c.map(|(x, y)| (i128::from(x), i128::from(y)));
+            let area =
+                (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[2].0 - p[0].0) * (p[1].1 - p[0].1);
+            let q = if area < 0 { [p[0], p[2], p[1]] } else { p };
+            let inside = |x: i32, y: i32| {
+                let (px, py) = (
+                    i128::from(x) * i128::from(s) + i128::from(s / 2),
+                    i128::from(y) * i128::from(s) + i128::from(s / 2),
+                );
+                area != 0
+                    && (0..3).all(|k| {
+                        let (a, b) = (q[k], q[(k + 1) % 3]);
+                        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+                        let e = dx * (py - a.1) - dy * (px - a.0);
+                        e > 0 || (e == 0 && (dy < 0 || (dy == 0 && dx > 0)))
+                    })
+            };
+            let mut want = [[false; W as usize]; H as usize];
+            for y in rows.0..rows.1 {
+                for x in 0..W {
+                    want[y as usize][x as usize] = inside(x, y as i32);
+                }
+            }
+            let sv = c.map(|(x, y)| ScreenVertex::<0> {
+                x,
+                y,
+                ..Default::default()
+            });
+            let mut got = [[false; W as usize]; H as usize];
+            if let Some(t) = setup_in(&Cfg(sb), [&sv[0], &sv[1], &sv[2]], rows, W) {
+                drawn += 1;
+                near += u32::from(t.recip.near.is_some());
+                lower += u32::from(t.halves[1].2.is_some() || t.halves[1].3.is_some());
+                let (mut cur_l, mut cur_r) = (None, None);
+                for (from, to, left, right) in t.halves {
+                    cur_l = left.or(cur_l);
+                    cur_r = right.or(cur_r);
+                    let (Some(l), Some(r)) = (cur_l.as_mut(), cur_r.as_mut()) else {
+                        continue;
+                    };
+                    for y in from..to {
+                        assert!(
+                            (rows.0..rows.1).contains(&y),
+                            "{c:?} sub {sb} rows {rows:?}: row {y} drawn"
+                        );
+                        for x in l.q.max(0)..r.q.min(W) {
+                            got[y as usize][x as usize] = true;
+                        }
+                        l.step();
+                        r.step();
+                    }
+                }
+            }
+            assert_eq!(got, want, "{c:?} sub {sb} rows {rows:?}");
+            covered += want.iter().flatten().map(|&v| u32::from(v)).sum::<u32>();
+        }
+        // Both set-ups, lower halves with their own edge, and a fair share of pixels (measured:
+        // 4 324 drawn, 3 086 of them in 32 bits, 2 295 with a lower edge, 176 270 pixels).
+        assert!(
+            drawn > 3_500 && near > 2_500 && drawn - near > 1_000 && lower > 1_800,
+            "{drawn} {near} {lower}"
+        );
+        assert!(covered > 150_000, "{covered}");
     }
 
     /// [`Recip::grad`] is [`Recip::scaled`] for every numerator a near triangle's planes
