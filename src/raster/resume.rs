@@ -11,7 +11,7 @@
 
 use super::plane::{Plane, Wrap};
 use super::setup::{setup_tri, Edge};
-use super::walk::{rows_by_edge, Direct, Each, Memory, SpanSink, Spans, ARMV7M};
+use super::walk::{rows_by_edge, Direct, Each, Memory, SpanSink, Spans};
 use super::{RasterCfg, Shade};
 use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Target};
@@ -271,13 +271,14 @@ impl<const N: usize> Walk<N> {
                     let Some(batch) = buf.get_mut(n..n + k) else {
                         break;
                     };
-                    if ARMV7M {
+                    if cfg!(target_arch = "arm") {
                         // One edge at a time, as the whole frame's walk on ARM: in one loop
                         // (below) both edges, read through `self`, and the batch's end did
                         // not fit the M4F's registers, some 27 instructions a row with
                         // spills (measured on the M4F: S1-band8 2 109 743 -> 2 098 060,
-                        // S1-bands 1 986 308 -> 1 974 261). The M0 keeps the loop below
-                        // (not measured this way).
+                        // S1-bands 1 986 308 -> 1 974 261; on the M0 S1-band8 3 023 952 ->
+                        // 3 019 721, S1-band8-nodepth 2 468 596 -> 2 462 006). RV32 keeps the
+                        // loop below, as its whole-frame walk does.
                         rows_by_edge(batch, l, r, width);
                     } else {
                         for b in batch {
