@@ -41,7 +41,14 @@ pub trait FrameVertex: Copy + Default {
     fn pack(v: &CachedVertex) -> Self;
     /// Its subpixel screen position, or `None` if the triangles using it must go through the
     /// whole-frame path (it needs clipping, or does not fit the form).
-    fn corner(&self) -> Option<(i32, i32)>;
+    #[inline(always)]
+    fn corner(&self) -> Option<(i32, i32)> {
+        self.held().then(|| self.xy())
+    }
+    /// Whether the form holds the vertex's screen position (see [`FrameVertex::corner`]).
+    fn held(&self) -> bool;
+    /// The subpixel screen position, meaningful only where [`FrameVertex::held`].
+    fn xy(&self) -> (i32, i32);
     /// Back to the vertex stage's form (what the form does not hold is zero).
     fn unpack(&self) -> CachedVertex;
     /// Sets the vertex stage's attributes of the vertex (its colours, for Gouraud).
@@ -62,8 +69,12 @@ impl FrameVertex for CachedVertex {
         *v
     }
     #[inline(always)]
-    fn corner(&self) -> Option<(i32, i32)> {
-        (self.code & CLIP_PLANES == 0).then_some((self.screen.x, self.screen.y))
+    fn held(&self) -> bool {
+        self.code & CLIP_PLANES == 0
+    }
+    #[inline(always)]
+    fn xy(&self) -> (i32, i32) {
+        (self.screen.x, self.screen.y)
     }
     #[inline(always)]
     fn unpack(&self) -> CachedVertex {
@@ -195,8 +206,12 @@ impl FrameVertex for GouraudVertex {
         }
     }
     #[inline(always)]
-    fn corner(&self) -> Option<(i32, i32)> {
-        (self.z_hi & 1 << 15 == 0).then_some((i32::from(self.x), i32::from(self.y)))
+    fn held(&self) -> bool {
+        self.z_hi & 1 << 15 == 0
+    }
+    #[inline(always)]
+    fn xy(&self) -> (i32, i32) {
+        (i32::from(self.x), i32::from(self.y))
     }
     #[inline(always)]
     fn unpack(&self) -> CachedVertex {
@@ -236,8 +251,12 @@ impl FrameVertex for GouraudVertexNoDepth {
         }
     }
     #[inline(always)]
-    fn corner(&self) -> Option<(i32, i32)> {
-        (self.x != i16::MIN).then_some((i32::from(self.x), i32::from(self.y)))
+    fn held(&self) -> bool {
+        self.x != i16::MIN
+    }
+    #[inline(always)]
+    fn xy(&self) -> (i32, i32) {
+        (i32::from(self.x), i32::from(self.y))
     }
     #[inline(always)]
     fn unpack(&self) -> CachedVertex {
@@ -677,12 +696,14 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
         let (Some(a), Some(b), Some(c)) = (vert(tri[0]), vert(tri[1]), vert(tri[2])) else {
             return None;
         };
-        let (Some(a), Some(b), Some(c)) = (a.corner(), b.corner(), c.corner()) else {
+        // One test for the three (`&`, not `&&`): the positions are read either way.
+        if !(a.held() & b.held() & c.held()) {
             // Clipped (or rejected) by the whole-frame path, in every band.
             stats.clipped += 1;
             stats.rasterized += 1;
             return Some((0, false));
-        };
+        }
+        let (a, b, c) = (a.xy(), b.xy(), c.xy());
         let sign = if rule.narrow {
             area_narrow(a, b, c)
         } else {
