@@ -15,9 +15,11 @@ use super::{RasterCfg, Shade};
 use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Pixel, Target};
 
-/// Rows per batch: S1's triangles span about 18 rows. (32 rows cleared the buffer with a
-/// library call per triangle.)
-const BATCH: usize = 16;
+/// Rows per batch: S1's triangles span about 18 rows, so that with 16 most took two batches,
+/// each with the span writer's call and its loads of the planes (measured, S1 against 16:
+/// M0 -24 k, M4F -29 k, RV32 -19 k instructions; 24 rows and 64 gave the M0 -16 k and -11 k;
+/// the buffer, filled with a run-time value, takes no library call at 32).
+const BATCH: usize = 32;
 
 /// ARMv7-M (the M4F), told from ARMv6-M by its compare-and-swap atomics: its span writers
 /// take another shape (see [`Memory::each`] and Gouraud's `plane_spans`).
