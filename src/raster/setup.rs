@@ -286,13 +286,22 @@ impl Edge {
         }
     }
 
+    /// The carry on the branch that restores the remainder (`step_q + 1` added there,
+    /// `step_q` on the other path), the paths kept apart by an empty asm statement (no
+    /// instruction): without it LLVM merges them into `q + step_q + (r >> 31)`, about two
+    /// instructions a step more on the M0, and unrolls the batch's row loops twice, where
+    /// the asm statement keeps them rolled (measured, S1: M0 2 576 005 -> 2 566 403, M4F
+    /// 1 665 240 -> 1 664 592, RV32 1 860 558 -> 1 829 232 instructions; without the asm
+    /// statement, the same code as before).
     #[inline(always)]
     pub(super) fn step(&mut self) {
-        self.q = self.q.wrapping_add(self.step_q);
         self.r -= self.step_r;
         if self.r < 0 {
             self.r += self.den;
-            self.q = self.q.wrapping_add(1);
+            self.q = self.q.wrapping_add(self.step_q.wrapping_add(1));
+        } else {
+            self.q = self.q.wrapping_add(self.step_q);
+            core::hint::black_box(());
         }
     }
 }
