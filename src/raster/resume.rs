@@ -257,8 +257,7 @@ impl<const N: usize> Walk<N> {
                 let (l, r) = (&mut self.l, &mut self.r);
                 // Rows above the ones drawn: only stepped.
                 while py < end.min(rows.0) {
-                    l.step();
-                    r.step();
+                    step_both(l, r);
                     py += 1;
                 }
                 if n == 0 {
@@ -279,8 +278,7 @@ impl<const N: usize> Walk<N> {
                         } else {
                             0
                         };
-                        l.step();
-                        r.step();
+                        step_both(l, r);
                     }
                     n += k;
                     py += k as i32;
@@ -320,5 +318,21 @@ fn flush<K: SpanSink<N>, const N: usize, const B: usize>(
             z: *z,
             a,
         });
+    }
+}
+
+/// Steps both edges of the band walker: [`super::setup::Edge::step_merged`] on RV32, whose
+/// band loops took more instructions with the carry on the branch (measured, RV32 against
+/// `Edge::step` here: S1-bands 2 107 716 -> 2 084 050, S1-band8 2 230 399 -> 2 209 083,
+/// S1-band8-nodepth 1 771 489 -> 1 749 349); `Edge::step` on ARM, whose band figures this
+/// change of source moved nonetheless (S1-band8: M0 -13 k, M4F +18 k, the 16 KiB +15 k).
+#[inline(always)]
+fn step_both(l: &mut super::setup::Edge, r: &mut super::setup::Edge) {
+    if cfg!(target_arch = "riscv32") {
+        l.step_merged();
+        r.step_merged();
+    } else {
+        l.step();
+        r.step();
     }
 }

@@ -304,6 +304,18 @@ impl Edge {
             core::hint::black_box(());
         }
     }
+
+    /// [`Edge::step`] with the carry merged (`q + step_q + (r >> 31)`): for the band walker on
+    /// RV32, whose loops took more instructions with the carry on the branch.
+    #[inline(always)]
+    pub(super) fn step_merged(&mut self) {
+        self.q = self.q.wrapping_add(self.step_q);
+        self.r -= self.step_r;
+        if self.r < 0 {
+            self.r += self.den;
+            self.q = self.q.wrapping_add(1);
+        }
+    }
 }
 
 /// `dx = a·d + b` with `b` in `[0, d)`, for `d > 0` and `|dx|, d < 2^14`. `SHORTCUT`: where
