@@ -278,7 +278,7 @@ impl<const N: usize> Walk<N> {
                         // S1-bands 1 986 308 -> 1 974 261; on the M0 S1-band8 3 023 952 ->
                         // 3 019 721, S1-band8-nodepth 2 468 596 -> 2 462 006). RV32 keeps the
                         // loop below, as its whole-frame walk does.
-                        rows_by_edge(batch, l, r, width);
+                        rows_by_edge::<true>(batch, l, r, width);
                     } else {
                         for b in batch {
                             let (lo, hi) = (l.q.max(0), r.q.min(width));

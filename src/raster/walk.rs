@@ -138,7 +138,7 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
                     er.step();
                 }
             } else {
-                rows_by_edge(rows, &mut el, &mut er, width);
+                rows_by_edge::<false>(rows, &mut el, &mut er, width);
             }
             n += k;
             y += k as i32;
@@ -170,7 +170,7 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
 /// loop, ARMv6-M kept them in memory: measured, S1 on the M0 0.2 % fewer instructions this
 /// way, on the M4F 0.2 %).
 #[inline(always)]
-pub(super) fn rows_by_edge(
+pub(super) fn rows_by_edge<const MERGED: bool>(
     rows: &mut [u32],
     el: &mut super::setup::Edge,
     er: &mut super::setup::Edge,
@@ -179,7 +179,7 @@ pub(super) fn rows_by_edge(
     for b in rows.iter_mut() {
         // Within `0..2^30`.
         *b = el.q.max(0) as u32;
-        el.step();
+        step::<MERGED>(el);
     }
     for b in rows {
         let (lo, hi) = (*b as i32, er.q.min(width));
@@ -189,7 +189,18 @@ pub(super) fn rows_by_edge(
         } else {
             0
         };
-        er.step();
+        step::<MERGED>(er);
+    }
+}
+
+/// [`Edge::step`](super::setup::Edge::step), or with `MERGED` its merged form
+/// ([`Edge::step_merged`](super::setup::Edge::step_merged)).
+#[inline(always)]
+fn step<const MERGED: bool>(e: &mut super::setup::Edge) {
+    if MERGED {
+        e.step_merged();
+    } else {
+        e.step();
     }
 }
 
