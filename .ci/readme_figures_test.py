@@ -18,10 +18,12 @@ def made_up():
             f = 1_000_000 + 10_000 * i + 1_000 * j
             rows.append(dict(scene=scene, target=t, frame=str(f), clear="60000", vertex="200000",
                              raster=str(f - 260_000), prepare="94000", pixels="32712"))
-    # Known answers, computed here by hand: 16.4 instructions a pixel; 88.7 per covered pixel.
+    # Known answers, computed here by hand: 16.40 raster instructions a pixel (the frame's
+    # 4 000 of vertex stage not counted); 88.7 per covered pixel.
     for r in rows:
         if (r["scene"], r["target"]) == ("fill-Gouraud", "thumbv7em"):
-            r["frame"] = str(60_000 + 16.4 * 57_600).split(".")[0]
+            r["frame"] = str(64_000 + 16.4 * 57_600).split(".")[0]
+            r["raster"] = str(1_640 * 576)
         if (r["scene"], r["target"]) == ("S1", "thumbv6m"):
             r.update(frame="3393314", raster="2902252")
     rows.append(dict(scene="S1-band8-nodepth", target="microbit", frame="3426690", clear="1",
@@ -114,7 +116,7 @@ def self_test(tool):
     cases["a table inside a line"] = (check(squeezed), True)
     # The written figures against answers worked out by hand from the made-up inputs.
     facts = {
-        "spans: (frame - clear) / 57 600 = 16.4": "| 16.4 |" in good,
+        "spans: raster / 57 600 = 16.40": "| 16.40 |" in good,
         "S1 raster per covered pixel: 2 902 252 / 32 712 = 88.7": "| 88.7 |" in good,
         "microbit: 16 384 - 12 444 - 3 744 = 196 bytes left": "?" not in good and
         "figures:microbit-margin -->196<" in good,
