@@ -28,25 +28,12 @@ const MIN_BYTES: usize = 32;
 #[inline]
 pub(super) fn fill<P: Copy>(s: &mut [P], p: P) {
     let p = core::hint::black_box(p);
-    let sz = size_of::<P>();
-    let total = core::mem::size_of_val(s);
-    // Word copies repeat the bytes every 4, so the element size must divide 4. Every pixel
-    // format of the library has 1, 2 or 4 bytes (Gray8, BinaryColor; Rgb565, u16 depth;
-    // Rgb888, stored as u32); any other goes element by element.
-    if !(sz == 1 || sz == 2 || sz == 4) || total < MIN_BYTES {
+    let Some(Plan { head, h, words, t }) =
+        plan(s.as_ptr().addr(), core::mem::size_of_val(s), size_of::<P>())
+    else {
         fill_elements(s, p);
         return;
-    }
-    // Bytes from the start of `s` to its first word boundary (0..=3).
-    let head = s.as_ptr().addr().wrapping_neg() & 3;
-    // The whole words from there (at least 28 / 4 = 7, as total ≥ 32 and head ≤ 3).
-    let words = (total - head) / 4;
-    // Elements written as values before the words: every one with a byte in the first word
-    // (byte offsets below head + 4), which is the pattern the others copy.
-    let h = (head + 4).div_ceil(sz);
-    // The first element with a byte past the last whole word: it and the rest are written as
-    // values after the words.
-    let t = (head + 4 * words) / sz;
+    };
     if let Some(x) = s.get_mut(..h) {
         fill_elements(x, p);
     }
@@ -73,6 +60,47 @@ pub(super) fn fill<P: Copy>(s: &mut [P], p: P) {
     if let Some(x) = s.get_mut(t..) {
         fill_elements(x, p);
     }
+}
+
+/// How [`fill`] splits a slice (all in bytes or elements from its start).
+#[derive(Debug, PartialEq, Eq)]
+struct Plan {
+    /// Bytes to the first word boundary (0..=3).
+    head: usize,
+    /// Elements written as values before the words.
+    h: usize,
+    /// Whole words from `head` on.
+    words: usize,
+    /// The first element written as a value after the words.
+    t: usize,
+}
+
+/// The split of a slice at address `addr` of `total` bytes in elements of `sz` bytes, or
+/// `None` where it goes element by element. Apart from [`fill`] so that a test can hold it to
+/// its definition (`plan_is_the_largest_word_run`): a plan with fewer words than fit, or a
+/// wider head or tail, fills the same values and only costs instructions.
+#[inline(always)]
+fn plan(addr: usize, total: usize, sz: usize) -> Option<Plan> {
+    // Word copies repeat the bytes every 4, so the element size must divide 4. Every pixel
+    // format of the library has 1, 2 or 4 bytes (Gray8, BinaryColor; Rgb565, u16 depth;
+    // Rgb888, stored as u32); any other goes element by element.
+    if !(sz == 1 || sz == 2 || sz == 4) || total < MIN_BYTES {
+        return None;
+    }
+    // Bytes from the start to the first word boundary (0..=3).
+    let head = addr.wrapping_neg() & 3;
+    // The whole words from there (at least 28 / 4 = 7, as total ≥ 32 and head ≤ 3).
+    let words = (total - head) / 4;
+    Some(Plan {
+        head,
+        // Every element with a byte in the first word (byte offsets below head + 4), which
+        // is the pattern the others copy.
+        h: (head + 4).div_ceil(sz),
+        words,
+        // The first element with a byte past the last whole word: it and the rest are
+        // written as values after the words.
+        t: (head + 4 * words) / sz,
+    })
 }
 
 /// Copies the word at `base` to the `n - 1` words after it.
@@ -166,5 +194,55 @@ fn store_words(d: &mut [Word], w: Word) {
 fn fill_elements<P: Copy>(s: &mut [P], p: P) {
     for x in s {
         *x = p;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{plan, Plan, MIN_BYTES};
+
+    /// The plan from its definition, byte by byte: the longest run of aligned whole words
+    /// inside the slice, the elements touching the run's first word or anything before it,
+    /// and those touching anything after the run.
+    fn by_bytes(addr: usize, len: usize, sz: usize) -> Option<Plan> {
+        let total = len * sz;
+        if ![1, 2, 4].contains(&sz) || total < MIN_BYTES {
+            return None;
+        }
+        let head = (0..4).find(|k| (addr + k) % 4 == 0).unwrap();
+        let words = (0..).take_while(|n| head + 4 * (n + 1) <= total).count();
+        let h = (0..len).filter(|i| i * sz < head + 4).count();
+        let t = (0..len)
+            .find(|i| (i + 1) * sz > head + 4 * words)
+            .unwrap_or(len);
+        Some(Plan { head, h, words, t })
+    }
+
+    #[test]
+    fn plan_is_the_largest_word_run() {
+        let mut words = 0;
+        for sz in 1..=8 {
+            for len in 0..=80 {
+                for addr in 1000..1008 {
+                    let got = plan(addr, len * sz, sz);
+                    assert_eq!(
+                        got,
+                        by_bytes(addr, len, sz),
+                        "addr {addr} len {len} sz {sz}"
+                    );
+                    if let Some(p) = got {
+                        // What the proof in `fill` uses: the pattern word written by values
+                        // first, the words inside the slice, the tail from within them.
+                        assert!(p.h * sz >= p.head + 4 && p.h <= p.t && p.t <= len);
+                        assert!(
+                            p.head + 4 * p.words <= len * sz && p.t * sz <= p.head + 4 * p.words
+                        );
+                        words += p.words;
+                    }
+                }
+            }
+        }
+        // The word path is taken (a plan of no words would pass the checks above).
+        assert!(words > 10_000, "{words}");
     }
 }
