@@ -209,7 +209,7 @@ mod tests {
         if ![1, 2, 4].contains(&sz) || total < MIN_BYTES {
             return None;
         }
-        let head = (0..4).find(|k| (addr + k) % 4 == 0).unwrap();
+        let head = (0..4).find(|k| (addr + k).is_multiple_of(4)).unwrap();
         let words = (0..).take_while(|n| head + 4 * (n + 1) <= total).count();
         let h = (0..len).filter(|i| i * sz < head + 4).count();
         let t = (0..len)
