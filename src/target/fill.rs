@@ -6,8 +6,9 @@
 //! stores one halfword per pixel whatever the loop (checked in the disassembly). S1's clear
 //! (240 × 240 RGB565 + 16-bit depth, 230 400 bytes), instructions, before this module
 //! (halfword stores, or 64-byte copies from the stack through `memcpy`) → after (aligned
-//! words; `stm` of four registers on ARM): M0 131 980 → 24 897, M4F 62 565 → 23 944,
-//! RV32 125 002 → 67 608.
+//! words; `stm` of four registers on ARM): M0 131 980 → 24 900, M4F 62 565 → 23 954,
+//! RV32 125 002 → 67 614 (24 897, 23 944 and 67 608 at the commit that made it, before the
+//! split moved to `plan`).
 //!
 //! How, without knowing the layout of `P`: the first elements are written as values, and the
 //! bytes of the first aligned word after them are copied, as a `MaybeUninit<u32>`, to every
