@@ -19,6 +19,7 @@ mod quadratic;
 mod resume;
 mod setup;
 mod span;
+mod span_m0;
 mod walk;
 
 pub(crate) use quadratic::triangle_quadratic;

@@ -792,6 +792,8 @@ struct Batch<'a> {
     c: [i32; 4],
     gx: [i32; 4],
     gy: [i32; 4],
+    /// The steps as the M0's span loop takes them ([`super::span_m0`]).
+    m0: super::span_m0::Steps,
 }
 
 impl<'a> Batch<'a> {
@@ -809,6 +811,7 @@ impl<'a> Batch<'a> {
             c: [z.c, r.c, g.c << gs, b.c],
             gx: [z.gx, r.gx, g.gx << gs, b.gx],
             gy: [z.gy, r.gy, g.gy << gs, b.gy],
+            m0: super::span_m0::Steps::new(z.gx, [d[0], d[1]]),
         }
     }
 
@@ -936,6 +939,13 @@ impl Gouraud {
         let rb = (at(bc, bx, by, x) >> (GOURAUD_FRAC - fb) << 16)
             .wrapping_add(at(rc, rx, ry, x) >> (GOURAUD_FRAC - fr));
         let end = [rb.wrapping_add(d[0].wrapping_mul(k)), at(gc, gx, gy, xl)];
+        if crate::math::ARMV6M {
+            if let Some(words) = P::as_rgb565_words(row) {
+                if super::span_m0::gouraud565(words, zrow, (z, end[0], end[1]), &b.m0) {
+                    return;
+                }
+            }
+        }
         let at = (z, zx, end, d, x0);
         if crate::math::ARMV6M {
             depth_loop::<P, 2, false>(row, zrow, at, px);

@@ -1,6 +1,6 @@
 //! Filling a buffer with one value by aligned 32-bit stores: the frame clear.
 //!
-//! The library's only `unsafe` code (see the crate's guarantees). Why it is needed: on the M0 and
+//! One of the library's three `unsafe` places (see the crate's guarantees). Why it is needed: on the M0 and
 //! RV32 a store of more than one pixel must be word-aligned, and safe code cannot show the
 //! compiler that a `&mut [P]` (alignment 2 for RGB565 and depth) has an aligned middle: it
 //! stores one halfword per pixel whatever the loop (checked in the disassembly). S1's clear

@@ -37,6 +37,16 @@ pub trait Pixel: Copy {
     fn from_rgb565(bits: u32, x: u16, y: u16) -> Self {
         Self::from_levels((bits >> 11) & 0x1F, (bits >> 5) & 0x3F, bits & 0x1F, x, y)
     }
+    /// The pixels `s` as the RGB565 words they are stored as, for a format that is stored so
+    /// and takes no position ([`Pixel::from_rgb565`] of a word is the pixel whose storage
+    /// holds it): Gouraud's depth-tested spans on ARMv6-M then write the words in one loop
+    /// of assembly. `None` (the default) for every other format. A format that returns
+    /// other words than its own only gets other pixels: the slice is safe to hand out.
+    #[inline(always)]
+    fn as_rgb565_words(s: &mut [Self]) -> Option<&mut [u16]> {
+        let _ = s;
+        None
+    }
 }
 
 impl Pixel for Rgb565 {
@@ -48,6 +58,24 @@ impl Pixel for Rgb565 {
     #[inline(always)]
     fn from_rgb565(bits: u32, _: u16, _: u16) -> Self {
         Rgb565::from(RawU16::new(bits as u16))
+    }
+    #[inline(always)]
+    fn as_rgb565_words(s: &mut [Self]) -> Option<&mut [u16]> {
+        const {
+            assert!(core::mem::size_of::<Rgb565>() == 2 && core::mem::align_of::<Rgb565>() == 2);
+        }
+        // SAFETY: `Rgb565` is `pub struct Rgb565(u16)` (embedded-graphics-core 0.4,
+        // `pixelcolor/rgb_color.rs`, `rgb_color!(Rgb565, RawU16, u16, …)`, which stores the
+        // RGB565 word: `from(RawU16::new(w))` holds `w`, `into_storage` returns it). A struct
+        // whose one field is a `u16`, with size 2 (asserted above), has that field at offset
+        // 0 and no other byte, and alignment 2 (asserted): an `Rgb565` and a `u16` have the
+        // same layout, and the valid `Rgb565`s are exactly the `u16`s (the field has no
+        // other invariant; every word is a colour). So `s.len()` of them are `s.len()` valid
+        // `u16`s at the same address, and back: the slice borrows `s` exclusively for its
+        // lifetime, like `s` itself.
+        #[allow(unsafe_code)]
+        let w = unsafe { core::slice::from_raw_parts_mut(s.as_mut_ptr().cast::<u16>(), s.len()) };
+        Some(w)
     }
 }
 

@@ -359,3 +359,37 @@ fn host_helpers_read_the_channels() {
     assert_eq!(rgb888_of(Rgb888::new(1, 2, 3)), [1, 2, 3]);
     assert_eq!(luma_of(Gray8::new(77)), 77);
 }
+
+/// `Rgb565`'s words, as Gouraud's M0 span loop writes them, are its pixels: a word written
+/// through the slice reads back as the colour `from_rgb565` makes of it and as its storage,
+/// for every word, and the slice is the pixels' own (same length, same order, nothing else).
+#[test]
+fn rgb565_words_are_the_pixels() {
+    use embedded_graphics_core::pixelcolor::{IntoStorage, RgbColor};
+    let mut px = [Rgb565::BLACK; 5];
+    let w = Rgb565::as_rgb565_words(&mut px).expect("RGB565 is stored as words");
+    assert_eq!(w.len(), 5);
+    for (i, x) in w.iter_mut().enumerate() {
+        *x = 0x1111 * i as u16;
+    }
+    for (i, p) in px.iter().enumerate() {
+        assert_eq!(p.into_storage(), 0x1111 * i as u16);
+    }
+    let mut one = [Rgb565::BLACK];
+    for word in 0..=u16::MAX {
+        Rgb565::as_rgb565_words(&mut one).expect("words")[0] = word;
+        assert_eq!(
+            one[0],
+            Rgb565::from_rgb565(u32::from(word) | 0xABCD_0000, 7, 9)
+        );
+        assert_eq!(one[0].into_storage(), word);
+        let (r, g, b) = (one[0].r(), one[0].g(), one[0].b());
+        assert_eq!(
+            (u16::from(r) << 11) | (u16::from(g) << 5) | u16::from(b),
+            word
+        );
+    }
+    // Other formats are not words.
+    assert!(Rgb888::as_rgb565_words(&mut [Rgb888::BLACK; 2]).is_none());
+    assert!(Gray8::as_rgb565_words(&mut [Gray8::BLACK; 2]).is_none());
+}
