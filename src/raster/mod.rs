@@ -216,7 +216,7 @@ pub(crate) fn triangle<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::P
             let mut sink = walk::Direct {
                 mem: walk::Memory {
                     color,
-                    cw: usize::from(tw),
+                    cw: tw,
                     c0: i32::from(tr.start),
                     depth: zs,
                     dw: stride,

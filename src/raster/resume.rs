@@ -204,7 +204,7 @@ impl<const N: usize> Walk<N> {
                 let mut sink = Direct {
                     mem: Memory {
                         color,
-                        cw: usize::from(tw),
+                        cw: tw,
                         c0,
                         depth: zs,
                         dw,

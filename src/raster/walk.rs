@@ -216,17 +216,43 @@ fn span_of(s: u32) -> Option<(u16, u16)> {
 pub(crate) struct Memory<'t, P> {
     pub(super) color: &'t mut [P],
     /// The target's width and first row.
-    pub(super) cw: usize,
+    pub(super) cw: u16,
     pub(super) c0: i32,
     /// Without the depth test: empty.
     pub(super) depth: &'t mut [u16],
     /// Its stride: 0 where every row shares one ([`DepthBuffer::shared_row`]), as
     /// [`DepthBuffer::span_mut`] has it.
-    pub(super) dw: usize,
+    pub(super) dw: u16,
     pub(super) d0: i32,
 }
 
 impl<P> Memory<'_, P> {
+    /// The spans' width bound for a batch of `rows` rows whose first starts at `co` pixels
+    /// into the colour buffer and `zo` into the depth buffer: the narrower of the two
+    /// buffers' rows (at most `cw`), if every row of the batch holds that many pixels in both
+    /// (`None` otherwise, and for no row). One test a batch, where slicing tested each span's
+    /// two ranges (some 17 instructions a span on the M0, whose S1 has 8 832 spans of 3.7
+    /// pixels on average).
+    #[inline(always)]
+    fn batch_width<const DEPTH: bool>(&self, rows: usize, co: usize, zo: usize) -> Option<usize> {
+        // 16-bit factors: a product within 32 bits, one instruction (a checked product of
+        // `usize`s is a library call on the M0).
+        let last = u32::from(u16::try_from(rows.checked_sub(1)?).ok()?);
+        let at = |stride: u16| last * u32::from(stride);
+        let mut w = usize::from(self.cw);
+        if DEPTH {
+            // A shared row (stride 0) is the whole buffer; a row of a strided one its stride.
+            let dw = usize::from(self.dw);
+            w = w.min(if dw == 0 { self.depth.len() } else { dw });
+            let end = zo.checked_add(w)?.checked_add(at(self.dw) as usize)?;
+            if end > self.depth.len() {
+                return None;
+            }
+        }
+        let end = co.checked_add(w)?.checked_add(at(self.cw) as usize)?;
+        (end <= self.color.len()).then_some(w)
+    }
+
     /// Calls `f(row, zrow, y, x0)` with the pixels and depths of every span of `s` that has
     /// pixels; `DEPTH`: the depth test is on (else `zrow` is empty). `TAILS`: the slices as
     /// below for a writer whose loop is inline (Gouraud's `plane_spans`); else as on the M4F
@@ -245,7 +271,8 @@ impl<P> Memory<'_, P> {
         ) else {
             return;
         };
-        let (mut co, mut zo) = (rc * self.cw, rd * self.dw);
+        let (cw, dw) = (usize::from(self.cw), usize::from(self.dw));
+        let (mut co, mut zo) = (rc * cw, rd * dw);
         // On the M4F only, whose span writer calls the span out of line: where the writer
         // has the span's loop inline, it then kept less in registers (measured, S1: M4F
         // 1.6 % fewer instructions; M0 3.3 % and RV32 4 % more; the M0 again in session 11:
@@ -269,15 +296,55 @@ impl<P> Memory<'_, P> {
                         f(row, zrow, y, lo);
                     }
                 }
-                co += self.cw;
-                zo += self.dw;
+                co += cw;
+                zo += dw;
+            }
+            return;
+        }
+        // With the depth test only: without it a span's one range took fewer tests than the
+        // batch's (measured, the microbit's S1 in 8-row bands without depth: +0.5 % with).
+        if crate::math::ARMV6M && DEPTH {
+            // The set-up keeps every span within both buffers: a batch that is not (none)
+            // draws nothing.
+            let Some(w) = self.batch_width::<DEPTH>(s.spans.len(), co, zo) else {
+                return;
+            };
+            for (y, &e) in (s.y0..).zip(s.spans) {
+                let (c, z) = (co, zo);
+                co += cw;
+                zo += dw;
+                let (lo, hi) = (e as u16, (e >> 16) as u16);
+                let (l, h) = (usize::from(lo), usize::from(hi).min(w));
+                if l >= h {
+                    continue;
+                }
+                let n = h - l;
+                // SAFETY: `batch_width` returned `w` only if the batch's last row `r − 1` (`r =
+                // s.spans.len()`) holds `co₀ + (r − 1)·cw + w ≤ color.len()` and, with DEPTH,
+                // `zo₀ + (r − 1)·dw + w ≤ depth.len()`, computed without overflow. This is row
+                // `j < r`: `c = co₀ + j·cw` and `z = zo₀ + j·dw` are at most those, and `l < h
+                // ≤ w`: `c + l + n = c + h ≤ color.len()` and `z + h ≤ depth.len()`, so both
+                // ranges lie within their slices. Each slice is an exclusive borrow of its
+                // buffer (two distinct fields), used only until `f` returns.
+                #[allow(unsafe_code)]
+                let (row, zrow) = unsafe {
+                    (
+                        core::slice::from_raw_parts_mut(self.color.as_mut_ptr().add(c + l), n),
+                        if DEPTH {
+                            core::slice::from_raw_parts_mut(self.depth.as_mut_ptr().add(z + l), n)
+                        } else {
+                            &mut [][..]
+                        },
+                    )
+                };
+                f(row, zrow, y, lo);
             }
             return;
         }
         for (y, &e) in (s.y0..).zip(s.spans) {
             let (c, z) = (co, zo);
-            co += self.cw;
-            zo += self.dw;
+            co += cw;
+            zo += dw;
             let Some((lo, hi)) = span_of(e) else {
                 continue;
             };
@@ -342,8 +409,8 @@ impl<P> Memory<'_, P> {
         zo: usize,
         f: &mut impl FnMut(&mut [P], &mut [u16], i32, u16),
     ) -> bool {
-        let w = self.cw;
-        if w == 0 || (DEPTH && self.dw != w) {
+        let w = usize::from(self.cw);
+        if w == 0 || (DEPTH && usize::from(self.dw) != w) {
             return false;
         }
         let len = s.spans.len() * w;

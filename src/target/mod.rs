@@ -513,7 +513,7 @@ impl<'a> DepthBuffer<'a> {
     /// (0 for [`DepthBuffer::shared_row`], whose rows are its one row; an empty slice for a
     /// buffer without memory).
     #[inline]
-    pub(crate) fn rows_mut(&mut self) -> (&mut [u16], usize) {
+    pub(crate) fn rows_mut(&mut self) -> (&mut [u16], u16) {
         let h = if self.stride == 0 {
             1
         } else {
@@ -521,7 +521,7 @@ impl<'a> DepthBuffer<'a> {
         };
         let n = usize::from(self.width) * usize::from(h);
         let len = self.data.len();
-        (&mut self.data[..n.min(len)], usize::from(self.stride))
+        (&mut self.data[..n.min(len)], self.stride)
     }
 
     /// Values `x0..x1` of row `y`.
