@@ -550,3 +550,83 @@ impl<const N: usize> Stepper<N> for Fixed<N> {
         Some(self.d)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::test_rng::Rng;
+
+    /// `batch_width` grants a width only where every row of the batch holds it in both
+    /// buffers, and grants it wherever they do: checked against the rows' ends one by one in
+    /// 128-bit arithmetic, over strides and offsets to the ends of their ranges (shared depth
+    /// rows among them), so that the unchecked slicing that trusts it stays in bounds.
+    #[test]
+    fn batch_width_is_the_width_every_row_holds() {
+        let mut rng = Rng(0x5be0_cd19_137e_2179);
+        let (mut color, mut depth) = ([0u16; 64], [0u16; 64]);
+        let mut granted = 0;
+        for i in 0..200_000u32 {
+            let pick = |rng: &mut Rng, small: i64, big: i64| {
+                if i % 3 == 0 {
+                    rng.range(0, big)
+                } else {
+                    rng.range(0, small)
+                }
+            };
+            let clen = pick(&mut rng, 65, 65) as usize;
+            let dlen = pick(&mut rng, 65, 65) as usize;
+            let cw = pick(&mut rng, 12, 65_536) as u16;
+            let dw = if i % 4 == 0 {
+                0
+            } else {
+                pick(&mut rng, 12, 65_536) as u16
+            };
+            let rows = pick(&mut rng, 6, 70_000) as usize;
+            let co = pick(&mut rng, 40, i64::from(u32::MAX)) as usize;
+            let zo = if dw == 0 {
+                0
+            } else {
+                pick(&mut rng, 40, i64::from(u32::MAX)) as usize
+            };
+            let m = Memory {
+                color: &mut color[..clen],
+                cw,
+                c0: 0,
+                depth: &mut depth[..dlen],
+                dw,
+                d0: 0,
+            };
+            for depth_test in [false, true] {
+                let got = if depth_test {
+                    m.batch_width::<true>(rows, co, zo)
+                } else {
+                    m.batch_width::<false>(rows, co, zo)
+                };
+                // The widest span every row holds: the colour row, and the depth row (its
+                // whole buffer when shared).
+                let mut w = u128::from(cw);
+                if depth_test {
+                    w = w.min(if dw == 0 {
+                        dlen as u128
+                    } else {
+                        u128::from(dw)
+                    });
+                }
+                let fits = rows > 0
+                    && (0..rows.min(3) as u128).chain([rows as u128 - 1]).all(|j| {
+                        let c_end = co as u128 + j * u128::from(cw) + w;
+                        let z_end = zo as u128 + j * u128::from(dw) + w;
+                        c_end <= clen as u128 && (!depth_test || z_end <= dlen as u128)
+                    });
+                // Beyond 2^16 rows the test declines (no batch has that many).
+                let want = (fits && rows <= 1 << 16).then_some(w as usize);
+                assert_eq!(
+                    got, want,
+                    "rows {rows} co {co} zo {zo} cw {cw} dw {dw} lens {clen} {dlen} depth {depth_test}"
+                );
+                granted += usize::from(got.is_some());
+            }
+        }
+        assert!(granted > 20_000, "{granted}");
+    }
+}
