@@ -55,15 +55,24 @@ impl Plane {
         a: [i32; 3],
         recip: &Recip,
         sub_bits: u32,
+        wide: bool,
     ) -> Wrap {
-        if let (Some(t), Some(da1), Some(da2)) =
-            (&recip.near, a[1].checked_sub(a[0]), a[2].checked_sub(a[0]))
-        {
-            match Plane::new_wrap_near(t, a[0], da1, da2, recip) {
-                Ok(w) => return w,
-                Err(Some(n)) => return Plane::near_corner(t, a[0], n, recip, sub_bits),
-                Err(None) => {}
+        if let Some(t) = &recip.near {
+            if let (Some(da1), Some(da2)) = (a[1].checked_sub(a[0]), a[2].checked_sub(a[0])) {
+                match Plane::new_wrap_near(t, a[0], da1, da2, recip) {
+                    Ok(w) => return w,
+                    Err(Some(n)) => {
+                        return Plane::near_corner(t, a[0], n.0.into(), n.1.into(), recip)
+                    }
+                    Err(None) => {}
+                }
             }
+            return Plane::near_far(t, a, recip);
+        }
+        if !wide {
+            // Not reached: without the wide set-up, every triangle set up is near
+            // ([`super::setup::setup_tri`]). Left out, the 64-bit form is not linked.
+            return Wrap { c: 0, gx: 0, gy: 0 };
         }
         Plane::new_wrap_wide(p, a.map(i64::from), recip, sub_bits)
     }
@@ -119,6 +128,7 @@ impl Plane {
         a: [i32; 3],
         recip: &Recip,
         sub_bits: u32,
+        wide: bool,
     ) -> Wrap {
         if let (Some(t), Some(da1), Some(da2)) =
             (&recip.near, a[1].checked_sub(a[0]), a[2].checked_sub(a[0]))
@@ -128,6 +138,13 @@ impl Plane {
                 Err(Some(n)) => return Plane::corner_inline(t, a[0], n, recip, sub_bits),
                 Err(None) => {}
             }
+        }
+        if let Some(t) = &recip.near {
+            return Plane::near_far(t, a, recip);
+        }
+        if !wide {
+            // As in `new_wrap32`.
+            return Wrap { c: 0, gx: 0, gy: 0 };
         }
         Plane::new_wrap_wide(p, a.map(i64::from), recip, sub_bits)
     }
@@ -150,25 +167,49 @@ impl Plane {
         Err(Some((nx, ny)))
     }
 
-    /// [`Plane::new_wrap32`] of a triangle set up in 32 bits from its gradient numerators.
+    /// [`Plane::new_wrap32`] of a triangle set up in 32 bits from its gradient numerators
+    /// `nx, ny`.
     #[inline(never)]
-    fn near_corner(t: &Near, a0: i32, n: (i32, i32), recip: &Recip, sub_bits: u32) -> Wrap {
+    fn near_corner(t: &Near, a0: i32, nx: i64, ny: i64, recip: &Recip) -> Wrap {
         // Small triangles (`sh ≤ 32`): nearly every numerator still takes the 32-bit
-        // product ([`Near::grad_hi`]), the others the 64-bit one of `round_signed`.
-        let g = |n: i32| match t.grad_hi(n, recip) {
-            Some(g) => i64::from(g),
-            None => recip.grad(n, t),
+        // product ([`Near::grad_hi`]), the others the 64-bit one of `round_signed`; those
+        // beyond i32 ([`Plane::near_far`]'s) the general form, which equals both where they
+        // apply.
+        let g = |n: i64| match i32::try_from(n) {
+            Ok(n) => match t.grad_hi(n, recip) {
+                Some(g) => i64::from(g),
+                None => recip.grad(n, t),
+            },
+            Err(_) => recip.scaled(n, F + u32::from(t.sb)),
         };
         Wrap::at_corner(
             i64::from(a0),
-            g(n.0),
-            g(n.1),
+            g(nx),
+            g(ny),
             i64::from(t.ex),
             i64::from(t.ey),
             t.px,
             t.py,
-            sub_bits,
+            u32::from(t.sb),
         )
+    }
+
+    /// [`Plane::new_wrap32`] of a triangle set up in 32 bits whose value differences or
+    /// gradient numerators do not fit i32 (values some 2^17 apart and more, as depth can
+    /// be): its numerators in 64 bits (below 2^47), for [`Plane::near_corner`]. What
+    /// [`Plane::new_wrap_wide`] computes, from the 32-bit set-up's terms; so the pipelines
+    /// without the wide set-up link no 64-bit plane.
+    #[cold]
+    #[inline(never)]
+    fn near_far(t: &Near, a: [i32; 3], recip: &Recip) -> Wrap {
+        let [dx1, dy1, dx2, dy2] = t.d.map(i64::from);
+        let (da1, da2) = (
+            i64::from(a[1]) - i64::from(a[0]),
+            i64::from(a[2]) - i64::from(a[0]),
+        );
+        let nx = da1 * dy2 - da2 * dy1;
+        let ny = da2 * dx1 - da1 * dx2;
+        Plane::near_corner(t, a[0], nx, ny, recip)
     }
 
     /// [`Plane::near_corner`] inline, from the 64-bit products only: for the band walker's
@@ -531,6 +572,7 @@ mod tests {
                 a.map(|a| a as i32),
                 &recip,
                 sub_bits,
+                true,
             );
             let want = full.wrap();
             assert_eq!(

@@ -106,9 +106,9 @@ pub(crate) fn setup_walk<R: RasterCfg, const N: usize>(
     // 32-bit cases inline: for the band walker, whose set-up frame is where the 16 KiB
     // firmware's stack peaks (the call's frame added 64 bytes to it).
     let (v, sb) = (t.corners(v), cfg.sub_bits());
-    w.z = Plane::new_wrap32_inline(&p, v.map(|v| v.z), &t.recip, sb);
+    w.z = Plane::new_wrap32_inline(&p, v.map(|v| v.z), &t.recip, sb, cfg.wide());
     for (k, a) in w.a.iter_mut().enumerate() {
-        *a = Plane::new_wrap32(&p, v.map(|v| v.attrs[k]), &t.recip, sb);
+        *a = Plane::new_wrap32(&p, v.map(|v| v.attrs[k]), &t.recip, sb, cfg.wide());
     }
     true
 }

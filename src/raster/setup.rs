@@ -804,7 +804,13 @@ pub(super) fn setup_in<R: RasterCfg, const N: usize>(
 ) -> Option<Setup> {
     let mut edges = [None; 3];
     let t = setup_tri(cfg, v, rows, &mut edges)?;
-    let z = Plane::new_wrap32(&t.p, t.corners(v).map(|v| v.z), &t.recip, cfg.sub_bits());
+    let z = Plane::new_wrap32(
+        &t.p,
+        t.corners(v).map(|v| v.z),
+        &t.recip,
+        cfg.sub_bits(),
+        cfg.wide(),
+    );
     Some(Setup::widen(t, &edges, z, width))
 }
 
@@ -1572,8 +1578,8 @@ mod tests {
                     [0; 3].map(|_| i64::from(e[rng.range(0, 5) as usize]))
                 };
                 let (pa, pb) = (
-                    Plane::new_wrap32(&a.p, v.map(|v| v as i32), &a.recip, sb),
-                    Plane::new_wrap32(&b.p, v.map(|v| v as i32), &b.recip, sb),
+                    Plane::new_wrap32(&a.p, v.map(|v| v as i32), &a.recip, sb, false),
+                    Plane::new_wrap32(&b.p, v.map(|v| v as i32), &b.recip, sb, true),
                 );
                 let p64 = a.p.map(|(x, y)| (i64::from(x), i64::from(y)));
                 let full = Plane::new(p64, v, &b.recip, sb).wrap();
@@ -1587,8 +1593,8 @@ mod tests {
                 let v32 = v.map(|v| v as i32);
                 let full = Plane::new(p64, v32.map(i64::from), &b.recip, sb).wrap();
                 for w in [
-                    Plane::new_wrap32(&a.p, v32, &a.recip, sb),
-                    Plane::new_wrap32_inline(&a.p, v32, &a.recip, sb),
+                    Plane::new_wrap32(&a.p, v32, &a.recip, sb, false),
+                    Plane::new_wrap32_inline(&a.p, v32, &a.recip, sb, false),
                 ] {
                     assert_eq!((w.c, w.gx, w.gy), (full.c, full.gx, full.gy), "{v32:?}");
                 }

@@ -86,11 +86,12 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
     let Some(t) = &t else {
         return;
     };
-    let (v, sb) = (t.corners(v), cfg.sub_bits());
+    let (v, sb, wide) = (t.corners(v), cfg.sub_bits(), cfg.wide());
     // In 32 bits: no 64-bit differences to check.
-    let z = Plane::new_wrap32(&t.p, v.map(|v| v.z), &t.recip, sb);
-    let a: [Wrap; N] =
-        core::array::from_fn(|k| Plane::new_wrap32(&t.p, v.map(|v| v.attrs[k]), &t.recip, sb));
+    let z = Plane::new_wrap32(&t.p, v.map(|v| v.z), &t.recip, sb, wide);
+    let a: [Wrap; N] = core::array::from_fn(|k| {
+        Plane::new_wrap32(&t.p, v.map(|v| v.attrs[k]), &t.recip, sb, wide)
+    });
     // Any value would do (every entry is written before it is read); one known only at run
     // time rather than zero, which is a memset, a library call (some 50 instructions per
     // triangle on the M0, 41 on the M4F) where a few stores inline are fewer.
