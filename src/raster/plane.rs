@@ -61,20 +61,31 @@ impl Plane {
             if let (Some(da1), Some(da2)) = (a[1].checked_sub(a[0]), a[2].checked_sub(a[0])) {
                 match Plane::new_wrap_near(t, a[0], da1, da2, recip) {
                     Ok(w) => return w,
-                    Err(Some(n)) => {
-                        return Plane::near_corner(t, a[0], n.0.into(), n.1.into(), recip)
-                    }
+                    Err(Some(n)) => return Plane::corner(t, a[0], n, recip, wide),
                     Err(None) => {}
                 }
             }
-            return Plane::near_far(t, a, recip);
-        }
-        if !wide {
+            if !wide {
+                return Plane::near_far(t, a, recip);
+            }
+        } else if !wide {
             // Not reached: without the wide set-up, every triangle set up is near
             // ([`super::setup::setup_tri`]). Left out, the 64-bit form is not linked.
             return Wrap { c: 0, gx: 0, gy: 0 };
         }
         Plane::new_wrap_wide(p, a.map(i64::from), recip, sub_bits)
+    }
+
+    /// [`Plane::near_corner`] of 32-bit numerators: with the wide set-up linked (which takes
+    /// the planes past i32, [`Plane::new_wrap_wide`]), its 32-bit form; else the one
+    /// [`Plane::near_far`] shares, so that one copy is linked either way.
+    #[inline(always)]
+    fn corner(t: &Near, a0: i32, n: (i32, i32), recip: &Recip, wide: bool) -> Wrap {
+        if wide {
+            Plane::near_corner(t, a0, n.0, n.1, recip)
+        } else {
+            Plane::near_corner(t, a0, i64::from(n.0), i64::from(n.1), recip)
+        }
     }
 
     /// [`Plane::new_wrap32`] in 64-bit arithmetic, for the triangles and values beyond the
@@ -139,12 +150,12 @@ impl Plane {
                 Err(None) => {}
             }
         }
-        if let Some(t) = &recip.near {
-            return Plane::near_far(t, a, recip);
-        }
         if !wide {
             // As in `new_wrap32`.
-            return Wrap { c: 0, gx: 0, gy: 0 };
+            return match &recip.near {
+                Some(t) => Plane::near_far(t, a, recip),
+                None => Wrap { c: 0, gx: 0, gy: 0 },
+            };
         }
         Plane::new_wrap_wide(p, a.map(i64::from), recip, sub_bits)
     }
@@ -168,19 +179,19 @@ impl Plane {
     }
 
     /// [`Plane::new_wrap32`] of a triangle set up in 32 bits from its gradient numerators
-    /// `nx, ny`.
+    /// `nx, ny`: 32-bit ones (`I = i32`), or 64-bit ones, below 2^47 ([`Plane::near_far`]'s,
+    /// `I = i64`). A pipeline links one of the two ([`Plane::corner`]).
     #[inline(never)]
-    fn near_corner(t: &Near, a0: i32, nx: i64, ny: i64, recip: &Recip) -> Wrap {
+    fn near_corner<I: Copy + Into<i64>>(t: &Near, a0: i32, nx: I, ny: I, recip: &Recip) -> Wrap {
         // Small triangles (`sh ≤ 32`): nearly every numerator still takes the 32-bit
         // product ([`Near::grad_hi`]), the others the 64-bit one of `round_signed`; those
-        // beyond i32 ([`Plane::near_far`]'s) the general form, which equals both where they
-        // apply.
-        let g = |n: i64| match i32::try_from(n) {
+        // beyond i32 [`Recip::grad_far`] (none where `I = i32`).
+        let g = |n: I| match i32::try_from(n.into()) {
             Ok(n) => match t.grad_hi(n, recip) {
                 Some(g) => i64::from(g),
                 None => recip.grad(n, t),
             },
-            Err(_) => recip.scaled(n, F + u32::from(t.sb)),
+            Err(_) => recip.grad_far(n.into(), t),
         };
         Wrap::at_corner(
             i64::from(a0),
@@ -196,20 +207,24 @@ impl Plane {
 
     /// [`Plane::new_wrap32`] of a triangle set up in 32 bits whose value differences or
     /// gradient numerators do not fit i32 (values some 2^17 apart and more, as depth can
-    /// be): its numerators in 64 bits (below 2^47), for [`Plane::near_corner`]. What
-    /// [`Plane::new_wrap_wide`] computes, from the 32-bit set-up's terms; so the pipelines
-    /// without the wide set-up link no 64-bit plane.
+    /// be), for the pipelines without the wide set-up (the others take
+    /// [`Plane::new_wrap_wide`]): its numerators in 64 bits (below 2^47), from 32-bit
+    /// products, for [`Plane::near_corner`]. So these pipelines link no 64-bit plane.
     #[cold]
     #[inline(never)]
     fn near_far(t: &Near, a: [i32; 3], recip: &Recip) -> Wrap {
-        let [dx1, dy1, dx2, dy2] = t.d.map(i64::from);
+        let [dx1, dy1, dx2, dy2] = t.d;
         let (da1, da2) = (
             i64::from(a[1]) - i64::from(a[0]),
             i64::from(a[2]) - i64::from(a[0]),
         );
-        let nx = da1 * dy2 - da2 * dy1;
-        let ny = da2 * dx1 - da1 * dx2;
-        Plane::near_corner(t, a[0], nx, ny, recip)
+        Plane::near_corner(
+            t,
+            a[0],
+            cross_wide(da1, dy2, da2, dy1),
+            cross_wide(da2, dx1, da1, dx2),
+            recip,
+        )
     }
 
     /// [`Plane::near_corner`] inline, from the 64-bit products only: for the band walker's
@@ -252,6 +267,16 @@ impl Plane {
         let v = self.c + self.gx_exact * i64::from(px) + self.gy * i64::from(py);
         v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
     }
+}
+
+/// `a·u − b·v` for `|a|, |b| ≤ 2^32` and `|u|, |v| < 2^14`, in 32-bit products (64-bit ones
+/// are calls on the M0): with `a = ah·2^16 + al` (`al` in `[0, 2^16)`, `|ah| ≤ 2^16`),
+/// `ah·u − bh·v` and `al·u − bl·v` are below 2^31 in magnitude.
+#[inline(always)]
+fn cross_wide(a: i64, u: i32, b: i64, v: i32) -> i64 {
+    let (ah, bh) = ((a >> 16) as i32, (b >> 16) as i32);
+    let (al, bl) = ((a & 0xFFFF) as i32, (b & 0xFFFF) as i32);
+    (i64::from(ah * u - bh * v) << 16) + i64::from(al * u - bl * v)
 }
 
 /// A plane's coefficients modulo 2³²: its value at any pixel, `c + gx·px + gy·py` in

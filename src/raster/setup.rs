@@ -660,6 +660,22 @@ impl Recip {
         }
         round_signed(n < 0, n.unsigned_abs(), self.m, u32::from(near.sh))
     }
+
+    /// [`Recip::scaled`]`(n, F + sub_bits)` for the triangle `near` of this reciprocal, and
+    /// `2^31 ≤ |n| < 2^63`, without `scaled` (so the pipelines without the wide set-up do not
+    /// link it): `n` cut to 31 significant bits by `sn ≥ 1`, as there, then rounded by `sh −
+    /// sn` if positive; else `scaled` shifts left a product of two factors of 31 bits
+    /// (`m ≥ 2^30`), at least 2^60, past `G`: the clamp.
+    pub(super) fn grad_far(&self, n: i64, near: &Near) -> i64 {
+        let an = n.unsigned_abs();
+        let sn = bit_length((an >> 31) as u32);
+        let sh = i32::from(near.sh) - sn as i32;
+        if sh > 0 {
+            round_signed(n < 0, (an >> sn) as u32, self.m, sh as u32)
+        } else {
+            signed(n < 0, G as u64)
+        }
+    }
 }
 
 /// `±min(round_shr(a, b, sh), G)`: one copy for [`Recip::scaled`] and [`Recip::grad`], which
@@ -1064,6 +1080,39 @@ mod tests {
             let want = if n < 0 { -v } else { v };
             assert_eq!(i128::from(r.scaled(n, k)), want, "{n} {area} {k}");
         }
+    }
+
+    /// `grad_far` is `scaled` at `F + sub_bits` over the numerators past i32 of the 32-bit
+    /// set-up's triangles (areas below 2^29, every subpixel precision), up to 2^47 and
+    /// beyond, both where it rounds and where `scaled` clamps its left shift.
+    #[test]
+    fn grad_far_is_scaled() {
+        let mut rng = Rng(0x1f83_d9ab_fb41_bd6b);
+        let (mut rounded, mut clamped) = (0u32, 0u32);
+        for i in 0..200_000u32 {
+            let area = (rng.range(1, 1 << 29) >> (i % 29)).max(1);
+            let sb = [4, 1, 2, 3, 6, 8, 15][i as usize % 7];
+            let r = Recip::new(area);
+            if r.e < (F + sb) as i32 + 7 {
+                continue;
+            }
+            let t = Near::new([1, 0, 0, 1], (0, 0), (0, 0), &r, sb);
+            let mag = match i % 4 {
+                0 => 1i64 << rng.range(31, 48),
+                1 => (1 << 31) + rng.range(0, 1 << 20),
+                _ => rng.range(1 << 31, 1 << 47) >> (i % 16),
+            }
+            .max(1 << 31);
+            let n = if i & 1 == 0 { mag } else { -mag };
+            let (got, want) = (r.grad_far(n, &t), r.scaled(n, F + sb));
+            assert_eq!(got, want, "{n} {area} {sb}");
+            if want.unsigned_abs() == G as u64 {
+                clamped += 1;
+            } else {
+                rounded += 1;
+            }
+        }
+        assert!(rounded > 50_000 && clamped > 1_000, "{rounded} {clamped}");
     }
 
     /// `scaled` where it shifts the product left (`e − sn − k ≤ 0`: small areas at the `k` of
