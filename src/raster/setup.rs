@@ -667,11 +667,16 @@ impl Recip {
     /// sn` if positive; else `scaled` shifts left a product of two factors of 31 bits
     /// (`m ≥ 2^30`), at least 2^60, past `G`: the clamp.
     pub(super) fn grad_far(&self, n: i64, near: &Near) -> i64 {
-        let an = n.unsigned_abs();
-        let sn = bit_length((an >> 31) as u32);
-        let sh = i32::from(near.sh) - sn as i32;
+        // One bit a step (16 at most for the numerators below 2^47): no count of leading
+        // zeros and no variable 64-bit shift, each a call on the M0 (with [`bit_length`]
+        // and the shift, 148 bytes there; 64-bit numerators are rare).
+        let (mut a, mut sh) = (n.unsigned_abs(), i32::from(near.sh));
+        while a >> 31 != 0 {
+            a >>= 1;
+            sh -= 1;
+        }
         if sh > 0 {
-            round_signed(n < 0, (an >> sn) as u32, self.m, sh as u32)
+            round_signed(n < 0, a as u32, self.m, sh as u32)
         } else {
             signed(n < 0, G as u64)
         }
