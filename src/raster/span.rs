@@ -949,6 +949,8 @@ impl Gouraud {
     }
 
     /// [`Gouraud::packed_span`] where the depth may be below 0 at an end of the span.
+    /// Through `linear_span`, whose copy of [`Gouraud::gouraud_span`] is linked anyway (for
+    /// [`Gouraud::long_span`]'s runs): with a copy of its own, 388 bytes on the M0, 174 so.
     #[cold]
     #[inline(never)]
     fn clamped_span<P: Pixel>(
@@ -959,7 +961,7 @@ impl Gouraud {
         y: i32,
         x0: u16,
     ) {
-        self.gouraud_span::<P, true>(row, zrow, &exact_span(planes, y, x0));
+        Shade::<3, P>::linear_span::<true>(self, row, zrow, &exact_span(planes, y, x0));
     }
 
     /// A span from its exact values (`sp`), packed; longer than [`PACK_RUN`] pixels, in runs
