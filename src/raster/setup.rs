@@ -1475,6 +1475,72 @@ mod tests {
         }
     }
 
+    /// A pipeline without the wide set-up ([`RasterCfg::wide`] false).
+    #[derive(Clone, Copy)]
+    struct NarrowCfg(u32);
+
+    impl RasterCfg for NarrowCfg {
+        fn sub_bits(&self) -> u32 {
+            self.0
+        }
+        fn depth_test(&self) -> bool {
+            true
+        }
+        fn perspective(&self) -> Option<u32> {
+            None
+        }
+        fn wide(&self) -> bool {
+            false
+        }
+    }
+
+    /// Without the wide set-up, every triangle set up is near (the one case that
+    /// `Plane::new_wrap32` leaves out with `wide` false), corners beyond the 32-bit domain
+    /// draw nothing, and the planes (depth's range and values past i32 apart among them)
+    /// are the general plane's low words.
+    #[test]
+    fn narrow_setups_are_near() {
+        let mut rng = Rng(0x3c6e_f372_fe94_f82b);
+        let (mut near, mut refused) = (0u32, 0u32);
+        for i in 0..100_000u32 {
+            let sb = 1 + i % 15;
+            let reach = [1i64 << 13, 1 << 14, 1 << 18][i as usize % 3];
+            let c = [0; 3].map(|_| {
+                (
+                    rng.range(-reach, reach) as i32,
+                    rng.range(-reach, reach) as i32,
+                )
+            });
+            let sv = c.map(|(x, y)| ScreenVertex::<0> {
+                x,
+                y,
+                ..Default::default()
+            });
+            let mut ed = [None; 3];
+            let Some(t) = setup_tri(&NarrowCfg(sb), [&sv[0], &sv[1], &sv[2]], (0, 240), &mut ed)
+            else {
+                let inside = c.iter().all(|&(x, y)| {
+                    (-(1 << 13)..1 << 13).contains(&x) && (-(1 << 13)..1 << 13).contains(&y)
+                });
+                refused += u32::from(!inside);
+                continue;
+            };
+            assert!(t.recip.near.is_some(), "{c:?} sub {sb}");
+            near += 1;
+            let arange = [1i64 << 22, 1 << 31][i as usize / 3 % 2];
+            let v = [0; 3].map(|_| rng.range(-arange, arange) as i32);
+            let p64 = t.p.map(|(x, y)| (i64::from(x), i64::from(y)));
+            let full = Plane::new(p64, v.map(i64::from), &t.recip, sb).wrap();
+            for w in [
+                Plane::new_wrap32(&t.p, v, &t.recip, sb, false),
+                Plane::new_wrap32_inline(&t.p, v, &t.recip, sb, false),
+            ] {
+                assert_eq!((w.c, w.gx, w.gy), (full.c, full.gx, full.gy), "{c:?} {v:?}");
+            }
+        }
+        assert!(near > 20_000 && refused > 20_000, "{near} {refused}");
+    }
+
     type EdgeKey = Option<(i32, i32, i32, i32, i32)>;
 
     fn key(e: &Option<Edge>) -> EdgeKey {
