@@ -61,7 +61,7 @@ impl Plane {
             if let (Some(da1), Some(da2)) = (a[1].checked_sub(a[0]), a[2].checked_sub(a[0])) {
                 match Plane::new_wrap_near(t, a[0], da1, da2, recip) {
                     Ok(w) => return w,
-                    Err(Some(n)) => return Plane::corner(t, a[0], n, recip, wide),
+                    Err(Some(n)) => return Plane::near_corner(t, a[0], n, None, recip),
                     Err(None) => {}
                 }
             }
@@ -74,18 +74,6 @@ impl Plane {
             return Wrap { c: 0, gx: 0, gy: 0 };
         }
         Plane::new_wrap_wide(p, a.map(i64::from), recip, sub_bits)
-    }
-
-    /// [`Plane::near_corner`] of 32-bit numerators: with the wide set-up linked (which takes
-    /// the planes past i32, [`Plane::new_wrap_wide`]), its 32-bit form; else the one
-    /// [`Plane::near_far`] shares, so that one copy is linked either way.
-    #[inline(always)]
-    fn corner(t: &Near, a0: i32, n: (i32, i32), recip: &Recip, wide: bool) -> Wrap {
-        if wide {
-            Plane::near_corner(t, a0, n.0, n.1, recip)
-        } else {
-            Plane::near_corner(t, a0, i64::from(n.0), i64::from(n.1), recip)
-        }
     }
 
     /// [`Plane::new_wrap32`] in 64-bit arithmetic, for the triangles and values beyond the
@@ -179,24 +167,34 @@ impl Plane {
     }
 
     /// [`Plane::new_wrap32`] of a triangle set up in 32 bits from its gradient numerators
-    /// `nx, ny`: 32-bit ones (`I = i32`), or 64-bit ones, below 2^47 ([`Plane::near_far`]'s,
-    /// `I = i64`). A pipeline links one of the two ([`Plane::corner`]).
+    /// `n`, or from `far`, 64-bit ones below 2^47 ([`Plane::near_far`]'s). By reference and
+    /// apart, rather than `n` in 64 bits: the 32-bit ones, nearly all, are passed as before
+    /// (in 64 bits, the 16 KiB firmware's banded S1 took 0.5 % more instructions), and where
+    /// no caller passes `far` (with the wide set-up, which takes those planes) its path is
+    /// not linked.
     #[inline(never)]
-    fn near_corner<I: Copy + Into<i64>>(t: &Near, a0: i32, nx: I, ny: I, recip: &Recip) -> Wrap {
+    fn near_corner(
+        t: &Near,
+        a0: i32,
+        n: (i32, i32),
+        far: Option<&(i64, i64)>,
+        recip: &Recip,
+    ) -> Wrap {
         // Small triangles (`sh ≤ 32`): nearly every numerator still takes the 32-bit
-        // product ([`Near::grad_hi`]), the others the 64-bit one of `round_signed`; those
-        // beyond i32 [`Recip::grad_far`] (none where `I = i32`).
-        let g = |n: I| match i32::try_from(n.into()) {
-            Ok(n) => match t.grad_hi(n, recip) {
-                Some(g) => i64::from(g),
-                None => recip.grad(n, t),
-            },
-            Err(_) => recip.grad_far(n.into(), t),
+        // product ([`Near::grad_hi`]), the others the 64-bit one of `round_signed`.
+        let g = |n: i32| match t.grad_hi(n, recip) {
+            Some(g) => i64::from(g),
+            None => recip.grad(n, t),
+        };
+        let (gx, gy) = match far {
+            // `grad_far` is `scaled`, which both of those equal where they apply.
+            Some(&(nx, ny)) => (recip.grad_far(nx, t), recip.grad_far(ny, t)),
+            None => (g(n.0), g(n.1)),
         };
         Wrap::at_corner(
             i64::from(a0),
-            g(nx),
-            g(ny),
+            gx,
+            gy,
             i64::from(t.ex),
             i64::from(t.ey),
             t.px,
@@ -218,13 +216,11 @@ impl Plane {
             i64::from(a[1]) - i64::from(a[0]),
             i64::from(a[2]) - i64::from(a[0]),
         );
-        Plane::near_corner(
-            t,
-            a[0],
+        let n = (
             cross_wide(da1, dy2, da2, dy1),
             cross_wide(da2, dx1, da1, dx2),
-            recip,
-        )
+        );
+        Plane::near_corner(t, a[0], (0, 0), Some(&n), recip)
     }
 
     /// [`Plane::near_corner`] inline, from the 64-bit products only: for the band walker's

@@ -662,10 +662,12 @@ impl Recip {
     }
 
     /// [`Recip::scaled`]`(n, F + sub_bits)` for the triangle `near` of this reciprocal, and
-    /// `2^31 ≤ |n| < 2^63`, without `scaled` (so the pipelines without the wide set-up do not
-    /// link it): `n` cut to 31 significant bits by `sn ≥ 1`, as there, then rounded by `sh −
-    /// sn` if positive; else `scaled` shifts left a product of two factors of 31 bits
-    /// (`m ≥ 2^30`), at least 2^60, past `G`: the clamp.
+    /// any `n`, without `scaled` (so the pipelines without the wide set-up do not link it):
+    /// `n` cut to 31 significant bits by `sn` as there, then rounded by `sh − sn` if positive
+    /// (for `|n| < 2^31`, [`Recip::grad`]); else `scaled` shifts left a product of two
+    /// factors of 31 bits (`m ≥ 2^30`), at least 2^60, past `G`: the clamp. Out of line: one
+    /// copy for both gradients.
+    #[inline(never)]
     pub(super) fn grad_far(&self, n: i64, near: &Near) -> i64 {
         // One bit a step (16 at most for the numerators below 2^47): no count of leading
         // zeros and no variable 64-bit shift, each a call on the M0 (with [`bit_length`]
@@ -1087,9 +1089,9 @@ mod tests {
         }
     }
 
-    /// `grad_far` is `scaled` at `F + sub_bits` over the numerators past i32 of the 32-bit
-    /// set-up's triangles (areas below 2^29, every subpixel precision), up to 2^47 and
-    /// beyond, both where it rounds and where `scaled` clamps its left shift.
+    /// `grad_far` is `scaled` at `F + sub_bits` over the numerators of the 32-bit set-up's
+    /// triangles (areas below 2^29, every subpixel precision): within i32, past it up to 2^47
+    /// and beyond, both where it rounds and where `scaled` clamps its left shift.
     #[test]
     fn grad_far_is_scaled() {
         let mut rng = Rng(0x1f83_d9ab_fb41_bd6b);
@@ -1102,12 +1104,14 @@ mod tests {
                 continue;
             }
             let t = Near::new([1, 0, 0, 1], (0, 0), (0, 0), &r, sb);
-            let mag = match i % 4 {
+            let mag = match i % 5 {
                 0 => 1i64 << rng.range(31, 48),
                 1 => (1 << 31) + rng.range(0, 1 << 20),
-                _ => rng.range(1 << 31, 1 << 47) >> (i % 16),
-            }
-            .max(1 << 31);
+                // Within i32 (`grad`'s and `grad_hi`'s), and the extremes of i64.
+                2 => rng.range(0, 1 << 31) >> (i % 31),
+                3 if i % 7 == 0 => [i64::MAX, 1 << 62, 0][i as usize % 3],
+                _ => (rng.range(1 << 31, 1 << 47) >> (i % 16)).max(1 << 31),
+            };
             let n = if i & 1 == 0 { mag } else { -mag };
             let (got, want) = (r.grad_far(n, &t), r.scaled(n, F + sb));
             assert_eq!(got, want, "{n} {area} {sb}");
