@@ -49,6 +49,10 @@ impl Plane {
     /// As every caller has them: no 64-bit differences to check (on the M0, they took both
     /// registers and stack). The corners by reference: by value, each plane's set-up copied
     /// them ahead of the test that skips their use (24 instructions a plane on the M4F).
+    ///
+    /// `wide`: the pipeline has the wide set-up ([`super::RasterCfg::wide`]), which takes the
+    /// planes past the 32-bit bounds in 64-bit arithmetic; without it, those of its (near)
+    /// triangles take [`Plane::near_far`], and no 64-bit plane is linked.
     #[inline(always)]
     pub(super) fn new_wrap32(
         p: &[(i32, i32); 3],
