@@ -49,21 +49,33 @@ impl Plane {
     /// As every caller has them: no 64-bit differences to check (on the M0, they took both
     /// registers and stack). The corners by reference: by value, each plane's set-up copied
     /// them ahead of the test that skips their use (24 instructions a plane on the M4F).
+    ///
+    /// `wide`: the pipeline has the wide set-up ([`super::RasterCfg::wide`]), which takes the
+    /// planes past the 32-bit bounds in 64-bit arithmetic; without it, those of its (near)
+    /// triangles take [`Plane::near_far`], and no 64-bit plane is linked.
     #[inline(always)]
     pub(super) fn new_wrap32(
         p: &[(i32, i32); 3],
         a: [i32; 3],
         recip: &Recip,
         sub_bits: u32,
+        wide: bool,
     ) -> Wrap {
-        if let (Some(t), Some(da1), Some(da2)) =
-            (&recip.near, a[1].checked_sub(a[0]), a[2].checked_sub(a[0]))
-        {
-            match Plane::new_wrap_near(t, a[0], da1, da2, recip) {
-                Ok(w) => return w,
-                Err(Some(n)) => return Plane::near_corner(t, a[0], n, recip, sub_bits),
-                Err(None) => {}
+        if let Some(t) = &recip.near {
+            if let (Some(da1), Some(da2)) = (a[1].checked_sub(a[0]), a[2].checked_sub(a[0])) {
+                match Plane::new_wrap_near(t, a[0], da1, da2, recip) {
+                    Ok(w) => return w,
+                    Err(Some(n)) => return Plane::near_corner(t, a[0], n, None, recip),
+                    Err(None) => {}
+                }
             }
+            if !wide {
+                return Plane::near_far(t, a, recip);
+            }
+        } else if !wide {
+            // Not reached: without the wide set-up, every triangle set up is near
+            // ([`super::setup::setup_tri`]). Left out, the 64-bit form is not linked.
+            return Wrap { c: 0, gx: 0, gy: 0 };
         }
         Plane::new_wrap_wide(p, a.map(i64::from), recip, sub_bits)
     }
@@ -119,6 +131,7 @@ impl Plane {
         a: [i32; 3],
         recip: &Recip,
         sub_bits: u32,
+        wide: bool,
     ) -> Wrap {
         if let (Some(t), Some(da1), Some(da2)) =
             (&recip.near, a[1].checked_sub(a[0]), a[2].checked_sub(a[0]))
@@ -128,6 +141,13 @@ impl Plane {
                 Err(Some(n)) => return Plane::corner_inline(t, a[0], n, recip, sub_bits),
                 Err(None) => {}
             }
+        }
+        if !wide {
+            // As in `new_wrap32`.
+            return match &recip.near {
+                Some(t) => Plane::near_far(t, a, recip),
+                None => Wrap { c: 0, gx: 0, gy: 0 },
+            };
         }
         Plane::new_wrap_wide(p, a.map(i64::from), recip, sub_bits)
     }
@@ -150,25 +170,61 @@ impl Plane {
         Err(Some((nx, ny)))
     }
 
-    /// [`Plane::new_wrap32`] of a triangle set up in 32 bits from its gradient numerators.
+    /// [`Plane::new_wrap32`] of a triangle set up in 32 bits from its gradient numerators
+    /// `n`, or from `far`, 64-bit ones below 2^47 ([`Plane::near_far`]'s). By reference and
+    /// apart, rather than `n` in 64 bits: the 32-bit ones, nearly all, are passed as before
+    /// (in 64 bits, the 16 KiB firmware's banded S1 took 0.5 % more instructions), and where
+    /// no caller passes `far` (with the wide set-up, which takes those planes) its path is
+    /// not linked.
     #[inline(never)]
-    fn near_corner(t: &Near, a0: i32, n: (i32, i32), recip: &Recip, sub_bits: u32) -> Wrap {
+    fn near_corner(
+        t: &Near,
+        a0: i32,
+        n: (i32, i32),
+        far: Option<&(i64, i64)>,
+        recip: &Recip,
+    ) -> Wrap {
         // Small triangles (`sh ≤ 32`): nearly every numerator still takes the 32-bit
         // product ([`Near::grad_hi`]), the others the 64-bit one of `round_signed`.
         let g = |n: i32| match t.grad_hi(n, recip) {
             Some(g) => i64::from(g),
             None => recip.grad(n, t),
         };
+        let (gx, gy) = match far {
+            // `grad_far` is `scaled`, which both of those equal where they apply.
+            Some(&(nx, ny)) => (recip.grad_far(nx, t), recip.grad_far(ny, t)),
+            None => (g(n.0), g(n.1)),
+        };
         Wrap::at_corner(
             i64::from(a0),
-            g(n.0),
-            g(n.1),
+            gx,
+            gy,
             i64::from(t.ex),
             i64::from(t.ey),
             t.px,
             t.py,
-            sub_bits,
+            u32::from(t.sb),
         )
+    }
+
+    /// [`Plane::new_wrap32`] of a triangle set up in 32 bits whose value differences or
+    /// gradient numerators do not fit i32 (values some 2^17 apart and more, as depth can
+    /// be), for the pipelines without the wide set-up (the others take
+    /// [`Plane::new_wrap_wide`]): its numerators in 64 bits (below 2^47), from 32-bit
+    /// products, for [`Plane::near_corner`]. So these pipelines link no 64-bit plane.
+    #[cold]
+    #[inline(never)]
+    fn near_far(t: &Near, a: [i32; 3], recip: &Recip) -> Wrap {
+        let [dx1, dy1, dx2, dy2] = t.d;
+        let (da1, da2) = (
+            i64::from(a[1]) - i64::from(a[0]),
+            i64::from(a[2]) - i64::from(a[0]),
+        );
+        let n = (
+            cross_wide(da1, dy2, da2, dy1),
+            cross_wide(da2, dx1, da1, dx2),
+        );
+        Plane::near_corner(t, a[0], (0, 0), Some(&n), recip)
     }
 
     /// [`Plane::near_corner`] inline, from the 64-bit products only: for the band walker's
@@ -211,6 +267,16 @@ impl Plane {
         let v = self.c + self.gx_exact * i64::from(px) + self.gy * i64::from(py);
         v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
     }
+}
+
+/// `a·u − b·v` for `|a|, |b| ≤ 2^32` and `|u|, |v| < 2^14`, in 32-bit products (64-bit ones
+/// are calls on the M0): with `a = ah·2^16 + al` (`al` in `[0, 2^16)`, `|ah| ≤ 2^16`),
+/// `ah·u − bh·v` and `al·u − bl·v` are below 2^31 in magnitude.
+#[inline(always)]
+fn cross_wide(a: i64, u: i32, b: i64, v: i32) -> i64 {
+    let (ah, bh) = ((a >> 16) as i32, (b >> 16) as i32);
+    let (al, bl) = ((a & 0xFFFF) as i32, (b & 0xFFFF) as i32);
+    (i64::from(ah * u - bh * v) << 16) + i64::from(al * u - bl * v)
 }
 
 /// A plane's coefficients modulo 2³²: its value at any pixel, `c + gx·px + gy·py` in
@@ -531,6 +597,7 @@ mod tests {
                 a.map(|a| a as i32),
                 &recip,
                 sub_bits,
+                true,
             );
             let want = full.wrap();
             assert_eq!(

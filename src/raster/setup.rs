@@ -660,6 +660,29 @@ impl Recip {
         }
         round_signed(n < 0, n.unsigned_abs(), self.m, u32::from(near.sh))
     }
+
+    /// [`Recip::scaled`]`(n, F + sub_bits)` for the triangle `near` of this reciprocal, and
+    /// any `n`, without `scaled` (so the pipelines without the wide set-up do not link it):
+    /// `n` cut to 31 significant bits by `sn` as there, then rounded by `sh − sn` if positive
+    /// (for `|n| < 2^31`, [`Recip::grad`]); else `scaled` shifts left a product of two
+    /// factors of 31 bits (`m ≥ 2^30`), at least 2^60, past `G`: the clamp. Out of line: one
+    /// copy for both gradients.
+    #[inline(never)]
+    pub(super) fn grad_far(&self, n: i64, near: &Near) -> i64 {
+        // One bit a step (16 at most for the numerators below 2^47): no count of leading
+        // zeros and no variable 64-bit shift, each a call on the M0 (with [`bit_length`]
+        // and the shift, 148 bytes there; 64-bit numerators are rare).
+        let (mut a, mut sh) = (n.unsigned_abs(), i32::from(near.sh));
+        while a >> 31 != 0 {
+            a >>= 1;
+            sh -= 1;
+        }
+        if sh > 0 {
+            round_signed(n < 0, a as u32, self.m, sh as u32)
+        } else {
+            signed(n < 0, G as u64)
+        }
+    }
 }
 
 /// `±min(round_shr(a, b, sh), G)`: one copy for [`Recip::scaled`] and [`Recip::grad`], which
@@ -804,7 +827,13 @@ pub(super) fn setup_in<R: RasterCfg, const N: usize>(
 ) -> Option<Setup> {
     let mut edges = [None; 3];
     let t = setup_tri(cfg, v, rows, &mut edges)?;
-    let z = Plane::new_wrap32(&t.p, t.corners(v).map(|v| v.z), &t.recip, cfg.sub_bits());
+    let z = Plane::new_wrap32(
+        &t.p,
+        t.corners(v).map(|v| v.z),
+        &t.recip,
+        cfg.sub_bits(),
+        cfg.wide(),
+    );
     Some(Setup::widen(t, &edges, z, width))
 }
 
@@ -1058,6 +1087,41 @@ mod tests {
             let want = if n < 0 { -v } else { v };
             assert_eq!(i128::from(r.scaled(n, k)), want, "{n} {area} {k}");
         }
+    }
+
+    /// `grad_far` is `scaled` at `F + sub_bits` over the numerators of the 32-bit set-up's
+    /// triangles (areas below 2^29, every subpixel precision): within i32, past it up to 2^47
+    /// and beyond, both where it rounds and where `scaled` clamps its left shift.
+    #[test]
+    fn grad_far_is_scaled() {
+        let mut rng = Rng(0x1f83_d9ab_fb41_bd6b);
+        let (mut rounded, mut clamped) = (0u32, 0u32);
+        for i in 0..200_000u32 {
+            let area = (rng.range(1, 1 << 29) >> (i % 29)).max(1);
+            let sb = [4, 1, 2, 3, 6, 8, 15][i as usize % 7];
+            let r = Recip::new(area);
+            if r.e < (F + sb) as i32 + 7 {
+                continue;
+            }
+            let t = Near::new([1, 0, 0, 1], (0, 0), (0, 0), &r, sb);
+            let mag = match i % 5 {
+                0 => 1i64 << rng.range(31, 48),
+                1 => (1 << 31) + rng.range(0, 1 << 20),
+                // Within i32 (`grad`'s and `grad_hi`'s), and the extremes of i64.
+                2 => rng.range(0, 1 << 31) >> (i % 31),
+                3 if i % 7 == 0 => [i64::MAX, 1 << 62, 0][i as usize % 3],
+                _ => (rng.range(1 << 31, 1 << 47) >> (i % 16)).max(1 << 31),
+            };
+            let n = if i & 1 == 0 { mag } else { -mag };
+            let (got, want) = (r.grad_far(n, &t), r.scaled(n, F + sb));
+            assert_eq!(got, want, "{n} {area} {sb}");
+            if want.unsigned_abs() == G as u64 {
+                clamped += 1;
+            } else {
+                rounded += 1;
+            }
+        }
+        assert!(rounded > 50_000 && clamped > 1_000, "{rounded} {clamped}");
     }
 
     /// `scaled` where it shifts the product left (`e − sn − k ≤ 0`: small areas at the `k` of
@@ -1415,6 +1479,72 @@ mod tests {
         }
     }
 
+    /// A pipeline without the wide set-up ([`RasterCfg::wide`] false).
+    #[derive(Clone, Copy)]
+    struct NarrowCfg(u32);
+
+    impl RasterCfg for NarrowCfg {
+        fn sub_bits(&self) -> u32 {
+            self.0
+        }
+        fn depth_test(&self) -> bool {
+            true
+        }
+        fn perspective(&self) -> Option<u32> {
+            None
+        }
+        fn wide(&self) -> bool {
+            false
+        }
+    }
+
+    /// Without the wide set-up, every triangle set up is near (the one case that
+    /// `Plane::new_wrap32` leaves out with `wide` false), corners beyond the 32-bit domain
+    /// draw nothing, and the planes (depth's range and values past i32 apart among them)
+    /// are the general plane's low words.
+    #[test]
+    fn narrow_setups_are_near() {
+        let mut rng = Rng(0x3c6e_f372_fe94_f82b);
+        let (mut near, mut refused) = (0u32, 0u32);
+        for i in 0..100_000u32 {
+            let sb = 1 + i % 15;
+            let reach = [1i64 << 13, 1 << 14, 1 << 18][i as usize % 3];
+            let c = [0; 3].map(|_| {
+                (
+                    rng.range(-reach, reach) as i32,
+                    rng.range(-reach, reach) as i32,
+                )
+            });
+            let sv = c.map(|(x, y)| ScreenVertex::<0> {
+                x,
+                y,
+                ..Default::default()
+            });
+            let mut ed = [None; 3];
+            let Some(t) = setup_tri(&NarrowCfg(sb), [&sv[0], &sv[1], &sv[2]], (0, 240), &mut ed)
+            else {
+                let inside = c.iter().all(|&(x, y)| {
+                    (-(1 << 13)..1 << 13).contains(&x) && (-(1 << 13)..1 << 13).contains(&y)
+                });
+                refused += u32::from(!inside);
+                continue;
+            };
+            assert!(t.recip.near.is_some(), "{c:?} sub {sb}");
+            near += 1;
+            let arange = [1i64 << 22, 1 << 31][i as usize / 3 % 2];
+            let v = [0; 3].map(|_| rng.range(-arange, arange) as i32);
+            let p64 = t.p.map(|(x, y)| (i64::from(x), i64::from(y)));
+            let full = Plane::new(p64, v.map(i64::from), &t.recip, sb).wrap();
+            for w in [
+                Plane::new_wrap32(&t.p, v, &t.recip, sb, false),
+                Plane::new_wrap32_inline(&t.p, v, &t.recip, sb, false),
+            ] {
+                assert_eq!((w.c, w.gx, w.gy), (full.c, full.gx, full.gy), "{c:?} {v:?}");
+            }
+        }
+        assert!(near > 20_000 && refused > 20_000, "{near} {refused}");
+    }
+
     type EdgeKey = Option<(i32, i32, i32, i32, i32)>;
 
     fn key(e: &Option<Edge>) -> EdgeKey {
@@ -1572,8 +1702,8 @@ mod tests {
                     [0; 3].map(|_| i64::from(e[rng.range(0, 5) as usize]))
                 };
                 let (pa, pb) = (
-                    Plane::new_wrap32(&a.p, v.map(|v| v as i32), &a.recip, sb),
-                    Plane::new_wrap32(&b.p, v.map(|v| v as i32), &b.recip, sb),
+                    Plane::new_wrap32(&a.p, v.map(|v| v as i32), &a.recip, sb, false),
+                    Plane::new_wrap32(&b.p, v.map(|v| v as i32), &b.recip, sb, true),
                 );
                 let p64 = a.p.map(|(x, y)| (i64::from(x), i64::from(y)));
                 let full = Plane::new(p64, v, &b.recip, sb).wrap();
@@ -1587,8 +1717,8 @@ mod tests {
                 let v32 = v.map(|v| v as i32);
                 let full = Plane::new(p64, v32.map(i64::from), &b.recip, sb).wrap();
                 for w in [
-                    Plane::new_wrap32(&a.p, v32, &a.recip, sb),
-                    Plane::new_wrap32_inline(&a.p, v32, &a.recip, sb),
+                    Plane::new_wrap32(&a.p, v32, &a.recip, sb, false),
+                    Plane::new_wrap32_inline(&a.p, v32, &a.recip, sb, false),
                 ] {
                     assert_eq!((w.c, w.gx, w.gy), (full.c, full.gx, full.gy), "{v32:?}");
                 }
