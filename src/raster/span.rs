@@ -868,8 +868,7 @@ impl Gouraud {
         let z = at(zc, zx, zy, xl);
         let zs = z.wrapping_sub(zx.wrapping_mul(k));
         if (z | zs) < 0 {
-            // Rare: `long_span`, whose one run is then the span from its exact values.
-            return self.long_span::<P>(row, zrow, &exact_span(b.s, y, x0), n, true);
+            return self.clamped_span::<P>(row, zrow, b.s, y, x0);
         }
         let (fr, fb) = (half_frac(P::SCALE[0]), half_frac(P::SCALE[2]));
         let rb = (at(bc, bx, by, x) >> (GOURAUD_FRAC - fb) << 16)
@@ -934,8 +933,7 @@ impl Gouraud {
         };
         let z = at(zc, zx, zy, xl);
         if (z | z.wrapping_sub(zx.wrapping_mul(k))) < 0 {
-            // Rare: `long_span`, whose one run is then the span from its exact values.
-            return self.long_span::<P>(row, zrow, &exact_span(b.s, y, x0), n, true);
+            return self.clamped_span::<P>(row, zrow, b.s, y, x0);
         }
         let (fr, fb) = (half_frac(P::SCALE[0]), half_frac(P::SCALE[2]));
         let rb = (at(bc, bx, by, x) >> (GOURAUD_FRAC - fb) << 16)
@@ -958,6 +956,24 @@ impl Gouraud {
                 core::hint::black_box(p);
             }
         }
+    }
+
+    /// [`Gouraud::packed_span`] where the depth may be below 0 at an end of the span: through
+    /// `long_span`, whose one run is then the span from its exact values (the same
+    /// `linear_span` call; with a copy of its own, 174 bytes more on the M0). A call of its
+    /// own, with the planes rather than the span's values: built at the call, they cost the
+    /// common span's loop registers (S1 +11 k instructions on the M0, +4 k on the M4F).
+    #[cold]
+    #[inline(never)]
+    fn clamped_span<P: Pixel>(
+        &self,
+        row: &mut [P],
+        zrow: &mut [u16],
+        planes: &Spans<'_, 3>,
+        y: i32,
+        x0: u16,
+    ) {
+        self.long_span::<P>(row, zrow, &exact_span(planes, y, x0), row.len(), true);
     }
 
     /// A span from its exact values (`sp`), packed; longer than [`PACK_RUN`] pixels, in runs
@@ -1005,8 +1021,7 @@ impl Gouraud {
 
     /// A span of `n` pixels, in runs of at most [`PACK_RUN`], each from the exact values at
     /// its first pixel: the spans longer than that, and the short ones whose depth may dip
-    /// below 0 at an end (one run: the span from its exact values, through `linear_span`'s
-    /// clamping loop; out of line in a function of their own, 174 bytes more on the M0). Apart, so that the short spans' path carries
+    /// below 0 at an end ([`Gouraud::clamped_span`]: one run). Apart, so that the short spans' path carries
     /// no state across runs (with the runs' loop inline, the M4F's span took 40 instructions
     /// more to set up). `depth`: the depth test is on; an argument rather than a constant,
     /// so that one function serves both.
