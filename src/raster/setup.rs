@@ -1464,8 +1464,9 @@ mod tests {
         }
     }
 
+    /// Subpixel bits, and whether the wide set-up is there ([`RasterCfg::wide`]).
     #[derive(Clone, Copy)]
-    struct Cfg(u32);
+    struct Cfg(u32, bool);
 
     impl RasterCfg for Cfg {
         fn sub_bits(&self) -> u32 {
@@ -1477,24 +1478,8 @@ mod tests {
         fn perspective(&self) -> Option<u32> {
             None
         }
-    }
-
-    /// A pipeline without the wide set-up ([`RasterCfg::wide`] false).
-    #[derive(Clone, Copy)]
-    struct NarrowCfg(u32);
-
-    impl RasterCfg for NarrowCfg {
-        fn sub_bits(&self) -> u32 {
-            self.0
-        }
-        fn depth_test(&self) -> bool {
-            true
-        }
-        fn perspective(&self) -> Option<u32> {
-            None
-        }
         fn wide(&self) -> bool {
-            false
+            self.1
         }
     }
 
@@ -1521,7 +1506,7 @@ mod tests {
                 ..Default::default()
             });
             let mut ed = [None; 3];
-            let Some(t) = setup_tri(&NarrowCfg(sb), [&sv[0], &sv[1], &sv[2]], (0, 240), &mut ed)
+            let Some(t) = setup_tri(&Cfg(sb, false), [&sv[0], &sv[1], &sv[2]], (0, 240), &mut ed)
             else {
                 let inside = c.iter().all(|&(x, y)| {
                     (-(1 << 13)..1 << 13).contains(&x) && (-(1 << 13)..1 << 13).contains(&y)
@@ -1670,11 +1655,11 @@ mod tests {
             });
             let sv = [&sv[0], &sv[1], &sv[2]];
             let mut ed = [stale; 3];
-            let d = setup_tri(&Cfg(sb), sv, rows, &mut ed).unwrap();
+            let d = setup_tri(&Cfg(sb, true), sv, rows, &mut ed).unwrap();
             assert_eq!(setup_key((&d, &ed)), setup_key((&a, ea)));
             assert_eq!(d.recip.near, a.recip.near);
             // The generic row loop's form: the same, widened.
-            let g = setup_in(&Cfg(sb), sv, rows, 240).unwrap();
+            let g = setup_in(&Cfg(sb, true), sv, rows, 240).unwrap();
             let wide = |v: i32| i64::from(v);
             assert_eq!(g.p, a.p.map(|(x, y)| (wide(x), wide(y))));
             assert_eq!((g.order, g.row_lo, g.width), (a.order(), wide(a.lo), 240));
@@ -1813,7 +1798,7 @@ mod tests {
                 ..Default::default()
             });
             let mut got = [[false; W as usize]; H as usize];
-            if let Some(t) = setup_in(&Cfg(sb), [&sv[0], &sv[1], &sv[2]], rows, W) {
+            if let Some(t) = setup_in(&Cfg(sb, true), [&sv[0], &sv[1], &sv[2]], rows, W) {
                 drawn += 1;
                 near += u32::from(t.recip.near.is_some());
                 lower += u32::from(t.halves[1].2.is_some() || t.halves[1].3.is_some());
