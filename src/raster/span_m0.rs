@@ -82,11 +82,11 @@ fn run(
     // in each for the even offsets from `2·(n − 1)` down to 0 (it stops at the `bpl` once
     // `off` is negative; `off` stays below 2^16, far from overflow): within its slice and
     // 2-aligned, as `ldrh`/`strh` need. It reads `s` (four words, `repr(C)`: the steps at 0,
-    // 4, 8, `off` at 12; `Cell<u32>` has `u32`'s layout) and nothing else. `r6` and `r7`,
-    // which the compiler reserves (base and frame pointer), are pushed first and popped last,
-    // so they hold their values again when the block ends; it uses the stack only for them.
-    // Every other register it changes is an output or a clobber, and the flags are not
-    // declared preserved.
+    // 4, 8, `off` at 12; `Cell<u32>` has `u32`'s layout; 4-aligned, as `ldm` needs) and nothing
+    // else. `r6` and `r7`, which the compiler reserves (base and frame pointer), are pushed
+    // first and popped last, so they hold their values again when the block ends; it uses the
+    // stack only for them. Every other register it changes is an output or a clobber, and the
+    // flags are not declared preserved.
     unsafe {
         core::arch::asm!(
             "push {{r6, r7}}",
