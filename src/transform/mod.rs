@@ -535,6 +535,74 @@ mod tests {
         }
     }
 
+    /// The projections are the OpenGL matrices (gluPerspective, glFrustum, glOrtho), every
+    /// entry to the 16.16 step against the formulas in f64, for arguments where no factor is
+    /// 1 and no sum equals a difference: near planes other than 1, aspects other than 1, windows
+    /// off centre on both axes with neither edge at 0, reversed ones, and a far plane before
+    /// the near one for `ortho` (which allows it). With `n = 1` or `l = 0`, `2n/(r − l)` and
+    /// `2/(n(r − l))`, or `(r + l)` and `(r − l)`, are the same number.
+    #[test]
+    fn projections_are_the_opengl_matrices() {
+        let check = |got: Mat4, want: [[f64; 4]; 4], what: &dyn core::fmt::Debug| {
+            for (i, (row, want)) in got.m.iter().zip(want).enumerate() {
+                for (j, (&e, w)) in row.iter().zip(want).enumerate() {
+                    let g = f64::from(e) / 65536.0;
+                    assert!(
+                        (g - w).abs() <= 1.0 / 65536.0,
+                        "{what:?}: entry {i},{j}: {g} vs {w}"
+                    );
+                }
+            }
+        };
+        for (fovy, aspect, n, f) in [
+            (60.0f32, 0.75f32, 0.5f32, 40.0f32),
+            (90.0, 2.0, 3.0, 7.5),
+            (120.0, 1.25, 0.25, 100.0),
+            (30.0, 0.5, 2.0, 2.5),
+        ] {
+            let [a, n, f] = [aspect, n, f].map(f64::from);
+            let c = 1.0 / (f64::from(fovy).to_radians() / 2.0).tan();
+            let want = [
+                [c / a, 0.0, 0.0, 0.0],
+                [0.0, c, 0.0, 0.0],
+                [0.0, 0.0, (f + n) / (n - f), 2.0 * f * n / (n - f)],
+                [0.0, 0.0, -1.0, 0.0],
+            ];
+            let p = Mat4::perspective(fovy, aspect, n as f32, f as f32);
+            check(p, want, &(fovy, aspect, n, f));
+        }
+        for args in [
+            [-1.0f32, 2.0, -0.5, 0.75, 0.5, 40.0],
+            [-3.0, 1.0, 2.0, 5.0, 2.5, 6.0],
+            [1.5, -0.5, -2.0, -1.0, 4.0, 12.0],
+        ] {
+            let [l, r, b, t, n, f] = args.map(f64::from);
+            let want = [
+                [2.0 * n / (r - l), 0.0, (r + l) / (r - l), 0.0],
+                [0.0, 2.0 * n / (t - b), (t + b) / (t - b), 0.0],
+                [0.0, 0.0, -(f + n) / (f - n), -2.0 * f * n / (f - n)],
+                [0.0, 0.0, -1.0, 0.0],
+            ];
+            let [l, r, b, t, n, f] = args;
+            check(Mat4::frustum(l, r, b, t, n, f), want, &args);
+        }
+        for args in [
+            [-3.0f32, 5.0, 1.0, 4.0, -1.0, 9.0],
+            [2.0, 10.0, -6.0, -1.0, 0.5, 3.0],
+            [0.5, -4.0, 3.0, -2.0, 5.0, -5.0],
+        ] {
+            let [l, r, b, t, n, f] = args.map(f64::from);
+            let want = [
+                [2.0 / (r - l), 0.0, 0.0, -(r + l) / (r - l)],
+                [0.0, 2.0 / (t - b), 0.0, -(t + b) / (t - b)],
+                [0.0, 0.0, -2.0 / (f - n), -(f + n) / (f - n)],
+                [0.0, 0.0, 0.0, 1.0],
+            ];
+            let [l, r, b, t, n, f] = args;
+            check(Mat4::ortho(l, r, b, t, n, f), want, &args);
+        }
+    }
+
     #[test]
     fn sin_cos_accuracy() {
         let mut worst = 0f64;
@@ -571,6 +639,49 @@ mod tests {
         for i in 0..3 {
             assert!((got[i] - want[i]).abs() < 1e-4, "{got:?}");
         }
+    }
+
+    /// `NormalMatrix::transform` is the unit normal of the transformed surface: the direction
+    /// of the inverse transpose (the cofactor matrix, in f64 from the entries) times the
+    /// normal, for rotated non-uniform scales (signs and ratios to 16) and normals of any
+    /// direction, within two Q15 steps (measured: 4.9·10⁻⁵, 1.6 steps).
+    #[test]
+    fn normal_transform_is_the_inverse_transpose_direction() {
+        let mut st = 17u64;
+        let unit = |st: &mut u64| (next(st) % 2001) as f32 / 1000.0 - 1.0;
+        let mut worst = 0f64;
+        for _ in 0..20_000 {
+            let s = [0; 3].map(|_| {
+                let v = 0.25 + 3.75 * (unit(&mut st) + 1.0) / 2.0;
+                if next(&mut st).is_multiple_of(2) {
+                    v
+                } else {
+                    -v
+                }
+            });
+            let axis = [0; 3].map(|_| unit(&mut st));
+            let m = Mat4::rotate(unit(&mut st) * 180.0, axis)
+                .mul(&Mat4::scale(Vec3::from_f32(s[0], s[1], s[2]).unwrap()));
+            let n = [0; 3].map(|_| unit(&mut st) * 2.0);
+            let n = Vec3::from_f32(n[0], n[1], n[2]).unwrap();
+            let got = m.normal_matrix().transform(n);
+            let nb = [got.x, got.y, got.z].map(|c| f64::from(c.to_bits()) / 65536.0);
+            let a = |i: usize, j: usize| f64::from(m.m[i][j]) / 65536.0;
+            let cof = |i: usize, j: usize| {
+                let (i1, i2, j1, j2) = ((i + 1) % 3, (i + 2) % 3, (j + 1) % 3, (j + 2) % 3);
+                a(i1, j1) * a(i2, j2) - a(i1, j2) * a(i2, j1)
+            };
+            let nf = [n.x, n.y, n.z].map(|c| f64::from(c.to_bits()) / 65536.0);
+            let w = [0, 1, 2].map(|i| (0..3).map(|j| cof(i, j) * nf[j]).sum::<f64>());
+            let len = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+            if len < 1e-3 {
+                continue;
+            }
+            for i in 0..3 {
+                worst = worst.max((nb[i] - w[i] / len).abs());
+            }
+        }
+        assert!(worst < 1e-4, "{worst}");
     }
 
     fn next(state: &mut u64) -> u64 {
@@ -629,6 +740,46 @@ mod tests {
             let id = [[1 << 29, 0, 0], [0, 1 << 29, 0], [0, 0, 1 << 29]];
             assert_eq!(n.identity, want == id);
         }
+    }
+
+    /// `is_perspective` holds for exactly the matrices whose shortcut is the general product:
+    /// those where `perspective_clip` gives the general product's clip coordinates (in i128)
+    /// at the origin and at the three unit points, which see every entry it leaves out (a
+    /// nonzero one there changes that row's value at one of them). Matrices are perspective
+    /// projections with entries replaced, a few at a time, by values of any magnitude (0 and
+    /// the pattern's own −1 among them), so that every entry is the only wrong one somewhere.
+    #[test]
+    fn perspective_shape_is_where_its_shortcut_is_exact() {
+        let mut st = 13u64;
+        let base = Mat4::perspective(45.0, 1.3, 0.5, 100.0);
+        let probes = [[0, 0, 0], [ONE16, 0, 0], [0, ONE16, 0], [0, 0, ONE16]];
+        let (mut shaped, mut not) = (0, 0);
+        for t in 0..100_000 {
+            let mut p = base;
+            for _ in 0..1 + t % 3 {
+                let k = (next(&mut st) % 16) as usize;
+                p.m[k / 4][k % 4] = match next(&mut st) % 4 {
+                    0 => 0,
+                    1 => -ONE16,
+                    _ => any(&mut st),
+                };
+            }
+            let exact = probes.iter().all(|&[x, y, z]| {
+                let general = p.m.map(|r| {
+                    let [a, b, c, d] = r.map(i128::from);
+                    let s = a * i128::from(x) + b * i128::from(y) + c * i128::from(z);
+                    ((s + (d << 16) + (1 << 15)) >> 16) as i64
+                });
+                p.perspective_clip(V3::new(x, y, z)) == general
+            });
+            assert_eq!(p.is_perspective(), exact, "{:?}", p.m);
+            if exact {
+                shaped += 1;
+            } else {
+                not += 1;
+            }
+        }
+        assert!(shaped > 10_000 && not > 10_000, "{shaped} {not}");
     }
 
     /// The shortcuts for special matrices give the general products' values.
@@ -723,7 +874,10 @@ mod tests {
     }
 
     /// `clip32_bound` against its definition (the largest `2^k`, k in 1..=30, for which every
-    /// row's bound holds), at random scales and at the ends of 16.16.
+    /// row's bound holds), at random scales and at the ends of 16.16. Translations within
+    /// 2^16 of the ends leave a remainder `r = 2^31 − 1 − |t|` below 2^16 (1 for
+    /// `±(i32::MAX − 1)`), where the search fails at every `k` down to 1 and would fail at 0
+    /// too: it must stop there with 0 (a search that also tried `k = 0` would step to −1).
     #[test]
     fn clip32_bound_is_its_definition() {
         let definition = |p: &Mat4| {
@@ -743,6 +897,9 @@ mod tests {
             i32::MAX,
             i32::MIN,
             i32::MIN + 1,
+            i32::MAX - 1,
+            i32::MIN + 2,
+            i32::MAX - 40_000,
         ];
         let mut p = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
         let mut seen = [0u32; 33];
