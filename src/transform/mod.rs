@@ -874,10 +874,11 @@ mod tests {
     }
 
     /// `clip32_bound` against its definition (the largest `2^k`, k in 1..=30, for which every
-    /// row's bound holds), at random scales and at the ends of 16.16. Translations within
-    /// 2^16 of the ends leave a remainder `r = 2^31 − 1 − |t|` below 2^16 (1 for
-    /// `±(i32::MAX − 1)`), where the search fails at every `k` down to 1 and would fail at 0
-    /// too: it must stop there with 0 (a search that also tried `k = 0` would step to −1).
+    /// row's bound holds), at random scales and at the ends of 16.16. Translations near the
+    /// ends leave a small remainder `r = 2^31 − 1 − |t|` (1 for `±(i32::MAX − 1)`), where
+    /// with large scales the search fails at every `k` down to 1, and for `r ≤ 2^15` would
+    /// fail at 0 too: it must stop there with 0 (a search that also tried `k = 0` would step
+    /// to −1).
     #[test]
     fn clip32_bound_is_its_definition() {
         let definition = |p: &Mat4| {
