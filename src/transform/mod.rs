@@ -603,6 +603,78 @@ mod tests {
         }
     }
 
+    /// `look_at` is gluLookAt, entry by entry to two 16.16 steps against the f64 formula, for
+    /// up vectors off every axis (with `up = (0, 1, 0)` the side vector's `y` is 0, and with
+    /// it the cross products' terms that a wrong sign would change).
+    #[test]
+    fn look_at_is_glu_look_at() {
+        for (eye, center, up) in [
+            ([1.0f32, 2.0, 5.0], [0.0f32, 0.5, 0.0], [0.3f32, 1.0, -0.2]),
+            ([-4.0, 1.5, -2.0], [3.0, -1.0, 0.5], [0.5, -0.7, 1.1]),
+            ([0.25, -3.0, 2.0], [-1.0, 2.0, -2.5], [-1.0, 0.2, 0.4]),
+        ] {
+            let [e, c, u] = [eye, center, up].map(|v| v.map(f64::from));
+            let cross = |a: [f64; 3], b: [f64; 3]| {
+                [
+                    a[1] * b[2] - a[2] * b[1],
+                    a[2] * b[0] - a[0] * b[2],
+                    a[0] * b[1] - a[1] * b[0],
+                ]
+            };
+            let unit = |a: [f64; 3]| {
+                let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+                a.map(|c| c / l)
+            };
+            let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+            let f = unit([c[0] - e[0], c[1] - e[1], c[2] - e[2]]);
+            let s = unit(cross(f, u));
+            let u = cross(s, f);
+            let want = [
+                [s[0], s[1], s[2], -dot(s, e)],
+                [u[0], u[1], u[2], -dot(u, e)],
+                [-f[0], -f[1], -f[2], dot(f, e)],
+                [0.0, 0.0, 0.0, 1.0],
+            ];
+            let got = Mat4::look_at(eye, center, up);
+            for (row, want) in got.m.iter().zip(want) {
+                for (&g, w) in row.iter().zip(want) {
+                    let g = f64::from(g) / 65536.0;
+                    assert!(
+                        (g - w).abs() <= 2.0 / 65536.0,
+                        "{eye:?} {center:?} {up:?}: {g} {w}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// A view direction or side vector too short to normalize in `f32` (its squared length
+    /// underflows to 0, the vector does not) gives zero rows, as a zero one does: the
+    /// rotation's entries stay within ±1 for any arguments, never `1/0` saturated to ±32768.
+    #[test]
+    fn look_at_rows_are_unit_or_zero_for_tiny_vectors() {
+        let one = 1 << 16;
+        for (eye, center, up) in [
+            (
+                [0.0f32, 0.0, 0.0],
+                [1e-30f32, -1e-30, 0.0],
+                [0.0f32, 1.0, 0.0],
+            ),
+            ([0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [1e-30, 1e-30, 0.0]),
+            ([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+        ] {
+            let m = Mat4::look_at(eye, center, up);
+            for row in &m.m[..3] {
+                for &e in &row[..3] {
+                    assert!(
+                        (-one..=one).contains(&e),
+                        "{eye:?} {center:?} {up:?}: {m:?}"
+                    );
+                }
+            }
+        }
+    }
+
     #[test]
     fn sin_cos_accuracy() {
         let mut worst = 0f64;
