@@ -324,18 +324,15 @@ impl<P> Memory<'_, P> {
                 // s.spans.len()`) holds `co₀ + (r − 1)·cw + w ≤ color.len()` and, with DEPTH,
                 // `zo₀ + (r − 1)·dw + w ≤ depth.len()`, computed without overflow. This is row
                 // `j < r`: `c = co₀ + j·cw` and `z = zo₀ + j·dw` are at most those, and `l < h
-                // ≤ w`: `c + l + n = c + h ≤ color.len()` and `z + h ≤ depth.len()`, so both
+                // ≤ w`: `c + l + n = c + h ≤ color.len()` and `z + h ≤ depth.len()` (DEPTH
+                // holds here), so both
                 // ranges lie within their slices. Each slice is an exclusive borrow of its
                 // buffer (two distinct fields), used only until `f` returns.
                 #[allow(unsafe_code)]
                 let (row, zrow) = unsafe {
                     (
                         core::slice::from_raw_parts_mut(self.color.as_mut_ptr().add(c + l), n),
-                        if DEPTH {
-                            core::slice::from_raw_parts_mut(self.depth.as_mut_ptr().add(z + l), n)
-                        } else {
-                            &mut [][..]
-                        },
+                        core::slice::from_raw_parts_mut(self.depth.as_mut_ptr().add(z + l), n),
                     )
                 };
                 f(row, zrow, y, lo);
@@ -353,30 +350,19 @@ impl<P> Memory<'_, P> {
             // Both of one length, which the span writer then knows.
             let n = usize::from(hi - lo);
             let (row, zrow) = if crate::math::ARMV6M {
-                // Each slice as a tail and its head: tests that LLVM keeps as branches on
-                // ARMv6-M, where it turned the ranges' into flags in registers (measured:
-                // S1 4 % fewer instructions on the M0; on RV32 1.5 % more). Both slices'
-                // tests in one condition first, which the slicing then repeats and LLVM
-                // drops: tested slice by slice, the depth slice's became flags again (S1 on
-                // the M0 1 % more instructions). With `checked_add(h)` ends instead, the
-                // pixel loop spilled (8 % more).
-                let (cl, zl) = (c + l, z + l);
-                let (clen, dlen) = (self.color.len(), self.depth.len());
-                if cl > clen || n > clen - cl || DEPTH && (zl > dlen || n > dlen - zl) {
+                // Without the depth test only (depth-tested batches take the path above). The
+                // slice as a tail and its head: tests that LLVM keeps as branches on ARMv6-M,
+                // where it turned the range's into flags in registers (measured with depth:
+                // S1 4 % fewer instructions on the M0; on RV32 1.5 % more; with `checked_add(h)`
+                // ends instead, the pixel loop spilled, 8 % more).
+                let (cl, clen) = (c + l, self.color.len());
+                if cl > clen || n > clen - cl {
                     continue;
                 }
                 let Some(row) = self.color.get_mut(cl..).and_then(|r| r.get_mut(..n)) else {
                     continue;
                 };
-                let zrow = if DEPTH {
-                    let Some(zrow) = self.depth.get_mut(zl..).and_then(|r| r.get_mut(..n)) else {
-                        continue;
-                    };
-                    zrow
-                } else {
-                    &mut [][..]
-                };
-                (row, zrow)
+                (row, &mut [][..])
             } else {
                 let Some(row) = self.color.get_mut(c + l..c + h) else {
                     continue;
