@@ -74,6 +74,32 @@ pub const FILL_POSITIONS: [Vec3; 4] = {
 /// The filling quad's two triangles, counter-clockwise towards the viewer.
 pub const FILL_TRIANGLES: [[u16; 3]; 2] = [[0, 1, 2], [0, 2, 3]];
 
+/// [`Scene::Wide`]'s ramp, in eye space: 8 units wide, rising from y = −0.35 at z = −0.5
+/// (in front of the near plane, which cuts it about a third of the way up the frame) to
+/// y = 3 at z = −9; drawn as [`FILL_TRIANGLES`].
+pub const WIDE_POSITIONS: [Vec3; 4] = {
+    const X: i32 = 4 << 16;
+    const Y0: i32 = -22_938;
+    const Z0: i32 = -32_768;
+    const Y1: i32 = 3 << 16;
+    const Z1: i32 = -9 << 16;
+    [
+        Vec3::from_bits(-X, Y0, Z0),
+        Vec3::from_bits(X, Y0, Z0),
+        Vec3::from_bits(X, Y1, Z1),
+        Vec3::from_bits(-X, Y1, Z1),
+    ]
+};
+
+/// The ramp's normals: each corner's a little off the ramp's (so that the colour varies
+/// along every span), of unit length to within 10⁻⁵.
+pub const WIDE_NORMALS: [Vec3; 4] = [
+    Vec3::from_bits(-19_443, 58_330, 22_684),
+    Vec3::from_bits(19_443, 58_330, 22_684),
+    Vec3::from_bits(13_149, 52_597, 36_818),
+    Vec3::from_bits(-13_149, 52_597, 36_818),
+];
+
 /// The benchmark's spheres in S1's layout (`ref/S1.md`), baked by `ref/bake_s1.py` from the
 /// definition's own generator (`ref/s1_mesh.py`) so that the firmware reads them from flash:
 /// [`spheres::S1_POSITIONS`] and [`spheres::S1_TRIANGLES`] are S1 (the host tests compare them
@@ -176,6 +202,11 @@ pub enum Scene {
     /// The Stanford bunny (baked: 2 129 vertices, 3 674 triangles), Gouraud, a directional key
     /// light and an attenuated point light, two-sided classical lighting (variants only).
     Bunny,
+    /// A ramp ([`WIDE_POSITIONS`]), Gouraud, in a 320 × 180 frame (as many pixels as S1's),
+    /// cut by the near plane (variants only): spans of more than 256 pixels, which the span
+    /// writers draw in runs, and depths down to 0 where the near plane cuts, the two cases the
+    /// M0's batch loop leaves to the compiled spans.
+    Wide,
 }
 
 impl Scene {
@@ -210,6 +241,7 @@ impl Scene {
             Scene::S4 => "S4",
             Scene::Teapot => "teapot",
             Scene::Bunny => "bunny",
+            Scene::Wide => "wide",
         }
     }
 
@@ -223,11 +255,21 @@ impl Scene {
             | Scene::Coarse
             | Scene::CoarseBand4
             | Scene::FillGouraud
-            | Scene::Bunny => Shading::Gouraud,
+            | Scene::Bunny
+            | Scene::Wide => Shading::Gouraud,
             Scene::FillFlat => Shading::Flat,
             Scene::FillPhong | Scene::S4 | Scene::Teapot => Shading::Phong,
             Scene::S2 => Shading::Phong,
             Scene::S3 => Shading::Flat,
+        }
+    }
+
+    /// The frame's width and height: [`WIDTH`] × [`HEIGHT`], but for [`Scene::Wide`]
+    /// (whose 320 × 180 pixels fill the same buffers).
+    pub const fn size(self) -> (u16, u16) {
+        match self {
+            Scene::Wide => (320, 180),
+            _ => (WIDTH, HEIGHT),
         }
     }
 
@@ -403,7 +445,7 @@ const fn variant(name: &'static str, scene: Scene, config: Config) -> Variant {
 /// as the controls its other variants compare with: the variants binary holds five
 /// instantiations of the library, so the compiler inlines differently there and its counts
 /// for the same frame differ slightly from the normative binary's.
-pub const VARIANTS: [Variant; 47] = [
+pub const VARIANTS: [Variant; 48] = [
     variant("S1-K16", Scene::S1, Config::k(16)),
     variant("S1-K32", Scene::S1, Config::k(32)),
     variant("S1-K64", Scene::S1, Config::k(64)),
@@ -443,6 +485,7 @@ pub const VARIANTS: [Variant; 47] = [
     variant("S4", Scene::S4, Config::DEFAULT),
     variant("teapot", Scene::Teapot, Config::DEFAULT),
     variant("bunny", Scene::Bunny, Config::DEFAULT),
+    variant("wide", Scene::Wide, Config::DEFAULT),
     variant(
         "S1-spec0-general",
         Scene::S1,
@@ -1084,6 +1127,13 @@ fn staging(scene: Scene) -> Staging<'static> {
             model: LightModel::opengl(),
             cull: Cull::None,
         },
+        Scene::Wide => Staging {
+            positions: &WIDE_POSITIONS,
+            normals: &WIDE_NORMALS,
+            triangles: &FILL_TRIANGLES,
+            modelview: Mat4::IDENTITY,
+            ..sphere
+        },
         Scene::Bunny => Staging {
             positions: &meshes::BUNNY_POSITIONS,
             normals: &meshes::BUNNY_NORMALS,
@@ -1142,6 +1192,7 @@ fn frame<C: Clock, const K: usize>(
         return Err(BenchError::Buffer);
     }
     let st = staging(scene);
+    let (width, height) = scene.size();
     let overhead = {
         let a = clock.now();
         let b = clock.now();
@@ -1169,12 +1220,12 @@ fn frame<C: Clock, const K: usize>(
     let lighting = lighting.map_err(|_| BenchError::Lighting)?;
 
     let t0 = clock.now();
-    let r = Renderer::new(&lighting, WIDTH, HEIGHT).and_then(|mut r| {
+    let r = Renderer::new(&lighting, width, height).and_then(|mut r| {
         r.set_modelview(st.modelview);
         r.projection = Mat4::perspective(45.0, 1.0, 1.0, 10.0);
         r.shading = scene.shading();
         r.cull = st.cull;
-        r.set_viewport(WIDTH, HEIGHT, u32::from(config.subpixel_bits))?;
+        r.set_viewport(width, height, u32::from(config.subpixel_bits))?;
         r.interpolation = config.interpolation;
         r.phong = config.phong;
         r.depth_test = config.skip != Skip::NoDepth;
@@ -1185,7 +1236,7 @@ fn frame<C: Clock, const K: usize>(
     let r = r.map_err(|_| BenchError::Renderer)?;
 
     let depth_pixels = if config.skip == Skip::NoDepth {
-        usize::from(WIDTH)
+        usize::from(width)
     } else {
         PIXELS
     };
@@ -1194,16 +1245,16 @@ fn frame<C: Clock, const K: usize>(
         .get_mut(..depth_pixels)
         .ok_or(BenchError::Buffer)?;
     let zb = if config.skip == Skip::NoDepth {
-        DepthBuffer::shared_row(depth, WIDTH, 0..HEIGHT)
+        DepthBuffer::shared_row(depth, width, 0..height)
     } else {
-        DepthBuffer::new(depth, WIDTH, 0..HEIGHT)
+        DepthBuffer::new(depth, width, 0..height)
     }
     .map_err(|_| BenchError::Buffer)?;
     let cache = &mut *buf.cache;
     let mut m = if let Skip::Frame2 { drawn_only } = config.skip {
         // Only these frames pay for recording rows.
         let fb =
-            Framebuffer::tracked(&mut *buf.color, WIDTH, HEIGHT).map_err(|_| BenchError::Buffer)?;
+            Framebuffer::tracked(&mut *buf.color, width, height).map_err(|_| BenchError::Buffer)?;
         let clear = |fb: &mut Framebuffer<'_, Rgb565, true>, zb: &mut DepthBuffer<'_>| {
             if drawn_only {
                 let drawn = fb.drawn_rows();
@@ -1217,7 +1268,7 @@ fn frame<C: Clock, const K: usize>(
         timed(&r, &mesh, cache, fb, zb, true, clear, clock, overhead, m)?
     } else {
         let fb =
-            Framebuffer::new(&mut *buf.color, WIDTH, HEIGHT).map_err(|_| BenchError::Buffer)?;
+            Framebuffer::new(&mut *buf.color, width, height).map_err(|_| BenchError::Buffer)?;
         let clear = |fb: &mut Framebuffer<'_, Rgb565>, zb: &mut DepthBuffer<'_>| {
             fb.clear(BACKGROUND);
             zb.clear();

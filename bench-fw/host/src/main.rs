@@ -11,7 +11,7 @@ use std::time::Instant;
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
 use microshade::pipeline::{ActiveTriangle, CachedVertex, GouraudVertex, GouraudVertexNoDepth};
 use microshade_bench::{
-    run, run_variant, BenchError, Buffers, Clock, Measure, Scene, HEIGHT, PIXELS, VARIANTS, WIDTH,
+    run, run_variant, BenchError, Buffers, Clock, Measure, Scene, PIXELS, VARIANTS,
 };
 use microshade_bench_host::{compare, decode_565_png, MESA_S1_PNG};
 
@@ -23,9 +23,9 @@ impl Clock for Nanos {
     }
 }
 
-fn write_ppm(path: &std::path::Path, px: &[Rgb565]) -> std::io::Result<()> {
-    let mut out = format!("P6\n{WIDTH} {HEIGHT}\n255\n").into_bytes();
-    for p in px {
+fn write_ppm(path: &std::path::Path, px: &[Rgb565], (w, h): (u16, u16)) -> std::io::Result<()> {
+    let mut out = format!("P6\n{w} {h}\n255\n").into_bytes();
+    for p in &px[..usize::from(w) * usize::from(h)] {
         let c = |v: u8, max: u32| ((u32::from(v) * 255 + max / 2) / max) as u8;
         out.extend_from_slice(&[c(p.r(), 31), c(p.g(), 63), c(p.b(), 31)]);
     }
@@ -52,12 +52,13 @@ fn main() {
     // The normative scenes, then the small-band ones (the 16 KiB firmware's), then the
     // variants.
     let scenes: Vec<Scene> = Scene::ALL.iter().chain(&Scene::SMALL).copied().collect();
-    let mut jobs: Vec<(&str, bool)> = scenes
+    // Each job's name and, drawn whole, its frame's size.
+    let mut jobs: Vec<(&str, Option<(u16, u16)>)> = scenes
         .iter()
-        .map(|s| (s.name(), s.band_rows().is_none()))
+        .map(|s| (s.name(), s.band_rows().is_none().then(|| s.size())))
         .collect();
     if !args.iter().any(|a| a == "--no-variants") {
-        jobs.extend(VARIANTS.iter().map(|v| (v.name, true)));
+        jobs.extend(VARIANTS.iter().map(|v| (v.name, Some(v.scene.size()))));
     }
     for (i, &(name, whole)) in jobs.iter().enumerate() {
         let mut buf = Buffers {
@@ -105,10 +106,10 @@ fn main() {
                         }
                     }
                 }
-                if let (Some(dir), true) = (&ppm, whole) {
+                if let (Some(dir), Some(size)) = (&ppm, whole) {
                     let _ = std::fs::create_dir_all(dir);
                     let path = dir.join(format!("{name}.ppm"));
-                    if let Err(e) = write_ppm(&path, &color) {
+                    if let Err(e) = write_ppm(&path, &color, size) {
                         eprintln!("{}: {e}", path.display());
                         failed = true;
                     }
