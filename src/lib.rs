@@ -29,10 +29,12 @@
 //! - No heap: every buffer is a fixed-size array inside the value or borrowed from the caller.
 //! - No `unsafe` but in the clears (`target/fill.rs`): aligned word stores to the buffers'
 //!   middle, which safe code cannot show the compiler to be aligned (S1's clear 5× faster on
-//!   the M0); in RGB565 pixels seen as their words (`Pixel::as_rgb565_words`); and in the M0's
-//!   Gouraud span loop (`raster/span_m0.rs`, assembly: the steps in the high registers the
-//!   compiler does not use, 18 instructions a drawn pixel against 23). Each with the proof
-//!   that it writes only its slices and only valid pixels.
+//!   the M0); in RGB565 pixels seen as their words (`Pixel::as_rgb565_words`); in the M0's
+//!   Gouraud batch loop (`raster/span_m0.rs`, assembly: the pixel steps in the high registers
+//!   the compiler does not use, 18 instructions a drawn pixel against 23, and each plane's
+//!   row value stepped by one addition); and in the M0's spans of a batch, sliced, or handed
+//!   to that loop, after one bounds test a batch (`raster/walk.rs`, `Memory::batch_width`).
+//!   Each with the proof that it writes only its slices and only valid pixels.
 //! - No panic and no arithmetic overflow on any input, and no write outside a target or a
 //!   buffer. Every public function either accepts every value of its argument types, with
 //!   clamping or saturation documented at the type (matrix products and eye positions

@@ -636,6 +636,16 @@ fn to_frac(v: i32, frac: u32) -> i32 {
 /// Fractional bits of the Gouraud levels in the span (vertex levels plus the planes' `F`).
 const GOURAUD_FRAC: u32 = LEVEL_FRAC + F;
 
+/// RGB565's levels ([`Pixel::SCALE`]), whose packing the M0's batch loop has built in.
+const RGB565_SCALE: [u32; 3] = [31, 63, 31];
+
+/// The right shifts that make the packed red-blue word's blue and red halves
+/// ([`Gouraud::packed_span`]) from the planes' values, for RGB565.
+pub(super) const RB_SHIFTS: [u32; 2] = [
+    GOURAUD_FRAC - half_frac(RGB565_SCALE[2]),
+    GOURAUD_FRAC - half_frac(RGB565_SCALE[0]),
+];
+
 /// Longest run of pixels stepped from one packing ([`Shade::pack`]): a longer span is packed
 /// afresh from its exact values every `PACK_RUN` pixels, which bounds the packed channels'
 /// drift (see [`Gouraud`]'s `linear_span`) whatever the span's length.
@@ -759,9 +769,22 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
             });
         }
         let b = Batch::new::<P>(self, s);
-        mem.each::<3, DEPTH, true>(s, |row, zrow, y, x0| {
+        let span = |row: &mut [P], zrow: &mut [u16], y, x0| {
             self.packed_span::<P, DEPTH>(row, zrow, &b, y, x0)
-        });
+        };
+        // The M0's batch loop packs as RGB565 does. The spans it leaves are long or dip
+        // below depth 0 at an end: `packed_span` draws both as `clamped_span` does (its
+        // inline copy here cost 356 bytes of the M0's flash).
+        if crate::math::ARMV6M && DEPTH && P::SCALE == RGB565_SCALE {
+            let mut rows = super::span_m0::Rows::new(b.c, b.gx, b.gy, b.d, s.y0);
+            let left = |row: &mut [P], zrow: &mut [u16], y, x0| {
+                self.clamped_span::<P>(row, zrow, b.s, y, x0)
+            };
+            if mem.gouraud565(s, &mut rows, left) {
+                return;
+            }
+        }
+        mem.each::<3, DEPTH, true>(s, span);
     }
 }
 
@@ -792,8 +815,6 @@ struct Batch<'a> {
     c: [i32; 4],
     gx: [i32; 4],
     gy: [i32; 4],
-    /// The steps as the M0's span loop takes them ([`super::span_m0`]).
-    m0: super::span_m0::Steps,
 }
 
 impl<'a> Batch<'a> {
@@ -811,7 +832,6 @@ impl<'a> Batch<'a> {
             c: [z.c, r.c, g.c << gs, b.c],
             gx: [z.gx, r.gx, g.gx << gs, b.gx],
             gy: [z.gy, r.gy, g.gy << gs, b.gy],
-            m0: super::span_m0::Steps::new(z.gx, [d[0], d[1]]),
         }
     }
 
@@ -939,13 +959,6 @@ impl Gouraud {
         let rb = (at(bc, bx, by, x) >> (GOURAUD_FRAC - fb) << 16)
             .wrapping_add(at(rc, rx, ry, x) >> (GOURAUD_FRAC - fr));
         let end = [rb.wrapping_add(d[0].wrapping_mul(k)), at(gc, gx, gy, xl)];
-        if crate::math::ARMV6M {
-            if let Some(words) = P::as_rgb565_words(row) {
-                if super::span_m0::gouraud565(words, zrow, (z, end[0], end[1]), &b.m0) {
-                    return;
-                }
-            }
-        }
         let at = (z, zx, end, d, x0);
         if crate::math::ARMV6M {
             depth_loop::<P, 2, false>(row, zrow, at, px);

@@ -1,141 +1,316 @@
-//! Gouraud's depth-tested RGB565 span loop on ARMv6-M (the M0), in assembly.
+//! Gouraud's depth-tested RGB565 spans on ARMv6-M (the M0), a batch at a time, in assembly.
 //!
-//! Why: the loop holds eleven values (two row bases, an index, depth, two colour words, their
-//! three steps and two temporaries) and Thumb-1 code generation has seven low registers for
-//! them (`r7` is the frame pointer): the compiled loop reloads the row base and the three
-//! steps from the stack and rebuilds the red mask, which has no immediate, on every pixel (23
+//! Why: the pixel loop holds eleven values (two row bases, an index, depth, two colour words,
+//! their three steps and two temporaries) and Thumb-1 code generation has seven low registers
+//! for them (`r7` is the frame pointer): the compiled loop reloaded the row base and the three
+//! steps from the stack and rebuilt the red mask, which has no immediate, on every pixel (23
 //! instructions a drawn pixel, 12 a hidden one). Here the steps sit in high registers, which
 //! `add` reads directly, red is cut by two shifts, and `r6`, `r7` are saved for the
 //! temporaries: 18 instructions a drawn pixel, 9 a hidden one, the same words written.
+//!
+//! The spans' start values were the other half of the cost: compiled, a span's entry,
+//! its ten products and the calls around the loop took some 98 instructions, most of them
+//! stack traffic (S1 has 8 832 spans of 3.7 pixels on average). Here the loop over the batch's
+//! rows steps each plane's row value by one addition (six of them by two `ldm`/`stm` pairs),
+//! keeps the pixel steps in their high registers for the whole batch, and makes a span's
+//! values with six products: about 61 instructions a span.
 #![allow(unsafe_code)]
 
-#[cfg(all(target_arch = "arm", not(target_has_atomic = "32")))]
-use core::cell::Cell;
-
-/// What the spans of a batch share, and the one word that changes from span to span, in the
-/// order the loop loads them: one pointer reaches them all (the loop's other inputs take
-/// every other register it may be given).
+/// A batch's rows as the M0's batch loop ([`batch565`]) takes them: the stepped values and
+/// their steps in (value, step) pairs, then what every span of the batch shares, in the
+/// order the loop loads them (each group by one `ldm`, or at a fixed offset from one
+/// pointer: the loop's other values take every register it may be given).
+///
+/// The stepped values are one row behind the next row the loop draws: it adds each step at
+/// a row's start, and when it stops at a row it leaves that row's values, so that it goes on
+/// from the next row without a fresh start.
 #[cfg(all(target_arch = "arm", not(target_has_atomic = "32")))]
 #[repr(C)]
-pub(super) struct Steps {
-    /// The depth, red-blue and green steps per pixel, negated (the loop adds them).
+pub(super) struct Rows {
+    /// The colour row's address and the colour stride in bytes (set per call).
+    cb: *mut u16,
+    cs: usize,
+    /// The depth row's, the same (set per call).
+    zb: *mut u16,
+    zs: usize,
+    /// Depth, green (shifted), blue and red at pixel 0 of the row, and their row steps.
+    zr: i32,
+    dzy: i32,
+    gr: i32,
+    dgy: i32,
+    br: i32,
+    dby: i32,
+    rr: i32,
+    dry: i32,
+    /// The x steps of green, blue, red, the packed red-blue word, and depth.
+    gx: i32,
+    bx: i32,
+    rx: i32,
+    d0: i32,
+    zx: i32,
+    /// The spans' width bound (set per call).
+    w: u32,
+    /// The depth, red-blue and green steps per pixel, negated (the pixel loop adds them).
     neg: [i32; 3],
-    /// The span's last byte offset, `2·(n − 1)`: set per span ([`gouraud565`]).
-    off: Cell<u32>,
 }
+
+#[cfg(all(target_arch = "arm", not(target_has_atomic = "32")))]
+const _: () = {
+    use core::mem::offset_of;
+    // The offsets the assembly below has as immediates.
+    assert!(offset_of!(Rows, zs) == 12 && offset_of!(Rows, dry) == 44);
+    assert!(offset_of!(Rows, gx) == 48 && offset_of!(Rows, zx) == 64);
+    assert!(offset_of!(Rows, w) == 68 && offset_of!(Rows, neg) == 72);
+    assert!(core::mem::size_of::<Rows>() == 84);
+};
 
 /// Elsewhere: nothing (no loop reads it, and the batch that holds it stays as it was).
 #[cfg(not(all(target_arch = "arm", not(target_has_atomic = "32"))))]
-pub(super) struct Steps;
+pub(super) struct Rows;
 
-impl Steps {
-    /// The steps `dz` of the depth plane and `d` of the packed colour words.
+/// Where a batch's rows lie in its buffers, in pixels: the first row's offset and the
+/// stride in the colour buffer and in the depth buffer, and the spans' width bound.
+pub(super) struct Frame {
+    pub(super) co: usize,
+    pub(super) cw: usize,
+    pub(super) zo: usize,
+    pub(super) dw: usize,
+    pub(super) w: usize,
+}
+
+impl Rows {
+    /// The rows of a batch from row `y0` with the planes' coefficients `c`, `gx`, `gy` (depth,
+    /// red, green shifted, blue: the value at pixel (0, 0) and the x and y steps) and the
+    /// packed steps `d` (red-blue, green).
     #[inline(always)]
-    pub(super) fn new(dz: i32, d: [i32; 2]) -> Steps {
+    pub(super) fn new(c: [i32; 4], gx: [i32; 4], gy: [i32; 4], d: [i32; 2], y0: i32) -> Rows {
         #[cfg(all(target_arch = "arm", not(target_has_atomic = "32")))]
-        return Steps {
-            neg: [dz.wrapping_neg(), d[0].wrapping_neg(), d[1].wrapping_neg()],
-            off: Cell::new(0),
-        };
+        {
+            // One row before `y0` (see `Rows`), in the wrapping arithmetic of the spans' own
+            // values: the loop's sums are then theirs, bit for bit.
+            let y = y0.wrapping_sub(1);
+            let at = |p: usize| c[p].wrapping_add(gy[p].wrapping_mul(y));
+            Rows {
+                cb: core::ptr::null_mut(),
+                cs: 0,
+                zb: core::ptr::null_mut(),
+                zs: 0,
+                zr: at(0),
+                dzy: gy[0],
+                gr: at(2),
+                dgy: gy[2],
+                br: at(3),
+                dby: gy[3],
+                rr: at(1),
+                dry: gy[1],
+                gx: gx[2],
+                bx: gx[3],
+                rx: gx[1],
+                d0: d[0],
+                zx: gx[0],
+                w: 0,
+                neg: [
+                    gx[0].wrapping_neg(),
+                    d[0].wrapping_neg(),
+                    d[1].wrapping_neg(),
+                ],
+            }
+        }
         #[cfg(not(all(target_arch = "arm", not(target_has_atomic = "32"))))]
         {
-            let _ = (dz, d);
-            Steps
+            let _ = (c, gx, gy, d, y0);
+            Rows
         }
     }
 }
 
-/// A span from the values at its last pixel, `z` (depth, not negative anywhere on the span),
-/// `rb` (red's level in bits 15–11, blue's in 31–27) and `g` (green's in 31–26), with the
-/// steps `s`: for every pixel `i` from the last to the first, `zz = z as u32 >> (Z_FRAC + F)`; if `zz
-/// < zrow[i]`, `zrow[i] = zz` and `words[i]` = the low 16 bits of `(rb & 0xF800) | (rb >>
-/// 27) | (g >> 26) << 5`; then each value plus its negated step. Returns `false` (and writes
-/// nothing) unless both slices have one length within `1..=2^15`, and off ARMv6-M.
+/// Draws Gouraud's depth-tested RGB565 spans of a batch (`spans`, its entries as the walker
+/// writes them) from entry `from` on, every span as `Gouraud::packed_span` draws it from
+/// `rows`' planes, until one that it leaves to the caller: a span of more than
+/// [`super::span::PACK_RUN`] pixels, or whose depth is below 0 at an end. Returns that
+/// span's index (`rows` then holds its row's values, so that a call from the next entry goes
+/// on), or `spans.len()` once every span is drawn; `None` off ARMv6-M, drawing nothing.
+///
+/// A span is its entry's pixels `lo..min(hi, f.w)` of row `j`; for each pixel `i` from the
+/// last to the first, with `z`, `rb`, `g` the span's values there: `zz = z as u32 >>
+/// (Z_FRAC + F)`; if `zz < zrow[i]`, `zrow[i] = zz` and the colour word = the low 16 bits
+/// of `(rb & 0xF800) | (rb >> 27) | (g >> 26) << 5`.
+///
+/// # Safety
+///
+/// Every row `j < spans.len()` lies within both buffers up to the width bound: `f.co + j·f.cw
+/// + f.w ≤ words.len()` and `f.zo + j·f.dw + f.w ≤ zrow.len()` (what `Memory::batch_width`
+/// checks, for its last row), and `f.w < 2^16`.
 #[inline(always)]
-pub(super) fn gouraud565(
+pub(super) unsafe fn batch565(
     words: &mut [u16],
-    zrow: &mut [u16],
-    (z, rb, g): (i32, i32, i32),
-    s: &Steps,
-) -> bool {
-    let n = words.len();
-    if n != zrow.len() || n == 0 || n > 1 << 15 {
-        return false;
+    depth: &mut [u16],
+    f: &Frame,
+    spans: &[u32],
+    from: usize,
+    rows: &mut Rows,
+) -> Option<usize> {
+    #[cfg(all(target_arch = "arm", not(target_has_atomic = "32")))]
+    {
+        if from >= spans.len() {
+            return Some(spans.len());
+        }
+        // Row `from − 1`'s addresses (see `Rows`): wrapping, since that row need not exist;
+        // the loop adds a stride before it reads one.
+        let (cr, zr) = (f.co + from * f.cw, f.zo + from * f.dw);
+        rows.cb = words.as_mut_ptr().wrapping_add(cr).wrapping_sub(f.cw);
+        rows.zb = depth.as_mut_ptr().wrapping_add(zr).wrapping_sub(f.dw);
+        (rows.cs, rows.zs, rows.w) = (2 * f.cw, 2 * f.dw, f.w as u32);
+        let first = spans.as_ptr();
+        let (stopped, at): (u32, *const u32);
+        // Depth bits below the stored 16 (the depth plane's fraction).
+        const ZS: u32 = crate::clip::Z_FRAC + super::F;
+        // SAFETY: The loop reads the entries `spans[from..]` (from `first + from` while below
+        // `first + len`, one word each) and `rows` (84 bytes, `repr(C)`, 4-aligned as `ldm`
+        // needs; the offsets are asserted above), and writes `rows`' stepped values. Row `j`'s
+        // addresses are `cb + 2·(f.co + j·f.cw)` and `zb + 2·(f.zo + j·f.dw)`: the first row
+        // drawn, `from`, gets one stride added to row `from − 1`'s, and each later row one
+        // more. Of row `j` it touches, in each buffer, the u16 at `lo + i` for `i` from `k =
+        // hi′ − 1 − lo` down to 0 (`hi′ = min(hi, f.w)`), only if `0 ≤ k ≤ 255`: pixels `lo..hi′`,
+        // and `hi′ ≤ f.w`, so within `f.co + j·f.cw + f.w ≤ words.len()` and the depth
+        // buffer's like bound (the caller's contract): inside both exclusive borrows, 2-aligned
+        // as `ldrh`/`strh` need. `r6`, `r7`, which the compiler reserves (base and frame
+        // pointer), are pushed first and popped last; the block uses the stack only for them.
+        // Every other register it changes is an output or a clobber; the flags are not declared
+        // preserved.
+        unsafe {
+            core::arch::asm!(
+                "push {{r6, r7}}",
+                "mov r9, r0",
+                "mov r12, r2",
+                "mov lr, r1",
+                "adds r0, #72",
+                "ldm r0!, {{r3, r4, r5}}",
+                "mov r8, r3",
+                "mov r10, r4",
+                "mov r11, r5",
+                // A row: its values from the previous row's, then its entry.
+                "2:",
+                "cmp lr, r12",
+                "bhs 8f",
+                "mov r7, r9",
+                "ldm r7!, {{r0-r5}}",
+                "adds r0, r0, r1",
+                "adds r2, r2, r3",
+                "adds r4, r4, r5",
+                "subs r7, #24",
+                "stm r7!, {{r0-r5}}",
+                "ldm r7!, {{r0-r5}}",
+                "adds r0, r0, r1",
+                "adds r2, r2, r3",
+                "adds r4, r4, r5",
+                "subs r7, #24",
+                "stm r7!, {{r0-r5}}",
+                // r0 green, r2 blue, r4 red at pixel 0 of the row; r7 at `gx`.
+                "mov r1, lr",
+                "ldm r1!, {{r3}}",
+                "mov lr, r1",
+                "uxth r1, r3",
+                "lsrs r3, r3, #16",
+                "ldr r5, [r7, #20]",
+                "cmp r3, r5",
+                "bls 3f",
+                "mov r3, r5",
+                "3:",
+                // r3 the last pixel, r5 `k` (negative: no pixel).
+                "subs r3, r3, #1",
+                "subs r5, r3, r1",
+                "bmi 2b",
+                "cmp r5, #255",
+                "bhi 7f",
+                "ldr r6, [r7, #0]",
+                "muls r6, r3, r6",
+                "adds r0, r0, r6",
+                "ldr r6, [r7, #4]",
+                "muls r6, r1, r6",
+                "adds r2, r2, r6",
+                "asrs r2, r2, #{sb}",
+                "lsls r2, r2, #16",
+                "ldr r6, [r7, #8]",
+                "muls r6, r1, r6",
+                "adds r4, r4, r6",
+                "asrs r4, r4, #{sr}",
+                "adds r2, r2, r4",
+                "ldr r6, [r7, #12]",
+                "muls r6, r5, r6",
+                "adds r2, r2, r6",
+                // Depth at the last pixel and at the first: below 0 at either, the caller's.
+                "ldr r4, [r7, #16]",
+                "muls r3, r4, r3",
+                "mov r6, r9",
+                "ldr r6, [r6, #16]",
+                "adds r3, r3, r6",
+                "muls r4, r5, r4",
+                "subs r4, r3, r4",
+                "orrs r4, r3",
+                "bmi 7f",
+                "mov r6, r9",
+                "ldr r4, [r6, #0]",
+                "ldr r6, [r6, #8]",
+                "lsls r1, r1, #1",
+                "adds r4, r4, r1",
+                "adds r6, r6, r1",
+                "lsls r1, r5, #1",
+                // The pixels, from the last: r6 depths, r4 colours, r1 the byte offset.
+                "4:",
+                "ldrh r5, [r6, r1]",
+                "lsrs r7, r3, #{zs}",
+                "cmp r7, r5",
+                "bhs 5f",
+                "strh r7, [r6, r1]",
+                "lsrs r5, r0, #26",
+                "lsls r5, r5, #5",
+                "lsrs r7, r2, #27",
+                "adds r5, r5, r7",
+                // Red in place, blue's bits above 15 (the store drops them).
+                "lsrs r7, r2, #11",
+                "lsls r7, r7, #11",
+                "adds r5, r5, r7",
+                "strh r5, [r4, r1]",
+                "5:",
+                "add r3, r8",
+                "add r2, r10",
+                "add r0, r11",
+                "subs r1, #2",
+                "bpl 4b",
+                "b 2b",
+                "7:",
+                "movs r0, #1",
+                "b 9f",
+                "8:",
+                "movs r0, #0",
+                "9:",
+                "mov r1, lr",
+                "pop {{r6, r7}}",
+                sb = const super::span::RB_SHIFTS[0],
+                sr = const super::span::RB_SHIFTS[1],
+                zs = const ZS,
+                inout("r0") rows as *mut Rows => stopped,
+                inout("r1") first.wrapping_add(from) => at,
+                in("r2") first.wrapping_add(spans.len()),
+                out("r3") _,
+                out("r4") _,
+                out("r5") _,
+                out("r8") _,
+                out("r9") _,
+                out("r10") _,
+                out("r11") _,
+                out("r12") _,
+                out("lr") _,
+            );
+        }
+        let next = (at as usize - first as usize) / 4;
+        Some(if stopped != 0 { next - 1 } else { spans.len() })
     }
-    run(words, zrow, (z, rb, g), s, n)
-}
-
-#[cfg(all(target_arch = "arm", not(target_has_atomic = "32")))]
-#[inline(always)]
-fn run(
-    words: &mut [u16],
-    zrow: &mut [u16],
-    (z, rb, g): (i32, i32, i32),
-    s: &Steps,
-    n: usize,
-) -> bool {
-    s.off.set(2 * (n as u32 - 1));
-    // Depth bits below the stored 16 (the depth plane's fraction).
-    const ZS: u32 = crate::clip::Z_FRAC + super::F;
-    // SAFETY: `words` and `zrow` are exclusive borrows of `n` u16s each, `1 ≤ n ≤ 2^15`
-    // (checked by `gouraud565`; `s.off = 2·(n − 1)`, set above). The loop touches `base + off`
-    // in each for the even offsets from `2·(n − 1)` down to 0 (it stops at the `bpl` once
-    // `off` is negative; `off` stays below 2^16, far from overflow): within its slice and
-    // 2-aligned, as `ldrh`/`strh` need. It reads `s` (four words, `repr(C)`: the steps at 0,
-    // 4, 8, `off` at 12; `Cell<u32>` has `u32`'s layout; 4-aligned, as `ldm` needs) and nothing
-    // else. `r6` and `r7`, which the compiler reserves (base and frame pointer), are pushed
-    // first and popped last, so they hold their values again when the block ends; it uses the
-    // stack only for them. Every other register it changes is an output or a clobber, and the
-    // flags are not declared preserved.
-    unsafe {
-        core::arch::asm!(
-            "push {{r6, r7}}",
-            "ldm r1!, {{r6, r7}}",
-            "mov r8, r6",
-            "mov r10, r7",
-            // The base is in the list: no writeback.
-            "ldm r1, {{r1, r6}}",
-            "mov r11, r1",
-            "mov r1, r6",
-            "2:",
-            "ldrh r6, [r0, r1]",
-            "lsrs r7, r2, #{zs}",
-            "cmp r7, r6",
-            "bhs 3f",
-            "strh r7, [r0, r1]",
-            "lsrs r6, r4, #26",
-            "lsls r6, r6, #5",
-            "lsrs r7, r3, #27",
-            "adds r6, r6, r7",
-            // Red in place, blue's bits above 15 (the store drops them).
-            "lsrs r7, r3, #11",
-            "lsls r7, r7, #11",
-            "adds r6, r6, r7",
-            "strh r6, [r5, r1]",
-            "3:",
-            "add r2, r8",
-            "add r3, r10",
-            "add r4, r11",
-            "subs r1, #2",
-            "bpl 2b",
-            "pop {{r6, r7}}",
-            zs = const ZS,
-            inout("r0") zrow.as_mut_ptr() => _,
-            inout("r1") s as *const Steps => _,
-            inout("r2") z => _,
-            inout("r3") rb => _,
-            inout("r4") g => _,
-            in("r5") words.as_mut_ptr(),
-            out("r8") _,
-            out("r10") _,
-            out("r11") _,
-        );
+    #[cfg(not(all(target_arch = "arm", not(target_has_atomic = "32"))))]
+    {
+        let _ = (words, depth, spans, from, rows, super::span::RB_SHIFTS);
+        let _ = (f.co, f.cw, f.zo, f.dw, f.w);
+        None
     }
-    true
-}
-
-#[cfg(not(all(target_arch = "arm", not(target_has_atomic = "32"))))]
-#[inline(always)]
-fn run(_: &mut [u16], _: &mut [u16], _: (i32, i32, i32), _: &Steps, _: usize) -> bool {
-    false
 }

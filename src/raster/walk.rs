@@ -11,6 +11,7 @@
 use super::plane::{Plane, Stepper, Wrap};
 use super::setup::setup_tri;
 use super::span::{span, LinearSpan};
+use super::span_m0;
 use super::{RasterCfg, Shade};
 use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Pixel, Target};
@@ -252,6 +253,70 @@ impl<P> Memory<'_, P> {
         }
         let end = co.checked_add(w)?.checked_add(at(self.cw) as usize)?;
         (end <= self.color.len()).then_some(w)
+    }
+
+    /// Gouraud's depth-tested RGB565 spans of batch `s` through the M0's batch loop
+    /// ([`span_m0::batch565`]) with `rows`, the spans it leaves (long, or with a depth below
+    /// 0) through `f` as [`Memory::each`] calls it. `false`, drawing nothing, where that loop
+    /// does not run (off ARMv6-M, or for a format that is not RGB565's words).
+    #[inline(always)]
+    pub(super) fn gouraud565(
+        &mut self,
+        s: &Spans<'_, 3>,
+        rows: &mut span_m0::Rows,
+        mut f: impl FnMut(&mut [P], &mut [u16], i32, u16),
+    ) -> bool
+    where
+        P: Pixel,
+    {
+        if P::as_rgb565_words(self.color).is_none() {
+            return false;
+        }
+        // The set-up keeps rows within both buffers'.
+        let (Ok(rc), Ok(rd)) = (
+            usize::try_from(s.y0 - self.c0),
+            usize::try_from(s.y0 - self.d0),
+        ) else {
+            return true;
+        };
+        let (cw, dw) = (usize::from(self.cw), usize::from(self.dw));
+        let (co, zo) = (rc * cw, rd * dw);
+        // As in `each`: a batch that is not within both buffers (none) draws nothing.
+        let Some(w) = self.batch_width::<true>(s.spans.len(), co, zo) else {
+            return true;
+        };
+        let frame = span_m0::Frame { co, cw, zo, dw, w };
+        let mut from = 0;
+        loop {
+            let Some(words) = P::as_rgb565_words(self.color) else {
+                return true;
+            };
+            // SAFETY: `batch_width` returned `w` (at most `cw`, below 2^16) only if the
+            // batch's last row `r − 1` holds `co + (r − 1)·cw + w ≤ color.len()` and `zo + (r
+            // − 1)·dw + w ≤ depth.len()`; every row `j < r` has smaller offsets. `words` is
+            // the colour buffer's words, of its length.
+            #[allow(unsafe_code)]
+            let done = unsafe { span_m0::batch565(words, self.depth, &frame, s.spans, from, rows) };
+            let Some(j) = done else {
+                return false;
+            };
+            let Some(&e) = s.spans.get(j) else {
+                return true;
+            };
+            // The span the loop left, as `each` has it (checked: this is rare).
+            let (lo, hi) = (e as u16, (e >> 16) as u16);
+            let (l, h) = (usize::from(lo), usize::from(hi).min(w));
+            let (c, z) = (co + j * cw + l, zo + j * dw + l);
+            if l < h {
+                if let (Some(row), Some(zrow)) = (
+                    self.color.get_mut(c..c + (h - l)),
+                    self.depth.get_mut(z..z + (h - l)),
+                ) {
+                    f(row, zrow, s.y0 + j as i32, lo);
+                }
+            }
+            from = j + 1;
+        }
     }
 
     /// Calls `f(row, zrow, y, x0)` with the pixels and depths of every span of `s` that has
