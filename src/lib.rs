@@ -30,10 +30,11 @@
 //! - No `unsafe` but in the clears (`target/fill.rs`): aligned word stores to the buffers'
 //!   middle, which safe code cannot show the compiler to be aligned (S1's clear 5× faster on
 //!   the M0); in RGB565 pixels seen as their words (`Pixel::as_rgb565_words`); in the M0's
-//!   Gouraud batch loop (`raster/span_m0.rs`, assembly: the pixel steps in the high registers
-//!   the compiler does not use, 18 instructions a drawn pixel against 23, and each plane's
-//!   row value stepped by one addition); and in the M0's spans of a batch, sliced, or handed
-//!   to that loop, after one bounds test a batch (`raster/walk.rs`, `Memory::batch_width`).
+//!   and the M4F's Gouraud batch loops (`raster/batch_asm.rs`, assembly: on the M0 the pixel
+//!   steps in the high registers the compiler does not use, 18 instructions a drawn pixel
+//!   against 23; each plane's row value stepped by one addition); and in the spans of a batch,
+//!   sliced on the M0 or handed to those loops, after one bounds test a batch
+//!   (`raster/walk.rs`, `Memory::batch_width`).
 //!   Each with the proof that it writes only its slices and only valid pixels.
 //! - No panic and no arithmetic overflow on any input, and no write outside a target or a
 //!   buffer. Every public function either accepts every value of its argument types, with

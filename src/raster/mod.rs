@@ -12,6 +12,7 @@
 //! The span loop is generic over the shading (`Shade`) and the pixel format, so each
 //! combination is its own loop with no per-pixel branch on the mode.
 
+mod batch_asm;
 mod interval;
 mod perspective;
 mod plane;
@@ -19,7 +20,6 @@ mod quadratic;
 mod resume;
 mod setup;
 mod span;
-mod span_m0;
 mod walk;
 
 pub(crate) use quadratic::triangle_quadratic;

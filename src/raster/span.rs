@@ -636,11 +636,11 @@ fn to_frac(v: i32, frac: u32) -> i32 {
 /// Fractional bits of the Gouraud levels in the span (vertex levels plus the planes' `F`).
 const GOURAUD_FRAC: u32 = LEVEL_FRAC + F;
 
-/// RGB565's levels ([`Pixel::SCALE`]), whose packing the M0's batch loop has built in.
+/// RGB565's levels ([`Pixel::SCALE`]), whose packing the batch loops have built in.
 const RGB565_SCALE: [u32; 3] = [31, 63, 31];
 
 /// The right shifts that make the packed red-blue word's blue and red halves
-/// ([`Gouraud::packed_span`]) from the planes' values, for RGB565.
+/// ([`Gouraud::packed_span`]) from the planes' values, for RGB565 (the batch loops').
 pub(super) const RB_SHIFTS: [u32; 2] = [
     GOURAUD_FRAC - half_frac(RGB565_SCALE[2]),
     GOURAUD_FRAC - half_frac(RGB565_SCALE[0]),
@@ -759,6 +759,16 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
     fn plane_spans<const DEPTH: bool>(&self, mem: &mut Memory<'_, P>, s: &Spans<'_, 3>) {
         if packs::<P>() && ARMV7M && DEPTH {
             let b = Batch::new::<P>(self, s);
+            // The M4F's batch loop, as the M0's below.
+            if super::batch_asm::M4F && P::SCALE == RGB565_SCALE {
+                let mut rows = super::batch_asm::Rows::new(b.c, b.gx, b.gy, b.d, s.y0);
+                let left = |row: &mut [P], zrow: &mut [u16], y, x0| {
+                    self.clamped_span::<P>(row, zrow, b.s, y, x0)
+                };
+                if mem.gouraud565(s, &mut rows, left) {
+                    return;
+                }
+            }
             return mem.each::<3, true, false>(s, |row, zrow, y, x0| {
                 self.batch_span::<P>(row, zrow, &b, (y as u32) << 16 | u32::from(x0))
             });
@@ -776,7 +786,7 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
         // below depth 0 at an end: `packed_span` draws both as `clamped_span` does (its
         // inline copy here cost 356 bytes of the M0's flash).
         if crate::math::ARMV6M && DEPTH && P::SCALE == RGB565_SCALE {
-            let mut rows = super::span_m0::Rows::new(b.c, b.gx, b.gy, b.d, s.y0);
+            let mut rows = super::batch_asm::Rows::new(b.c, b.gx, b.gy, b.d, s.y0);
             let left = |row: &mut [P], zrow: &mut [u16], y, x0| {
                 self.clamped_span::<P>(row, zrow, b.s, y, x0)
             };

@@ -8,10 +8,10 @@
 //! registers, and the span writer computes a span's first values from the planes' low words
 //! ([`Wrap`]) with two multiply-adds each, so no value is stepped from row to row.
 
+use super::batch_asm;
 use super::plane::{Plane, Stepper, Wrap};
 use super::setup::setup_tri;
 use super::span::{span, LinearSpan};
-use super::span_m0;
 use super::{RasterCfg, Shade};
 use crate::clip::ScreenVertex;
 use crate::target::{DepthBuffer, Pixel, Target};
@@ -255,15 +255,15 @@ impl<P> Memory<'_, P> {
         (end <= self.color.len()).then_some(w)
     }
 
-    /// Gouraud's depth-tested RGB565 spans of batch `s` through the M0's batch loop
-    /// ([`span_m0::batch565`]) with `rows`, the spans it leaves (long, or with a depth below
+    /// Gouraud's depth-tested RGB565 spans of batch `s` through the batch loop
+    /// ([`batch_asm::batch565`]) with `rows`, the spans it leaves (long, or with a depth below
     /// 0) through `f` as [`Memory::each`] calls it. `false`, drawing nothing, where that loop
-    /// does not run (off ARMv6-M, or for a format that is not RGB565's words).
+    /// does not run (a target without one, or a format that is not RGB565's words).
     #[inline(always)]
     pub(super) fn gouraud565(
         &mut self,
         s: &Spans<'_, 3>,
-        rows: &mut span_m0::Rows,
+        rows: &mut batch_asm::Rows,
         mut f: impl FnMut(&mut [P], &mut [u16], i32, u16),
     ) -> bool
     where
@@ -285,7 +285,7 @@ impl<P> Memory<'_, P> {
         let Some(w) = self.batch_width::<true>(s.spans.len(), co, zo) else {
             return true;
         };
-        let frame = span_m0::Frame { co, cw, zo, dw, w };
+        let frame = batch_asm::Frame { co, cw, zo, dw, w };
         let mut from = 0;
         loop {
             let Some(words) = P::as_rgb565_words(self.color) else {
@@ -296,7 +296,8 @@ impl<P> Memory<'_, P> {
             // − 1)·dw + w ≤ depth.len()`; every row `j < r` has smaller offsets. `words` is
             // the colour buffer's words, of its length.
             #[allow(unsafe_code)]
-            let done = unsafe { span_m0::batch565(words, self.depth, &frame, s.spans, from, rows) };
+            let done =
+                unsafe { batch_asm::batch565(words, self.depth, &frame, s.spans, from, rows) };
             let Some(j) = done else {
                 return false;
             };

@@ -1,22 +1,33 @@
-//! Gouraud's depth-tested RGB565 spans on ARMv6-M (the M0), a batch at a time, in assembly.
+//! Gouraud's depth-tested RGB565 spans, a batch at a time, in assembly: on ARMv6-M (the M0)
+//! and, in Thumb-2, on the M4F.
 //!
-//! Why: the pixel loop holds eleven values (two row bases, an index, depth, two colour words,
-//! their three steps and two temporaries) and Thumb-1 code generation has seven low registers
-//! for them (`r7` is the frame pointer): the compiled loop reloaded the row base and the three
-//! steps from the stack and rebuilt the red mask, which has no immediate, on every pixel (23
-//! instructions a drawn pixel, 12 a hidden one). Here the steps sit in high registers, which
-//! `add` reads directly, red is cut by two shifts, and `r6`, `r7` are saved for the
-//! temporaries: 18 instructions a drawn pixel, 9 a hidden one, the same words written.
+//! Why, on the M0: the pixel loop holds eleven values (two row bases, an index, depth, two
+//! colour words, their three steps and two temporaries) and Thumb-1 code generation has seven
+//! low registers for them (`r7` is the frame pointer): the compiled loop reloaded the row base
+//! and the three steps from the stack and rebuilt the red mask, which has no immediate, on
+//! every pixel (23 instructions a drawn pixel, 12 a hidden one). Here the steps sit in high
+//! registers, which `add` reads directly, red is cut by two shifts, and `r6`, `r7` are saved
+//! for the temporaries: 18 instructions a drawn pixel, 9 a hidden one, the same words written.
 //!
-//! The spans' start values were the other half of the cost: compiled, a span's entry,
-//! its ten products and the calls around the loop took some 98 instructions, most of them
-//! stack traffic (S1 has 8 832 spans of 3.7 pixels on average). Here the loop over the batch's
-//! rows steps each plane's row value by one addition (six of them by two `ldm`/`stm` pairs),
-//! keeps the pixel steps in their high registers for the whole batch, and makes a span's
-//! values with six products: about 61 instructions a span.
+//! The spans' start values were the other half of the cost: compiled, a span's entry, its
+//! ten products and the calls around the loop took about 90 instructions on the M0 and 80 on
+//! the M4F, much of it stack traffic (S1 has about 4 500 spans of 7.3 pixels on average).
+//! Here the loop over the batch's rows steps each plane's row value by one addition (six of
+//! them by two `ldm`/`stm` pairs), keeps the pixel steps in their high registers for the whole
+//! batch, and makes a span's values with six products: 61 instructions a span on the M0. The
+//! M4F's loop is the same in Thumb-2 (multiply-accumulates, shifted operands, a post-indexed
+//! load): 47 a span, 15 a drawn pixel. S1: M0 −6.5 %, M4F −6.0 %.
 #![allow(unsafe_code)]
 
-/// A batch's rows as the M0's batch loop ([`batch565`]) takes them: the stepped values and
+/// Whether the M4F's batch loop (Thumb-2, on bare-metal targets with a hardware float ABI,
+/// which are ARMv7E-M or ARMv8-M mainline) is built.
+pub(super) const M4F: bool = cfg!(all(
+    target_arch = "arm",
+    target_os = "none",
+    target_abi = "eabihf"
+));
+
+/// A batch's rows as the batch loops ([`batch565`]) take them: the stepped values and
 /// their steps in (value, step) pairs, then what every span of the batch shares, in the
 /// order the loop loads them (each group by one `ldm`, or at a fixed offset from one
 /// pointer: the loop's other values take every register it may be given).
@@ -24,7 +35,10 @@
 /// The stepped values are one row behind the next row the loop draws: it adds each step at
 /// a row's start, and when it stops at a row it leaves that row's values, so that it goes on
 /// from the next row without a fresh start.
-#[cfg(all(target_arch = "arm", not(target_has_atomic = "32")))]
+#[cfg(any(
+    all(target_arch = "arm", not(target_has_atomic = "32")),
+    all(target_arch = "arm", target_os = "none", target_abi = "eabihf")
+))]
 #[repr(C)]
 pub(super) struct Rows {
     /// The colour row's address and the colour stride in bytes (set per call).
@@ -54,7 +68,10 @@ pub(super) struct Rows {
     neg: [i32; 3],
 }
 
-#[cfg(all(target_arch = "arm", not(target_has_atomic = "32")))]
+#[cfg(any(
+    all(target_arch = "arm", not(target_has_atomic = "32")),
+    all(target_arch = "arm", target_os = "none", target_abi = "eabihf")
+))]
 const _: () = {
     use core::mem::offset_of;
     // The offsets the assembly below has as immediates.
@@ -65,7 +82,10 @@ const _: () = {
 };
 
 /// Elsewhere: nothing (no loop reads it, and the batch that holds it stays as it was).
-#[cfg(not(all(target_arch = "arm", not(target_has_atomic = "32"))))]
+#[cfg(not(any(
+    all(target_arch = "arm", not(target_has_atomic = "32")),
+    all(target_arch = "arm", target_os = "none", target_abi = "eabihf")
+)))]
 pub(super) struct Rows;
 
 /// Where a batch's rows lie in its buffers, in pixels: the first row's offset and the
@@ -84,7 +104,10 @@ impl Rows {
     /// packed steps `d` (red-blue, green).
     #[inline(always)]
     pub(super) fn new(c: [i32; 4], gx: [i32; 4], gy: [i32; 4], d: [i32; 2], y0: i32) -> Rows {
-        #[cfg(all(target_arch = "arm", not(target_has_atomic = "32")))]
+        #[cfg(any(
+            all(target_arch = "arm", not(target_has_atomic = "32")),
+            all(target_arch = "arm", target_os = "none", target_abi = "eabihf")
+        ))]
         {
             // One row before `y0` (see `Rows`), in the wrapping arithmetic of the spans' own
             // values: the loop's sums are then theirs, bit for bit.
@@ -116,7 +139,10 @@ impl Rows {
                 ],
             }
         }
-        #[cfg(not(all(target_arch = "arm", not(target_has_atomic = "32"))))]
+        #[cfg(not(any(
+            all(target_arch = "arm", not(target_has_atomic = "32")),
+            all(target_arch = "arm", target_os = "none", target_abi = "eabihf")
+        )))]
         {
             let _ = (c, gx, gy, d, y0);
             Rows
@@ -129,7 +155,8 @@ impl Rows {
 /// `rows`' planes, until one that it leaves to the caller: a span of more than
 /// [`super::span::PACK_RUN`] pixels, or whose depth is below 0 at an end. Returns that
 /// span's index (`rows` then holds its row's values, so that a call from the next entry goes
-/// on), or `spans.len()` once every span is drawn; `None` off ARMv6-M, drawing nothing.
+/// on), or `spans.len()` once every span is drawn; `None` where no batch loop is built (see
+/// [`M4F`]; the M0's is built on every ARMv6-M target), drawing nothing.
 ///
 /// A span is its entry's pixels `lo..min(hi, f.w)` of row `j`; for each pixel `i` from the
 /// last to the first, with `z`, `rb`, `g` the span's values there: `zz = z as u32 >>
@@ -150,7 +177,10 @@ pub(super) unsafe fn batch565(
     from: usize,
     rows: &mut Rows,
 ) -> Option<usize> {
-    #[cfg(all(target_arch = "arm", not(target_has_atomic = "32")))]
+    #[cfg(any(
+        all(target_arch = "arm", not(target_has_atomic = "32")),
+        all(target_arch = "arm", target_os = "none", target_abi = "eabihf")
+    ))]
     {
         if from >= spans.len() {
             return Some(spans.len());
@@ -178,6 +208,7 @@ pub(super) unsafe fn batch565(
         // pointer), are pushed first and popped last; the block uses the stack only for them.
         // Every other register it changes is an output or a clobber; the flags are not declared
         // preserved.
+        #[cfg(all(target_arch = "arm", not(target_has_atomic = "32")))]
         unsafe {
             core::arch::asm!(
                 "push {{r6, r7}}",
@@ -304,10 +335,121 @@ pub(super) unsafe fn batch565(
                 out("lr") _,
             );
         }
+        // The M4F's: the same loop in Thumb-2, whose multiply-accumulates, shifted operands
+        // and post-indexed load make a span's values in 47 instructions (the M0's 61) and a
+        // drawn pixel in 15 (18). A hidden pixel takes 9: the compiled loop made the colour
+        // first and predicated both stores, 15 whether drawn or not (measured on the bunny,
+        // which hides pixels: M4F 13 998 542 compiled, 13 823 835 predicated, 13 697 253
+        // so). The same proof.
+        #[cfg(all(target_arch = "arm", target_os = "none", target_abi = "eabihf"))]
+        unsafe {
+            core::arch::asm!(
+                "push {{r6, r7}}",
+                "mov r9, r0",
+                "mov r12, r2",
+                "mov lr, r1",
+                "ldr r8, [r0, #72]",
+                "ldr r10, [r0, #76]",
+                "ldr r11, [r0, #80]",
+                "2:",
+                "cmp lr, r12",
+                "bhs 8f",
+                "ldm r9, {{r0-r5}}",
+                "add r0, r1",
+                "add r2, r3",
+                "add r4, r5",
+                "stm r9, {{r0-r5}}",
+                "add r7, r9, #24",
+                "ldm r7, {{r0-r5}}",
+                "add r0, r1",
+                "add r2, r3",
+                "add r4, r5",
+                "stm r7, {{r0-r5}}",
+                // r0 green, r2 blue, r4 red at pixel 0 of the row; r7 at `gr`.
+                "ldr r3, [lr], #4",
+                "uxth r1, r3",
+                "lsrs r3, r3, #16",
+                "ldr r5, [r7, #44]",
+                "cmp r3, r5",
+                "it hi",
+                "movhi r3, r5",
+                "subs r3, r3, #1",
+                "subs r5, r3, r1",
+                "bmi 2b",
+                "cmp r5, #255",
+                "bhi 7f",
+                "ldr r6, [r7, #24]",
+                "mla r0, r6, r3, r0",
+                "ldr r6, [r7, #28]",
+                "mla r2, r6, r1, r2",
+                "ldr r6, [r7, #32]",
+                "mla r4, r6, r1, r4",
+                "asrs r2, r2, #{sb}",
+                "asrs r4, r4, #{sr}",
+                "add r2, r4, r2, lsl #16",
+                "ldr r6, [r7, #36]",
+                "mla r2, r6, r5, r2",
+                "ldr r6, [r7, #40]",
+                "ldr r4, [r9, #16]",
+                "mla r3, r6, r3, r4",
+                "mls r4, r6, r5, r3",
+                "orrs r4, r3",
+                "bmi 7f",
+                "ldr r4, [r9]",
+                "ldr r6, [r9, #8]",
+                "add r4, r4, r1, lsl #1",
+                "add r6, r6, r1, lsl #1",
+                "lsls r1, r5, #1",
+                "4:",
+                "ldrh r5, [r6, r1]",
+                "lsrs r7, r3, #{zs}",
+                "cmp r7, r5",
+                "bhs 5f",
+                "strh r7, [r6, r1]",
+                "and r5, r2, #0xF800",
+                "orr r5, r5, r2, lsr #27",
+                "lsrs r7, r0, #26",
+                "orr r5, r5, r7, lsl #5",
+                "strh r5, [r4, r1]",
+                "5:",
+                "add r3, r8",
+                "add r2, r10",
+                "add r0, r11",
+                "subs r1, #2",
+                "bpl 4b",
+                "b 2b",
+                "7:",
+                "movs r0, #1",
+                "b 9f",
+                "8:",
+                "movs r0, #0",
+                "9:",
+                "mov r1, lr",
+                "pop {{r6, r7}}",
+                sb = const super::span::RB_SHIFTS[0],
+                sr = const super::span::RB_SHIFTS[1],
+                zs = const ZS,
+                inout("r0") rows as *mut Rows => stopped,
+                inout("r1") first.wrapping_add(from) => at,
+                in("r2") first.wrapping_add(spans.len()),
+                out("r3") _,
+                out("r4") _,
+                out("r5") _,
+                out("r8") _,
+                out("r9") _,
+                out("r10") _,
+                out("r11") _,
+                out("r12") _,
+                out("lr") _,
+            );
+        }
         let next = (at as usize - first as usize) / 4;
         Some(if stopped != 0 { next - 1 } else { spans.len() })
     }
-    #[cfg(not(all(target_arch = "arm", not(target_has_atomic = "32"))))]
+    #[cfg(not(any(
+        all(target_arch = "arm", not(target_has_atomic = "32")),
+        all(target_arch = "arm", target_os = "none", target_abi = "eabihf")
+    )))]
     {
         let _ = (words, depth, spans, from, rows, super::span::RB_SHIFTS);
         let _ = (f.co, f.cw, f.zo, f.dw, f.w);
