@@ -445,7 +445,7 @@ const fn variant(name: &'static str, scene: Scene, config: Config) -> Variant {
 /// as the controls its other variants compare with: the variants binary holds five
 /// instantiations of the library, so the compiler inlines differently there and its counts
 /// for the same frame differ slightly from the normative binary's.
-pub const VARIANTS: [Variant; 48] = [
+pub const VARIANTS: [Variant; 49] = [
     variant("S1-K16", Scene::S1, Config::k(16)),
     variant("S1-K32", Scene::S1, Config::k(32)),
     variant("S1-K64", Scene::S1, Config::k(64)),
@@ -486,6 +486,7 @@ pub const VARIANTS: [Variant; 48] = [
     variant("teapot", Scene::Teapot, Config::DEFAULT),
     variant("bunny", Scene::Bunny, Config::DEFAULT),
     variant("wide", Scene::Wide, Config::DEFAULT),
+    variant("wide-nodepth", Scene::Wide, Config::skip(Skip::NoDepth)),
     variant(
         "S1-spec0-general",
         Scene::S1,

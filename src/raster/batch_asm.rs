@@ -1,5 +1,6 @@
 //! Gouraud's depth-tested RGB565 spans, a batch at a time, in assembly: on ARMv6-M (the M0)
-//! and, in Thumb-2, on the M4F.
+//! and, in Thumb-2, on the M4F; on the M0 also without the depth test, for the 16 KiB
+//! firmware's bands (12 instructions a pixel, 50 a span: the `microbit` S1 −4.0 %).
 //!
 //! Why, on the M0: the pixel loop holds eleven values (two row bases, an index, depth, two
 //! colour words, their three steps and two temporaries) and Thumb-1 code generation has seven
@@ -453,6 +454,157 @@ pub(super) unsafe fn batch565(
     {
         let _ = (words, depth, spans, from, rows, super::span::RB_SHIFTS);
         let _ = (f.co, f.cw, f.zo, f.dw, f.w);
+        None
+    }
+}
+
+/// [`batch565`] without the depth test, on the M0 (the 16 KiB firmware's bands): each span
+/// as `Gouraud::packed_span` draws it without depth, from its first pixel forwards, `rb` and
+/// `g` made there and stepped by the packed steps; it leaves only the long spans. `None`
+/// elsewhere, drawing nothing.
+///
+/// # Safety
+///
+/// Every row `j < spans.len()` lies within the colour buffer up to the width bound: `f.co +
+/// j·f.cw + f.w ≤ words.len()`, and `f.w < 2^16`.
+#[inline(always)]
+pub(super) unsafe fn batch565_nodepth(
+    words: &mut [u16],
+    f: &Frame,
+    spans: &[u32],
+    from: usize,
+    rows: &mut Rows,
+) -> Option<usize> {
+    #[cfg(all(target_arch = "arm", not(target_has_atomic = "32")))]
+    {
+        if from >= spans.len() {
+            return Some(spans.len());
+        }
+        // As in `batch565`; no depth row (the loop steps `zb` by a stride of 0, and reads
+        // none of it).
+        rows.cb = words
+            .as_mut_ptr()
+            .wrapping_add(f.co + from * f.cw)
+            .wrapping_sub(f.cw);
+        (rows.cs, rows.zb, rows.zs, rows.w) = (2 * f.cw, core::ptr::null_mut(), 0, f.w as u32);
+        let first = spans.as_ptr();
+        let (stopped, at): (u32, *const u32);
+        // SAFETY: as in `batch565`, without the depth buffer: of row `j` the loop writes the
+        // u16s at `cb + 2·(f.co + j·f.cw) + 2·(hi′ − n + i)` for `i` in `0..n`, `n = hi′ − lo`,
+        // `1 ≤ n ≤ 256` (it indexes them from the span's end, `cb + 2·hi′`, by the negative
+        // offsets `−2n..0`): pixels `lo..hi′`, within `f.co + j·f.cw + f.w ≤ words.len()`. It
+        // reads the entries and `rows` and writes `rows`' stepped values, as there.
+        unsafe {
+            core::arch::asm!(
+                "push {{r6, r7}}",
+                "mov r9, r0",
+                "mov r12, r2",
+                "mov lr, r1",
+                // The packed steps, forwards.
+                "ldr r3, [r0, #76]",
+                "rsbs r3, r3, #0",
+                "mov r10, r3",
+                "ldr r3, [r0, #80]",
+                "rsbs r3, r3, #0",
+                "mov r11, r3",
+                "2:",
+                "cmp lr, r12",
+                "bhs 8f",
+                "mov r7, r9",
+                "ldm r7!, {{r0-r5}}",
+                "adds r0, r0, r1",
+                "adds r2, r2, r3",
+                "adds r4, r4, r5",
+                "subs r7, #24",
+                "stm r7!, {{r0-r5}}",
+                "ldm r7!, {{r0-r5}}",
+                "adds r0, r0, r1",
+                "adds r2, r2, r3",
+                "adds r4, r4, r5",
+                "subs r7, #24",
+                "stm r7!, {{r0-r5}}",
+                "mov r1, lr",
+                "ldm r1!, {{r3}}",
+                "mov lr, r1",
+                "uxth r1, r3",
+                "lsrs r3, r3, #16",
+                "ldr r5, [r7, #20]",
+                "cmp r3, r5",
+                "bls 3f",
+                "mov r3, r5",
+                "3:",
+                // r3 one past the last pixel, r5 `n − 1`.
+                "subs r5, r3, r1",
+                "subs r5, r5, #1",
+                "bmi 2b",
+                "cmp r5, #255",
+                "bhi 7f",
+                // Green, blue, red at the first pixel.
+                "ldr r6, [r7, #0]",
+                "muls r6, r1, r6",
+                "adds r0, r0, r6",
+                "ldr r6, [r7, #4]",
+                "muls r6, r1, r6",
+                "adds r2, r2, r6",
+                "asrs r2, r2, #{sb}",
+                "lsls r2, r2, #16",
+                "ldr r6, [r7, #8]",
+                "muls r6, r1, r6",
+                "adds r4, r4, r6",
+                "asrs r4, r4, #{sr}",
+                "adds r2, r2, r4",
+                "mov r6, r9",
+                "ldr r4, [r6, #0]",
+                "lsls r3, r3, #1",
+                "adds r4, r4, r3",
+                "adds r5, r5, #1",
+                "lsls r5, r5, #1",
+                "rsbs r1, r5, #0",
+                // The pixels, from the first: r4 one past the colours, r1 the negative offset.
+                "4:",
+                "lsrs r5, r0, #26",
+                "lsls r5, r5, #5",
+                "lsrs r7, r2, #27",
+                "adds r5, r5, r7",
+                "lsrs r7, r2, #11",
+                "lsls r7, r7, #11",
+                "adds r5, r5, r7",
+                "strh r5, [r4, r1]",
+                "add r2, r10",
+                "add r0, r11",
+                "adds r1, #2",
+                "bne 4b",
+                "b 2b",
+                "7:",
+                "movs r0, #1",
+                "b 9f",
+                "8:",
+                "movs r0, #0",
+                "9:",
+                "mov r1, lr",
+                "pop {{r6, r7}}",
+                sb = const super::span::RB_SHIFTS[0],
+                sr = const super::span::RB_SHIFTS[1],
+                inout("r0") rows as *mut Rows => stopped,
+                inout("r1") first.wrapping_add(from) => at,
+                in("r2") first.wrapping_add(spans.len()),
+                out("r3") _,
+                out("r4") _,
+                out("r5") _,
+                out("r8") _,
+                out("r9") _,
+                out("r10") _,
+                out("r11") _,
+                out("r12") _,
+                out("lr") _,
+            );
+        }
+        let next = (at as usize - first as usize) / 4;
+        Some(if stopped != 0 { next - 1 } else { spans.len() })
+    }
+    #[cfg(not(all(target_arch = "arm", not(target_has_atomic = "32"))))]
+    {
+        let _ = (words, f, spans, from, rows);
         None
     }
 }

@@ -765,7 +765,7 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
                 let left = |row: &mut [P], zrow: &mut [u16], y, x0| {
                     self.clamped_span::<P>(row, zrow, b.s, y, x0)
                 };
-                if mem.gouraud565(s, &mut rows, left) {
+                if mem.gouraud565::<true>(s, &mut rows, left) {
                     return;
                 }
             }
@@ -784,13 +784,19 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
         };
         // The M0's batch loop packs as RGB565 does. The spans it leaves are long or dip
         // below depth 0 at an end: `packed_span` draws both as `clamped_span` does (its
-        // inline copy here cost 356 bytes of the M0's flash).
-        if crate::math::ARMV6M && DEPTH && P::SCALE == RGB565_SCALE {
+        // inline copy here cost 356 bytes of the M0's flash); without depth, only long ones,
+        // through `long_span`.
+        if crate::math::ARMV6M && P::SCALE == RGB565_SCALE {
             let mut rows = super::batch_asm::Rows::new(b.c, b.gx, b.gy, b.d, s.y0);
             let left = |row: &mut [P], zrow: &mut [u16], y, x0| {
-                self.clamped_span::<P>(row, zrow, b.s, y, x0)
+                if DEPTH {
+                    self.clamped_span::<P>(row, zrow, b.s, y, x0)
+                } else {
+                    let n = row.len();
+                    self.long_span::<P>(row, zrow, &exact_span(b.s, y, x0), n, false)
+                }
             };
-            if mem.gouraud565(s, &mut rows, left) {
+            if mem.gouraud565::<DEPTH>(s, &mut rows, left) {
                 return;
             }
         }

@@ -255,12 +255,13 @@ impl<P> Memory<'_, P> {
         (end <= self.color.len()).then_some(w)
     }
 
-    /// Gouraud's depth-tested RGB565 spans of batch `s` through the batch loop
-    /// ([`batch_asm::batch565`]) with `rows`, the spans it leaves (long, or with a depth below
-    /// 0) through `f` as [`Memory::each`] calls it. `false`, drawing nothing, where that loop
-    /// does not run (a target without one, or a format that is not RGB565's words).
+    /// Gouraud's RGB565 spans of batch `s` through the batch loop
+    /// ([`batch_asm::batch565`], without `DEPTH` [`batch_asm::batch565_nodepth`]) with
+    /// `rows`, the spans it leaves (long, or with a depth below 0) through `f` as
+    /// [`Memory::each`] calls it. `false`, drawing nothing, where that loop does not run (a
+    /// target without one, or a format that is not RGB565's words).
     #[inline(always)]
-    pub(super) fn gouraud565(
+    pub(super) fn gouraud565<const DEPTH: bool>(
         &mut self,
         s: &Spans<'_, 3>,
         rows: &mut batch_asm::Rows,
@@ -282,7 +283,7 @@ impl<P> Memory<'_, P> {
         let (cw, dw) = (usize::from(self.cw), usize::from(self.dw));
         let (co, zo) = (rc * cw, rd * dw);
         // As in `each`: a batch that is not within both buffers (none) draws nothing.
-        let Some(w) = self.batch_width::<true>(s.spans.len(), co, zo) else {
+        let Some(w) = self.batch_width::<DEPTH>(s.spans.len(), co, zo) else {
             return true;
         };
         let frame = batch_asm::Frame { co, cw, zo, dw, w };
@@ -292,12 +293,17 @@ impl<P> Memory<'_, P> {
                 return true;
             };
             // SAFETY: `batch_width` returned `w` (at most `cw`, below 2^16) only if the
-            // batch's last row `r − 1` holds `co + (r − 1)·cw + w ≤ color.len()` and `zo + (r
-            // − 1)·dw + w ≤ depth.len()`; every row `j < r` has smaller offsets. `words` is
-            // the colour buffer's words, of its length.
+            // batch's last row `r − 1` holds `co + (r − 1)·cw + w ≤ color.len()` and, with
+            // DEPTH, `zo + (r − 1)·dw + w ≤ depth.len()`; every row `j < r` has smaller
+            // offsets. `words` is the colour buffer's words, of its length.
             #[allow(unsafe_code)]
-            let done =
-                unsafe { batch_asm::batch565(words, self.depth, &frame, s.spans, from, rows) };
+            let done = unsafe {
+                if DEPTH {
+                    batch_asm::batch565(words, self.depth, &frame, s.spans, from, rows)
+                } else {
+                    batch_asm::batch565_nodepth(words, &frame, s.spans, from, rows)
+                }
+            };
             let Some(j) = done else {
                 return false;
             };
@@ -309,10 +315,12 @@ impl<P> Memory<'_, P> {
             let (l, h) = (usize::from(lo), usize::from(hi).min(w));
             let (c, z) = (co + j * cw + l, zo + j * dw + l);
             if l < h {
-                if let (Some(row), Some(zrow)) = (
-                    self.color.get_mut(c..c + (h - l)),
-                    self.depth.get_mut(z..z + (h - l)),
-                ) {
+                let zrow = if DEPTH {
+                    self.depth.get_mut(z..z + (h - l))
+                } else {
+                    Some(&mut [][..])
+                };
+                if let (Some(row), Some(zrow)) = (self.color.get_mut(c..c + (h - l)), zrow) {
                     f(row, zrow, s.y0 + j as i32, lo);
                 }
             }
