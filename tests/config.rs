@@ -149,6 +149,31 @@ fn the_configurations_report_their_choices() {
         ),
         (Shading::Flat, Interpolation::Linear, true, false)
     );
+    // Only `FlatFace` fixes the flat normal; `Flat` leaves it to the renderer's field.
+    assert_eq!(c.flat_normal(), None);
+    assert_eq!(Fixed::<FlatFace>::NEW.flat_normal(), Some(FlatNormal::Face));
+    // A zero-sized value whose `Debug` names the kind of configuration, as `Dynamic`'s
+    // derived one does.
+    assert_eq!(format!("{c:?}"), "Fixed");
+    assert!(format!("{:?}", Dynamic::default()).starts_with("Dynamic {"));
+}
+
+/// `FlatFace` draws face normals whatever the renderer's `flat_normal` field says: set to
+/// `Provoking`, it still draws what the run-time path draws with `Face`, which on the sphere
+/// (vertex normals off the faces') is not what it draws with `Provoking`. (`same` takes the
+/// expected normal from `Config::flat_normal`, the code under test.)
+#[test]
+fn flat_face_ignores_the_renderers_flat_normal() {
+    let s = scene("sphere").expect("scene");
+    let lighting: Lighting = Lighting::new(&s.model, &s.lights, &s.material).expect("lighting");
+    let flat = dynamic_of(&Fixed::<Flat>::NEW);
+    let (fp, fz, _) =
+        render::<Fixed<FlatFace>, Rgb565>(&s, &lighting, Fixed::NEW, FlatNormal::Provoking);
+    let (face, face_z, _) = render::<Dynamic, Rgb565>(&s, &lighting, flat, FlatNormal::Face);
+    let (prov, _, _) = render::<Dynamic, Rgb565>(&s, &lighting, flat, FlatNormal::Provoking);
+    assert!(face != prov, "the scene does not tell the normals apart");
+    assert!(fp == face, "FlatFace read the renderer's flat_normal");
+    assert_eq!(fz, face_z);
 }
 
 #[test]
