@@ -348,3 +348,89 @@ fn step_both(l: &mut super::setup::Edge, r: &mut super::setup::Edge) {
         r.step();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Clone, Copy)]
+    struct Cfg;
+
+    impl RasterCfg for Cfg {
+        fn sub_bits(&self) -> u32 {
+            4
+        }
+        fn depth_test(&self) -> bool {
+            false
+        }
+        fn perspective(&self) -> Option<u32> {
+            None
+        }
+    }
+
+    /// The rows a walk hands over, as `(row, first pixel, one past the last)`.
+    struct Rows(heapless::Vec<(i32, u32, u32), 64>);
+
+    impl SpanSink<0> for Rows {
+        fn spans(&mut self, s: &Spans<'_, 0>) {
+            for (y, &e) in (s.y0..).zip(s.spans) {
+                if e & 0xffff < e >> 16 {
+                    self.0.push((y, e & 0xffff, e >> 16)).expect("room");
+                }
+            }
+        }
+    }
+
+    /// The triangle walked in bands of `band` rows (batches of 4); the rows drawn and the
+    /// band whose walk reported the triangle done.
+    fn walked(
+        band: i32,
+        corners: &impl Fn() -> Option<[(i32, i32); 3]>,
+    ) -> (heapless::Vec<(i32, u32, u32), 64>, Option<i32>) {
+        let v = CORNERS.map(|(x, y)| ScreenVertex {
+            x,
+            y,
+            z: 0,
+            w: 1 << 16,
+            attrs: [],
+        });
+        let mut w = Walk::default();
+        assert!(setup_walk(&Cfg, [&v[0], &v[1], &v[2]], (0, 48), &mut w));
+        // Its rows by hand: row `r` is drawn where its centre `16r + 8` lies within the
+        // corners' rows, `ceil((y − 8) / 16)`: 2 (y = 35), 20 (y = 322) and 40 (y = 647).
+        assert_eq!((w.py, w.mid, w.hi), (2, 20, 40));
+        let (mut rows, mut done) = (Rows(heapless::Vec::new()), None);
+        let mut buf = [0u32; 4];
+        for b in (0..48).step_by(band as usize) {
+            if done.is_none() && w.walk_into(&Cfg, (b, b + band), 64, &mut rows, corners, &mut buf)
+            {
+                done = Some(b);
+            }
+        }
+        (rows.0, done)
+    }
+
+    /// A top corner, the middle one to its right, the bottom one between (subpixels at 4
+    /// bits): the lower half's right edge is new.
+    const CORNERS: [(i32, i32); 3] = [(163, 35), (650, 322), (330, 647)];
+
+    /// [`Walk::walk`]'s `corners` returning `None` leaves the lower half undrawn and ends the
+    /// walk there, whether the lower half starts within a band (bands of 8 rows) or at a
+    /// band's first row (10); the upper half draws as with the corners, which draw every row
+    /// of both halves.
+    #[test]
+    fn without_corners_the_lower_half_is_not_drawn() {
+        for band in [8, 10] {
+            let (all, done) = walked(band, &|| Some(CORNERS));
+            assert_eq!(
+                all.iter().map(|r| r.0).collect::<heapless::Vec<_, 64>>(),
+                (2..40).collect::<heapless::Vec<_, 64>>(),
+                "{band}"
+            );
+            assert_eq!(done, Some(39 / band * band), "{band}");
+            let (upper, done) = walked(band, &|| None);
+            assert_eq!(upper[..], all[..18], "{band}");
+            assert_eq!(done, Some(20 / band * band), "{band}");
+        }
+    }
+}
