@@ -660,5 +660,11 @@ mod tests {
         assert_eq!(finest_subpixel_bits(240, 240), 7);
         assert_eq!(finest_subpixel_bits(128, 64), 8);
         assert_eq!(finest_subpixel_bits(2048, 16), 4);
+        // Beyond 16384 (sizes `size_ok` refuses) no bits fit: 1, the fewest the viewport
+        // takes, as documented.
+        for side in 16385..=u16::MAX {
+            assert_eq!(finest_subpixel_bits(side, 1), 1, "{side}");
+            assert_eq!(finest_subpixel_bits(1, side), 1, "{side}");
+        }
     }
 }
