@@ -7,7 +7,9 @@ use microshade::geometry::Mesh;
 use microshade::gl::{Context, GlError, MatrixMode, Primitive, ShadeModel};
 use microshade::light::{Light, LightModel, Lighting, Material};
 use microshade::math::{Rgb, Vec3};
-use microshade::pipeline::{CachedVertex, Cull, FlatNormal, Renderer, Shading};
+use microshade::pipeline::{
+    CachedVertex, Cull, FlatNormal, FrontFace, Interpolation, Renderer, Shading,
+};
 use microshade::target::{DepthBuffer, Framebuffer};
 use microshade::transform::Mat4;
 
@@ -345,6 +347,9 @@ fn misuse_returns_errors_and_never_panics() {
         Err(GlError::InvalidValue)
     );
     assert_eq!(gl.viewport(0, 10), Err(GlError::InvalidValue));
+    assert_eq!(gl.viewport(10, 0), Err(GlError::InvalidValue));
+    assert_eq!(gl.viewport(16385, 10), Err(GlError::InvalidValue));
+    assert_eq!(gl.viewport(16384, 1), Ok(()));
     assert_eq!(gl.get_error(), Some(GlError::InvalidOperation));
     assert_eq!(gl.get_error(), None);
 }
@@ -364,4 +369,272 @@ fn lights_are_transformed_by_the_modelview_when_set() {
     let m = gl.modelview();
     let p = m.transform_point(v(1.0, 2.0, 3.0)).to_f32();
     assert!((p[0] + 1.0).abs() < 1e-3 && (p[1] - 2.0).abs() < 1e-3 && (p[2] + 3.0).abs() < 1e-3);
+}
+
+/// The entries of `m` against `want` (rows), to 10⁻³.
+fn assert_matrix(m: Mat4, want: [[f64; 4]; 4], what: &str) {
+    let got = m.to_f32();
+    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+        for (j, (&g, w)) in g.iter().zip(w).enumerate() {
+            assert!(
+                (f64::from(g) - w).abs() < 1e-3,
+                "{what}: [{i}][{j}] {g} != {w}"
+            );
+        }
+    }
+}
+
+/// `glTranslate`, `glScale`, `glMultMatrix`, `gluLookAt`, `glFrustum` and `gluPerspective`
+/// multiply the current matrix on the right by their matrix, written out here by hand.
+#[test]
+fn matrix_calls_multiply_the_current_matrix_by_theirs() {
+    let mut px = vec![Rgb888::BLACK; 16];
+    let mut zb = vec![0u16; 16];
+    let mut fb = Framebuffer::new(&mut px, 4, 4).unwrap();
+    let mut depth = DepthBuffer::new(&mut zb, 4, 0..4).unwrap();
+    let mut gl: Context<_> = Context::new(&mut fb, &mut depth, 4, 4);
+    gl.translate(1.0, 2.0, 3.0).unwrap();
+    let t = [
+        [1.0, 0.0, 0.0, 1.0],
+        [0.0, 1.0, 0.0, 2.0],
+        [0.0, 0.0, 1.0, 3.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
+    assert_matrix(gl.modelview(), t, "translate");
+    gl.scale(2.0, 3.0, 4.0).unwrap();
+    let ts = [
+        [2.0, 0.0, 0.0, 1.0],
+        [0.0, 3.0, 0.0, 2.0],
+        [0.0, 0.0, 4.0, 3.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
+    assert_matrix(gl.modelview(), ts, "translate · scale");
+    // A shear: x += y.
+    let shear = Mat4::from_f32([
+        [1.0, 1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]);
+    gl.mult_matrix(shear).unwrap();
+    let tss = [
+        [2.0, 2.0, 0.0, 1.0],
+        [0.0, 3.0, 0.0, 2.0],
+        [0.0, 0.0, 4.0, 3.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
+    assert_matrix(gl.modelview(), tss, "translate · scale · shear");
+    // The eye at (0, 0, 5) looking at the origin: a translation by −5 in z.
+    gl.load_identity().unwrap();
+    gl.look_at([0.0, 0.0, 5.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0])
+        .unwrap();
+    let eye = [
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, -5.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
+    assert_matrix(gl.modelview(), eye, "look_at");
+    // glFrustum(−1, 1, −1, 1, 1, 10) and gluPerspective(90°, 1, 1, 10) are the same matrix.
+    let (c, d) = (-11.0 / 9.0, -20.0 / 9.0);
+    let frustum = [
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, c, d],
+        [0.0, 0.0, -1.0, 0.0],
+    ];
+    gl.matrix_mode(MatrixMode::Projection).unwrap();
+    gl.frustum(-1.0, 1.0, -1.0, 1.0, 1.0, 10.0).unwrap();
+    assert_matrix(gl.projection(), frustum, "frustum");
+    gl.load_identity().unwrap();
+    gl.perspective(90.0, 1.0, 1.0, 10.0).unwrap();
+    assert_matrix(gl.projection(), frustum, "perspective");
+    // Both on the right: after a scale by 2 in x, the first row doubles.
+    gl.load_identity().unwrap();
+    gl.scale(2.0, 1.0, 1.0).unwrap();
+    gl.frustum(-1.0, 1.0, -1.0, 1.0, 1.0, 10.0).unwrap();
+    let mut scaled = frustum;
+    scaled[0][0] = 2.0;
+    assert_matrix(gl.projection(), scaled, "scale · frustum");
+    assert_eq!(gl.get_error(), None);
+}
+
+/// Depth test, culling, front faces, the colour, the normal and the light model each change
+/// what is drawn as OpenGL says.
+#[test]
+fn state_calls_take_effect() {
+    let red = Rgb888::new(255, 0, 0);
+    let blue = Rgb888::new(0, 0, 255);
+    // A near red square, then a far blue one over it: the depth test keeps the red.
+    for (on, want) in [(true, red), (false, blue)] {
+        let img = draw(|gl| {
+            gl.set_depth_test(on).unwrap();
+            for (c, z) in [(red, 0.5), (blue, -0.5)] {
+                gl.color_v(
+                    Rgb::from_f32(f32::from(c.r()) / 255.0, 0.0, f32::from(c.b()) / 255.0).unwrap(),
+                );
+                gl.begin(Primitive::Quads).unwrap();
+                for (x, y) in [(4.0, 4.0), (28.0, 4.0), (28.0, 28.0), (4.0, 28.0)] {
+                    gl.vertex(x, y, z).unwrap();
+                }
+                gl.end().unwrap();
+            }
+        });
+        assert_eq!(img[16 * 32 + 16], want, "depth test {on}");
+        assert_eq!(
+            img.iter().filter(|&&c| c == want).count(),
+            24 * 24,
+            "depth test {on}"
+        );
+    }
+    // One triangle in both windings, under each culling and front face: culling `Back`
+    // keeps exactly one, and which one flips with the front face; `None` keeps both.
+    let drawn = |cull: Cull, front: FrontFace| {
+        [false, true].map(|reversed| {
+            let img = draw(|gl| {
+                gl.cull_face(cull).unwrap();
+                gl.front_face(front).unwrap();
+                gl.begin(Primitive::Triangles).unwrap();
+                let mut p = [(2.0, 2.0), (30.0, 2.0), (2.0, 30.0)];
+                if reversed {
+                    p.swap(1, 2);
+                }
+                for (x, y) in p {
+                    gl.vertex(x, y, 0.0).unwrap();
+                }
+                gl.end().unwrap();
+            });
+            img.iter().any(|&c| c != Rgb888::BLACK)
+        })
+    };
+    assert_eq!(drawn(Cull::None, FrontFace::Ccw), [true, true]);
+    let ccw = drawn(Cull::Back, FrontFace::Ccw);
+    assert!(ccw[0] != ccw[1], "{ccw:?}");
+    assert_eq!(drawn(Cull::Back, FrontFace::Cw), [ccw[1], ccw[0]]);
+    assert_eq!(drawn(Cull::Front, FrontFace::Ccw), [ccw[1], ccw[0]]);
+
+    // Lit, no light: ambient only, the material's 0.2 times the model's (0.2 by default,
+    // 1 here): levels 10 and 51. With a white directional light from the viewer, the normal
+    // (0, 0, 1) adds the diffuse 0.8 (level 214), (0, 0, −1) nothing.
+    let lit = |model: Option<LightModel>, light: bool, normal: [f32; 3]| {
+        let img = draw(|gl| {
+            if let Some(m) = model {
+                gl.light_model(m).unwrap();
+            }
+            if light {
+                gl.light(0, Some(Light::directional(v(0.0, 0.0, 1.0))))
+                    .unwrap();
+            }
+            gl.set_lighting(true).unwrap();
+            gl.normal(normal[0], normal[1], normal[2]).unwrap();
+            gl.begin(Primitive::Triangles).unwrap();
+            for (x, y) in [(2.0, 2.0), (30.0, 2.0), (2.0, 30.0)] {
+                gl.vertex(x, y, 0.0).unwrap();
+            }
+            gl.end().unwrap();
+        });
+        img[8 * 32 + 8].r()
+    };
+    let near = |got: u8, want: u8| got.abs_diff(want) <= 1;
+    let bright = LightModel {
+        global_ambient: Rgb::WHITE,
+        ..LightModel::opengl()
+    };
+    assert!(near(lit(None, false, [0.0, 0.0, 1.0]), 10));
+    assert!(near(lit(Some(bright), false, [0.0, 0.0, 1.0]), 51));
+    assert!(near(lit(None, true, [0.0, 0.0, 1.0]), 10 + 204));
+    assert!(near(lit(None, true, [0.0, 0.0, -1.0]), 10));
+}
+
+/// Flat-shaded quads take both halves' colour from their fourth vertex also where it shares
+/// the third's colour, normal or position but not all three (the context reuses the third
+/// vertex's lighting only where all three are the same): each first half against a triangle
+/// whose last vertex is the fourth, in a pixel both cover.
+#[test]
+fn flat_quads_light_their_fourth_vertex() {
+    // (third vertex, fourth vertex): position, normal, colour.
+    type V = ((f32, f32), [f32; 3], [f32; 3]);
+    let white = [1.0, 1.0, 1.0];
+    let (up, tilted) = ([0.0, 0.0, 1.0], [0.6, 0.0, 0.8]);
+    let cases: [(V, V); 3] = [
+        // Same normal and colour, elsewhere, under a point light near the square.
+        (((30.0, 30.0), up, white), ((2.0, 30.0), up, white)),
+        // Same place and colour (the second half then has no area), another normal.
+        (((30.0, 30.0), up, white), ((30.0, 30.0), tilted, white)),
+        // Same place and normal, another colour (unlit).
+        (
+            ((30.0, 30.0), up, white),
+            ((30.0, 30.0), up, [0.0, 0.0, 1.0]),
+        ),
+    ];
+    for (k, (c, d)) in cases.into_iter().enumerate() {
+        let setup = |gl: &mut Context<'_, '_, Framebuffer<'_, Rgb888>>| {
+            gl.shade_model(ShadeModel::Flat).unwrap();
+            if k < 2 {
+                let mut l = Light::point(v(28.0, 4.0, 3.0));
+                l.specular = Rgb::BLACK;
+                gl.light(0, Some(l)).unwrap();
+                gl.set_lighting(true).unwrap();
+            }
+        };
+        let corner = |gl: &mut Context<'_, '_, Framebuffer<'_, Rgb888>>, p: V| {
+            gl.normal(p.1[0], p.1[1], p.1[2]).unwrap();
+            gl.color(p.2[0], p.2[1], p.2[2]).unwrap();
+            gl.vertex(p.0 .0, p.0 .1, 0.0).unwrap();
+        };
+        let a = ((2.0, 2.0), up, white);
+        let b = ((30.0, 2.0), up, white);
+        let quad = draw(|gl| {
+            setup(gl);
+            gl.begin(Primitive::Quads).unwrap();
+            for p in [a, b, c, d] {
+                corner(gl, p);
+            }
+            gl.end().unwrap();
+        });
+        // A triangle whose last vertex is the fourth: the same lighting of it.
+        let tri = draw(|gl| {
+            setup(gl);
+            gl.begin(Primitive::Triangles).unwrap();
+            for p in [a, b, d] {
+                corner(gl, p);
+            }
+            gl.end().unwrap();
+        });
+        // Inside the first half (above the diagonal from (2, 2) to (30, 30)) and that triangle.
+        let (x, y) = (20, 6);
+        assert_eq!(quad[y * 32 + x], tri[y * 32 + x], "case {k}");
+        assert!(quad[y * 32 + x] != Rgb888::BLACK, "case {k}");
+    }
+}
+
+/// Perspective-correct interpolation weighs the nearer end: a quad from w = 2 (red, bottom)
+/// to w = 6 (blue, top) fills the middle of the screen, and at the screen's centre, halfway
+/// up it, the blue's share is `(s/6) / ((1 − s)/2 + s/6)` with `s` ≈ ½ the screen fraction:
+/// ¼ (0.23 to 0.27 at the pixel's centre), where screen-linear interpolation gives ½.
+#[test]
+fn interpolation_takes_effect() {
+    for (interp, lo, hi) in [
+        (Interpolation::Linear, 0.44, 0.56),
+        (Interpolation::Perspective { log2_step: 0 }, 0.2, 0.3),
+    ] {
+        let img = draw(|gl| {
+            gl.matrix_mode(MatrixMode::Projection).unwrap();
+            gl.load_identity().unwrap();
+            gl.perspective(90.0, 1.0, 1.0, 10.0).unwrap();
+            gl.matrix_mode(MatrixMode::ModelView).unwrap();
+            gl.interpolation(interp).unwrap();
+            gl.begin(Primitive::Quads).unwrap();
+            gl.color(1.0, 0.0, 0.0).unwrap();
+            gl.vertex(-1.0, -1.0, -2.0).unwrap();
+            gl.vertex(1.0, -1.0, -2.0).unwrap();
+            gl.color(0.0, 0.0, 1.0).unwrap();
+            gl.vertex(3.0, 3.0, -6.0).unwrap();
+            gl.vertex(-3.0, 3.0, -6.0).unwrap();
+            gl.end().unwrap();
+        });
+        let c = img[16 * 32 + 16];
+        let blue = f64::from(c.b()) / (f64::from(c.r()) + f64::from(c.b()));
+        assert!((lo..=hi).contains(&blue), "{interp:?}: {c:?}");
+    }
 }
