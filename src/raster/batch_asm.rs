@@ -20,8 +20,9 @@
 //! load): 47 a span, 15 a drawn pixel. S1: M0 −6.5 %, M4F −6.0 %.
 #![allow(unsafe_code)]
 
-/// Whether the M4F's batch loop (Thumb-2, on bare-metal targets with a hardware float ABI,
-/// which are ARMv7E-M or ARMv8-M mainline) is built.
+/// Whether the M4F's batch loop is built: Thumb-2, on the bare-metal targets with a hardware
+/// float ABI and without 64-bit atomics, which are ARMv7E-M and ARMv8-M mainline (the A and R
+/// profiles have `ldrexd`).
 pub(super) const M4F: bool = cfg!(all(
     target_arch = "arm",
     target_os = "none",
@@ -38,7 +39,12 @@ pub(super) const M4F: bool = cfg!(all(
 /// from the next row without a fresh start.
 #[cfg(any(
     all(target_arch = "arm", not(target_has_atomic = "32")),
-    all(target_arch = "arm", target_os = "none", target_abi = "eabihf")
+    all(
+        target_arch = "arm",
+        target_os = "none",
+        target_abi = "eabihf",
+        not(target_has_atomic = "64")
+    )
 ))]
 #[repr(C)]
 pub(super) struct Rows {
@@ -71,7 +77,12 @@ pub(super) struct Rows {
 
 #[cfg(any(
     all(target_arch = "arm", not(target_has_atomic = "32")),
-    all(target_arch = "arm", target_os = "none", target_abi = "eabihf")
+    all(
+        target_arch = "arm",
+        target_os = "none",
+        target_abi = "eabihf",
+        not(target_has_atomic = "64")
+    )
 ))]
 const _: () = {
     use core::mem::offset_of;
@@ -85,7 +96,12 @@ const _: () = {
 /// Elsewhere: nothing (no loop reads it, and the batch that holds it stays as it was).
 #[cfg(not(any(
     all(target_arch = "arm", not(target_has_atomic = "32")),
-    all(target_arch = "arm", target_os = "none", target_abi = "eabihf")
+    all(
+        target_arch = "arm",
+        target_os = "none",
+        target_abi = "eabihf",
+        not(target_has_atomic = "64")
+    )
 )))]
 pub(super) struct Rows;
 
@@ -107,7 +123,12 @@ impl Rows {
     pub(super) fn new(c: [i32; 4], gx: [i32; 4], gy: [i32; 4], d: [i32; 2], y0: i32) -> Rows {
         #[cfg(any(
             all(target_arch = "arm", not(target_has_atomic = "32")),
-            all(target_arch = "arm", target_os = "none", target_abi = "eabihf")
+            all(
+                target_arch = "arm",
+                target_os = "none",
+                target_abi = "eabihf",
+                not(target_has_atomic = "64")
+            )
         ))]
         {
             // One row before `y0` (see `Rows`), in the wrapping arithmetic of the spans' own
@@ -142,7 +163,12 @@ impl Rows {
         }
         #[cfg(not(any(
             all(target_arch = "arm", not(target_has_atomic = "32")),
-            all(target_arch = "arm", target_os = "none", target_abi = "eabihf")
+            all(
+                target_arch = "arm",
+                target_os = "none",
+                target_abi = "eabihf",
+                not(target_has_atomic = "64")
+            )
         )))]
         {
             let _ = (c, gx, gy, d, y0);
@@ -180,7 +206,12 @@ pub(super) unsafe fn batch565(
 ) -> Option<usize> {
     #[cfg(any(
         all(target_arch = "arm", not(target_has_atomic = "32")),
-        all(target_arch = "arm", target_os = "none", target_abi = "eabihf")
+        all(
+            target_arch = "arm",
+            target_os = "none",
+            target_abi = "eabihf",
+            not(target_has_atomic = "64")
+        )
     ))]
     {
         if from >= spans.len() {
@@ -239,11 +270,13 @@ pub(super) unsafe fn batch565(
                 "subs r7, #24",
                 "stm r7!, {{r0-r5}}",
                 // r0 green, r2 blue, r4 red at pixel 0 of the row; r7 at `gx`.
-                "mov r1, lr",
-                "ldm r1!, {{r3}}",
-                "mov lr, r1",
-                "uxth r1, r3",
-                "lsrs r3, r3, #16",
+                // The entry's halves by two loads: `uxth` is not in ARMv4T or ARMv5, whose
+                // targets `cfg` does not tell from ARMv6-M.
+                "mov r6, lr",
+                "ldrh r1, [r6, #0]",
+                "ldrh r3, [r6, #2]",
+                "adds r6, #4",
+                "mov lr, r6",
                 "ldr r5, [r7, #20]",
                 "cmp r3, r5",
                 "bls 3f",
@@ -342,7 +375,12 @@ pub(super) unsafe fn batch565(
         // first and predicated both stores, 15 whether drawn or not (measured on the bunny,
         // which hides pixels: M4F 13 998 542 compiled, 13 823 835 predicated, 13 697 253
         // so). The same proof.
-        #[cfg(all(target_arch = "arm", target_os = "none", target_abi = "eabihf"))]
+        #[cfg(all(
+            target_arch = "arm",
+            target_os = "none",
+            target_abi = "eabihf",
+            not(target_has_atomic = "64")
+        ))]
         unsafe {
             core::arch::asm!(
                 "push {{r6, r7}}",
@@ -449,7 +487,12 @@ pub(super) unsafe fn batch565(
     }
     #[cfg(not(any(
         all(target_arch = "arm", not(target_has_atomic = "32")),
-        all(target_arch = "arm", target_os = "none", target_abi = "eabihf")
+        all(
+            target_arch = "arm",
+            target_os = "none",
+            target_abi = "eabihf",
+            not(target_has_atomic = "64")
+        )
     )))]
     {
         let _ = (words, depth, spans, from, rows, super::span::RB_SHIFTS);
@@ -523,11 +566,13 @@ pub(super) unsafe fn batch565_nodepth(
                 "adds r4, r4, r5",
                 "subs r7, #24",
                 "stm r7!, {{r0-r5}}",
-                "mov r1, lr",
-                "ldm r1!, {{r3}}",
-                "mov lr, r1",
-                "uxth r1, r3",
-                "lsrs r3, r3, #16",
+                // The entry's halves by two loads: `uxth` is not in ARMv4T or ARMv5, whose
+                // targets `cfg` does not tell from ARMv6-M.
+                "mov r6, lr",
+                "ldrh r1, [r6, #0]",
+                "ldrh r3, [r6, #2]",
+                "adds r6, #4",
+                "mov lr, r6",
                 "ldr r5, [r7, #20]",
                 "cmp r3, r5",
                 "bls 3f",
