@@ -80,6 +80,49 @@ impl Plane {
         Plane::new_wrap_wide(p, a.map(i64::from), recip, sub_bits)
     }
 
+    /// [`Plane::new_wrap32`] of a triangle whose only plane this is (flat shading's depth):
+    /// near triangles through one general form, the numerators in 64 bits from 32-bit
+    /// products and the gradients rounded by [`Recip::grad_far`], which are exact wherever
+    /// `new_wrap32`'s faster forms are. Those forms, out of line for the attribute planes
+    /// that share them, cost more flash than they save on one plane a triangle (the flat
+    /// no-clip probe 920 bytes on the M0).
+    #[inline(always)]
+    pub(super) fn new_wrap32_alone(
+        p: &[(i32, i32); 3],
+        a: [i32; 3],
+        recip: &Recip,
+        sub_bits: u32,
+        wide: bool,
+    ) -> Wrap {
+        match &recip.near {
+            Some(t) => Plane::near_any(t, a, recip),
+            // As in `new_wrap32`.
+            None if !wide => Wrap { c: 0, gx: 0, gy: 0 },
+            None => Plane::new_wrap_wide(p, a.map(i64::from), recip, sub_bits),
+        }
+    }
+
+    /// [`Plane::new_wrap32_alone`] of a near triangle: any 32-bit values (their differences
+    /// below 2^33, the numerators below 2^47, as in [`Plane::near_far`]).
+    #[inline(never)]
+    fn near_any(t: &Near, a: [i32; 3], recip: &Recip) -> Wrap {
+        let [dx1, dy1, dx2, dy2] = t.d;
+        let (da1, da2) = (
+            i64::from(a[1]) - i64::from(a[0]),
+            i64::from(a[2]) - i64::from(a[0]),
+        );
+        Wrap::at_corner(
+            i64::from(a[0]),
+            recip.grad_far(cross_wide(da1, dy2, da2, dy1), t),
+            recip.grad_far(cross_wide(da2, dx1, da1, dx2), t),
+            i64::from(t.ex),
+            i64::from(t.ey),
+            t.px,
+            t.py,
+            u32::from(t.sb),
+        )
+    }
+
     /// [`Plane::new_wrap32`] in 64-bit arithmetic, for the triangles and values beyond the
     /// 32-bit bounds: rare, so out of line (inlined, its terms were computed ahead of the
     /// test that skips them) and in plain 64-bit operations, which are short calls.

@@ -1523,6 +1523,7 @@ mod tests {
             for w in [
                 Plane::new_wrap32(&t.p, v, &t.recip, sb, false),
                 Plane::new_wrap32_inline(&t.p, v, &t.recip, sb, false),
+                Plane::new_wrap32_alone(&t.p, v, &t.recip, sb, false),
             ] {
                 assert_eq!((w.c, w.gx, w.gy), (full.c, full.gx, full.gy), "{c:?} {v:?}");
             }
@@ -1704,6 +1705,7 @@ mod tests {
                 for w in [
                     Plane::new_wrap32(&a.p, v32, &a.recip, sb, false),
                     Plane::new_wrap32_inline(&a.p, v32, &a.recip, sb, false),
+                    Plane::new_wrap32_alone(&a.p, v32, &a.recip, sb, false),
                 ] {
                     assert_eq!((w.c, w.gx, w.gy), (full.c, full.gx, full.gy), "{v32:?}");
                 }

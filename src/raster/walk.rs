@@ -87,8 +87,15 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
         return;
     };
     let (v, sb, wide) = (t.corners(v), cfg.sub_bits(), cfg.wide());
-    // In 32 bits: no 64-bit differences to check.
-    let z = Plane::new_wrap32(&t.p, v.map(|v| v.z), &t.recip, sb, wide);
+    // In 32 bits: no 64-bit differences to check. Without attributes (flat shading) the
+    // depth plane alone, through the compact form, where the pipeline is small: those with
+    // the wide set-up (the run-time configurations) link `new_wrap32` for their other modes,
+    // and the compact form was a second copy (dynamic565 +354 bytes).
+    let z = if N == 0 && !wide {
+        Plane::new_wrap32_alone(&t.p, v.map(|v| v.z), &t.recip, sb, wide)
+    } else {
+        Plane::new_wrap32(&t.p, v.map(|v| v.z), &t.recip, sb, wide)
+    };
     let a: [Wrap; N] = core::array::from_fn(|k| {
         Plane::new_wrap32(&t.p, v.map(|v| v.attrs[k]), &t.recip, sb, wide)
     });
