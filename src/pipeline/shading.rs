@@ -657,27 +657,27 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
     }
 
     /// The unit face normal from the corners' eye positions, oriented to the front side.
+    ///
+    /// The edge vectors from corner 0 are brought to 30 bits so that the cross product fits
+    /// i64, and the cross product to 31 so that it fits i32, each by the shift its largest
+    /// component needs: the bit length of the magnitudes ORed, which is the largest's (no
+    /// maximum's comparisons), and the shifted edges as `i32`, one word a factor (in 64 bits
+    /// their pairs were spilled around each product: 972 bytes on the M0, now 880).
     fn face_normal(&self, attrs: [&[i32; 6]; 3]) -> V3 {
-        let e = |k: usize, i: usize| i64::from(attrs[k][i]);
-        let d1 = [e(1, 0) - e(0, 0), e(1, 1) - e(0, 1), e(1, 2) - e(0, 2)];
-        let d2 = [e(2, 0) - e(0, 0), e(2, 1) - e(0, 1), e(2, 2) - e(0, 2)];
-        // Bring the deltas to 30 bits so the cross product fits i64.
-        let m = d1
-            .iter()
-            .chain(d2.iter())
-            .map(|v| v.unsigned_abs())
-            .max()
-            .unwrap_or(0);
-        let s = (64 - m.leading_zeros() as i32 - 30).max(0);
-        let d1 = d1.map(|v| v >> s);
-        let d2 = d2.map(|v| v >> s);
+        let e = |k: usize, i: usize| i64::from(attrs[k][i]) - i64::from(attrs[0][i]);
+        let d = [e(1, 0), e(1, 1), e(1, 2), e(2, 0), e(2, 1), e(2, 2)];
+        let o = d.iter().fold(0, |o, v| o | v.unsigned_abs());
+        // Below 2^30 once shifted.
+        let s = excess_bits(o, 30);
+        let d = d.map(|v| (v >> s) as i32);
+        let m = |a: i32, b: i32| i64::from(a) * i64::from(b);
         let c = [
-            d1[1] * d2[2] - d1[2] * d2[1],
-            d1[2] * d2[0] - d1[0] * d2[2],
-            d1[0] * d2[1] - d1[1] * d2[0],
+            m(d[1], d[5]) - m(d[2], d[4]),
+            m(d[2], d[3]) - m(d[0], d[5]),
+            m(d[0], d[4]) - m(d[1], d[3]),
         ];
-        let m = c.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
-        let s = (64 - m.leading_zeros() as i32 - 31).max(0);
+        let o = c.iter().fold(0, |o, v| o | v.unsigned_abs());
+        let s = excess_bits(o, 31);
         let n = normalize(V3::new(
             (c[0] >> s) as i32,
             (c[1] >> s) as i32,
@@ -689,6 +689,11 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
             n.neg()
         }
     }
+}
+
+/// The bits of `v` beyond `bits`, if any: the right shift that brings it below `2^bits`.
+fn excess_bits(v: u64, bits: u32) -> u32 {
+    (64 - v.leading_zeros()).saturating_sub(bits)
 }
 
 #[cfg(test)]
@@ -716,6 +721,68 @@ mod tests {
     fn norm(a: [f64; 3]) -> [f64; 3] {
         let l = dot(a, a).sqrt();
         a.map(|c| c / l)
+    }
+
+    /// The face normal as it was computed before its compact form (the maximum magnitude's
+    /// leading zeros rather than the ORed magnitudes' bit length, the shifted edges in 64
+    /// bits), over eye positions out to i32's ends and both windings: the same normals.
+    #[test]
+    fn face_normal_equals_its_plain_form() {
+        let plain = |attrs: [[i32; 6]; 3]| {
+            let e = |k: usize, i: usize| i64::from(attrs[k][i]);
+            let d1 = [e(1, 0) - e(0, 0), e(1, 1) - e(0, 1), e(1, 2) - e(0, 2)];
+            let d2 = [e(2, 0) - e(0, 0), e(2, 1) - e(0, 1), e(2, 2) - e(0, 2)];
+            let m = d1
+                .iter()
+                .chain(d2.iter())
+                .map(|v| v.unsigned_abs())
+                .max()
+                .unwrap();
+            let s = (64 - m.leading_zeros() as i32 - 30).max(0);
+            let (d1, d2) = (d1.map(|v| v >> s), d2.map(|v| v >> s));
+            let c = [
+                d1[1] * d2[2] - d1[2] * d2[1],
+                d1[2] * d2[0] - d1[0] * d2[2],
+                d1[0] * d2[1] - d1[1] * d2[0],
+            ];
+            let m = c.iter().map(|v| v.unsigned_abs()).max().unwrap();
+            let s = (64 - m.leading_zeros() as i32 - 31).max(0);
+            normalize(V3::new(
+                (c[0] >> s) as i32,
+                (c[1] >> s) as i32,
+                (c[2] >> s) as i32,
+            ))
+        };
+        let lights = [Light::directional(
+            Vec3::from_f32(0.0, 0.0, 1.0).expect("v"),
+        )];
+        let lighting: Lighting<1, 128> =
+            Lighting::new(&LightModel::opengl(), &lights, &Material::DEFAULT).expect("l");
+        let mut r = Renderer::new(&lighting, 16, 16).expect("renderer");
+        let mut rng = Rng(0x9b05_688c_2b3e_6c1f);
+        for i in 0..200_000u32 {
+            let reach = [1i64 << 4, 1 << 12, 1 << 18, 1 << 24, 1 << 31][i as usize % 5];
+            let base = rng.range(-(1 << 31), 1 << 31);
+            let attrs = [0; 3].map(|_| {
+                let mut a = [0i32; 6];
+                for v in &mut a[..3] {
+                    *v = (base + rng.range(-reach, reach)).clamp(-(1 << 31), (1 << 31) - 1) as i32;
+                }
+                a
+            });
+            r.front_face = if i % 2 == 0 {
+                FrontFace::Ccw
+            } else {
+                FrontFace::Cw
+            };
+            let want = plain(attrs);
+            let want = if i % 2 == 0 { want } else { want.neg() };
+            assert_eq!(
+                r.face_normal([&attrs[0], &attrs[1], &attrs[2]]),
+                want,
+                "{attrs:?}"
+            );
+        }
     }
 
     /// The Phong interval tolerance means what it says: moving the interpolated normal by it
