@@ -1135,6 +1135,13 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             out.gouraud(&cfg, [&g[0], &g[1], &g[2]]);
             return false;
         }
+        if self.config.shading() == Shading::Flat && !self.config.unlit() {
+            // Flat shading reads the screen corners in place: copied, they took 72 bytes of
+            // the flat probes on the M0.
+            let sh = self.flat_shade_in(source, back, out.scale());
+            out.flat(&self.raster_cfg(), v.map(|c| &c.screen), &sh);
+            return false;
+        }
         let s = v.map(|c| c.screen);
         // Vertex by vertex: copied whole, the 72 bytes went through a `memcpy` call.
         let mut attrs = [[0; 6]; 3];

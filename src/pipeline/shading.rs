@@ -548,7 +548,12 @@ impl<const L: usize, const K: usize, C: Config> Renderer<'_, L, K, C> {
 
     /// [`Renderer::flat_shade`] as levels of a format of `scale` levels.
     #[inline(always)]
-    fn flat_shade_in(&self, source: [&[i32; 6]; 3], back: bool, scale: [u32; 3]) -> Flat {
+    pub(super) fn flat_shade_in(
+        &self,
+        source: [&[i32; 6]; 3],
+        back: bool,
+        scale: [u32; 3],
+    ) -> Flat {
         if self.config.unlit() {
             let c = source[2];
             let l = |i: usize| (c[i] as u32 * scale[i] + (1 << 14)) >> 15;

@@ -171,6 +171,18 @@ pub(crate) trait RasterCfg: Copy {
     }
 }
 
+/// Whether triangles of `N` attributes take the compact forms of the walk: flat shading (no
+/// attributes) in a pipeline without the wide set-up (a configuration fixed at compile time,
+/// [`crate::pipeline::config::Small`], whose firmware links this walk alone). Its span loop
+/// is a few instructions and its one plane is depth's, so that the forms that save the
+/// Gouraud and Phong walks instructions (batches of rows behind one call, the planes' fast
+/// paths, the edges' set-up unrolled) cost it more flash than they save. The pipelines with
+/// the wide set-up link the general walk for their other modes, and keep it.
+#[inline(always)]
+pub(super) fn compact<R: RasterCfg, const N: usize>(cfg: &R) -> bool {
+    N == 0 && !cfg.wide()
+}
+
 /// Draws one triangle of screen vertices (any winding; degenerate ones draw nothing) with its
 /// attributes interpolated linearly (screen-space or perspective-correct).
 ///
@@ -213,18 +225,18 @@ pub(crate) fn triangle<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::P
             } else {
                 (&mut [][..], 0)
             };
-            let mut sink = walk::Direct {
-                mem: walk::Memory {
-                    color,
-                    cw: tw,
-                    c0: i32::from(tr.start),
-                    depth: zs,
-                    dw: stride,
-                    d0: i32::from(dr.start),
-                },
-                cfg,
-                shade,
+            let mut mem = walk::Memory {
+                color,
+                cw: tw,
+                c0: i32::from(tr.start),
+                depth: zs,
+                dw: stride,
+                d0: i32::from(dr.start),
             };
+            if compact::<R, N>(cfg) {
+                return walk::walk_depth(cfg, v, rows, width, &mut mem, shade);
+            }
+            let mut sink = walk::Direct { mem, cfg, shade };
             return walk::walk_linear(cfg, v, rows, width, &mut sink);
         }
     }

@@ -859,7 +859,7 @@ pub(super) fn setup_tri<R: RasterCfg, const N: usize>(
         o | x.wrapping_add(1 << 13) as u32 | y.wrapping_add(1 << 13) as u32
     });
     if sb <= 15 && o < 1 << 14 {
-        setup_near(c, rows, sb, edges)
+        setup_near(c, rows, sb, edges, super::compact::<R, N>(cfg))
     } else if !cfg.wide() {
         None
     } else {
@@ -881,9 +881,16 @@ pub(super) fn setup_tri<R: RasterCfg, const N: usize>(
 
 /// [`setup_tri`] of the corners `c` (subpixels, in [−2^13, 2^13)), for `sub_bits ≤ 15`, in
 /// 32-bit arithmetic: the same set-up as [`setup_wide`]'s. Inlined: out of line, the caller
-/// copied the set-up it returned (some 120 instructions on the M0).
+/// copied the set-up it returned (some 120 instructions on the M0). `rolled`: the edges in a
+/// loop, for the compact walks ([`super::compact`]).
 #[inline(always)]
-fn setup_near(c: [(i32, i32); 3], rows: (i64, i64), sb: u32, edges: &mut Edges) -> Option<Tri> {
+fn setup_near(
+    c: [(i32, i32); 3],
+    rows: (i64, i64),
+    sb: u32,
+    edges: &mut Edges,
+    rolled: bool,
+) -> Option<Tri> {
     let mut c = c;
     // |dx|, |dy| < 2^14: each product is below 2^28 and the doubled area below 2^29.
     let [dx1, dy1, dx2, dy2] = [
@@ -938,9 +945,16 @@ fn setup_near(c: [(i32, i32); 3], rows: (i64, i64), sb: u32, edges: &mut Edges) 
             lower_left = side == 0;
         }
     };
-    one(c[0], c[1]);
-    one(c[1], c[2]);
-    one(c[2], c[0]);
+    if rolled {
+        // One copy of the edge's set-up (compact walks: 206 bytes on the M0).
+        for (a, b) in [(c[0], c[1]), (c[1], c[2]), (c[2], c[0])] {
+            one(a, b);
+        }
+    } else {
+        one(c[0], c[1]);
+        one(c[1], c[2]);
+        one(c[2], c[0]);
+    }
     let mut recip = Recip::new32(area as u32);
     let (px, py) = (c[0].0 >> sb, c[0].1 >> sb);
     recip.near = Some(Near::new(
@@ -1631,10 +1645,16 @@ mod tests {
                 q: 7,
                 ..Default::default()
             });
-            let (mut ea, mut eb) = ([stale; 3], [stale; 3]);
+            let (mut ea, mut eb, mut er) = ([stale; 3], [stale; 3], [stale; 3]);
             let (a, b) = (
-                setup_near(c, rows, sb, &mut ea),
+                setup_near(c, rows, sb, &mut ea, false),
                 setup_wide(c, rows, sb, &mut eb),
+            );
+            // The rolled form (compact walks): the same set-up.
+            let r = setup_near(c, rows, sb, &mut er, true);
+            assert_eq!(
+                r.as_ref().map(|r| setup_key((r, &er))),
+                a.as_ref().map(|a| setup_key((a, &ea)))
             );
             let (a, b) = match (a, b) {
                 (Some(a), Some(b)) => ((a, &ea), (b, &eb)),

@@ -87,11 +87,11 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
         return;
     };
     let (v, sb, wide) = (t.corners(v), cfg.sub_bits(), cfg.wide());
-    // In 32 bits: no 64-bit differences to check. Without attributes (flat shading) the
-    // depth plane alone, through the compact form, where the pipeline is small: those with
-    // the wide set-up (the run-time configurations) link `new_wrap32` for their other modes,
+    // In 32 bits: no 64-bit differences to check. A compact walk's one plane (here into a
+    // target without memory) through its compact form, as in `walk_depth`; not elsewhere:
+    // where the pipeline has the wide set-up, `new_wrap32` is linked for its other modes,
     // and the compact form was a second copy (dynamic565 +354 bytes).
-    let z = if N == 0 && !wide {
+    let z = if super::compact::<R, N>(cfg) {
         Plane::new_wrap32_alone(&t.p, v.map(|v| v.z), &t.recip, sb, wide)
     } else {
         Plane::new_wrap32(&t.p, v.map(|v| v.z), &t.recip, sb, wide)
@@ -170,6 +170,82 @@ pub(super) fn walk_linear<R: RasterCfg, const N: usize>(
             z,
             a: &a,
         });
+    }
+}
+
+/// [`walk_linear`] of a triangle without attributes (flat shading) into memory, for the
+/// pipelines without the wide set-up: each row's span written as the edges step it, with no
+/// batch, no span writer behind a `dyn` call and no planes but depth's. A flat span's loop is
+/// a few instructions, and the batches' machinery, which keeps the Gouraud and Phong loops'
+/// registers to themselves, cost more flash than the whole walk does here (the flat no-clip
+/// probe 558 bytes less on the M0, inlined into `triangle`, whose call it is). The same
+/// spans, each with its exact values.
+#[inline(always)]
+pub(super) fn walk_depth<R: RasterCfg, const N: usize, P: Pixel, S: Shade<N, P>>(
+    cfg: &R,
+    v: [&ScreenVertex<N>; 3],
+    rows: (i64, i64),
+    width: i32,
+    mem: &mut Memory<'_, P>,
+    shade: &S,
+) {
+    if cfg.depth_test() {
+        walk_depth_with::<R, N, P, S, true>(cfg, v, rows, width, mem, shade);
+    } else {
+        walk_depth_with::<R, N, P, S, false>(cfg, v, rows, width, mem, shade);
+    }
+}
+
+/// [`walk_depth`]; `DEPTH`: the depth test is on.
+#[inline(always)]
+fn walk_depth_with<R: RasterCfg, const N: usize, P: Pixel, S: Shade<N, P>, const DEPTH: bool>(
+    cfg: &R,
+    v: [&ScreenVertex<N>; 3],
+    rows: (i64, i64),
+    width: i32,
+    mem: &mut Memory<'_, P>,
+    shade: &S,
+) {
+    let mut edges = [None; 3];
+    let t = setup_tri(cfg, v, rows, &mut edges);
+    let Some(t) = &t else {
+        return;
+    };
+    let v = t.corners(v);
+    let z = Plane::new_wrap32_alone(&t.p, v.map(|v| v.z), &t.recip, cfg.sub_bits(), cfg.wide());
+    // The halves' edges as in `walk_linear`.
+    let (mut from, mut to, mut il, mut ir) = (t.lo, t.mid, 0, 1);
+    for half in 0..2 {
+        if half == 1 {
+            (from, to) = (t.mid, t.hi);
+            if edges[2].is_some() {
+                (il, ir) = if t.lower_left { (2, 1) } else { (0, 2) };
+            }
+        }
+        let (Some(mut el), Some(mut er)) = (edges[il], edges[ir]) else {
+            continue;
+        };
+        for y in from..to {
+            let (lo, hi) = (el.q.max(0), er.q.min(width));
+            // Both within `0..=width`, which is a u16, when the span has a pixel.
+            if lo < hi {
+                let (x0, x1) = (lo as u16, hi as u16);
+                if let Some((row, zrow)) = mem.span::<DEPTH>(y, x0, x1) {
+                    let sp = LinearSpan {
+                        z: z.at(lo, y),
+                        dz: z.gx,
+                        v: [0; N],
+                        d: [0; N],
+                        x0,
+                        y: y as u16,
+                    };
+                    shade.linear_span::<DEPTH>(row, zrow, &sp);
+                }
+            }
+            el.step();
+            er.step();
+        }
+        (edges[il], edges[ir]) = (Some(el), Some(er));
     }
 }
 
@@ -259,6 +335,29 @@ impl<P> Memory<'_, P> {
         }
         let end = co.checked_add(w)?.checked_add(at(self.cw) as usize)?;
         (end <= self.color.len()).then_some(w)
+    }
+
+    /// The pixels and depths (empty without `DEPTH`) of the span `lo..hi` of row `y`, if
+    /// both buffers hold it: [`Memory::each`]'s slices for one row.
+    #[inline(always)]
+    fn span<const DEPTH: bool>(
+        &mut self,
+        y: i32,
+        lo: u16,
+        hi: u16,
+    ) -> Option<(&mut [P], &mut [u16])> {
+        let (rc, rd) = (
+            usize::try_from(y - self.c0).ok()?,
+            usize::try_from(y - self.d0).ok()?,
+        );
+        let (l, h) = (usize::from(lo), usize::from(hi));
+        let (co, zo) = (rc * usize::from(self.cw), rd * usize::from(self.dw));
+        let zrow = if DEPTH {
+            self.depth.get_mut(zo + l..zo + h)?
+        } else {
+            &mut [][..]
+        };
+        Some((self.color.get_mut(co + l..co + h)?, zrow))
     }
 
     /// Calls `f(row, zrow, y, x0)` with the pixels and depths of every span of `s` that has
