@@ -196,7 +196,7 @@ impl Edge {
         let (top, sdx, d) = if dy > 0 { (a, dx, dy) } else { (b, -dx, -dy) };
         let t = yc.wrapping_sub(top.1);
         if sub_bits <= 15 && (0..1 << 15).contains(&t) {
-            return Edge::small::<true>(top.0, sdx, d, t, sub_bits);
+            return Edge::small::<true, ARMV6M>(top.0, sdx, d, t, sub_bits);
         }
         Edge::new(a, b, i64::from(yc), sub_bits)
     }
@@ -209,19 +209,30 @@ impl Edge {
     /// less than `S` below it): `t` is below the triangle's height, under 2^14. The mask
     /// changes no such `t`; it keeps [`Edge::small`]'s domain by construction.
     #[inline(always)]
-    fn new_near(a: (i32, i32), b: (i32, i32), yc: i32, sub_bits: u32) -> Edge {
+    fn new_near<const SHORTCUT: bool>(
+        a: (i32, i32),
+        b: (i32, i32),
+        yc: i32,
+        sub_bits: u32,
+    ) -> Edge {
         let (dx, dy) = (b.0 - a.0, b.1 - a.1);
         let (top, sdx, d) = if dy > 0 { (a, dx, dy) } else { (b, -dx, -dy) };
         let t = yc.wrapping_sub(top.1) & ((1 << 15) - 1);
-        Edge::small::<true>(top.0, sdx, d, t, sub_bits)
+        Edge::small::<true, SHORTCUT>(top.0, sdx, d, t, sub_bits)
     }
 
     /// [`Edge::new_near`] into `e`: out of line (one copy for the set-up's calls), and
     /// written where the set-up keeps it (returned, it was copied there: some 12
-    /// instructions an edge on the M0).
+    /// instructions an edge on the M0). `SHORTCUT`: [`div_steep`]'s.
     #[inline(never)]
-    fn near_into(e: &mut Option<Edge>, a: (i32, i32), b: (i32, i32), yc: i32, sub_bits: u32) {
-        *e = Some(Edge::new_near(a, b, yc, sub_bits));
+    fn near_into<const SHORTCUT: bool>(
+        e: &mut Option<Edge>,
+        a: (i32, i32),
+        b: (i32, i32),
+        yc: i32,
+        sub_bits: u32,
+    ) {
+        *e = Some(Edge::new_near::<SHORTCUT>(a, b, yc, sub_bits));
     }
 
     /// [`Edge::new`], through [`Edge::new_small`] where its bounds hold (as [`setup_in`]
@@ -244,12 +255,18 @@ impl Edge {
     /// `ceil(R / den)` is 0, 1 or 2. Every term stays below 2^30. `NEAR`: `|x| ≤ 2^13`, so
     /// that `|q| < 2^15` needs no clamp.
     #[inline(always)]
-    fn small<const NEAR: bool>(x: i32, dx: i32, d: i32, t: i32, sub_bits: u32) -> Edge {
+    fn small<const NEAR: bool, const SHORTCUT: bool>(
+        x: i32,
+        dx: i32,
+        d: i32,
+        t: i32,
+        sub_bits: u32,
+    ) -> Edge {
         let sub = 1i32 << sub_bits;
         let ox = x & !(sub - 1);
         let ax = x.wrapping_sub(ox);
         let den = d << sub_bits;
-        let (a, b) = div_steep::<ARMV6M>(dx, d);
+        let (a, b) = div_steep::<SHORTCUT>(dx, d);
         let m = a * t + ax - sub / 2;
         let rr = d * (m & (sub - 1)) + b * t;
         let (c, r) = if t < sub {
@@ -590,6 +607,14 @@ impl Recip {
     /// [`Recip::new`] of an area `a` in `1..2^32`.
     #[inline(always)]
     fn new32(a: u32) -> Recip {
+        Recip::new32_by::<true>(a)
+    }
+
+    /// [`Recip::new32`]; `INLINE`: its division by [`div_2_62`], else by the library's 64-bit
+    /// division, which the vertex stage links for its rare points: for the compact walks,
+    /// one long division a triangle for 264 bytes less on the M0.
+    #[inline(always)]
+    fn new32_by<const INLINE: bool>(a: u32) -> Recip {
         // floor(2⁶²/a) to 31 significant bits: with a normalized to [2³¹, 2³²) by z bits,
         // that is floor(2⁶²/(a·2^z)) and the exponent 62 − z; a power of two has one bit
         // more in its quotient, so one shift more.
@@ -599,7 +624,15 @@ impl Recip {
         let (m, e) = if an == 1 << 31 {
             (1 << 30, 61 - z as i32)
         } else {
-            (div_2_62(an), 62 - z as i32)
+            let m = if INLINE {
+                div_2_62(an)
+            } else {
+                // Signed, `__aeabi_ldivmod`, which the vertex stage links: the divisor kept
+                // opaque, or LLVM, which knows it positive, took the unsigned entry (64 bytes
+                // of library routines more).
+                ((1i64 << 62) / core::hint::black_box(i64::from(an))) as u32
+            };
+            (m, 62 - z as i32)
         };
         Recip { m, e, near: None }
     }
@@ -859,7 +892,13 @@ pub(super) fn setup_tri<R: RasterCfg, const N: usize>(
         o | x.wrapping_add(1 << 13) as u32 | y.wrapping_add(1 << 13) as u32
     });
     if sb <= 15 && o < 1 << 14 {
-        setup_near(c, rows, sb, edges, super::compact::<R, N>(cfg))
+        // The form a const parameter: as an argument, the edges' closure, out of line, took
+        // it at run time and linked both forms.
+        if super::compact::<R, N>(cfg) {
+            setup_near::<true>(c, rows, sb, edges)
+        } else {
+            setup_near::<false>(c, rows, sb, edges)
+        }
     } else if !cfg.wide() {
         None
     } else {
@@ -881,15 +920,14 @@ pub(super) fn setup_tri<R: RasterCfg, const N: usize>(
 
 /// [`setup_tri`] of the corners `c` (subpixels, in [−2^13, 2^13)), for `sub_bits ≤ 15`, in
 /// 32-bit arithmetic: the same set-up as [`setup_wide`]'s. Inlined: out of line, the caller
-/// copied the set-up it returned (some 120 instructions on the M0). `rolled`: the edges in a
-/// loop, for the compact walks ([`super::compact`]).
+/// copied the set-up it returned (some 120 instructions on the M0). `COMPACT`: for the
+/// compact walks ([`super::compact`]), the edges in a loop and the divisions the library's.
 #[inline(always)]
-fn setup_near(
+fn setup_near<const COMPACT: bool>(
     c: [(i32, i32); 3],
     rows: (i64, i64),
     sb: u32,
     edges: &mut Edges,
-    rolled: bool,
 ) -> Option<Tri> {
     let mut c = c;
     // |dx|, |dy| < 2^14: each product is below 2^28 and the doubled area below 2^29.
@@ -925,8 +963,15 @@ fn setup_near(
     }
     // Both between the corners' rows: `yc = row·S + S/2` stays within ±(2^15 + 2^14).
     let mid = row(y_mid).clamp(lo, hi);
-    let edge =
-        |e: &mut Option<Edge>, a, b, row: i32| Edge::near_into(e, a, b, (row << sb) + half, sb);
+    // The compact walks' edges divide by the library's division ([`div_steep`] without its
+    // shortcuts, 208 bytes less on the M0).
+    let edge = |e: &mut Option<Edge>, a, b, row: i32| {
+        if COMPACT {
+            Edge::near_into::<false>(e, a, b, (row << sb) + half, sb)
+        } else {
+            Edge::near_into::<ARMV6M>(e, a, b, (row << sb) + half, sb)
+        }
+    };
     // As in `setup_wide`, edge by edge: in a loop, the corners were indexed at run time,
     // hence kept in memory (M0).
     let mut lower_left = false;
@@ -945,8 +990,8 @@ fn setup_near(
             lower_left = side == 0;
         }
     };
-    if rolled {
-        // One copy of the edge's set-up (compact walks: 206 bytes on the M0).
+    if COMPACT {
+        // One copy of the edge's set-up (206 bytes on the M0).
         for (a, b) in [(c[0], c[1]), (c[1], c[2]), (c[2], c[0])] {
             one(a, b);
         }
@@ -955,7 +1000,11 @@ fn setup_near(
         one(c[1], c[2]);
         one(c[2], c[0]);
     }
-    let mut recip = Recip::new32(area as u32);
+    let mut recip = if COMPACT {
+        Recip::new32_by::<false>(area as u32)
+    } else {
+        Recip::new32(area as u32)
+    };
     let (px, py) = (c[0].0 >> sb, c[0].1 >> sb);
     recip.near = Some(Near::new(
         d,
@@ -1647,11 +1696,11 @@ mod tests {
             });
             let (mut ea, mut eb, mut er) = ([stale; 3], [stale; 3], [stale; 3]);
             let (a, b) = (
-                setup_near(c, rows, sb, &mut ea, false),
+                setup_near::<false>(c, rows, sb, &mut ea),
                 setup_wide(c, rows, sb, &mut eb),
             );
             // The rolled form (compact walks): the same set-up.
-            let r = setup_near(c, rows, sb, &mut er, true);
+            let r = setup_near::<true>(c, rows, sb, &mut er);
             assert_eq!(
                 r.as_ref().map(|r| setup_key((r, &er))),
                 a.as_ref().map(|a| setup_key((a, &ea)))
