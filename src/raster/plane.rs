@@ -103,18 +103,20 @@ impl Plane {
     }
 
     /// [`Plane::new_wrap32_alone`] of a near triangle: any 32-bit values (their differences
-    /// below 2^33, the numerators below 2^47, as in [`Plane::near_far`]).
+    /// below 2^33, the numerators below 2^47, as in [`Plane::near_far`]), in plain 64-bit
+    /// operations, short calls on the M0 (with the 32-bit forms of `near_far`, `grad_far` and
+    /// `at_corner` there, 152 bytes more).
     #[inline(never)]
     fn near_any(t: &Near, a: [i32; 3], recip: &Recip) -> Wrap {
-        let [dx1, dy1, dx2, dy2] = t.d;
+        let [dx1, dy1, dx2, dy2] = t.d.map(i64::from);
         let (da1, da2) = (
             i64::from(a[1]) - i64::from(a[0]),
             i64::from(a[2]) - i64::from(a[0]),
         );
-        Wrap::at_corner(
+        Wrap::at_corner_by::<false>(
             i64::from(a[0]),
-            recip.grad_far(cross_wide(da1, dy2, da2, dy1), t),
-            recip.grad_far(cross_wide(da2, dx1, da1, dx2), t),
+            recip.grad_far::<false>(da1 * dy2 - da2 * dy1, t),
+            recip.grad_far::<false>(da2 * dx1 - da1 * dx2, t),
             i64::from(t.ex),
             i64::from(t.ey),
             t.px,
@@ -235,7 +237,7 @@ impl Plane {
         };
         let (gx, gy) = match far {
             // `grad_far` is `scaled`, which both of those equal where they apply.
-            Some(&(nx, ny)) => (recip.grad_far(nx, t), recip.grad_far(ny, t)),
+            Some(&(nx, ny)) => (recip.grad_far::<true>(nx, t), recip.grad_far::<true>(ny, t)),
             None => (g(n.0), g(n.1)),
         };
         Wrap::at_corner(
@@ -384,10 +386,27 @@ impl Wrap {
         py: i32,
         sub_bits: u32,
     ) -> Wrap {
+        Wrap::at_corner_by::<true>(a0, gx, gy, ex, ey, px, py, sub_bits)
+    }
+
+    /// [`Wrap::at_corner`]; `SHORT`: with its 32-bit form where the gradients allow it, else
+    /// in plain 64-bit operations always (the compact walks' one plane).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn at_corner_by<const SHORT: bool>(
+        a0: i64,
+        gx: i64,
+        gy: i64,
+        ex: i64,
+        ey: i64,
+        px: i32,
+        py: i32,
+        sub_bits: u32,
+    ) -> Wrap {
         // |ex|, |ey| ≤ S/2: with gradients below 2^30 / S the sum is below 2^30, and the
         // floor division a shift in i32. Only the low word of `vr` is needed.
         let lim = 1u64 << (30 - sub_bits.min(30));
-        let frac = if gx.unsigned_abs() < lim && gy.unsigned_abs() < lim {
+        let frac = if SHORT && gx.unsigned_abs() < lim && gy.unsigned_abs() < lim {
             ((gx as i32) * (ex as i32) + (gy as i32) * (ey as i32)) >> sub_bits
         } else {
             // Slivers only: plain 64-bit operations (short calls on the M0).

@@ -700,8 +700,10 @@ impl Recip {
     /// (for `|n| < 2^31`, [`Recip::grad`]); else `scaled` shifts left a product of two
     /// factors of 31 bits (`m ≥ 2^30`), at least 2^60, past `G`: the clamp. Out of line: one
     /// copy for both gradients.
+    /// `SHORT`: the rounding in [`round_signed`]'s 32-bit halves on the M0, else in plain
+    /// 64-bit operations (for the compact walks' one plane: short calls).
     #[inline(never)]
-    pub(super) fn grad_far(&self, n: i64, near: &Near) -> i64 {
+    pub(super) fn grad_far<const SHORT: bool>(&self, n: i64, near: &Near) -> i64 {
         // One bit a step (16 at most for the numerators below 2^47): no count of leading
         // zeros and no variable 64-bit shift, each a call on the M0 (with [`bit_length`]
         // and the shift, 148 bytes there; 64-bit numerators are rare).
@@ -710,10 +712,12 @@ impl Recip {
             a >>= 1;
             sh -= 1;
         }
-        if sh > 0 {
+        if sh <= 0 {
+            signed(n < 0, G as u64)
+        } else if SHORT {
             round_signed(n < 0, a as u32, self.m, sh as u32)
         } else {
-            signed(n < 0, G as u64)
+            signed(n < 0, round_shr_with::<false>(a as u32, self.m, sh as u32))
         }
     }
 }
@@ -1176,7 +1180,8 @@ mod tests {
                 _ => (rng.range(1 << 31, 1 << 47) >> (i % 16)).max(1 << 31),
             };
             let n = if i & 1 == 0 { mag } else { -mag };
-            let (got, want) = (r.grad_far(n, &t), r.scaled(n, F + sb));
+            let (got, want) = (r.grad_far::<true>(n, &t), r.scaled(n, F + sb));
+            assert_eq!(r.grad_far::<false>(n, &t), got, "{n} area {area} sub {sb}");
             assert_eq!(got, want, "{n} {area} {sb}");
             if want.unsigned_abs() == G as u64 {
                 clamped += 1;
