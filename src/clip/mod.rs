@@ -375,14 +375,21 @@ impl Viewport {
         }
         let hw = i64::from(self.width) << self.sub_bits; // W·S
         let hh = i64::from(self.height) << self.sub_bits;
-        // Round to nearest: floor((2n + d) / 2d) for n = (x + w)·W·S/2, d = w.
-        let sx = (((x + w) * hw) + w).div_euclid(2 * w);
-        let sy = (((w - y) * hh) + w).div_euclid(2 * w);
-        let zz = ((((z + w) * i64::from(Z_MAX)) + w).div_euclid(2 * w)).clamp(0, i64::from(Z_MAX));
+        // Round to nearest: floor((2n + d) / 2d) for n = (x + w)·W·S/2, d = w. In a loop, one
+        // copy of the division and its floor (unrolled, three: 40 bytes more on the M0);
+        // any value to start with (a zero was a memset call).
+        let mut q = [w; 3];
+        for (q, (a, k)) in q
+            .iter_mut()
+            .zip([(x + w, hw), (w - y, hh), (z + w, i64::from(Z_MAX))])
+        {
+            *q = (a * k + w).div_euclid(2 * w);
+        }
+        let [sx, sy, zz] = q;
         Some(ScreenVertex {
             x: sx as i32,
             y: sy as i32,
-            z: zz as i32,
+            z: zz.clamp(0, i64::from(Z_MAX)) as i32,
             w: c[3].clamp(1, i64::from(i32::MAX)) as i32,
             attrs: [],
         })
