@@ -402,10 +402,16 @@ impl FacingRule {
         }
     }
 
-    /// The decision of `draw_cached` for three cached vertices (see [`decide`]).
+    /// The decision of `draw_cached` for three cached vertices (see [`decide`]); `SMALL`:
+    /// the configuration takes small images only, hence the narrow band.
     #[inline(always)]
-    fn classify(&self, a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> Kept {
-        match decide(*self, a, b, c) {
+    fn classify<const SMALL: bool>(
+        &self,
+        a: &CachedVertex,
+        b: &CachedVertex,
+        c: &CachedVertex,
+    ) -> Kept {
+        match decide::<SMALL>(*self, a, b, c) {
             Decided::REJECTED => Kept::Rejected,
             Decided::CLIP => Kept::Clip,
             Decided::FRONT => Kept::Front(false),
@@ -427,8 +433,19 @@ impl FacingRule {
     not(all(target_arch = "arm", not(target_has_atomic = "32"))),
     inline(always)
 )]
-fn decide(facing: FacingRule, a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> u16 {
-    decide_inline(facing, a, b, c)
+fn decide<const SMALL: bool>(
+    facing: FacingRule,
+    a: &CachedVertex,
+    b: &CachedVertex,
+    c: &CachedVertex,
+) -> u16 {
+    // `SMALL` folds the narrow band in: the rule's field, passed to this call, is read at
+    // run time, and both areas were linked (60 bytes on the M0).
+    let rule = FacingRule {
+        narrow: SMALL || facing.narrow,
+        ..facing
+    };
+    decide_inline(rule, a, b, c)
 }
 
 /// [`decide`], inline.
@@ -1025,7 +1042,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                         Decided::FRONT => Kept::Front(false),
                         Decided::BACK => Kept::Front(true),
                         Decided::CLIP => Kept::Clip,
-                        _ => facing.classify(v[0], v[1], v[2]),
+                        _ => self.classify_corners(&facing, v),
                     };
                     self.draw_kept(kept, v, idx, p, out, &mut counts);
                 }
@@ -1037,7 +1054,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                     *counts.2 += 1;
                     continue;
                 };
-                let kept = facing.classify(v[0], v[1], v[2]);
+                let kept = self.classify_corners(&facing, v);
                 self.draw_kept(kept, v, idx, p, out, &mut counts);
             }
         }
@@ -1097,9 +1114,8 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         stats: &mut DrawStats,
     ) {
         stats.triangles += 1;
-        let [a, b, c] = v;
         let out = &mut shading::Direct { target, depth };
-        match self.facing_rule().classify(a, b, c) {
+        match self.classify_corners(&self.facing_rule(), v) {
             Kept::Rejected => stats.rejected += 1,
             Kept::Culled => stats.culled += 1,
             Kept::Front(back) => {
@@ -1179,6 +1195,16 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         stats.rasterized += drawn;
         stats.culled += culled;
         stats.quadratic += quadratic;
+    }
+
+    /// [`FacingRule::classify`] of the corners `v`, for this configuration.
+    #[inline(always)]
+    fn classify_corners(&self, facing: &FacingRule, v: [&CachedVertex; 3]) -> Kept {
+        if self.config.large_images() {
+            facing.classify::<false>(v[0], v[1], v[2])
+        } else {
+            facing.classify::<true>(v[0], v[1], v[2])
+        }
     }
 
     /// What culling does with each winding, decided once per draw.
@@ -1341,7 +1367,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                 }
             });
             let unit = |k: usize| core::array::from_fn(|j| if j == k { 1 << 16 } else { 0 });
-            match facing.classify(&v[0], &v[1], &v[2]) {
+            match self.classify_corners(&facing, [&v[0], &v[1], &v[2]]) {
                 Kept::Rejected | Kept::Culled => {}
                 Kept::Front(back) => f(&CapturedTriangle {
                     source: t,
