@@ -357,22 +357,13 @@ impl Viewport {
     /// slow path and the clipper share one copy of its three 64-bit divisions.
     #[inline(never)]
     fn project_clip(&self, c: &[i64; 4]) -> Option<ScreenVertex<0>> {
-        let [mut x, mut y, mut z, mut w] = *c;
-        if w <= 0 {
+        if c[3] <= 0 {
             return None;
         }
-        // A common shift brings w below 2^31; the ratios do not change.
-        let bits = 64 - w.leading_zeros() as i32;
-        if bits > 31 {
-            let s = bits - 31;
-            x >>= s;
-            y >>= s;
-            z >>= s;
-            w >>= s;
-            if w <= 0 {
-                return None;
-            }
-        }
+        // A common shift brings w below 2^31 (at least 2^30, where there is one); the ratios
+        // do not change.
+        let s = (64 - c[3].leading_zeros()).saturating_sub(31);
+        let [x, y, z, w] = c.map(|v| v >> s);
         let hw = i64::from(self.width) << self.sub_bits; // W·S
         let hh = i64::from(self.height) << self.sub_bits;
         // Round to nearest: floor((2n + d) / 2d) for n = (x + w)·W·S/2, d = w. In a loop, one
