@@ -85,6 +85,15 @@ pub(crate) trait Shade<const N: usize, P: Pixel> {
     {
         span::plain_linear_span::<N, P, Self, DEPTH>(self, row, zrow, sp);
     }
+    /// [`Shade::linear_span`] for the compact walks ([`compact`]): by default the same. A
+    /// shading may take a smaller form there.
+    #[inline(always)]
+    fn compact_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<N>)
+    where
+        Self: Sized,
+    {
+        self.linear_span::<DEPTH>(row, zrow, sp);
+    }
     /// A span of values linear along it (`sp`), into memory, each pixel [`Shade::pixel`] of the
     /// exact values `sp.v + k·sp.d` (in wrapping arithmetic), tested and written as a forward
     /// per-pixel walk does: what the runs of a perspective-correct triangle take (see

@@ -362,6 +362,44 @@ pub(crate) fn depth_span<P, const N: usize, const HEAVY: bool>(
     }
 }
 
+/// [`depth_span`] in one loop, the depth clamped everywhere: for the compact walks
+/// ([`super::compact`]), whose flat span then links one loop, not two (the clamped one apart
+/// on ARMv6-M: 132 bytes on the M0), for an instruction or two a pixel.
+#[inline(always)]
+pub(crate) fn depth_span_clamped<P, const N: usize>(
+    row: &mut [P],
+    zrow: &mut [u16],
+    sp: &LinearSpan<N>,
+    px: impl FnMut(&[i32; N], u16) -> P,
+) {
+    if let Some((row, zrow, at)) = at_last(row, zrow, sp) {
+        depth_loop::<P, N, true>(row, zrow, at, px);
+    }
+}
+
+/// The span's rows cut to one length and its values at its last pixel (`depth_loop`'s
+/// start), if it has one: [`depth_span`]'s (written out there: through this, the run-time
+/// configurations' spans were laid out otherwise, `all` 104 bytes larger).
+#[inline(always)]
+#[allow(clippy::type_complexity)]
+fn at_last<'r, P, const N: usize>(
+    row: &'r mut [P],
+    zrow: &'r mut [u16],
+    sp: &LinearSpan<N>,
+) -> Option<(
+    &'r mut [P],
+    &'r mut [u16],
+    (i32, i32, [i32; N], [i32; N], u16),
+)> {
+    let n = row.len().min(zrow.len());
+    let (row, zrow) = (&mut row[..n], &mut zrow[..n]);
+    // Spans are at most `u16::MAX` pixels long.
+    let k = n.checked_sub(1)? as i32;
+    let z = sp.z.wrapping_add(sp.dz.wrapping_mul(k));
+    let v = core::array::from_fn(|j| sp.v[j].wrapping_add(sp.d[j].wrapping_mul(k)));
+    Some((row, zrow, (z, sp.dz, v, sp.d, sp.x0)))
+}
+
 /// [`depth_loop`] with the clamp, in a function of its own on ARMv6-M: with both loops in
 /// one function, LLVM hoisted the pixel's masks (no Thumb-1 immediates) out of both and
 /// reloaded them from the stack in each (measured on the M0, Gouraud: 25 instructions a
@@ -580,9 +618,29 @@ impl<P: Pixel> Shade<0, P> for Flat {
         let sp = planes.linear_span::<P, Self>(self, y, x0);
         self.flat_span::<P, DEPTH>(row, zrow, &sp);
     }
+
+    #[inline(always)]
+    fn compact_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<0>) {
+        self.compact_flat_span::<P, DEPTH>(row, zrow, sp);
+    }
 }
 
 impl Flat {
+    /// [`Shade::compact_span`] of flat shading: [`Flat::flat_span`] with the depth-tested
+    /// constant colour in one clamped loop ([`depth_span_clamped`]).
+    #[inline(always)]
+    fn compact_flat_span<P: Pixel, const DEPTH: bool>(
+        &self,
+        row: &mut [P],
+        zrow: &mut [u16],
+        sp: &LinearSpan<0>,
+    ) {
+        match Shade::<0, P>::constant(self) {
+            Some(c) if DEPTH => depth_span_clamped::<P, 0>(row, zrow, sp, |_, _| c),
+            _ => self.flat_span::<P, DEPTH>(row, zrow, sp),
+        }
+    }
+
     #[inline(always)]
     fn flat_span<P: Pixel, const DEPTH: bool>(
         &self,

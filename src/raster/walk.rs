@@ -239,7 +239,7 @@ fn walk_depth_with<R: RasterCfg, const N: usize, P: Pixel, S: Shade<N, P>, const
                         x0,
                         y: y as u16,
                     };
-                    shade.linear_span::<DEPTH>(row, zrow, &sp);
+                    shade.compact_span::<DEPTH>(row, zrow, &sp);
                 }
             }
             el.step();
