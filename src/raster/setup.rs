@@ -717,7 +717,9 @@ impl Recip {
         } else if SHORT {
             round_signed(n < 0, a as u32, self.m, sh as u32)
         } else {
-            signed(n < 0, round_shr_with::<false>(a as u32, self.m, sh as u32))
+            // `round_shr`'s definition: the product below 2^62, `sh` in 1..64.
+            let p = u64::from(a as u32) * u64::from(self.m);
+            signed(n < 0, ((p >> (sh - 1)) + 1) >> 1)
         }
     }
 }
