@@ -174,6 +174,16 @@ impl<const L: usize, const K: usize> Lighting<L, K> {
         if self.no_specular {
             return self.shade_diffuse(n);
         }
+        self.shade_specular(n)
+    }
+
+    /// [`Lighting::shade_directional`] without its no-specular shortcut: the same values for
+    /// every lighting that [`Lighting::is_directional`] (without a specular product the
+    /// specular terms add 0, and above the gate `ndl.min(ONE)` is `shade_diffuse`'s clamp).
+    /// For flat shading's one evaluation a triangle, which then links one loop, not two (228
+    /// bytes of the flat probes on the M0).
+    #[inline(always)]
+    pub(crate) fn shade_specular(&self, n: V3) -> [u32; 3] {
         let mut sum = self.base;
         for light in &self.lights {
             // Every source is such when `directional` is set.

@@ -700,7 +700,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     #[inline(always)]
     fn shade_point(&self, p: V3, n: V3) -> [u32; 3] {
         if self.config.directional_only() {
-            self.lighting.shade_directional(n)
+            self.lighting.shade_specular(n)
         } else {
             self.lighting.shade_unit(p, n)
         }

@@ -338,3 +338,43 @@ fn accessors_report_the_preparation() {
         .unwrap()
         .is_directional());
 }
+
+/// `shade_specular` is `shade_directional` without its shortcut: the same colours for
+/// directional lightings with and without a specular product, one to three lights, over
+/// random unit normals (both sides of the gate among them).
+#[test]
+fn shade_specular_is_shade_directional() {
+    let mut seed = 0x243f_6a88_85a3_08d3u64;
+    let mut r = || (next(&mut seed) % 2001) as f32 / 1000.0 - 1.0;
+    let gl = LightModel::opengl();
+    let mut checked = 0;
+    for i in 0..60 {
+        let ls: [Light; 3] = core::array::from_fn(|_| Light::directional(v(r(), r(), r() + 0.1)));
+        let spec = if i % 2 == 0 {
+            Rgb::BLACK
+        } else {
+            rgb([0.5, 0.2, 1.0])
+        };
+        let k = Material {
+            specular: spec,
+            shininess: [1, 16, 32, 128][i % 4],
+            ..Material::default()
+        };
+        let Ok(lt) = Lighting::<8>::new(&gl, &ls[..1 + i % 3], &k) else {
+            continue;
+        };
+        assert!(lt.is_directional());
+        assert_eq!(lt.skips_specular(), i % 2 == 0);
+        for _ in 0..500 {
+            let u = unit([r(), r(), r()].map(f64::from));
+            let n = V3::new(
+                (u[0] * 32767.0) as i32,
+                (u[1] * 32767.0) as i32,
+                (u[2] * 32767.0) as i32,
+            );
+            assert_eq!(lt.shade_specular(n), lt.shade_directional(n), "{n:?}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 20_000, "{checked}");
+}
