@@ -184,9 +184,14 @@ pub(crate) trait RasterCfg: Copy {
 /// attributes) in a pipeline without the wide set-up (a configuration fixed at compile time,
 /// [`crate::pipeline::config::Small`], whose firmware links this walk alone). Its span loop
 /// is a few instructions and its one plane is depth's, so that the forms that save the
-/// Gouraud and Phong walks instructions (batches of rows behind one call, the planes' fast
-/// paths, the edges' set-up unrolled) cost it more flash than they save. The pipelines with
-/// the wide set-up link the general walk for their other modes, and keep it.
+/// Gouraud and Phong walks instructions cost it more flash than they save: here the rows go
+/// straight to memory without batches or a `dyn` span writer ([`walk::walk_depth`]), depth
+/// takes one general form in plain 64-bit operations ([`plane::Plane::new_wrap32_alone`]),
+/// the edges are set up in a loop and divide, as the area's reciprocal does, by the
+/// library's divisions, and the span is one clamped loop ([`Shade::compact_span`]): flat
+/// no-clip probe 10 920 -> 8 084 bytes on the M0 with the shading's changes, for some
+/// hundreds of instructions a triangle more (the divisions' calls). The pipelines with the
+/// wide set-up link the general walk for their other modes, and keep it.
 #[inline(always)]
 pub(super) fn compact<R: RasterCfg, const N: usize>(cfg: &R) -> bool {
     N == 0 && !cfg.wide()
