@@ -525,6 +525,25 @@ pub(super) fn div_2_62(a: u32) -> u32 {
     }
 }
 
+/// [`div_2_62`] for `a` in `(2^31, 2^32)` one quotient bit a step, in a few bytes: the
+/// remainder of the dividend's top 32 bits is `2^31` (below `a`), and each of the other 31
+/// bits, all zero, doubles it (past 32 bits only when it is at least `2^31`, and then
+/// above `a`: the wrapping difference is the remainder).
+#[inline(always)]
+fn div_2_62_bits(a: u32) -> u32 {
+    let (mut r, mut q) = (1u32 << 31, 0u32);
+    for _ in 0..31 {
+        let carry = r >> 31 != 0;
+        r = r.wrapping_shl(1);
+        q <<= 1;
+        if carry || r >= a {
+            r = r.wrapping_sub(a);
+            q |= 1;
+        }
+    }
+    q
+}
+
 /// [`div_2_62`] where a 32-bit division is one instruction.
 #[inline(always)]
 fn div_2_62_div(a: u32) -> u32 {
@@ -610,9 +629,10 @@ impl Recip {
         Recip::new32_by::<true>(a)
     }
 
-    /// [`Recip::new32`]; `INLINE`: its division by [`div_2_62`], else by the library's 64-bit
-    /// division, which the vertex stage links for its rare points: for the compact walks,
-    /// one long division a triangle for 264 bytes less on the M0.
+    /// [`Recip::new32`]; `INLINE`: its division by [`div_2_62`], else on ARMv6-M one quotient
+    /// bit a step ([`div_2_62_bits`]): for the compact walks, 256 bytes less on the M0 (the
+    /// library's 64-bit division there, 8 bytes fewer, took 90 instructions a triangle more:
+    /// a Fixed flat S3 frame 1.1 % slower).
     #[inline(always)]
     fn new32_by<const INLINE: bool>(a: u32) -> Recip {
         // floor(2⁶²/a) to 31 significant bits: with a normalized to [2³¹, 2³²) by z bits,
@@ -627,10 +647,13 @@ impl Recip {
             let m = if INLINE {
                 div_2_62(an)
             } else {
-                // Signed, `__aeabi_ldivmod`, which the vertex stage links: the divisor kept
-                // opaque, or LLVM, which knows it positive, took the unsigned entry (64 bytes
-                // of library routines more).
-                ((1i64 << 62) / core::hint::black_box(i64::from(an))) as u32
+                if ARMV6M {
+                    div_2_62_bits(an)
+                } else {
+                    // Where a 32-bit division is an instruction, the library's 64-bit one
+                    // is faster (a Fixed flat S3 frame 5 % on RV32).
+                    ((1u64 << 62) / u64::from(an)) as u32
+                }
             };
             (m, 62 - z as i32)
         };
@@ -1437,7 +1460,7 @@ mod tests {
         }
     }
 
-    /// Both forms of `floor(2^62 / a)` against the division, at both ends of every 16-bit
+    /// The forms of `floor(2^62 / a)` against the division, at both ends of every 16-bit
     /// prefix `m` of `a` (the table's estimate is lowest against the definition at the top
     /// end) and at random within each.
     #[test]
@@ -1458,6 +1481,7 @@ mod tests {
                 let want = ((1u64 << 62) / u64::from(a)) as u32;
                 assert_eq!(div_2_62_newton(a), want, "{a}");
                 assert_eq!(div_2_62_div(a), want, "{a}");
+                assert_eq!(div_2_62_bits(a), want, "{a}");
             }
             // The estimate is an under-estimate for every `a` with this prefix.
             let y = recip_q24(m);
