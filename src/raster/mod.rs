@@ -187,11 +187,12 @@ pub(crate) trait RasterCfg: Copy {
 /// Gouraud and Phong walks instructions cost it more flash than they save: here the rows go
 /// straight to memory without batches or a `dyn` span writer ([`walk::walk_depth`]), depth
 /// takes one general form in plain 64-bit operations ([`plane::Plane::new_wrap32_alone`]),
-/// the edges are set up in a loop and divide, as the area's reciprocal does, by the
-/// library's divisions, and the span is one clamped loop ([`Shade::compact_span`]): flat
-/// no-clip probe 10 920 -> 8 084 bytes on the M0 with the shading's changes, for some
-/// hundreds of instructions a triangle more (the divisions' calls). The pipelines with the
-/// wide set-up link the general walk for their other modes, and keep it.
+/// the edges are set up in a loop and divide by the library's division, the area's
+/// reciprocal takes a short division, and the span is one clamped loop
+/// ([`Shade::compact_span`]): flat no-clip probe 10 920 -> 8 092 bytes on the M0 with the
+/// shading's changes, for a Fixed flat S3 frame 8.9 % slower on the M0 (M4F 7.8 %, RV32
+/// 0.4 %). The pipelines with the wide set-up link the general walk for their other modes,
+/// and keep it.
 #[inline(always)]
 pub(super) fn compact<R: RasterCfg, const N: usize>(cfg: &R) -> bool {
     N == 0 && !cfg.wide()
