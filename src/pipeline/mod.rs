@@ -402,10 +402,16 @@ impl FacingRule {
         }
     }
 
-    /// The decision of `draw_cached` for three cached vertices (see [`decide`]).
+    /// The decision of `draw_cached` for three cached vertices (see [`decide`]); `SMALL`:
+    /// the configuration takes small images only, hence the narrow band.
     #[inline(always)]
-    fn classify(&self, a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> Kept {
-        match decide(*self, a, b, c) {
+    fn classify<const SMALL: bool>(
+        &self,
+        a: &CachedVertex,
+        b: &CachedVertex,
+        c: &CachedVertex,
+    ) -> Kept {
+        match decide::<SMALL>(*self, a, b, c) {
             Decided::REJECTED => Kept::Rejected,
             Decided::CLIP => Kept::Clip,
             Decided::FRONT => Kept::Front(false),
@@ -427,8 +433,19 @@ impl FacingRule {
     not(all(target_arch = "arm", not(target_has_atomic = "32"))),
     inline(always)
 )]
-fn decide(facing: FacingRule, a: &CachedVertex, b: &CachedVertex, c: &CachedVertex) -> u16 {
-    decide_inline(facing, a, b, c)
+fn decide<const SMALL: bool>(
+    facing: FacingRule,
+    a: &CachedVertex,
+    b: &CachedVertex,
+    c: &CachedVertex,
+) -> u16 {
+    // `SMALL` folds the narrow band in: the rule's field, passed to this call, is read at
+    // run time, and both areas were linked (60 bytes on the M0).
+    let rule = FacingRule {
+        narrow: SMALL || facing.narrow,
+        ..facing
+    };
+    decide_inline(rule, a, b, c)
 }
 
 /// [`decide`], inline.
@@ -683,7 +700,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
     #[inline(always)]
     fn shade_point(&self, p: V3, n: V3) -> [u32; 3] {
         if self.config.directional_only() {
-            self.lighting.shade_directional(n)
+            self.lighting.shade_specular(n)
         } else {
             self.lighting.shade_unit(p, n)
         }
@@ -1025,7 +1042,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                         Decided::FRONT => Kept::Front(false),
                         Decided::BACK => Kept::Front(true),
                         Decided::CLIP => Kept::Clip,
-                        _ => facing.classify(v[0], v[1], v[2]),
+                        _ => self.classify_corners(&facing, v),
                     };
                     self.draw_kept(kept, v, idx, p, out, &mut counts);
                 }
@@ -1037,7 +1054,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                     *counts.2 += 1;
                     continue;
                 };
-                let kept = facing.classify(v[0], v[1], v[2]);
+                let kept = self.classify_corners(&facing, v);
                 self.draw_kept(kept, v, idx, p, out, &mut counts);
             }
         }
@@ -1097,9 +1114,8 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         stats: &mut DrawStats,
     ) {
         stats.triangles += 1;
-        let [a, b, c] = v;
         let out = &mut shading::Direct { target, depth };
-        match self.facing_rule().classify(a, b, c) {
+        match self.classify_corners(&self.facing_rule(), v) {
             Kept::Rejected => stats.rejected += 1,
             Kept::Culled => stats.culled += 1,
             Kept::Front(back) => {
@@ -1133,6 +1149,13 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
             let g = shading::gouraud_cached(v, flip, out.scale());
             let cfg = self.raster_cfg();
             out.gouraud(&cfg, [&g[0], &g[1], &g[2]]);
+            return false;
+        }
+        if self.config.shading() == Shading::Flat && !self.config.unlit() {
+            // Flat shading reads the screen corners in place: copied, they took 72 bytes of
+            // the flat probes on the M0.
+            let sh = self.flat_shade_in(source, back, out.scale());
+            out.flat(&self.raster_cfg(), v.map(|c| &c.screen), &sh);
             return false;
         }
         let s = v.map(|c| c.screen);
@@ -1172,6 +1195,16 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
         stats.rasterized += drawn;
         stats.culled += culled;
         stats.quadratic += quadratic;
+    }
+
+    /// [`FacingRule::classify`] of the corners `v`, for this configuration.
+    #[inline(always)]
+    fn classify_corners(&self, facing: &FacingRule, v: [&CachedVertex; 3]) -> Kept {
+        if self.config.large_images() {
+            facing.classify::<false>(v[0], v[1], v[2])
+        } else {
+            facing.classify::<true>(v[0], v[1], v[2])
+        }
     }
 
     /// What culling does with each winding, decided once per draw.
@@ -1334,7 +1367,7 @@ impl<'l, const L: usize, const K: usize, C: Config> Renderer<'l, L, K, C> {
                 }
             });
             let unit = |k: usize| core::array::from_fn(|j| if j == k { 1 << 16 } else { 0 });
-            match facing.classify(&v[0], &v[1], &v[2]) {
+            match self.classify_corners(&facing, [&v[0], &v[1], &v[2]]) {
                 Kept::Rejected | Kept::Culled => {}
                 Kept::Front(back) => f(&CapturedTriangle {
                     source: t,

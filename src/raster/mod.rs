@@ -85,6 +85,15 @@ pub(crate) trait Shade<const N: usize, P: Pixel> {
     {
         span::plain_linear_span::<N, P, Self, DEPTH>(self, row, zrow, sp);
     }
+    /// [`Shade::linear_span`] for the compact walks ([`compact`]): by default the same. A
+    /// shading may take a smaller form there.
+    #[inline(always)]
+    fn compact_span<const DEPTH: bool>(&self, row: &mut [P], zrow: &mut [u16], sp: &LinearSpan<N>)
+    where
+        Self: Sized,
+    {
+        self.linear_span::<DEPTH>(row, zrow, sp);
+    }
     /// A span of values linear along it (`sp`), into memory, each pixel [`Shade::pixel`] of the
     /// exact values `sp.v + k·sp.d` (in wrapping arithmetic), tested and written as a forward
     /// per-pixel walk does: what the runs of a perspective-correct triangle take (see
@@ -171,6 +180,24 @@ pub(crate) trait RasterCfg: Copy {
     }
 }
 
+/// Whether triangles of `N` attributes take the compact forms of the walk: flat shading (no
+/// attributes) in a pipeline without the wide set-up (a configuration fixed at compile time,
+/// [`crate::pipeline::config::Small`], whose firmware links this walk alone). Its span loop
+/// is a few instructions and its one plane is depth's, so that the forms that save the
+/// Gouraud and Phong walks instructions cost it more flash than they save: here the rows go
+/// straight to memory without batches or a `dyn` span writer ([`walk::walk_depth`]), depth
+/// takes one general form in plain 64-bit operations ([`plane::Plane::new_wrap32_alone`]),
+/// the edges are set up in a loop and divide by the library's division, the area's
+/// reciprocal takes a short division, and the span is one clamped loop
+/// ([`Shade::compact_span`]): flat no-clip probe 10 920 -> 8 092 bytes on the M0 with the
+/// shading's changes, for a Fixed flat S3 frame 8.9 % slower on the M0 (M4F 7.8 %, RV32
+/// 0.4 %). The pipelines with the wide set-up link the general walk for their other modes,
+/// and keep it.
+#[inline(always)]
+pub(super) fn compact<R: RasterCfg, const N: usize>(cfg: &R) -> bool {
+    N == 0 && !cfg.wide()
+}
+
 /// Draws one triangle of screen vertices (any winding; degenerate ones draw nothing) with its
 /// attributes interpolated linearly (screen-space or perspective-correct).
 ///
@@ -213,18 +240,18 @@ pub(crate) fn triangle<R: RasterCfg, const N: usize, T: Target, S: Shade<N, T::P
             } else {
                 (&mut [][..], 0)
             };
-            let mut sink = walk::Direct {
-                mem: walk::Memory {
-                    color,
-                    cw: tw,
-                    c0: i32::from(tr.start),
-                    depth: zs,
-                    dw: stride,
-                    d0: i32::from(dr.start),
-                },
-                cfg,
-                shade,
+            let mut mem = walk::Memory {
+                color,
+                cw: tw,
+                c0: i32::from(tr.start),
+                depth: zs,
+                dw: stride,
+                d0: i32::from(dr.start),
             };
+            if compact::<R, N>(cfg) {
+                return walk::walk_depth(cfg, v, rows, width, &mut mem, shade);
+            }
+            let mut sink = walk::Direct { mem, cfg, shade };
             return walk::walk_linear(cfg, v, rows, width, &mut sink);
         }
     }

@@ -196,7 +196,7 @@ impl Edge {
         let (top, sdx, d) = if dy > 0 { (a, dx, dy) } else { (b, -dx, -dy) };
         let t = yc.wrapping_sub(top.1);
         if sub_bits <= 15 && (0..1 << 15).contains(&t) {
-            return Edge::small::<true>(top.0, sdx, d, t, sub_bits);
+            return Edge::small::<true, ARMV6M>(top.0, sdx, d, t, sub_bits);
         }
         Edge::new(a, b, i64::from(yc), sub_bits)
     }
@@ -209,19 +209,30 @@ impl Edge {
     /// less than `S` below it): `t` is below the triangle's height, under 2^14. The mask
     /// changes no such `t`; it keeps [`Edge::small`]'s domain by construction.
     #[inline(always)]
-    fn new_near(a: (i32, i32), b: (i32, i32), yc: i32, sub_bits: u32) -> Edge {
+    fn new_near<const SHORTCUT: bool>(
+        a: (i32, i32),
+        b: (i32, i32),
+        yc: i32,
+        sub_bits: u32,
+    ) -> Edge {
         let (dx, dy) = (b.0 - a.0, b.1 - a.1);
         let (top, sdx, d) = if dy > 0 { (a, dx, dy) } else { (b, -dx, -dy) };
         let t = yc.wrapping_sub(top.1) & ((1 << 15) - 1);
-        Edge::small::<true>(top.0, sdx, d, t, sub_bits)
+        Edge::small::<true, SHORTCUT>(top.0, sdx, d, t, sub_bits)
     }
 
     /// [`Edge::new_near`] into `e`: out of line (one copy for the set-up's calls), and
     /// written where the set-up keeps it (returned, it was copied there: some 12
-    /// instructions an edge on the M0).
+    /// instructions an edge on the M0). `SHORTCUT`: [`div_steep`]'s.
     #[inline(never)]
-    fn near_into(e: &mut Option<Edge>, a: (i32, i32), b: (i32, i32), yc: i32, sub_bits: u32) {
-        *e = Some(Edge::new_near(a, b, yc, sub_bits));
+    fn near_into<const SHORTCUT: bool>(
+        e: &mut Option<Edge>,
+        a: (i32, i32),
+        b: (i32, i32),
+        yc: i32,
+        sub_bits: u32,
+    ) {
+        *e = Some(Edge::new_near::<SHORTCUT>(a, b, yc, sub_bits));
     }
 
     /// [`Edge::new`], through [`Edge::new_small`] where its bounds hold (as [`setup_in`]
@@ -244,12 +255,18 @@ impl Edge {
     /// `ceil(R / den)` is 0, 1 or 2. Every term stays below 2^30. `NEAR`: `|x| ≤ 2^13`, so
     /// that `|q| < 2^15` needs no clamp.
     #[inline(always)]
-    fn small<const NEAR: bool>(x: i32, dx: i32, d: i32, t: i32, sub_bits: u32) -> Edge {
+    fn small<const NEAR: bool, const SHORTCUT: bool>(
+        x: i32,
+        dx: i32,
+        d: i32,
+        t: i32,
+        sub_bits: u32,
+    ) -> Edge {
         let sub = 1i32 << sub_bits;
         let ox = x & !(sub - 1);
         let ax = x.wrapping_sub(ox);
         let den = d << sub_bits;
-        let (a, b) = div_steep::<ARMV6M>(dx, d);
+        let (a, b) = div_steep::<SHORTCUT>(dx, d);
         let m = a * t + ax - sub / 2;
         let rr = d * (m & (sub - 1)) + b * t;
         let (c, r) = if t < sub {
@@ -508,6 +525,25 @@ pub(super) fn div_2_62(a: u32) -> u32 {
     }
 }
 
+/// [`div_2_62`] for `a` in `(2^31, 2^32)` one quotient bit a step, in a few bytes: the
+/// remainder of the dividend's top 32 bits is `2^31` (below `a`), and each of the other 31
+/// bits, all zero, doubles it (past 32 bits only when it is at least `2^31`, and then
+/// above `a`: the wrapping difference is the remainder).
+#[inline(always)]
+fn div_2_62_bits(a: u32) -> u32 {
+    let (mut r, mut q) = (1u32 << 31, 0u32);
+    for _ in 0..31 {
+        let carry = r >> 31 != 0;
+        r = r.wrapping_shl(1);
+        q <<= 1;
+        if carry || r >= a {
+            r = r.wrapping_sub(a);
+            q |= 1;
+        }
+    }
+    q
+}
+
 /// [`div_2_62`] where a 32-bit division is one instruction.
 #[inline(always)]
 fn div_2_62_div(a: u32) -> u32 {
@@ -590,6 +626,15 @@ impl Recip {
     /// [`Recip::new`] of an area `a` in `1..2^32`.
     #[inline(always)]
     fn new32(a: u32) -> Recip {
+        Recip::new32_by::<true>(a)
+    }
+
+    /// [`Recip::new32`]; `INLINE`: its division by [`div_2_62`], else on ARMv6-M one quotient
+    /// bit a step ([`div_2_62_bits`]): for the compact walks, 256 bytes less on the M0 (the
+    /// library's 64-bit division there, 8 bytes fewer, took 90 instructions a triangle more:
+    /// a Fixed flat S3 frame 1.1 % slower).
+    #[inline(always)]
+    fn new32_by<const INLINE: bool>(a: u32) -> Recip {
         // floor(2⁶²/a) to 31 significant bits: with a normalized to [2³¹, 2³²) by z bits,
         // that is floor(2⁶²/(a·2^z)) and the exponent 62 − z; a power of two has one bit
         // more in its quotient, so one shift more.
@@ -599,7 +644,18 @@ impl Recip {
         let (m, e) = if an == 1 << 31 {
             (1 << 30, 61 - z as i32)
         } else {
-            (div_2_62(an), 62 - z as i32)
+            let m = if INLINE {
+                div_2_62(an)
+            } else {
+                if ARMV6M {
+                    div_2_62_bits(an)
+                } else {
+                    // Where a 32-bit division is an instruction, the library's 64-bit one
+                    // is faster (a Fixed flat S3 frame 5 % on RV32).
+                    ((1u64 << 62) / u64::from(an)) as u32
+                }
+            };
+            (m, 62 - z as i32)
         };
         Recip { m, e, near: None }
     }
@@ -667,8 +723,10 @@ impl Recip {
     /// (for `|n| < 2^31`, [`Recip::grad`]); else `scaled` shifts left a product of two
     /// factors of 31 bits (`m ≥ 2^30`), at least 2^60, past `G`: the clamp. Out of line: one
     /// copy for both gradients.
+    /// `SHORT`: the rounding in [`round_signed`]'s 32-bit halves on the M0, else in plain
+    /// 64-bit operations (for the compact walks' one plane: short calls).
     #[inline(never)]
-    pub(super) fn grad_far(&self, n: i64, near: &Near) -> i64 {
+    pub(super) fn grad_far<const SHORT: bool>(&self, n: i64, near: &Near) -> i64 {
         // One bit a step (16 at most for the numerators below 2^47): no count of leading
         // zeros and no variable 64-bit shift, each a call on the M0 (with [`bit_length`]
         // and the shift, 148 bytes there; 64-bit numerators are rare).
@@ -677,10 +735,14 @@ impl Recip {
             a >>= 1;
             sh -= 1;
         }
-        if sh > 0 {
+        if sh <= 0 {
+            signed(n < 0, G as u64)
+        } else if SHORT {
             round_signed(n < 0, a as u32, self.m, sh as u32)
         } else {
-            signed(n < 0, G as u64)
+            // `round_shr`'s definition: the product below 2^62, `sh` in 1..64.
+            let p = u64::from(a as u32) * u64::from(self.m);
+            signed(n < 0, ((p >> (sh - 1)) + 1) >> 1)
         }
     }
 }
@@ -859,7 +921,13 @@ pub(super) fn setup_tri<R: RasterCfg, const N: usize>(
         o | x.wrapping_add(1 << 13) as u32 | y.wrapping_add(1 << 13) as u32
     });
     if sb <= 15 && o < 1 << 14 {
-        setup_near(c, rows, sb, edges)
+        // The form a const parameter: as an argument, the edges' closure, out of line, took
+        // it at run time and linked both forms.
+        if super::compact::<R, N>(cfg) {
+            setup_near::<true>(c, rows, sb, edges)
+        } else {
+            setup_near::<false>(c, rows, sb, edges)
+        }
     } else if !cfg.wide() {
         None
     } else {
@@ -881,9 +949,15 @@ pub(super) fn setup_tri<R: RasterCfg, const N: usize>(
 
 /// [`setup_tri`] of the corners `c` (subpixels, in [−2^13, 2^13)), for `sub_bits ≤ 15`, in
 /// 32-bit arithmetic: the same set-up as [`setup_wide`]'s. Inlined: out of line, the caller
-/// copied the set-up it returned (some 120 instructions on the M0).
+/// copied the set-up it returned (some 120 instructions on the M0). `COMPACT`: for the
+/// compact walks ([`super::compact`]), the edges in a loop and the divisions the library's.
 #[inline(always)]
-fn setup_near(c: [(i32, i32); 3], rows: (i64, i64), sb: u32, edges: &mut Edges) -> Option<Tri> {
+fn setup_near<const COMPACT: bool>(
+    c: [(i32, i32); 3],
+    rows: (i64, i64),
+    sb: u32,
+    edges: &mut Edges,
+) -> Option<Tri> {
     let mut c = c;
     // |dx|, |dy| < 2^14: each product is below 2^28 and the doubled area below 2^29.
     let [dx1, dy1, dx2, dy2] = [
@@ -918,8 +992,15 @@ fn setup_near(c: [(i32, i32); 3], rows: (i64, i64), sb: u32, edges: &mut Edges) 
     }
     // Both between the corners' rows: `yc = row·S + S/2` stays within ±(2^15 + 2^14).
     let mid = row(y_mid).clamp(lo, hi);
-    let edge =
-        |e: &mut Option<Edge>, a, b, row: i32| Edge::near_into(e, a, b, (row << sb) + half, sb);
+    // The compact walks' edges divide by the library's division ([`div_steep`] without its
+    // shortcuts, 208 bytes less on the M0).
+    let edge = |e: &mut Option<Edge>, a, b, row: i32| {
+        if COMPACT {
+            Edge::near_into::<false>(e, a, b, (row << sb) + half, sb)
+        } else {
+            Edge::near_into::<ARMV6M>(e, a, b, (row << sb) + half, sb)
+        }
+    };
     // As in `setup_wide`, edge by edge: in a loop, the corners were indexed at run time,
     // hence kept in memory (M0).
     let mut lower_left = false;
@@ -938,10 +1019,21 @@ fn setup_near(c: [(i32, i32); 3], rows: (i64, i64), sb: u32, edges: &mut Edges) 
             lower_left = side == 0;
         }
     };
-    one(c[0], c[1]);
-    one(c[1], c[2]);
-    one(c[2], c[0]);
-    let mut recip = Recip::new32(area as u32);
+    if COMPACT {
+        // One copy of the edge's set-up (206 bytes on the M0).
+        for (a, b) in [(c[0], c[1]), (c[1], c[2]), (c[2], c[0])] {
+            one(a, b);
+        }
+    } else {
+        one(c[0], c[1]);
+        one(c[1], c[2]);
+        one(c[2], c[0]);
+    }
+    let mut recip = if COMPACT {
+        Recip::new32_by::<false>(area as u32)
+    } else {
+        Recip::new32(area as u32)
+    };
     let (px, py) = (c[0].0 >> sb, c[0].1 >> sb);
     recip.near = Some(Near::new(
         d,
@@ -1113,7 +1205,8 @@ mod tests {
                 _ => (rng.range(1 << 31, 1 << 47) >> (i % 16)).max(1 << 31),
             };
             let n = if i & 1 == 0 { mag } else { -mag };
-            let (got, want) = (r.grad_far(n, &t), r.scaled(n, F + sb));
+            let (got, want) = (r.grad_far::<true>(n, &t), r.scaled(n, F + sb));
+            assert_eq!(r.grad_far::<false>(n, &t), got, "{n} area {area} sub {sb}");
             assert_eq!(got, want, "{n} {area} {sb}");
             if want.unsigned_abs() == G as u64 {
                 clamped += 1;
@@ -1367,7 +1460,7 @@ mod tests {
         }
     }
 
-    /// Both forms of `floor(2^62 / a)` against the division, at both ends of every 16-bit
+    /// The forms of `floor(2^62 / a)` against the division, at both ends of every 16-bit
     /// prefix `m` of `a` (the table's estimate is lowest against the definition at the top
     /// end) and at random within each.
     #[test]
@@ -1388,6 +1481,7 @@ mod tests {
                 let want = ((1u64 << 62) / u64::from(a)) as u32;
                 assert_eq!(div_2_62_newton(a), want, "{a}");
                 assert_eq!(div_2_62_div(a), want, "{a}");
+                assert_eq!(div_2_62_bits(a), want, "{a}");
             }
             // The estimate is an under-estimate for every `a` with this prefix.
             let y = recip_q24(m);
@@ -1523,6 +1617,7 @@ mod tests {
             for w in [
                 Plane::new_wrap32(&t.p, v, &t.recip, sb, false),
                 Plane::new_wrap32_inline(&t.p, v, &t.recip, sb, false),
+                Plane::new_wrap32_alone(&t.p, v, &t.recip, sb, false),
             ] {
                 assert_eq!((w.c, w.gx, w.gy), (full.c, full.gx, full.gy), "{c:?} {v:?}");
             }
@@ -1630,10 +1725,16 @@ mod tests {
                 q: 7,
                 ..Default::default()
             });
-            let (mut ea, mut eb) = ([stale; 3], [stale; 3]);
+            let (mut ea, mut eb, mut er) = ([stale; 3], [stale; 3], [stale; 3]);
             let (a, b) = (
-                setup_near(c, rows, sb, &mut ea),
+                setup_near::<false>(c, rows, sb, &mut ea),
                 setup_wide(c, rows, sb, &mut eb),
+            );
+            // The rolled form (compact walks): the same set-up.
+            let r = setup_near::<true>(c, rows, sb, &mut er);
+            assert_eq!(
+                r.as_ref().map(|r| setup_key((r, &er))),
+                a.as_ref().map(|a| setup_key((a, &ea)))
             );
             let (a, b) = match (a, b) {
                 (Some(a), Some(b)) => ((a, &ea), (b, &eb)),
@@ -1704,6 +1805,7 @@ mod tests {
                 for w in [
                     Plane::new_wrap32(&a.p, v32, &a.recip, sb, false),
                     Plane::new_wrap32_inline(&a.p, v32, &a.recip, sb, false),
+                    Plane::new_wrap32_alone(&a.p, v32, &a.recip, sb, false),
                 ] {
                     assert_eq!((w.c, w.gx, w.gy), (full.c, full.gx, full.gy), "{v32:?}");
                 }
