@@ -188,7 +188,8 @@ pub(crate) trait RasterCfg: Copy {
 /// straight to memory without batches or a `dyn` span writer ([`walk::walk_depth`]), depth
 /// takes one general form in plain 64-bit operations ([`plane::Plane::new_wrap32_alone`]),
 /// the edges are set up in a loop and divide by the library's division, the area's
-/// reciprocal takes a short division, and the span is one clamped loop
+/// reciprocal takes one quotient bit a step on the M0 (the library's 64-bit division
+/// elsewhere), and the span is one clamped loop
 /// ([`Shade::compact_span`]): flat no-clip probe 10 920 -> 8 092 bytes on the M0 with the
 /// shading's changes, for a Fixed flat S3 frame 8.9 % slower on the M0 (M4F 7.8 %, RV32
 /// 0.4 %). The pipelines with the wide set-up link the general walk for their other modes,
