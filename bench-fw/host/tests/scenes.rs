@@ -396,6 +396,9 @@ fn skip_variants_draw_their_controls_frames() {
                 assert_ne!(m.checksum, own.checksum, "{}", v.name);
                 continue;
             }
+            // The wide ramp is a variant's scene only (its 320 × 180 frame is the variants'
+            // path): its control is the `wide` variant.
+            _ if v.scene == Scene::Wide => by_name("wide"),
             _ => render(v.scene),
         };
         assert_eq!(
@@ -407,7 +410,7 @@ fn skip_variants_draw_their_controls_frames() {
         assert_eq!(m.stats, control.stats, "{}", v.name);
         seen += 1;
     }
-    assert_eq!(seen, 6);
+    assert_eq!(seen, 7);
 }
 
 /// The 16 KiB firmware's scene: S1 in 8-row bands without depth through the fixed
