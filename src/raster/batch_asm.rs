@@ -26,7 +26,8 @@
 pub(super) const M4F: bool = cfg!(all(
     target_arch = "arm",
     target_os = "none",
-    target_abi = "eabihf"
+    target_abi = "eabihf",
+    not(target_has_atomic = "64")
 ));
 
 /// A batch's rows as the batch loops ([`batch565`]) take them: the stepped values and

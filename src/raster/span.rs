@@ -817,15 +817,8 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
     fn plane_spans<const DEPTH: bool>(&self, mem: &mut Memory<'_, P>, s: &Spans<'_, 3>) {
         if packs::<P>() && ARMV7M && DEPTH {
             let b = Batch::new::<P>(self, s);
-            // The M4F's batch loop, as the M0's below.
-            if super::batch_asm::M4F && P::SCALE == RGB565_SCALE {
-                let mut rows = super::batch_asm::Rows::new(b.c, b.gx, b.gy, b.d, s.y0);
-                let left = |row: &mut [P], zrow: &mut [u16], y, x0| {
-                    self.clamped_span::<P>(row, zrow, b.s, y, x0)
-                };
-                if mem.gouraud565::<true>(s, &mut rows, left) {
-                    return;
-                }
+            if super::batch_asm::M4F && self.batch_loop::<P, true>(mem, s, &b) {
+                return;
             }
             return mem.each::<3, true, false>(s, |row, zrow, y, x0| {
                 self.batch_span::<P>(row, zrow, &b, (y as u32) << 16 | u32::from(x0))
@@ -837,28 +830,41 @@ impl<P: Pixel> Shade<3, P> for Gouraud {
             });
         }
         let b = Batch::new::<P>(self, s);
-        let span = |row: &mut [P], zrow: &mut [u16], y, x0| {
-            self.packed_span::<P, DEPTH>(row, zrow, &b, y, x0)
-        };
-        // The M0's batch loop packs as RGB565 does. The spans it leaves are long or dip
-        // below depth 0 at an end: `packed_span` draws both as `clamped_span` does (its
-        // inline copy here cost 356 bytes of the M0's flash); without depth, only long ones,
-        // through `long_span`.
-        if crate::math::ARMV6M && P::SCALE == RGB565_SCALE {
-            let mut rows = super::batch_asm::Rows::new(b.c, b.gx, b.gy, b.d, s.y0);
-            let left = |row: &mut [P], zrow: &mut [u16], y, x0| {
-                if DEPTH {
-                    self.clamped_span::<P>(row, zrow, b.s, y, x0)
-                } else {
-                    let n = row.len();
-                    self.long_span::<P>(row, zrow, &exact_span(b.s, y, x0), n, false)
-                }
-            };
-            if mem.gouraud565::<DEPTH>(s, &mut rows, left) {
-                return;
-            }
+        if crate::math::ARMV6M && self.batch_loop::<P, DEPTH>(mem, s, &b) {
+            return;
         }
-        mem.each::<3, DEPTH, true>(s, span);
+        mem.each::<3, DEPTH, true>(s, |row, zrow, y, x0| {
+            self.packed_span::<P, DEPTH>(row, zrow, &b, y, x0)
+        });
+    }
+}
+
+impl Gouraud {
+    /// Batch `s` through the assembly batch loop of the M0 or the M4F
+    /// ([`Memory::gouraud565`]), for a format that packs as RGB565 does: `false`, drawing
+    /// nothing, where it does not run. The spans it leaves are long or dip below depth 0 at
+    /// an end: `packed_span` draws both as `clamped_span` does (its inline copy here cost 356
+    /// bytes of the M0's flash); without depth, only long ones, through `long_span`.
+    #[inline(always)]
+    fn batch_loop<P: Pixel, const DEPTH: bool>(
+        &self,
+        mem: &mut Memory<'_, P>,
+        s: &Spans<'_, 3>,
+        b: &Batch<'_>,
+    ) -> bool {
+        if P::SCALE != RGB565_SCALE {
+            return false;
+        }
+        let mut rows = super::batch_asm::Rows::new(b.c, b.gx, b.gy, b.d, s.y0);
+        let left = |row: &mut [P], zrow: &mut [u16], y, x0| {
+            if DEPTH {
+                self.clamped_span::<P>(row, zrow, b.s, y, x0)
+            } else {
+                let n = row.len();
+                self.long_span::<P>(row, zrow, &exact_span(b.s, y, x0), n, false)
+            }
+        };
+        mem.gouraud565::<DEPTH>(s, &mut rows, left)
     }
 }
 
